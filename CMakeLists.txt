@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(hps VERSION 0.1.0 DESCRIPTION "Uncertainty quantification of nonlinear MPC by the hybrid pseudo-spectral method" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HPS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HPS_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(HPS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+# Every dependency is a Debian package (tools/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Debian ships two NLopt configs (C and C++ API); we need the C++ one.
+find_package(NLopt 2.7 REQUIRED CONFIG
+  HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+find_package(TBB REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings for our own targets only (dependencies come in as SYSTEM includes).
+add_library(hps_warnings INTERFACE)
+target_compile_options(hps_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${HPS_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_subdirectory(engine)
+if(EXISTS ${PROJECT_SOURCE_DIR}/models/registry.cpp)
+  add_subdirectory(models)
+endif()
+add_subdirectory(tools)
+
+if(HPS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HPS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Installation: headers, libraries and a CMake package (find_package(hps)).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(hps_installed_targets hps_engine hps_warnings)
+if(TARGET hps_models)
+  list(APPEND hps_installed_targets hps_models)
+endif()
+install(TARGETS ${hps_installed_targets} EXPORT hpsTargets
+  FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hps)
+install(EXPORT hpsTargets NAMESPACE hps:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hps)
+configure_package_config_file(cmake/hpsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hpsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hps)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hpsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hpsConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/hpsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hps)

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# hps_add_test(NAME source...): one GoogleTest executable, each TEST a ctest.
+function(hps_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hps::engine GTest::gtest_main GTest::gmock hps_warnings)
+  if(TARGET hps_models)
+    target_link_libraries(${name} PRIVATE hps::models)
+  endif()
+  target_compile_definitions(${name} PRIVATE HPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(module IN ITEMS spectral chaos mpc uq io models tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
