@@ -1,0 +1,182 @@
+#include "engine/mpc/lgl_transcription.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+#include "engine/spectral/lgl.hpp"
+
+namespace hps::mpc {
+
+LglTranscription::LglTranscription(std::shared_ptr<const Model> model, const MpcProblem& problem)
+    : model_(std::move(model)),
+      problem_(problem),
+      nodes_(problem.nodes),
+      nx_(model_->nx()),
+      nu_(model_->nu()),
+      variable_count_((problem.nodes - 1) * model_->nx() + problem.nodes * model_->nu()),
+      h_(0.5 * problem.horizon) {
+  const spectral::LglRule rule = spectral::lgl_rule(nodes_);
+  tau_ = rule.nodes;
+  weights_ = rule.weights;
+  d_ = spectral::lgl_differentiation_matrix(tau_);
+
+  variable_scale_.resize(variable_count_);
+  lower_.resize(variable_count_);
+  upper_.resize(variable_count_);
+  for (int k = 0; k < nodes_; ++k) {
+    if (k >= 1) {
+      const int o = state_offset(k);
+      variable_scale_.segment(o, nx_) = problem_.state_scale;
+      lower_.segment(o, nx_) = problem_.state_lower.cwiseQuotient(problem_.state_scale);
+      upper_.segment(o, nx_) = problem_.state_upper.cwiseQuotient(problem_.state_scale);
+    }
+    const int o = input_offset(k);
+    variable_scale_.segment(o, nu_) = problem_.input_scale;
+    lower_.segment(o, nu_) = problem_.input_lower.cwiseQuotient(problem_.input_scale);
+    upper_.segment(o, nu_) = problem_.input_upper.cwiseQuotient(problem_.input_scale);
+  }
+
+  theta_ = model_->info().nominal_parameters;
+  x0_ = Eigen::VectorXd::Zero(nx_);
+  cached_z_.resize(variable_count_);
+  states_.resize(nx_, nodes_);
+  inputs_.resize(nu_, nodes_);
+  f_.resize(nx_, nodes_);
+  fx_.assign(nodes_, Eigen::MatrixXd(nx_, nx_));
+  fu_.assign(nodes_, Eigen::MatrixXd(nx_, nu_));
+  state_derivatives_.resize(nx_, nodes_);
+  absolute_state_.resize(nx_);
+  x_work_.resize(nx_);
+  qx_work_.resize(nx_);
+  u_work_.resize(nu_);
+  ru_work_.resize(nu_);
+  defect_work_.resize(defect_count());
+}
+
+void LglTranscription::set_parameters(const Eigen::VectorXd& theta, const TerminalIngredients& terminal) {
+  theta_ = theta;
+  terminal_ = terminal;
+  cache_valid_ = false;
+}
+
+void LglTranscription::set_initial_state(const Eigen::VectorXd& x0) {
+  x0_ = x0;
+  cache_valid_ = false;
+}
+
+void LglTranscription::unpack(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::MatrixXd> states,
+                              Eigen::Ref<Eigen::MatrixXd> inputs) const {
+  states.col(0) = x0_;
+  for (int k = 0; k < nodes_; ++k) {
+    if (k >= 1) states.col(k) = z.segment(state_offset(k), nx_).cwiseProduct(problem_.state_scale);
+    inputs.col(k) = z.segment(input_offset(k), nu_).cwiseProduct(problem_.input_scale);
+  }
+}
+
+void LglTranscription::pack(const Eigen::Ref<const Eigen::MatrixXd>& states,
+                            const Eigen::Ref<const Eigen::MatrixXd>& inputs, Eigen::Ref<Eigen::VectorXd> z) const {
+  for (int k = 0; k < nodes_; ++k) {
+    if (k >= 1) z.segment(state_offset(k), nx_) = states.col(k).cwiseQuotient(problem_.state_scale);
+    z.segment(input_offset(k), nu_) = inputs.col(k).cwiseQuotient(problem_.input_scale);
+  }
+}
+
+void LglTranscription::evaluate_nodes(const Eigen::Ref<const Eigen::VectorXd>& z) {
+  if (cache_valid_ && z == cached_z_) return;
+  cached_z_ = z;
+  unpack(z, states_, inputs_);
+  const Eigen::VectorXd& target = model_->info().target_state;
+  for (int k = 0; k < nodes_; ++k) {
+    absolute_state_ = target + states_.col(k);
+    model_->linearize(absolute_state_, inputs_.col(k), theta_, f_.col(k), fx_[k], fu_[k]);
+  }
+  state_derivatives_.noalias() = states_ * d_.transpose();
+  cache_valid_ = true;
+}
+
+double LglTranscription::cost(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient) {
+  evaluate_nodes(z);
+  const Eigen::MatrixXd& q = problem_.state_weight;
+  const Eigen::MatrixXd& r = problem_.input_weight;
+  double value = 0.0;
+  if (gradient) gradient->setZero(variable_count_);
+  for (int k = 0; k < nodes_; ++k) {
+    const double hw = h_ * weights_(k);
+    const auto x = states_.col(k);
+    u_work_ = inputs_.col(k) - terminal_.steady_input;
+    qx_work_.noalias() = q * x;
+    ru_work_.noalias() = r * u_work_;
+    value += 0.5 * hw * (x.dot(qx_work_) + u_work_.dot(ru_work_));
+    if (gradient) {
+      if (k >= 1) gradient->segment(state_offset(k), nx_) = hw * qx_work_.cwiseProduct(problem_.state_scale);
+      gradient->segment(input_offset(k), nu_) = hw * ru_work_.cwiseProduct(problem_.input_scale);
+    }
+  }
+  const auto x_end = states_.col(nodes_ - 1);
+  qx_work_.noalias() = terminal_.p * x_end;
+  value += 0.5 * x_end.dot(qx_work_);
+  if (gradient) gradient->segment(state_offset(nodes_ - 1), nx_) += qx_work_.cwiseProduct(problem_.state_scale);
+  return value;
+}
+
+void LglTranscription::defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> values,
+                               Eigen::MatrixXd* jacobian) {
+  evaluate_nodes(z);
+  const Eigen::VectorXd& sx = problem_.state_scale;
+  const Eigen::VectorXd& su = problem_.input_scale;
+  for (int k = 0; k < nodes_; ++k) {
+    values.segment(k * nx_, nx_) = (state_derivatives_.col(k) - h_ * f_.col(k)).cwiseQuotient(sx);
+  }
+  if (!jacobian) return;
+  jacobian->setZero(defect_count(), variable_count_);
+  for (int k = 0; k < nodes_; ++k) {
+    const int row = k * nx_;
+    for (int j = 1; j < nodes_; ++j) {
+      auto block = jacobian->block(row, state_offset(j), nx_, nx_);
+      for (int i = 0; i < nx_; ++i) block(i, i) = d_(k, j);
+      if (j == k) block -= h_ * fx_[k];
+      // Rows divided by the state scales, columns multiplied by them.
+      block = sx.cwiseInverse().asDiagonal() * block * sx.asDiagonal();
+    }
+    jacobian->block(row, input_offset(k), nx_, nu_) = -h_ * sx.cwiseInverse().asDiagonal() * fu_[k] * su.asDiagonal();
+  }
+}
+
+double LglTranscription::terminal_constraint(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient) {
+  const int o = state_offset(nodes_ - 1);
+  x_work_ = z.segment(o, nx_).cwiseProduct(problem_.state_scale);
+  qx_work_.noalias() = terminal_.p * x_work_;
+  const double factor = problem_.terminal_scale / terminal_.level;
+  if (gradient) {
+    gradient->setZero(variable_count_);
+    gradient->segment(o, nx_) = factor * qx_work_.cwiseProduct(problem_.state_scale);
+  }
+  return factor * (0.5 * x_work_.dot(qx_work_) - terminal_.level);
+}
+
+double LglTranscription::cost_curvature() const {
+  double sum = 0.0;
+  for (int k = 0; k < nodes_; ++k) {
+    const double hw = h_ * weights_(k);
+    if (k >= 1) {
+      sum += hw * (problem_.state_weight.diagonal().array() * problem_.state_scale.array().square()).sum();
+    }
+    sum += hw * (problem_.input_weight.diagonal().array() * problem_.input_scale.array().square()).sum();
+  }
+  sum += (terminal_.p.diagonal().array() * problem_.state_scale.array().square()).sum();
+  return sum / variable_count_;
+}
+
+ConstraintViolation LglTranscription::violation(const Eigen::Ref<const Eigen::VectorXd>& z) {
+  ConstraintViolation v;
+  defects(z, defect_work_, nullptr);
+  v.defect = defect_work_.cwiseAbs().maxCoeff();
+  v.bound = std::max((lower_ - z).maxCoeff(), (z - upper_).maxCoeff());
+  v.bound = std::max(v.bound, 0.0);
+  v.terminal = std::max(terminal_constraint(z, nullptr), 0.0);
+  if (!defect_work_.allFinite()) v.defect = std::numeric_limits<double>::infinity();
+  return v;
+}
+
+}  // namespace hps::mpc

@@ -1,0 +1,46 @@
+#pragma once
+
+namespace hps::mpc {
+
+enum class SolverKind { Slsqp, Sqp };
+
+// How each MPC step is solved. Defaults are what made every step of both
+// benchmark scenarios converge on Debian's NLopt 2.7.1 (SCENARIOS.md, solver
+// notes).
+struct MpcOptions {
+  SolverKind solver = SolverKind::Slsqp;
+
+  // SLSQP stops when the cost changes by less than this, relatively (NLopt
+  // ftol_rel; ftol_abs is avoided: in 2.7.1 it can stop at infeasible iterates).
+  double relative_cost_tolerance = 1e-10;
+  // NLopt xtol_rel; 0 disables it.
+  double relative_step_tolerance = 0.0;
+  // The per-row feasibility tolerance SLSQP works to, in scaled units. Must be
+  // > 0 in NLopt 2.7.1; the returned point sits at about this violation.
+  double constraint_tolerance = 1e-8;
+  // A feasible SLSQP iterate whose cost changed, since the previous feasible
+  // one, by less than what a scaled step of this size costs near the optimum
+  // (½·c·δ², c the cost's mean curvature in scaled variables) ends the solve.
+  // Near the target the cost is at rounding level and ftol_rel alone keeps
+  // SLSQP iterating on noise; this stops it there. 0 disables it.
+  double stall_step_tolerance = 1e-7;
+  // Cap on SLSQP evaluations (each with a gradient) per solve.
+  int max_iterations = 500;
+
+  // After every solve hps checks the point itself: a solution violating a
+  // scaled constraint by more than this is rejected (then retried cold).
+  double feasibility_tolerance = 1e-6;
+
+  // Start each solve from the previous solution shifted by Δt (else cold).
+  bool warm_start = true;
+  // Retry a failed solve once from a cold start before giving up on the sample.
+  bool retry_cold_start = true;
+
+  // Absolute and relative error tolerance of the plant integrator (dopri5)
+  // per sample interval.
+  double plant_tolerance = 1e-12;
+};
+
+const char* solver_name(SolverKind kind);
+
+}  // namespace hps::mpc

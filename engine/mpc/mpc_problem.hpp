@@ -1,0 +1,52 @@
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "engine/mpc/model.hpp"
+
+namespace hps::mpc {
+
+// How the terminal controller u = u_s − Kx is chosen (paper section 2.1).
+enum class TerminalGain { PolePlacement, Lqr };
+// How the terminal level a of Xf = {x : ½xᵀPx ≤ a} is chosen.
+enum class TerminalLevel { Fixed, Maximal };
+
+struct TerminalSettings {
+  TerminalGain gain = TerminalGain::PolePlacement;
+  Eigen::VectorXd poles;  // real closed-loop poles of A − BK, one per state (pole placement)
+  TerminalLevel level_rule = TerminalLevel::Fixed;
+  double level = 10.0;          // a, when level_rule is Fixed
+  double level_fraction = 1.0;  // a = fraction · a_max(θ), when level_rule is Maximal
+};
+
+// The optimal control problem solved at every sample instant (SCENARIOS.md,
+// "The MPC problem"): what to optimize, over which horizon, under which
+// constraints. Solver choices live in MpcOptions.
+struct MpcProblem {
+  int nodes = 10;            // N LGL points per horizon
+  double horizon = 0.0;      // Tp
+  double sample_time = 0.0;  // Δt between MPC solves
+  double final_time = 0.0;   // T; the loop solves at t_k = kΔt, k = 0..T/Δt
+  Eigen::MatrixXd state_weight;  // Q (nx × nx, symmetric positive definite)
+  Eigen::MatrixXd input_weight;  // R (nu × nu, symmetric positive definite)
+  Eigen::VectorXd initial_state;               // x(0), deviation coordinates
+  Eigen::VectorXd state_lower, state_upper;    // deviation coordinates
+  Eigen::VectorXd input_lower, input_upper;    // absolute input
+  // Characteristic sizes: the NLP works in x / state_scale, u / input_scale,
+  // and divides the defect rows by state_scale (SLSQP is scale-sensitive).
+  Eigen::VectorXd state_scale, input_scale;
+  double terminal_scale = 1.0;  // the terminal row is terminal_scale · (Vf − a)/a ≤ 0
+  TerminalSettings terminal;
+
+  // Number of sample intervals K = T/Δt (K + 1 solves).
+  int steps() const;
+
+  // Throws InvalidSetting (keys as in the scenario file, e.g. "mpc.nodes")
+  // when a size does not match the model or a value is out of range.
+  void validate(const ModelInfo& model) const;
+
+  // A problem with the model's default bounds, unit scales and no weights yet.
+  static MpcProblem with_model_defaults(const ModelInfo& model);
+};
+
+}  // namespace hps::mpc

@@ -1,0 +1,62 @@
+#include "engine/mpc/mpc_summary.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include "engine/mpc/mpc_options.hpp"
+
+namespace hps::mpc {
+
+const char* solver_name(SolverKind kind) { return kind == SolverKind::Sqp ? "sqp" : "slsqp"; }
+
+int MpcSummary::failures() const {
+  return static_cast<int>(std::count_if(steps.begin(), steps.end(), [](const auto& s) { return !s.converged; }));
+}
+int MpcSummary::retries() const {
+  return static_cast<int>(std::count_if(steps.begin(), steps.end(), [](const auto& s) { return s.retried; }));
+}
+int MpcSummary::total_iterations() const {
+  return std::accumulate(steps.begin(), steps.end(), 0, [](int a, const auto& s) { return a + s.iterations; });
+}
+int MpcSummary::max_iterations() const {
+  int m = 0;
+  for (const auto& s : steps) m = std::max(m, s.iterations);
+  return m;
+}
+double MpcSummary::mean_iterations() const {
+  return steps.empty() ? 0.0 : static_cast<double>(total_iterations()) / solves();
+}
+double MpcSummary::total_seconds() const {
+  return std::accumulate(steps.begin(), steps.end(), 0.0, [](double a, const auto& s) { return a + s.seconds; });
+}
+double MpcSummary::max_violation() const {
+  double m = 0.0;
+  for (const auto& s : steps) m = std::max(m, s.violation);
+  return m;
+}
+
+std::string MpcSummary::brief_report() const {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%d MPC solves, %.1f iterations per solve (max %d), %d retried, %d failed, max violation %.1e, "
+                "%.3f s solving",
+                solves(), mean_iterations(), max_iterations(), retries(), failures(), max_violation(),
+                total_seconds());
+  return line;
+}
+
+std::string MpcSummary::full_report() const {
+  std::string out = brief_report() + "\n";
+  out += " step        time  ok  warm retry  iter   violation          cost    time[ms]  message\n";
+  char line[256];
+  for (const auto& s : steps) {
+    std::snprintf(line, sizeof line, "%5d %11.5g  %2s  %4s %5s %5d %11.2e %13.6g %11.3f  %s\n", s.step, s.time,
+                  s.converged ? "y" : "n", s.warm_started ? "y" : "n", s.retried ? "y" : "n", s.iterations,
+                  s.violation, s.cost, 1e3 * s.seconds, s.message);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace hps::mpc

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hps::mpc {
+
+// One MPC solve, as it happened.
+struct MpcStepStats {
+  int step = 0;               // k, the solve at t_k
+  double time = 0.0;          // t_k
+  bool converged = false;     // an accepted, feasible solution
+  bool warm_started = false;  // first attempt started from the shifted previous solution
+  bool retried = false;       // the first attempt failed and a cold start was tried
+  int iterations = 0;         // solver iterations (SLSQP: evaluations with gradient), all attempts
+  double violation = 0.0;     // max scaled constraint violation of the returned point
+  double cost = 0.0;          // optimal cost
+  double seconds = 0.0;       // wall time of the solve, all attempts
+  const char* message = "";   // the solver's own stopping reason (static string)
+};
+
+// What happened over a closed loop: every step, and totals.
+struct MpcSummary {
+  std::vector<MpcStepStats> steps;
+
+  int solves() const { return static_cast<int>(steps.size()); }
+  int failures() const;
+  int retries() const;
+  int total_iterations() const;
+  int max_iterations() const;
+  double mean_iterations() const;
+  double total_seconds() const;
+  double max_violation() const;
+
+  // One line: solves, iterations (mean/max), retries, failures, time.
+  std::string brief_report() const;
+  // A table of every step.
+  std::string full_report() const;
+};
+
+}  // namespace hps::mpc

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <boost/numeric/odeint.hpp>
+#include <Eigen/Dense>
+
+#include "engine/mpc/model.hpp"
+
+namespace hps::mpc {
+
+// The simulated plant: the model's ODE integrated accurately (Boost.Odeint's
+// error-controlled Dormand–Prince 5(4)) over one sample interval with the
+// input held constant (zero-order hold). One per worker; reuses its buffers.
+class Plant {
+ public:
+  Plant(std::shared_ptr<const Model> model, double tolerance);
+
+  // Advances the deviation state x from t to t + dt under the input u.
+  // Throws std::runtime_error when the state stops being finite.
+  void advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::VectorXd& u, const Eigen::VectorXd& theta, double dt);
+
+ private:
+  using State = std::vector<double>;
+  using Stepper = boost::numeric::odeint::runge_kutta_dopri5<State>;
+  using Controlled = boost::numeric::odeint::controlled_runge_kutta<Stepper>;
+
+  std::shared_ptr<const Model> model_;
+  Controlled stepper_;
+  State state_;
+  Eigen::VectorXd absolute_, rate_;
+};
+
+}  // namespace hps::mpc

@@ -1,0 +1,88 @@
+#include "engine/mpc/terminal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+#include "engine/mpc/linear_control.hpp"
+
+namespace hps::mpc {
+
+Eigen::VectorXd find_steady_input(const Model& model, const Eigen::VectorXd& theta) {
+  if (auto closed_form = model.closed_form_steady_input(theta)) return *closed_form;
+  const ModelInfo& info = model.info();
+  const int nx = info.nx(), nu = info.nu();
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu), f(nx);
+  Eigen::MatrixXd fx(nx, nx), fu(nx, nu);
+  const double scale = 1.0 + info.target_state.cwiseAbs().maxCoeff();
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    model.linearize(info.target_state, u, theta, f, fx, fu);
+    if (!f.allFinite()) break;
+    if (f.norm() <= 1e-12 * scale) return u;
+    const Eigen::VectorXd step = fu.completeOrthogonalDecomposition().solve(f);
+    u -= step;
+    if (step.norm() <= 1e-15 * (1.0 + u.norm())) break;
+  }
+  model.dynamics(info.target_state, u, theta, f);
+  if (f.allFinite() && f.norm() <= 1e-8 * scale) return u;
+  throw std::invalid_argument("no steady input holds model '" + info.name +
+                              "' at its target for these parameters (residual " + std::to_string(f.norm()) + ")");
+}
+
+double max_terminal_level(const Eigen::MatrixXd& p, const Eigen::MatrixXd& k, const Eigen::VectorXd& steady_input,
+                          const MpcProblem& problem) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(p);
+  double level = std::numeric_limits<double>::infinity();
+  // For a halfspace cᵀx ≤ b, max of cᵀx over {½xᵀPx ≤ a} is sqrt(2a cᵀP⁻¹c).
+  const auto limit = [&](const Eigen::VectorXd& c, double b) {
+    if (b <= 0.0) {
+      level = 0.0;
+      return;
+    }
+    const double spread = c.dot(llt.solve(c));
+    if (spread > 0.0) level = std::min(level, b * b / (2.0 * spread));
+  };
+  const Eigen::Index nx = p.rows();
+  for (Eigen::Index i = 0; i < nx; ++i) {
+    const Eigen::VectorXd e = Eigen::VectorXd::Unit(nx, i);
+    limit(e, problem.state_upper(i));
+    limit(-e, -problem.state_lower(i));
+  }
+  for (Eigen::Index i = 0; i < k.rows(); ++i) {
+    const Eigen::VectorXd c = k.row(i).transpose();
+    limit(-c, problem.input_upper(i) - steady_input(i));  // u_s − Kx ≤ u_max
+    limit(c, steady_input(i) - problem.input_lower(i));   // u_s − Kx ≥ u_min
+  }
+  return level;
+}
+
+TerminalIngredients design_terminal(const Model& model, const Eigen::VectorXd& theta, const MpcProblem& problem) {
+  const ModelInfo& info = model.info();
+  const int nx = info.nx(), nu = info.nu();
+  TerminalIngredients t;
+  t.steady_input = find_steady_input(model, theta);
+  Eigen::VectorXd f(nx);
+  t.a.resize(nx, nx);
+  t.b.resize(nx, nu);
+  model.linearize(info.target_state, t.steady_input, theta, f, t.a, t.b);
+  if (!t.a.allFinite() || !t.b.allFinite()) throw std::invalid_argument("the linearization at the target is not finite");
+  t.k = problem.terminal.gain == TerminalGain::Lqr
+            ? lqr_gain(t.a, t.b, problem.state_weight, problem.input_weight)
+            : place_poles(t.a, t.b, problem.terminal.poles);
+  const Eigen::MatrixXd closed_loop = t.a - t.b * t.k;
+  t.closed_loop_poles = Eigen::EigenSolver<Eigen::MatrixXd>(closed_loop, false).eigenvalues();
+  const Eigen::MatrixXd q_star = problem.state_weight + t.k.transpose() * problem.input_weight * t.k;
+  t.p = solve_lyapunov(closed_loop, 2.0 * q_star);
+  t.max_level = max_terminal_level(t.p, t.k, t.steady_input, problem);
+  t.level = problem.terminal.level_rule == TerminalLevel::Maximal ? problem.terminal.level_fraction * t.max_level
+                                                                   : problem.terminal.level;
+  if (!(t.level > 0.0)) {
+    throw std::invalid_argument("the terminal level is zero: the steady input u_s(θ) lies on or outside the input bounds");
+  }
+  return t;
+}
+
+}  // namespace hps::mpc

@@ -1,0 +1,46 @@
+#pragma once
+
+// The two benchmark MPC problems of SCENARIOS.md, built in code so the MPC
+// tests do not depend on the scenario-file reader (whose own tests check that
+// models/*.toml give the same problems).
+
+#include "engine/mpc/mpc_problem.hpp"
+#include "models/cstr.hpp"
+#include "models/van_der_pol.hpp"
+
+namespace hps::testing {
+
+inline mpc::MpcProblem cstr_problem() {
+  auto p = mpc::MpcProblem::with_model_defaults(models::Cstr{}.info());
+  p.nodes = 10;
+  p.horizon = 0.25;
+  p.sample_time = 0.025;
+  p.final_time = 3.0;
+  p.state_weight = Eigen::Vector2d(1.0, 1.0).asDiagonal();
+  p.input_weight = Eigen::Vector2d(0.1, 0.1).asDiagonal();
+  p.initial_state = Eigen::Vector2d(0.27, 5.0);
+  p.state_scale = Eigen::Vector2d(0.3, 10.0);
+  p.input_scale = Eigen::Vector2d(1.0, 92.0);
+  p.terminal.poles = Eigen::Vector2d(-15.0, -5.0);
+  p.terminal.level = 10.0;
+  return p;
+}
+
+inline mpc::MpcProblem vdp_problem() {
+  auto p = mpc::MpcProblem::with_model_defaults(models::VanDerPol{}.info());
+  p.nodes = 4;
+  p.horizon = 0.6;
+  p.sample_time = 0.1;
+  p.final_time = 11.0;
+  p.state_weight = Eigen::Vector2d(1000.0, 1000.0).asDiagonal();
+  p.input_weight = Eigen::MatrixXd::Constant(1, 1, 1e-4);
+  p.initial_state = Eigen::Vector2d(3.0, 3.0);
+  p.state_scale = Eigen::Vector2d(3.0, 3.0);
+  p.input_scale = Eigen::VectorXd::Constant(1, 100.0);
+  p.terminal_scale = 100.0;
+  p.terminal.poles = Eigen::Vector2d(-2.0, -1.0);
+  p.terminal.level = 10.0;
+  return p;
+}
+
+}  // namespace hps::testing
