@@ -4,6 +4,7 @@
 #include <optional>
 #include <utility>
 
+#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "engine/mpc/model.hpp"

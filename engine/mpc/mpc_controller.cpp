@@ -105,8 +105,14 @@ void MpcController::shifted_start() {
 
 bool MpcController::attempt(MpcStepStats& stats) {
   z_ = z_.cwiseMax(nlp_.lower_bounds()).cwiseMin(nlp_.upper_bounds());  // SLSQP rejects starts outside the bounds
-  const BackendResult result = backend_->solve(nlp_, z_);
+  BackendResult result = backend_->solve(nlp_, z_);
   stats.iterations += result.iterations;
+  if (!result.stopped_normally && nlp_.violation(z_).max() > options_.constraint_tolerance) {
+    // SLSQP often stalls (roundoff limited) with its quasi-Newton matrix worn
+    // out; a restart from where it stopped, with a fresh one, usually finishes.
+    result = backend_->solve(nlp_, z_);
+    stats.iterations += result.iterations;
+  }
   stats.message = result.message;
   const ConstraintViolation v = nlp_.violation(z_);
   stats.violation = v.max();

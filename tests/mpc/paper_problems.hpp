@@ -37,7 +37,6 @@ inline mpc::MpcProblem vdp_problem() {
   p.initial_state = Eigen::Vector2d(3.0, 3.0);
   p.state_scale = Eigen::Vector2d(3.0, 3.0);
   p.input_scale = Eigen::VectorXd::Constant(1, 100.0);
-  p.terminal_scale = 100.0;
   p.terminal.poles = Eigen::Vector2d(-2.0, -1.0);
   p.terminal.level = 10.0;
   return p;

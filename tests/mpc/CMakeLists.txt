@@ -1,0 +1,4 @@
+hps_add_test(test_mpc test_terminal.cpp test_transcription.cpp test_closed_loop.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
+  add_subdirectory(qp)
+endif()

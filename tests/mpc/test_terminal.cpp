@@ -1,0 +1,204 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "engine/mpc/autodiff_model.hpp"
+#include "engine/mpc/linear_control.hpp"
+#include "engine/mpc/terminal.hpp"
+#include "models/cstr.hpp"
+#include "models/van_der_pol.hpp"
+#include "paper_problems.hpp"
+#include "test_models.hpp"
+
+namespace hps::mpc {
+namespace {
+
+double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+TEST(Terminal, CstrNominalMatchesScenarioValues) {
+  const auto model = make_model(models::Cstr{});
+  const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, testing::cstr_problem());
+  Eigen::Matrix2d a, b, k, p;
+  a << -1.74409, -0.027299, 148.817, 4.45975;
+  b << 1.0, 0.0, 0.0, 2.51046;
+  k << 13.2559, -0.027299, 59.2788, 3.76813;
+  p << 24.6647, 2.23009, 2.23009, 0.483992;
+  EXPECT_LT(relative_error(t.a, a), 1e-5);
+  EXPECT_LT(relative_error(t.b, b), 1e-5);
+  EXPECT_LT(relative_error(t.k, k), 1e-5);
+  EXPECT_LT(relative_error(t.p, p), 1e-5);
+  EXPECT_NEAR(t.max_level, 0.0402, 5e-5);
+  EXPECT_LT(t.steady_input.norm(), 1e-7);  // the target is the nominal steady state at u = 0
+  EXPECT_DOUBLE_EQ(t.level, 10.0);
+  EXPECT_TRUE(t.level_exceeds_max());
+  // Open-loop eigenvalues −1 and +3.7157.
+  Eigen::VectorXd open = Eigen::EigenSolver<Eigen::MatrixXd>(t.a).eigenvalues().real();
+  std::sort(open.data(), open.data() + 2);
+  EXPECT_NEAR(open(0), -1.0, 1e-4);
+  EXPECT_NEAR(open(1), 3.7157, 1e-4);
+  // Vf(x(0)) ≈ 9.96, just inside a = 10.
+  const Eigen::Vector2d x0(0.27, 5.0);
+  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 9.96, 0.01);
+}
+
+TEST(Terminal, VanDerPolNominalMatchesScenarioValues) {
+  const auto model = make_model(models::VanDerPol{});
+  const TerminalIngredients t = design_terminal(*model, Eigen::Vector2d::Zero(), testing::vdp_problem());
+  EXPECT_LT(relative_error(t.k, Eigen::RowVector2d(1.0, 4.0)), 1e-12);
+  Eigen::Matrix2d p;
+  p << 2500.0, 500.0, 500.0, 500.0;
+  EXPECT_LT(relative_error(t.p, p), 1e-6);  // the scenario rounds off R = 1e-4's share of Q*
+  const Eigen::Vector2d x0(3.0, 3.0);
+  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 18000.0, 0.01);
+  EXPECT_GT(t.max_level, 1.1e5);
+  EXPECT_LT(t.max_level, 1.4e5);
+  EXPECT_FALSE(t.level_exceeds_max());
+}
+
+TEST(Terminal, NewtonSteadyInputEqualsClosedForm) {
+  const auto closed = make_model(models::Cstr{});
+  const auto newton = make_model(testing::WithoutClosedFormSteadyInput<models::Cstr>{});
+  const Eigen::Vector2d theta(7.2e10 * 1.1, -4.78e4 * 0.9);
+  ASSERT_TRUE(closed->closed_form_steady_input(theta).has_value());
+  ASSERT_FALSE(newton->closed_form_steady_input(theta).has_value());
+  const Eigen::VectorXd a = find_steady_input(*closed, theta), b = find_steady_input(*newton, theta);
+  EXPECT_GT(a.norm(), 1e-3);
+  EXPECT_LT((a - b).norm(), 1e-9 * a.norm());
+  Eigen::VectorXd f(2);
+  closed->dynamics(closed->info().target_state, a, theta, f);
+  EXPECT_LT(f.norm(), 1e-9);
+}
+
+// F(x, u) = (x1, 1 + u²) can never vanish: no steady input exists.
+struct NoEquilibrium {
+  static constexpr int nx = 2, nu = 1, ntheta = 1;
+  ModelInfo info() const {
+    auto i = testing::LinearOscillator{}.info();
+    i.name = "no_equilibrium";
+    return i;
+  }
+  template <class S>
+  Vec<S, 2> dynamics(const Vec<S, 2>& x, const Vec<S, 1>& u, const Vec<S, 1>&) const {
+    return Vec<S, 2>(x(0), 1.0 + u(0) * u(0));
+  }
+};
+
+TEST(Terminal, MissingSteadyInputIsAClearError) {
+  const auto model = make_model(NoEquilibrium{});
+  try {
+    find_steady_input(*model, Eigen::VectorXd::Constant(1, 1.0));
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no steady input"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LinearControl, PolePlacementReproducesPoles) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 2 + trial % 3;
+    Eigen::MatrixXd a(n, n), b1(n, 1), bn(n, n);
+    for (int i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
+    for (int i = 0; i < n; ++i) b1(i) = normal(rng);
+    for (int i = 0; i < bn.size(); ++i) bn.data()[i] = normal(rng);
+    Eigen::VectorXd poles(n);
+    for (int i = 0; i < n; ++i) poles(i) = -1.0 - 1.5 * i;
+    for (const Eigen::MatrixXd& b : {b1, bn}) {
+      const Eigen::MatrixXd k = place_poles(a, b, poles);
+      Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(a - b * k).eigenvalues();
+      std::vector<double> re;
+      for (int i = 0; i < n; ++i) {
+        EXPECT_LT(std::abs(eig(i).imag()), 1e-6);
+        re.push_back(eig(i).real());
+      }
+      std::sort(re.begin(), re.end());
+      for (int i = 0; i < n; ++i) EXPECT_NEAR(re[i], poles(n - 1 - i), 1e-6 * (1 + std::abs(poles(i))));
+    }
+  }
+}
+
+TEST(LinearControl, PolePlacementRejectsUnsupportedShapes) {
+  EXPECT_THROW(place_poles(Eigen::Matrix3d::Identity(), Eigen::MatrixXd::Ones(3, 2), Eigen::Vector3d(-1, -2, -3)),
+               std::invalid_argument);
+  // Uncontrollable: B along an eigenvector of a diagonal A.
+  EXPECT_THROW(place_poles(Eigen::Matrix2d(Eigen::Vector2d(1, 2).asDiagonal()), Eigen::Vector2d(1, 0),
+                           Eigen::Vector2d(-1, -2)),
+               std::invalid_argument);
+}
+
+TEST(LinearControl, LyapunovResidualIsTiny) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  for (int n : {2, 3, 5}) {
+    Eigen::MatrixXd m(n, n);
+    for (int i = 0; i < m.size(); ++i) m.data()[i] = normal(rng);
+    const Eigen::MatrixXd a = m - (m.norm() + 1.0) * Eigen::MatrixXd::Identity(n, n);  // Hurwitz
+    const Eigen::MatrixXd w = m * m.transpose() + Eigen::MatrixXd::Identity(n, n);
+    const Eigen::MatrixXd p = solve_lyapunov(a, w);
+    const Eigen::MatrixXd residual = a.transpose() * p + p * a + w;
+    EXPECT_LT(residual.norm() / (w.norm() + 2 * a.norm() * p.norm()), 1e-10);
+  }
+  EXPECT_THROW(solve_lyapunov(Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()), std::invalid_argument);
+}
+
+TEST(LinearControl, LqrMatchesScalarClosedForm) {
+  // ẋ = a x + u, cost q x² + r u²: X = r(a + √(a² + q/r)), K = X / r.
+  const double a = 0.7, q = 3.0, r = 0.5;
+  const Eigen::MatrixXd k = lqr_gain(Eigen::MatrixXd::Constant(1, 1, a), Eigen::MatrixXd::Constant(1, 1, 1.0),
+                                     Eigen::MatrixXd::Constant(1, 1, q), Eigen::MatrixXd::Constant(1, 1, r));
+  EXPECT_NEAR(k(0, 0), a + std::sqrt(a * a + q / r), 1e-12);
+}
+
+TEST(LinearControl, LqrSolvesTheRiccatiEquationForTheCstr) {
+  const auto model = make_model(models::Cstr{});
+  auto problem = testing::cstr_problem();
+  problem.terminal.gain = TerminalGain::Lqr;
+  const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, problem);
+  // With the LQR gain, P/2 is the Riccati solution X and K = R⁻¹BᵀX.
+  const Eigen::MatrixXd x = 0.5 * t.p;
+  const Eigen::MatrixXd& q = problem.state_weight;
+  const Eigen::MatrixXd& r = problem.input_weight;
+  const Eigen::MatrixXd residual =
+      t.a.transpose() * x + x * t.a - x * t.b * r.inverse() * t.b.transpose() * x + q;
+  EXPECT_LT(residual.norm() / (q.norm() + x.norm() * t.a.norm()), 1e-9);
+  EXPECT_LT((t.k - r.inverse() * t.b.transpose() * x).norm(), 1e-9 * t.k.norm());
+  EXPECT_TRUE((t.closed_loop_poles.real().array() < 0.0).all());
+}
+
+TEST(Terminal, MaxLevelIsTheLargestLevelInsideTheBounds) {
+  for (const bool cstr : {true, false}) {
+    const auto model = cstr ? make_model(models::Cstr{}) : make_model(models::VanDerPol{});
+    const auto problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
+    const Eigen::VectorXd theta = cstr ? Eigen::VectorXd(Eigen::Vector2d(7.4e10, -4.6e4))
+                                       : Eigen::VectorXd(Eigen::Vector2d(0.005, 0.2));
+    const TerminalIngredients t = design_terminal(*model, theta, problem);
+    // Walk the boundary ½xᵀPx = a_max: x = √(2a) L⁻ᵀ(cos φ, sin φ), P = LLᵀ.
+    const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(t.p).matrixL();
+    double worst = -1.0;  // max over the boundary of the largest (constraint / bound) ratio
+    for (int i = 0; i < 200000; ++i) {
+      const double phi = 2.0 * M_PI * i / 200000;
+      const Eigen::Vector2d x = std::sqrt(2.0 * t.max_level) * l.transpose().triangularView<Eigen::Upper>().solve(
+                                                                  Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+      const Eigen::VectorXd u = t.steady_input - t.k * x;
+      for (int j = 0; j < 2; ++j) {
+        worst = std::max(worst, x(j) / problem.state_upper(j));
+        worst = std::max(worst, x(j) / problem.state_lower(j));
+      }
+      for (int j = 0; j < u.size(); ++j) {
+        worst = std::max(worst, u(j) / problem.input_upper(j));
+        worst = std::max(worst, u(j) / problem.input_lower(j));
+      }
+    }
+    // It touches a bound (ratio 1) and never crosses one.
+    EXPECT_NEAR(worst, 1.0, 1e-8) << (cstr ? "cstr" : "vdp");
+  }
+}
+
+}  // namespace
+}  // namespace hps::mpc
