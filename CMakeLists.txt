@@ -25,6 +25,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+include(GNUInstallDirs)
+
 # Warnings for our own targets only (dependencies come in as SYSTEM includes).
 add_library(hps_warnings INTERFACE)
 target_compile_options(hps_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -47,7 +49,6 @@ if(HPS_BUILD_BENCH)
 endif()
 
 # Installation: headers, libraries and a CMake package (find_package(hps)).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(hps_installed_targets hps_engine hps_warnings)
 if(TARGET hps_models)

@@ -1,6 +1,5 @@
 # One library for the whole engine; each folder adds its own sources and
 # headers to it (one concept per file, see ../DESIGN.md in shared/).
-include(GNUInstallDirs)
 add_library(hps_engine STATIC)
 add_library(hps::engine ALIAS hps_engine)
 set_target_properties(hps_engine PROPERTIES EXPORT_NAME engine POSITION_INDEPENDENT_CODE ON)
@@ -10,7 +9,8 @@ target_sources(hps_engine PRIVATE version.cpp
 target_include_directories(hps_engine PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hps>)
 target_link_libraries(hps_engine
   PUBLIC Eigen3::Eigen NLopt::nlopt_cxx TBB::tbb spdlog::spdlog Boost::headers
-  PRIVATE hps_warnings tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE hps_warnings)
 target_compile_definitions(hps_engine PUBLIC HPS_VERSION="${PROJECT_VERSION}")
 
 foreach(module IN ITEMS spectral chaos mpc uq io)

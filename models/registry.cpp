@@ -1,24 +1,19 @@
 #include "models/registry.hpp"
 
-#include <stdexcept>
-
 #include "engine/mpc/autodiff_model.hpp"
 #include "models/cstr.hpp"
 #include "models/van_der_pol.hpp"
 
 namespace hps::models {
 
-std::vector<std::string> builtin_model_names() { return {"cstr", "van_der_pol"}; }
-
-std::shared_ptr<const mpc::Model> make_builtin_model(const std::string& name) {
-  if (name == "cstr") return mpc::make_model(Cstr{});
-  if (name == "van_der_pol") return mpc::make_model(VanDerPol{});
-  std::string known;
-  for (const auto& n : builtin_model_names()) {
-    if (!known.empty()) known += ", ";
-    known += n;
-  }
-  throw std::invalid_argument("unknown model '" + name + "' (built-in models: " + known + ")");
+const mpc::ModelRegistry& builtin_models() {
+  static const mpc::ModelRegistry registry = [] {
+    mpc::ModelRegistry r;
+    r.add("cstr", [] { return mpc::make_model(Cstr{}); });
+    r.add("van_der_pol", [] { return mpc::make_model(VanDerPol{}); });
+    return r;
+  }();
+  return registry;
 }
 
 }  // namespace hps::models

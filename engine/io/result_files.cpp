@@ -1,0 +1,166 @@
+#include "engine/io/result_files.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "engine/io/csv_writer.hpp"
+#include "engine/io/scenario_json.hpp"
+#include "engine/version.hpp"
+
+namespace hps::io {
+namespace {
+
+// JSON has no NaN: invalid values become null.
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void write_moments(const std::string& path, const uq::Result& r) {
+  CsvWriter csv(path, {"time", "quantity", "mean", "var", "std", "skewness", "kurtosis"});
+  for (int k = 0; k < r.instant_count(); ++k) {
+    for (int q = 0; q < r.quantity_count(); ++q) {
+      csv.field(r.times(k)).field(r.quantities[q]).field(r.mean(q, k)).field(r.variance(q, k));
+      csv.field(std::sqrt(r.variance(q, k))).field(r.skewness(q, k)).field(r.kurtosis(q, k)).end_row();
+    }
+  }
+  csv.close();
+}
+
+void write_sobol(const std::string& path, const uq::Result& r) {
+  CsvWriter csv(path, {"time", "quantity", "parameter", "first_order", "total"});
+  for (int k = 0; k < r.instant_count(); ++k) {
+    for (int q = 0; q < r.quantity_count(); ++q) {
+      for (std::size_t p = 0; p < r.parameters.size(); ++p) {
+        csv.field(r.times(k)).field(r.quantities[q]).field(r.parameters[p]);
+        csv.field(r.first_order_sobol[p](q, k)).field(r.total_sobol[p](q, k)).end_row();
+      }
+    }
+  }
+  csv.close();
+}
+
+void write_mc_errors(const std::string& path, const uq::Result& r) {
+  CsvWriter csv(path, {"time", "quantity", "mean_se", "var_se", "min", "max"});
+  for (int k = 0; k < r.instant_count(); ++k) {
+    for (int q = 0; q < r.quantity_count(); ++q) {
+      csv.field(r.times(k)).field(r.quantities[q]).field(r.mean_standard_error(q, k));
+      csv.field(r.variance_standard_error(q, k)).field(r.minimum(q, k)).field(r.maximum(q, k)).end_row();
+    }
+  }
+  csv.close();
+}
+
+void write_samples(const std::string& path, const uq::Result& r) {
+  CsvWriter csv(path, {"sample", "time", "quantity", "value"});
+  for (const auto& s : r.samples) {
+    for (int k = 0; k < s.values.cols(); ++k) {
+      for (int q = 0; q < s.values.rows(); ++q) {
+        csv.field(static_cast<long long>(s.index)).field(r.times(k)).field(r.quantities[q]).field(s.values(q, k)).end_row();
+      }
+    }
+  }
+  csv.close();
+}
+
+void write_nodes(const std::string& path, const uq::Scenario& scenario, const uq::Result& r) {
+  const mpc::ModelInfo& info = scenario.model->info();
+  std::vector<std::string> header{"sample", "weight"};
+  for (const auto& p : r.parameters) header.push_back("xi_" + p);
+  for (const auto& p : info.parameter_names) header.push_back(p);
+  header.insert(header.end(), {"level", "max_level"});
+  for (int i = 0; i < info.nx(); ++i)
+    for (int j = 0; j < info.nx(); ++j) header.push_back("P" + std::to_string(i + 1) + std::to_string(j + 1));
+  header.push_back("failed");
+  CsvWriter csv(path, header);
+  for (const auto& s : r.samples) {
+    csv.field(static_cast<long long>(s.index)).field(s.weight);
+    for (Eigen::Index i = 0; i < s.xi.size(); ++i) csv.field(s.xi(i));
+    for (Eigen::Index i = 0; i < s.theta.size(); ++i) csv.field(s.theta(i));
+    csv.field(s.terminal_level).field(s.terminal_max_level);
+    for (int i = 0; i < info.nx(); ++i)
+      for (int j = 0; j < info.nx(); ++j)
+        csv.field(s.terminal_p.size() > 0 ? s.terminal_p(i, j) : std::nan(""));
+    csv.field(static_cast<long long>(s.failed ? 1 : 0)).end_row();
+  }
+  csv.close();
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& options, const uq::Result& result,
+                            const uq::RunSummary& s) {
+  nlohmann::json j;
+  j["version"] = std::string(version());
+  j["method"] = uq::method_name(s.method);
+  j["solver"] = s.solver;
+  j["samples"] = s.samples;
+  j["failed_samples"] = s.failed_samples;
+  j["used_samples"] = result.used_samples;
+  j["threads"] = s.threads;
+  j["wall_seconds"] = s.wall_seconds;
+  j["cpu_seconds"] = s.cpu_seconds;
+  j["samples_per_second"] = s.samples_per_second();
+  j["mpc_solves"] = s.solves;
+  j["mpc_retries"] = s.retries;
+  j["mean_sqp_iterations"] = s.mean_sqp_iterations;
+  j["max_sqp_iterations"] = s.max_sqp_iterations;
+  j["mean_closed_loop_seconds"] = s.mean_sample_seconds;
+  j["moments_valid"] = s.moments_valid;
+  j["first_invalid_time"] =
+      result.first_invalid_instant >= 0 ? nlohmann::json(result.times(result.first_invalid_instant)) : nlohmann::json(nullptr);
+  j["terminal_max_level"] = {{"min", number_or_null(s.min_max_level)},
+                             {"max", number_or_null(s.max_max_level)},
+                             {"samples_with_level_above_max", s.samples_level_exceeds_max}};
+  if (result.method == uq::Method::Gpc && result.expansion) {
+    j["gpc"] = {{"grid", uq::grid_name(options.gpc.grid)},
+                {"nodes", result.used_samples},
+                {"order", options.gpc.order},
+                {"basis", uq::basis_name(options.gpc.basis)},
+                {"terms", result.expansion->basis().size()}};
+  } else {
+    j["mc"] = {{"sampling", uq::sampling_name(options.mc.sampling)}, {"seed", options.mc.seed}};
+  }
+  nlohmann::json peaks = nlohmann::json::object();
+  for (int q = 0; q < result.quantity_count(); ++q) {
+    const auto [low, high] = result.band_extremes(q, 3.0);
+    peaks[result.quantities[q]] = {{"min_mean_minus_3std", number_or_null(low)}, {"max_mean_plus_3std", number_or_null(high)}};
+  }
+  j["band_3std"] = peaks;
+  nlohmann::json failures = nlohmann::json::array();
+  const mpc::ModelInfo& info = scenario.model->info();
+  const auto theta_json = [&](const Eigen::VectorXd& theta) {
+    nlohmann::json t = nlohmann::json::object();
+    for (int i = 0; i < info.ntheta(); ++i) t[info.parameter_names[i]] = theta(i);
+    return t;
+  };
+  for (const auto& f : result.failures) {
+    failures.push_back({{"sample", f.index}, {"theta", theta_json(f.theta)}, {"step", f.step}, {"time", f.time}, {"reason", f.reason}});
+  }
+  j["failures"] = failures;
+  if (options.keep_samples) {
+    nlohmann::json samples = nlohmann::json::array();
+    for (const auto& rec : result.samples) samples.push_back({{"sample", rec.index}, {"theta", theta_json(rec.theta)}});
+    j["sample_parameters"] = samples;
+  }
+  nlohmann::json run = {{"threads", options.threads}, {"max_in_flight", options.max_in_flight}};
+  j["run_options"] = run;
+  j["scenario"] = scenario_json(scenario);
+  return j;
+}
+
+void write_result_files(const std::string& folder, const uq::Scenario& scenario, const uq::RunOptions& options,
+                        const uq::Result& result, const uq::RunSummary& summary) {
+  write_moments(folder + "/moments.csv", result);
+  if (result.method == uq::Method::Gpc) {
+    write_sobol(folder + "/sobol.csv", result);
+    write_nodes(folder + "/nodes.csv", scenario, result);
+  } else {
+    write_mc_errors(folder + "/mc_errors.csv", result);
+  }
+  if (options.keep_samples) write_samples(folder + "/samples.csv", result);
+  std::ofstream out(folder + "/summary.json");
+  out << summary_json(scenario, options, result, summary).dump(2) << '\n';
+  out.close();
+  if (out.fail()) throw std::runtime_error("writing " + folder + "/summary.json failed");
+}
+
+}  // namespace hps::io

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/uq/result.hpp"
+#include "engine/uq/run_options.hpp"
+#include "engine/uq/run_summary.hpp"
+#include "engine/uq/scenario.hpp"
+
+namespace hps::io {
+
+// Writes a study's outputs into `folder` (which must exist):
+//   moments.csv   time,quantity,mean,var,std,skewness,kurtosis
+//   summary.json  run figures, failures, terminal levels and the settings echo
+//   sobol.csv     time,quantity,parameter,first_order,total      (gPC)
+//   mc_errors.csv time,quantity,mean_se,var_se,min,max            (Monte Carlo)
+//   samples.csv   sample,time,quantity,value                      (kept samples)
+//   nodes.csv     sample,weight,<germ coordinates>,<θ>,terminal level/max level and P (gPC)
+void write_result_files(const std::string& folder, const uq::Scenario& scenario, const uq::RunOptions& options,
+                        const uq::Result& result, const uq::RunSummary& summary);
+
+// The summary.json document.
+nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& options, const uq::Result& result,
+                            const uq::RunSummary& summary);
+
+}  // namespace hps::io

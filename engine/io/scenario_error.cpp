@@ -1,0 +1,23 @@
+#include "engine/io/scenario_error.hpp"
+
+#include <utility>
+
+namespace hps::io {
+namespace {
+
+std::string compose(const std::string& file, int line, const std::string& key, const std::string& expectation) {
+  std::string where = file;
+  if (line > 0) where += ":" + std::to_string(line);
+  return where + ": " + (key.empty() ? "" : key + ": ") + expectation;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string expectation)
+    : std::runtime_error(compose(file, line, key, expectation)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      expectation_(std::move(expectation)) {}
+
+}  // namespace hps::io

@@ -1,0 +1,274 @@
+#include "engine/io/scenario_file.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "engine/io/toml_section.hpp"
+#include "engine/mpc/invalid_setting.hpp"
+#include "engine/uq/validate_run_options.hpp"
+
+namespace hps::io {
+namespace {
+
+chaos::Germ read_germ(TomlSection& s, const chaos::Germ& fallback) {
+  const auto name = s.optional_string("germ");
+  if (!name) return fallback;
+  if (*name == "uniform" || *name == "legendre") return chaos::Germ::legendre();
+  if (*name == "normal" || *name == "hermite") return chaos::Germ::hermite();
+  s.fail("germ", "expected \"uniform\" (Legendre) or \"normal\" (Hermite), got \"" + *name + "\"");
+}
+
+chaos::Distribution read_distribution(TomlSection& s) {
+  const std::string kind = s.string("distribution");
+  try {
+    if (kind == "normal") return chaos::Distribution::normal(s.number("mean"), s.number("std"));
+    if (kind == "uniform") return chaos::Distribution::uniform(s.number("lower"), s.number("upper"));
+    if (kind == "gamma") return chaos::Distribution::gamma(s.number("shape"), s.number("scale"));
+    if (kind == "exponential") return chaos::Distribution::exponential(s.number("scale"));
+    if (kind == "beta") {
+      return chaos::Distribution::beta(s.number("alpha"), s.number("beta"), s.optional_number("lower").value_or(0.0),
+                                       s.optional_number("upper").value_or(1.0));
+    }
+    if (kind == "weibull") {
+      const double shape = s.number("shape"), scale = s.number("scale");
+      return chaos::Distribution::weibull(shape, scale, read_germ(s, chaos::Germ::legendre()));
+    }
+    if (kind == "lognormal") {
+      const double mu = s.number("mu"), sigma = s.number("sigma");
+      return chaos::Distribution::lognormal(mu, sigma, read_germ(s, chaos::Germ::hermite()));
+    }
+    if (kind == "truncated_normal") {
+      const double mean = s.number("mean"), sd = s.number("std"), lower = s.number("lower"), upper = s.number("upper");
+      return chaos::Distribution::truncated_normal(mean, sd, lower, upper, read_germ(s, chaos::Germ::legendre()));
+    }
+  } catch (const std::invalid_argument& e) {
+    s.fail("", e.what());
+  }
+  s.fail("distribution",
+         "expected one of normal, uniform, gamma, exponential, beta, weibull, lognormal, truncated_normal; got \"" +
+             kind + "\"");
+}
+
+void read_parameters(TomlSection& root, uq::Scenario& scenario) {
+  const mpc::ModelInfo& info = scenario.model->info();
+  scenario.nominal_theta = info.nominal_parameters;
+  auto section = root.optional_section("parameters");
+  if (!section) return;
+  for (const std::string& name : section->keys()) {
+    const int index = info.parameter_index(name);
+    if (index < 0) {
+      std::string known;
+      for (const auto& p : info.parameter_names) known += " " + p;
+      section->fail(name, "model '" + info.name + "' has no parameter of this name (its parameters:" + known + ")");
+    }
+    TomlSection p = section->section(name);
+    if (p.has("value")) {
+      scenario.nominal_theta(index) = p.number("value");
+    } else {
+      uq::UncertainParameter u{name, index, read_distribution(p)};
+      scenario.nominal_theta(index) = u.distribution.mean();
+      scenario.uncertain.push_back(std::move(u));
+    }
+    p.finish();
+  }
+  section->finish();
+}
+
+Eigen::VectorXd vector_or(TomlSection& s, const std::string& key, const Eigen::VectorXd& fallback) {
+  return s.has(key) ? s.vector(key) : fallback;
+}
+
+void read_mpc(TomlSection& root, uq::Scenario& scenario) {
+  const mpc::ModelInfo& info = scenario.model->info();
+  TomlSection s = root.section("mpc");
+  mpc::MpcProblem p = mpc::MpcProblem::with_model_defaults(info);
+  const std::int64_t nodes = s.integer("nodes");
+  if (nodes < 2 || nodes > 64) s.fail("nodes", "expected an integer in [2, 64], got " + std::to_string(nodes));
+  p.nodes = static_cast<int>(nodes);
+  p.horizon = s.number("horizon");
+  p.sample_time = s.number("sample_time");
+  p.final_time = s.number("final_time");
+  p.state_weight = s.matrix_or_diagonal("Q");
+  p.input_weight = s.matrix_or_diagonal("R");
+  p.initial_state = s.vector("x0");
+  p.state_lower = vector_or(s, "state_lower", p.state_lower);
+  p.state_upper = vector_or(s, "state_upper", p.state_upper);
+  p.input_lower = vector_or(s, "input_lower", p.input_lower);
+  p.input_upper = vector_or(s, "input_upper", p.input_upper);
+  p.state_scale = vector_or(s, "state_scale", p.state_scale);
+  p.input_scale = vector_or(s, "input_scale", p.input_scale);
+  p.terminal_scale = s.optional_number("terminal_scale").value_or(1.0);
+  TomlSection t = s.section("terminal");
+  const std::string gain = t.optional_string("gain").value_or("poles");
+  if (gain == "poles") {
+    p.terminal.gain = mpc::TerminalGain::PolePlacement;
+    p.terminal.poles = t.vector("poles");
+  } else if (gain == "lqr") {
+    p.terminal.gain = mpc::TerminalGain::Lqr;
+  } else {
+    t.fail("gain", "expected \"poles\" or \"lqr\", got \"" + gain + "\"");
+  }
+  if (t.is_string("level")) {
+    const std::string level = t.string("level");
+    if (level != "max") t.fail("level", "expected a positive number or \"max\", got \"" + level + "\"");
+    p.terminal.level_rule = mpc::TerminalLevel::Maximal;
+    p.terminal.level_fraction = t.optional_number("level_fraction").value_or(1.0);
+  } else {
+    p.terminal.level_rule = mpc::TerminalLevel::Fixed;
+    p.terminal.level = t.number("level");
+  }
+  t.finish();
+  s.finish();
+  scenario.problem = p;
+}
+
+void read_solver(TomlSection& root, uq::Scenario& scenario) {
+  mpc::MpcOptions& o = scenario.mpc;
+  auto section = root.optional_section("solver");
+  if (!section) return;
+  TomlSection& s = *section;
+  const std::string name = s.optional_string("name").value_or("slsqp");
+  if (name == "slsqp") {
+    o.solver = mpc::SolverKind::Slsqp;
+  } else if (name == "sqp") {
+    o.solver = mpc::SolverKind::Sqp;
+  } else {
+    s.fail("name", "expected \"slsqp\" or \"sqp\", got \"" + name + "\"");
+  }
+  const auto positive = [&](const std::string& key, double& target) {
+    if (!s.has(key)) return;
+    target = s.number(key);
+    if (!(target > 0.0)) s.fail(key, "expected a positive number");
+  };
+  const auto non_negative = [&](const std::string& key, double& target) {
+    if (!s.has(key)) return;
+    target = s.number(key);
+    if (target < 0.0) s.fail(key, "expected a non-negative number");
+  };
+  positive("relative_cost_tolerance", o.relative_cost_tolerance);
+  non_negative("relative_step_tolerance", o.relative_step_tolerance);
+  positive("constraint_tolerance", o.constraint_tolerance);
+  non_negative("stall_step_tolerance", o.stall_step_tolerance);
+  positive("feasibility_tolerance", o.feasibility_tolerance);
+  positive("plant_tolerance", o.plant_tolerance);
+  if (const auto cap = s.optional_integer("max_iterations")) {
+    if (*cap < 1 || *cap > 1000000) s.fail("max_iterations", "expected an integer in [1, 1e6]");
+    o.max_iterations = static_cast<int>(*cap);
+  }
+  o.warm_start = s.optional_boolean("warm_start").value_or(o.warm_start);
+  o.retry_cold_start = s.optional_boolean("retry_cold_start").value_or(o.retry_cold_start);
+  s.finish();
+}
+
+void read_study(TomlSection& root, uq::Scenario& scenario) {
+  uq::RunOptions& r = scenario.study;
+  auto section = root.optional_section("study");
+  if (!section) return;
+  TomlSection& s = *section;
+  const std::string method = s.optional_string("method").value_or("gpc");
+  if (method == "gpc") {
+    r.method = uq::Method::Gpc;
+  } else if (method == "mc") {
+    r.method = uq::Method::MonteCarlo;
+  } else {
+    s.fail("method", "expected \"gpc\" or \"mc\", got \"" + method + "\"");
+  }
+  if (auto g = s.optional_section("gpc")) {
+    const std::string grid = g->optional_string("grid").value_or("tensor");
+    if (grid == "tensor") {
+      r.gpc.grid = uq::GridKind::Tensor;
+    } else if (grid == "smolyak") {
+      r.gpc.grid = uq::GridKind::Smolyak;
+    } else {
+      g->fail("grid", "expected \"tensor\" or \"smolyak\", got \"" + grid + "\"");
+    }
+    if (g->has("points")) r.gpc.points = g->integers("points");
+    if (const auto level = g->optional_integer("level")) r.gpc.level = static_cast<int>(*level);
+    if (const auto order = g->optional_integer("order")) r.gpc.order = static_cast<int>(*order);
+    const std::string basis = g->optional_string("basis").value_or("total");
+    if (basis == "total") {
+      r.gpc.basis = uq::BasisKind::TotalDegree;
+    } else if (basis == "tensor") {
+      r.gpc.basis = uq::BasisKind::Tensor;
+    } else if (basis == "hyperbolic") {
+      r.gpc.basis = uq::BasisKind::Hyperbolic;
+    } else {
+      g->fail("basis", "expected \"total\", \"tensor\" or \"hyperbolic\", got \"" + basis + "\"");
+    }
+    r.gpc.q = g->optional_number("q").value_or(r.gpc.q);
+    g->finish();
+  }
+  if (auto m = s.optional_section("mc")) {
+    if (const auto samples = m->optional_integer("samples")) r.mc.samples = *samples;
+    if (const auto seed = m->optional_integer("seed")) {
+      if (*seed < 0) m->fail("seed", "expected a non-negative integer");
+      r.mc.seed = static_cast<std::uint64_t>(*seed);
+    }
+    const std::string sampling = m->optional_string("sampling").value_or("random");
+    if (sampling == "random") {
+      r.mc.sampling = uq::Sampling::Random;
+    } else if (sampling == "lhs") {
+      r.mc.sampling = uq::Sampling::LatinHypercube;
+    } else if (sampling == "sobol") {
+      r.mc.sampling = uq::Sampling::Sobol;
+    } else {
+      m->fail("sampling", "expected \"random\", \"lhs\" or \"sobol\", got \"" + sampling + "\"");
+    }
+    m->finish();
+  }
+  s.finish();
+}
+
+// The line of a dotted key (e.g. "mpc.x0") for errors found after reading.
+int line_of_path(const toml::table& root, const std::string& key) {
+  const toml::node_view<const toml::node> node = root.at_path(key);
+  if (node) return static_cast<int>(node.node()->source().begin.line);
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? 0 : line_of_path(root, key.substr(0, dot));
+}
+
+}  // namespace
+
+uq::Scenario parse_scenario(std::string_view text, const std::string& name, const mpc::ModelRegistry& models) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(name, static_cast<int>(e.source().begin.line), "",
+                        "not valid TOML: " + std::string(e.description()));
+  }
+  uq::Scenario scenario;
+  scenario.source = name;
+  TomlSection top(root, "", name);
+  top.optional_string("description");
+  TomlSection model = top.section("model");
+  const std::string model_name = model.string("name");
+  try {
+    scenario.model = models.make(model_name);
+  } catch (const std::invalid_argument& e) {
+    model.fail("name", e.what());
+  }
+  model.finish();
+  read_parameters(top, scenario);
+  read_mpc(top, scenario);
+  read_solver(top, scenario);
+  read_study(top, scenario);
+  top.finish();
+  try {
+    scenario.problem.validate(scenario.model->info());
+    uq::validate_run_options(scenario.study, scenario.dimension());
+  } catch (const mpc::InvalidSetting& e) {
+    throw ScenarioError(name, line_of_path(root, e.key()), e.key(), e.expectation());
+  }
+  return scenario;
+}
+
+uq::Scenario load_scenario(const std::string& path, const mpc::ModelRegistry& models) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ScenarioError(path, 0, "", "cannot open the file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return parse_scenario(text.str(), path, models);
+}
+
+}  // namespace hps::io

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "engine/io/scenario_error.hpp"
+#include "engine/mpc/model_registry.hpp"
+#include "engine/uq/scenario.hpp"
+
+namespace hps::io {
+
+// Reads and validates a scenario file (TOML; the format is documented in the
+// README). Throws ScenarioError naming file, line, key and expectation for
+// any problem: syntax, unknown key, wrong type, missing value, values the
+// model or the method cannot use.
+uq::Scenario load_scenario(const std::string& path, const mpc::ModelRegistry& models);
+
+// The same from text in memory; `name` stands for the file in messages.
+uq::Scenario parse_scenario(std::string_view text, const std::string& name, const mpc::ModelRegistry& models);
+
+}  // namespace hps::io

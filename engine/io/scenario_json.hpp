@@ -1,0 +1,17 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "engine/uq/scenario.hpp"
+
+namespace hps::io {
+
+// The full settings of a scenario, as used (defaults filled in): the echo in
+// summary.json, so a result says exactly what produced it.
+nlohmann::json scenario_json(const uq::Scenario& scenario);
+
+// Eigen values as JSON arrays (matrices as arrays of rows).
+nlohmann::json to_json(const Eigen::VectorXd& v);
+nlohmann::json to_json(const Eigen::MatrixXd& m);
+
+}  // namespace hps::io

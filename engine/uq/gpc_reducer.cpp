@@ -1,0 +1,51 @@
+#include "engine/uq/gpc_reducer.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace hps::uq {
+
+GpcReducer::GpcReducer(const chaos::PolynomialBasis& basis, int quantities, int instants, bool keep_samples)
+    : projector_(basis, quantities * instants), quantities_(quantities), instants_(instants), keep_samples_(keep_samples) {}
+
+void GpcReducer::consume(const SampleResult& sample, Result& result) {
+  const Eigen::Map<const Eigen::VectorXd> y(sample.values.data(), sample.values.size());
+  projector_.add(sample.xi, sample.weight, y);
+  if (sample.failed) {
+    const int instant = std::max(0, sample.failed_step);
+    first_invalid_instant_ = first_invalid_instant_ < 0 ? instant : std::min(first_invalid_instant_, instant);
+  }
+  // Every node's record is kept (there are few; the terminal-set figure uses
+  // them), its trajectory only when asked.
+  result.samples.push_back({sample.index, sample.xi, sample.theta, sample.weight,
+                            keep_samples_ ? sample.values : Eigen::MatrixXd(),
+                            sample.terminal_p, sample.terminal_level, sample.terminal_max_level, sample.failed});
+}
+
+void GpcReducer::finish(Result& result) const {
+  const chaos::Expansion expansion = projector_.expansion();
+  const auto reshape = [&](const Eigen::VectorXd& v) {
+    Eigen::MatrixXd m = Eigen::Map<const Eigen::MatrixXd>(v.data(), quantities_, instants_);
+    if (first_invalid_instant_ >= 0) {
+      m.rightCols(instants_ - first_invalid_instant_).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return m;
+  };
+  result.mean = reshape(expansion.mean());
+  result.variance = reshape(expansion.variance());
+  const chaos::HigherMoments higher = expansion.higher_moments();
+  result.skewness = reshape(higher.skewness);
+  result.kurtosis = reshape(higher.kurtosis);
+  const Eigen::MatrixXd first = expansion.first_order_sobol(), total = expansion.total_sobol();
+  result.first_order_sobol.clear();
+  result.total_sobol.clear();
+  for (Eigen::Index d = 0; d < first.rows(); ++d) {
+    result.first_order_sobol.push_back(reshape(first.row(d).transpose()));
+    result.total_sobol.push_back(reshape(total.row(d).transpose()));
+  }
+  result.first_invalid_instant = first_invalid_instant_;
+  result.used_samples = projector_.samples();
+  result.expansion = expansion;
+}
+
+}  // namespace hps::uq

@@ -1,0 +1,26 @@
+#pragma once
+
+#include "engine/chaos/expansion_projector.hpp"
+#include "engine/uq/result.hpp"
+#include "engine/uq/sample_result.hpp"
+
+namespace hps::uq {
+
+// The gPC projection a_k(t) = Σ_i y_i(t) Φ_k(ξ_i) β_i, streamed in
+// sample-index order. A failed node cannot be dropped from a quadrature: its
+// NaN values poison the coefficients from its failed instant on, and finish()
+// marks every moment invalid (NaN) from the earliest such instant.
+class GpcReducer {
+ public:
+  GpcReducer(const chaos::PolynomialBasis& basis, int quantities, int instants, bool keep_samples);
+  void consume(const SampleResult& sample, Result& result);
+  void finish(Result& result) const;
+
+ private:
+  chaos::ExpansionProjector projector_;
+  int quantities_, instants_;
+  bool keep_samples_;
+  int first_invalid_instant_ = -1;
+};
+
+}  // namespace hps::uq

@@ -1,0 +1,186 @@
+#include "engine/uq/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include <sys/resource.h>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "engine/mpc/closed_loop.hpp"
+#include "engine/uq/gpc_reducer.hpp"
+#include "engine/uq/mc_reducer.hpp"
+#include "engine/uq/progress.hpp"
+#include "engine/uq/sample_plan.hpp"
+#include "engine/uq/validate_run_options.hpp"
+
+namespace hps::uq {
+namespace {
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample) {
+  SampleResult out;
+  out.index = sample.index;
+  out.xi = sample.xi;
+  out.theta = sample.theta;
+  out.weight = sample.weight;
+  const auto start = std::chrono::steady_clock::now();
+  const mpc::ClosedLoopResult r = loop.run(sample.theta);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.values.resize(r.states.rows() + r.inputs.rows(), r.times.size());
+  out.values << r.states, r.inputs;
+  out.failed = r.failed;
+  out.failed_step = r.failed_step;
+  out.failure = r.failure;
+  if (!out.failed && !out.values.allFinite()) {
+    out.failed = true;
+    out.failure = "non-finite values in the closed loop";
+    for (Eigen::Index k = 0; k < out.values.cols(); ++k) {
+      if (!out.values.col(k).allFinite()) {
+        out.failed_step = static_cast<int>(k);
+        break;
+      }
+    }
+  }
+  out.solves = r.summary.solves();
+  out.retries = r.summary.retries();
+  out.total_iterations = r.summary.total_iterations();
+  out.max_iterations = r.summary.max_iterations();
+  out.terminal_p = r.terminal.p;
+  out.terminal_level = r.terminal.level;
+  out.terminal_max_level = r.terminal.max_level;
+  return out;
+}
+
+}  // namespace
+
+Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  validate_run_options(options, scenario.dimension());
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;
+  const SamplePlan plan = options.method == Method::Gpc ? SamplePlan::gpc(scenario, options.gpc)
+                                                         : SamplePlan::monte_carlo(scenario, options.mc);
+  const std::int64_t total = plan.size();
+  const int quantities = static_cast<int>(scenario.quantity_names().size());
+  const int instants = scenario.problem.steps() + 1;
+
+  Result result;
+  result.method = options.method;
+  result.quantities = scenario.quantity_names();
+  for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
+  result.times = Eigen::VectorXd::LinSpaced(instants, 0.0, scenario.problem.steps() * scenario.problem.sample_time);
+
+  std::optional<McReducer> mc;
+  std::optional<GpcReducer> gpc;
+  if (options.method == Method::Gpc) {
+    gpc.emplace(*plan.basis(), quantities, instants, options.keep_samples);
+  } else {
+    mc.emplace(quantities, instants, options.keep_samples);
+  }
+  RunSummary s;
+  s.method = options.method;
+  s.solver = mpc::solver_name(scenario.mpc.solver);
+  s.samples = total;
+  s.threads = threads;
+  s.min_max_level = std::numeric_limits<double>::infinity();
+  s.max_max_level = -std::numeric_limits<double>::infinity();
+  std::int64_t iterations = 0;
+  double sample_seconds = 0.0;
+  Progress progress(total, options.progress);
+
+  // The reducer: runs serially, in index order (behind the sequencer).
+  const auto reduce = [&](const SampleResult& r) {
+    if (gpc) gpc->consume(r, result);
+    if (mc) mc->consume(r, result);
+    if (r.failed) {
+      ++s.failed_samples;
+      const double time = r.failed_step >= 0 ? result.times(std::min<Eigen::Index>(r.failed_step, instants - 1)) : 0.0;
+      result.failures.push_back({r.index, r.theta, r.failed_step, time, r.failure});
+    }
+    s.solves += r.solves;
+    s.retries += r.retries;
+    iterations += r.total_iterations;
+    s.max_sqp_iterations = std::max(s.max_sqp_iterations, r.max_iterations);
+    sample_seconds += r.seconds;
+    if (r.terminal_p.size() > 0) {
+      s.min_max_level = std::min(s.min_max_level, r.terminal_max_level);
+      s.max_max_level = std::max(s.max_max_level, r.terminal_max_level);
+      if (r.terminal_level > r.terminal_max_level) ++s.samples_level_exceeds_max;
+    }
+  };
+
+  const double cpu_start = process_cpu_seconds();
+  const auto wall_start = std::chrono::steady_clock::now();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    namespace flow = tbb::flow;
+    tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops;
+    flow::graph g;
+    std::int64_t next = 0;
+    flow::input_node<std::int64_t> source(g, [&](tbb::flow_control& control) -> std::int64_t {
+      if (next >= total) {
+        control.stop();
+        return 0;
+      }
+      return next++;
+    });
+    flow::limiter_node<std::int64_t> limiter(g, static_cast<std::size_t>(in_flight));
+    flow::function_node<std::int64_t, SampleResult> worker(g, static_cast<std::size_t>(threads), [&](std::int64_t i) {
+      std::unique_ptr<mpc::ClosedLoop>& loop = loops.local();
+      if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
+      const Sample sample = plan.sample(i);
+      try {
+        return run_sample(*loop, sample);
+      } catch (const std::exception& e) {  // e.g. out of memory: still only this sample's failure
+        SampleResult failed;
+        failed.index = i;
+        failed.xi = sample.xi;
+        failed.theta = sample.theta;
+        failed.weight = sample.weight;
+        failed.values = Eigen::MatrixXd::Constant(quantities, instants, std::numeric_limits<double>::quiet_NaN());
+        failed.failed = true;
+        failed.failed_step = 0;
+        failed.failure = e.what();
+        return failed;
+      }
+    });
+    flow::sequencer_node<SampleResult> in_order(g, [](const SampleResult& r) { return static_cast<std::size_t>(r.index); });
+    std::int64_t done = 0;
+    flow::function_node<SampleResult, flow::continue_msg> reducer(g, flow::serial, [&](const SampleResult& r) {
+      reduce(r);
+      progress.update(++done, s.failed_samples);
+      return flow::continue_msg();
+    });
+    flow::make_edge(source, limiter);
+    flow::make_edge(limiter, worker);
+    flow::make_edge(worker, in_order);
+    flow::make_edge(in_order, reducer);
+    flow::make_edge(reducer, limiter.decrementer());
+    source.activate();
+    g.wait_for_all();
+    progress.finish(done, s.failed_samples);
+  });
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  s.cpu_seconds = process_cpu_seconds() - cpu_start;
+
+  if (gpc) gpc->finish(result);
+  if (mc) mc->finish(result);
+  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
+  s.mean_sample_seconds = total > 0 ? sample_seconds / static_cast<double>(total) : 0.0;
+  s.moments_valid = result.first_invalid_instant < 0 && (options.method == Method::Gpc || result.used_samples > 1);
+  if (summary) *summary = s;
+  return result;
+}
+
+}  // namespace hps::uq

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hps::uq {
+
+enum class Method { Gpc, MonteCarlo };
+enum class GridKind { Tensor, Smolyak };
+enum class BasisKind { TotalDegree, Tensor, Hyperbolic };
+enum class Sampling { Random, LatinHypercube, Sobol };
+
+// Collocation gPC: a quadrature grid of the germs, and the expansion basis.
+struct GpcOptions {
+  GridKind grid = GridKind::Tensor;
+  std::vector<int> points{6};  // tensor: points per germ (one value: the same for all)
+  int level = 5;               // Smolyak level k (exact to total degree 2k + 1)
+  int order = 5;               // expansion degree p
+  BasisKind basis = BasisKind::TotalDegree;
+  double q = 1.0;              // hyperbolic-cross exponent, 0 < q ≤ 1
+};
+
+// Monte Carlo: draw i of θ comes from a generator seeded by (seed, i), so
+// every sample is reproducible on its own and independent of thread count.
+struct McOptions {
+  std::int64_t samples = 1000;
+  std::uint64_t seed = 1;
+  Sampling sampling = Sampling::Random;
+};
+
+// One uncertainty study: options in (Ceres style), a RunSummary out.
+struct RunOptions {
+  Method method = Method::Gpc;
+  GpcOptions gpc;
+  McOptions mc;
+  int threads = 0;            // 0: all cores
+  int max_in_flight = 0;      // samples in flight at once; 0: 4 × threads
+  bool keep_samples = false;  // keep every sample's trajectory in the Result (--dump-samples)
+  bool progress = false;      // report progress on stderr
+};
+
+const char* method_name(Method method);
+const char* grid_name(GridKind grid);
+const char* basis_name(BasisKind basis);
+const char* sampling_name(Sampling sampling);
+
+}  // namespace hps::uq

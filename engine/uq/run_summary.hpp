@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/uq/run_options.hpp"
+
+namespace hps::uq {
+
+// What happened in a study (Ceres' Solver::Summary in spirit).
+struct RunSummary {
+  Method method = Method::Gpc;
+  std::string solver;
+  std::int64_t samples = 0;
+  std::int64_t failed_samples = 0;
+  int threads = 0;
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;
+  // MPC solves over all samples.
+  std::int64_t solves = 0;
+  std::int64_t retries = 0;
+  double mean_sqp_iterations = 0.0;  // per solve
+  int max_sqp_iterations = 0;
+  double mean_sample_seconds = 0.0;  // one closed loop on one worker
+  // The terminal level's headroom: a_max(θ) over the samples, and how many
+  // samples had a > a_max.
+  double min_max_level = 0.0, max_max_level = 0.0;
+  std::int64_t samples_level_exceeds_max = 0;
+  // gPC: false when a node failed (moments NaN from first_invalid_instant on).
+  bool moments_valid = true;
+
+  double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
+  std::string brief_report() const;
+  std::string full_report() const;
+};
+
+}  // namespace hps::uq

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace hps::uq {
+
+// What one sample's closed loop produced, as the reducers consume it.
+struct SampleResult {
+  std::int64_t index = 0;
+  Eigen::VectorXd xi, theta;
+  double weight = 0.0;
+  // quantities × instants: states (deviation) then inputs, at t_k = kΔt.
+  // NaN from the failed instant on when the sample failed.
+  Eigen::MatrixXd values;
+
+  bool failed = false;
+  int failed_step = -1;
+  std::string failure;
+
+  // Solver statistics of the loop.
+  int solves = 0;
+  int retries = 0;
+  int total_iterations = 0;
+  int max_iterations = 0;
+  double seconds = 0.0;  // wall time of this closed loop on its worker
+
+  // The terminal design of this θ, for reports and the terminal-set figure.
+  Eigen::MatrixXd terminal_p;
+  double terminal_level = 0.0;
+  double terminal_max_level = 0.0;
+};
+
+}  // namespace hps::uq

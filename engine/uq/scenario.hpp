@@ -1,0 +1,46 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "engine/chaos/distribution.hpp"
+#include "engine/mpc/model.hpp"
+#include "engine/mpc/mpc_options.hpp"
+#include "engine/mpc/mpc_problem.hpp"
+#include "engine/uq/run_options.hpp"
+
+namespace hps::uq {
+
+// One uncertain entry of θ.
+struct UncertainParameter {
+  std::string name;
+  int index = 0;  // position in the model's parameter vector
+  chaos::Distribution distribution;
+};
+
+// Everything a study needs: the model, the MPC problem and solver options,
+// which parameters are uncertain and how, and the study's default settings.
+struct Scenario {
+  std::string source;  // where it was read from (for messages and the echo)
+  std::shared_ptr<const mpc::Model> model;
+  mpc::MpcProblem problem;
+  mpc::MpcOptions mpc;
+  // θ with the fixed parameters at their values and the uncertain ones at
+  // their means: what `hps simulate` runs by default.
+  Eigen::VectorXd nominal_theta;
+  std::vector<UncertainParameter> uncertain;
+  RunOptions study;
+
+  int dimension() const { return static_cast<int>(uncertain.size()); }
+  // θ for a point of the germs (one coordinate per uncertain parameter).
+  Eigen::VectorXd theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const;
+  // θ for a point of the unit cube (quantiles; Monte Carlo and LHS).
+  Eigen::VectorXd theta_from_unit(const Eigen::Ref<const Eigen::VectorXd>& u) const;
+  // Names of the reported quantities: states then inputs.
+  std::vector<std::string> quantity_names() const;
+};
+
+}  // namespace hps::uq

@@ -1,0 +1,49 @@
+#include "engine/uq/validate_run_options.hpp"
+
+#include <string>
+
+#include "engine/mpc/invalid_setting.hpp"
+
+namespace hps::uq {
+
+void validate_run_options(const RunOptions& options, int dimension) {
+  using mpc::InvalidSetting;
+  if (options.threads < 0) throw InvalidSetting("threads", "expected a non-negative thread count (0: all cores)");
+  if (options.max_in_flight < 0) throw InvalidSetting("max_in_flight", "expected a non-negative count");
+  if (options.method == Method::MonteCarlo) {
+    if (options.mc.samples < 2) throw InvalidSetting("study.mc.samples", "expected at least 2 samples");
+    return;
+  }
+  if (dimension < 1) throw InvalidSetting("parameters", "gPC needs at least one uncertain parameter");
+  const GpcOptions& g = options.gpc;
+  if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
+  if (g.basis == BasisKind::Hyperbolic && !(g.q > 0.0 && g.q <= 1.0)) {
+    throw InvalidSetting("study.gpc.q", "expected a hyperbolic-cross exponent in (0, 1]");
+  }
+  if (g.grid == GridKind::Tensor) {
+    if (g.points.size() != 1 && static_cast<int>(g.points.size()) != dimension) {
+      throw InvalidSetting("study.gpc.points", "expected one point count, or one per uncertain parameter (" +
+                                                   std::to_string(dimension) + ")");
+    }
+    for (int i = 0; i < dimension; ++i) {
+      const int points = g.points.size() == 1 ? g.points[0] : g.points[i];
+      if (points < g.order + 1) {
+        throw InvalidSetting("study.gpc.points", "too few nodes for order " + std::to_string(g.order) + ": need at least " +
+                                                     std::to_string(g.order + 1) + " per parameter, got " +
+                                                     std::to_string(points));
+      }
+    }
+  } else {
+    if (g.level < 0 || g.level > 20) throw InvalidSetting("study.gpc.level", "expected a Smolyak level in [0, 20]");
+    // Level k integrates total degree 2k + 1; the basis' squares reach twice
+    // its largest total degree (order, or dimension · order for a tensor basis).
+    const int needed = g.basis == BasisKind::Tensor ? dimension * g.order : g.order;
+    if (g.level < needed) {
+      throw InvalidSetting("study.gpc.level", "too few nodes for order " + std::to_string(g.order) +
+                                                  ": this basis needs a Smolyak level of at least " +
+                                                  std::to_string(needed) + ", got " + std::to_string(g.level));
+    }
+  }
+}
+
+}  // namespace hps::uq

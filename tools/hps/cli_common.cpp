@@ -1,0 +1,65 @@
+#include "tools/hps/cli_common.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "engine/io/scenario_file.hpp"
+#include "models/registry.hpp"
+
+namespace hps::cli {
+
+uq::Scenario load(const std::string& path) { return io::load_scenario(path, models::builtin_models()); }
+
+Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
+                                      const std::vector<std::string>& overrides) {
+  const mpc::ModelInfo& info = scenario.model->info();
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("--theta " + o + ": expected name=value");
+    const std::string name = o.substr(0, eq);
+    const int index = info.parameter_index(name);
+    if (index < 0) {
+      std::string known;
+      for (const auto& p : info.parameter_names) known += " " + p;
+      throw std::invalid_argument("--theta " + o + ": model '" + info.name + "' has no parameter '" + name +
+                                  "' (its parameters:" + known + ")");
+    }
+    try {
+      std::size_t used = 0;
+      theta(index) = std::stod(o.substr(eq + 1), &used);
+      if (used != o.size() - eq - 1) throw std::invalid_argument("trailing text");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--theta " + o + ": expected a number after '='");
+    }
+  }
+  return theta;
+}
+
+void apply_solver(uq::Scenario& scenario, const std::string& solver) {
+  if (solver.empty()) return;
+  if (solver == "slsqp") {
+    scenario.mpc.solver = mpc::SolverKind::Slsqp;
+  } else if (solver == "sqp") {
+    scenario.mpc.solver = mpc::SolverKind::Sqp;
+  } else {
+    throw std::invalid_argument("--solver " + solver + ": expected slsqp or sqp");
+  }
+}
+
+std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command) {
+  const std::filesystem::path folder =
+      requested.empty() ? std::filesystem::path("out") / std::filesystem::path(scenario_path).stem() / command
+                        : std::filesystem::path(requested);
+  std::filesystem::create_directories(folder);
+  return folder.string();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text << '\n';
+  out.close();
+  if (out.fail()) throw std::runtime_error("writing " + path + " failed");
+}
+
+}  // namespace hps::cli

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/uq/result.hpp"
+#include "engine/uq/run_summary.hpp"
+#include "engine/uq/scenario.hpp"
+
+namespace hps::cli {
+
+// Exit codes of the hps program.
+enum ExitCode : int {
+  kSuccess = 0,
+  kStudyIncomplete = 1,  // samples failed (gPC moments invalid from some instant on)
+  kBadInput = 2,         // scenario or command-line error
+  kInternalError = 3,
+};
+
+// Loads a scenario with the built-in models; ScenarioError propagates.
+uq::Scenario load(const std::string& path);
+
+// Applies --theta name=value overrides to a parameter vector; throws
+// std::invalid_argument naming a bad override.
+Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
+                                      const std::vector<std::string>& overrides);
+
+// Applies --solver to the scenario's MPC options.
+void apply_solver(uq::Scenario& scenario, const std::string& solver);
+
+// The output folder: --out, or out/<scenario file stem>/<command>; created.
+std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command);
+
+// Writes a JSON document (pretty) to a file; throws on failure.
+void write_text(const std::string& path, const std::string& text);
+
+// The commands; each adds a subcommand whose callback sets `exit_code`.
+void add_simulate_command(CLI::App& app, int& exit_code);
+void add_check_command(CLI::App& app, int& exit_code);
+void add_models_command(CLI::App& app, int& exit_code);
+void add_run_command(CLI::App& app, int& exit_code);
+
+// The human summary of a study: what ran, time, failures, 3σ bands.
+void print_study_report(const uq::Scenario& scenario, const uq::Result& result, const uq::RunSummary& summary,
+                        const std::string& folder);
+
+}  // namespace hps::cli

@@ -1,0 +1,51 @@
+#include <cstdio>
+#include <memory>
+
+#include "engine/mpc/terminal.hpp"
+#include "tools/hps/cli_common.hpp"
+
+namespace hps::cli {
+namespace {
+
+int check(const std::string& path) {
+  const uq::Scenario s = load(path);
+  const mpc::ModelInfo& info = s.model->info();
+  const mpc::MpcProblem& p = s.problem;
+  std::printf("%s: valid\n", path.c_str());
+  std::printf("  model %s (%s), time unit %s\n", info.name.c_str(), info.description.c_str(), info.time_unit.c_str());
+  for (const auto& u : s.uncertain) {
+    std::printf("  %-4s ~ %s(", u.name.c_str(), u.distribution.kind_name().c_str());
+    bool first = true;
+    for (const auto& [name, value] : u.distribution.parameters()) {
+      std::printf("%s%s=%g", first ? "" : ", ", name.c_str(), value);
+      first = false;
+    }
+    std::printf("), germ %s: mean %g, std %g\n", u.distribution.germ().name().c_str(), u.distribution.mean(),
+                u.distribution.std());
+  }
+  std::printf("  MPC: N = %d LGL nodes, Tp = %g, dt = %g, T = %g (%d solves), solver %s\n", p.nodes, p.horizon,
+              p.sample_time, p.final_time, p.steps() + 1, mpc::solver_name(s.mpc.solver));
+  const mpc::TerminalIngredients t = mpc::design_terminal(*s.model, s.nominal_theta, p);
+  std::printf("  terminal set at the nominal parameters: a = %g, a_max = %g%s\n", t.level, t.max_level,
+              t.level_exceeds_max() ? " (a > a_max: K*Xf leaves the input box)" : "");
+  const uq::RunOptions& r = s.study;
+  if (r.method == uq::Method::Gpc) {
+    std::printf("  study: gPC, %s grid, order %d, %s basis\n", uq::grid_name(r.gpc.grid), r.gpc.order,
+                uq::basis_name(r.gpc.basis));
+  } else {
+    std::printf("  study: Monte Carlo, %lld samples (%s), seed %llu\n", static_cast<long long>(r.mc.samples),
+                uq::sampling_name(r.mc.sampling), static_cast<unsigned long long>(r.mc.seed));
+  }
+  return kSuccess;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, int& exit_code) {
+  auto path = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("check", "Validate a scenario file without running it");
+  cmd->add_option("scenario", *path, "Scenario file (TOML)")->required();
+  cmd->callback([path, &exit_code] { exit_code = check(*path); });
+}
+
+}  // namespace hps::cli
