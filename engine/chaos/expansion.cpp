@@ -1,0 +1,118 @@
+#include "engine/chaos/expansion.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "engine/chaos/detail/checks.hpp"
+#include "engine/chaos/smolyak_grid.hpp"
+
+namespace hps::chaos {
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// A rule exact for the fourth power of every polynomial in the basis' span
+// (see Expansion::higher_moments for the choice).
+Grid fourth_power_grid(const PolynomialBasis& basis, bool& sparse) {
+  std::vector<int> points;
+  double tensor_nodes = 1;
+  for (int i = 0; i < basis.dim(); ++i) {
+    points.push_back(2 * basis.indices().max_degree(i) + 1);
+    tensor_nodes *= points.back();
+  }
+  sparse = tensor_nodes > Expansion::max_tensor_moment_nodes;
+  if (!sparse) return tensor_grid(basis.germs(), points);
+  return smolyak_grid(basis.germs(), 2 * basis.indices().max_total_degree());
+}
+
+}  // namespace
+
+Expansion::Expansion(PolynomialBasis basis, Eigen::MatrixXd coefficients)
+    : basis_(std::move(basis)), coefficients_(std::move(coefficients)) {
+  detail::require(coefficients_.rows() == basis_.size(), "Expansion", "coefficients.rows()",
+                  "equal to the basis size " + std::to_string(basis_.size()), coefficients_.rows());
+  detail::require(coefficients_.cols() >= 1, "Expansion", "coefficients.cols()",
+                  ">= 1 (one column per output)", coefficients_.cols());
+}
+
+Eigen::VectorXd Expansion::mean() const { return coefficients_.row(0).transpose(); }
+
+Eigen::VectorXd Expansion::variance() const {
+  return coefficients_.bottomRows(coefficients_.rows() - 1).colwise().squaredNorm().transpose();
+}
+
+Eigen::VectorXd Expansion::std_dev() const { return variance().cwiseSqrt(); }
+
+Eigen::Array<bool, Eigen::Dynamic, 1> Expansion::zero_variance() const {
+  const Eigen::ArrayXd second_moment = coefficients_.colwise().squaredNorm().transpose();
+  return variance().array() <= zero_variance_tolerance * zero_variance_tolerance * second_moment;
+}
+
+HigherMoments Expansion::higher_moments() const {
+  HigherMoments result;
+  const Grid grid = fourth_power_grid(basis_, result.sparse);
+  result.quadrature_nodes = grid.size();
+
+  const Eigen::VectorXd mu = mean();
+  Eigen::ArrayXd third = Eigen::ArrayXd::Zero(outputs());
+  Eigen::ArrayXd fourth = Eigen::ArrayXd::Zero(outputs());
+  PolynomialBasis::Workspace workspace = basis_.make_workspace();
+  Eigen::VectorXd phi(basis_.size());
+  Eigen::VectorXd deviation(outputs());
+  for (int j = 0; j < grid.size(); ++j) {
+    basis_.evaluate(grid.nodes.col(j), phi, workspace);
+    deviation.noalias() = coefficients_.transpose() * phi;
+    deviation -= mu;
+    const Eigen::ArrayXd squared = deviation.array().square();
+    third += grid.weights[j] * squared * deviation.array();
+    fourth += grid.weights[j] * squared.square();
+  }
+
+  const Eigen::ArrayXd var = variance().array();
+  result.skewness = (third / var.pow(1.5)).matrix();
+  result.kurtosis = (fourth / var.square()).matrix();
+  const auto zero = zero_variance();
+  for (int q = 0; q < outputs(); ++q)
+    if (zero[q]) result.skewness[q] = result.kurtosis[q] = nan;
+  return result;
+}
+
+Eigen::MatrixXd Expansion::sobol(bool total) const {
+  const MultiIndexSet& alpha = basis_.indices();
+  Eigen::MatrixXd partial = Eigen::MatrixXd::Zero(basis_.dim(), outputs());
+  for (int k = 1; k < basis_.size(); ++k) {
+    int active = 0;
+    for (int i = 0; i < basis_.dim(); ++i) active += alpha(k, i) > 0 ? 1 : 0;
+    if (!total && active != 1) continue;
+    const Eigen::RowVectorXd share = coefficients_.row(k).array().square().matrix();
+    for (int i = 0; i < basis_.dim(); ++i)
+      if (alpha(k, i) > 0) partial.row(i) += share;
+  }
+  const Eigen::VectorXd var = variance();
+  const auto zero = zero_variance();
+  for (int q = 0; q < outputs(); ++q)
+    partial.col(q) = zero[q] ? Eigen::VectorXd::Constant(basis_.dim(), nan)
+                             : Eigen::VectorXd(partial.col(q) / var[q]);
+  return partial;
+}
+
+Eigen::MatrixXd Expansion::first_order_sobol() const { return sobol(false); }
+Eigen::MatrixXd Expansion::total_sobol() const { return sobol(true); }
+
+Eigen::VectorXd Expansion::evaluate(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
+  Eigen::VectorXd phi(basis_.size());
+  basis_.evaluate(xi, phi);
+  return coefficients_.transpose() * phi;
+}
+
+Eigen::MatrixXd Expansion::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& xi) const {
+  detail::require(xi.rows() == basis_.dim(), "Expansion::evaluate_batch", "xi.rows()",
+                  "equal to dim() = " + std::to_string(basis_.dim()), xi.rows());
+  PolynomialBasis::Workspace workspace = basis_.make_workspace();
+  Eigen::MatrixXd phi(basis_.size(), xi.cols());
+  for (Eigen::Index s = 0; s < xi.cols(); ++s) basis_.evaluate(xi.col(s), phi.col(s), workspace);
+  return coefficients_.transpose() * phi;
+}
+
+}  // namespace hps::chaos
