@@ -13,17 +13,22 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 // A rule exact for the fourth power of every polynomial in the basis' span
-// (see Expansion::higher_moments for the choice).
-Grid fourth_power_grid(const PolynomialBasis& basis, bool& sparse) {
+// (see Expansion::higher_moments for the choice), and whether it is sparse.
+struct FourthPowerRule {
+  Grid grid;
+  bool sparse;
+};
+
+FourthPowerRule fourth_power_rule(const PolynomialBasis& basis) {
   std::vector<int> points;
   double tensor_nodes = 1;
   for (int i = 0; i < basis.dim(); ++i) {
     points.push_back(2 * basis.indices().max_degree(i) + 1);
     tensor_nodes *= points.back();
   }
-  sparse = tensor_nodes > Expansion::max_tensor_moment_nodes;
-  if (!sparse) return tensor_grid(basis.germs(), points);
-  return smolyak_grid(basis.germs(), 2 * basis.indices().max_total_degree());
+  if (tensor_nodes <= Expansion::max_tensor_moment_nodes)
+    return {tensor_grid(basis.germs(), points), false};
+  return {smolyak_grid(basis.germs(), 2 * basis.indices().max_total_degree()), true};
 }
 
 }  // namespace
@@ -50,8 +55,9 @@ Eigen::Array<bool, Eigen::Dynamic, 1> Expansion::zero_variance() const {
 }
 
 HigherMoments Expansion::higher_moments() const {
+  const auto [grid, sparse] = fourth_power_rule(basis_);
   HigherMoments result;
-  const Grid grid = fourth_power_grid(basis_, result.sparse);
+  result.sparse = sparse;
   result.quadrature_nodes = grid.size();
 
   const Eigen::VectorXd mu = mean();

@@ -11,17 +11,21 @@ namespace hps::chaos {
 namespace {
 
 using StandardNormal = boost::math::normal_distribution<double, detail::BoostPolicy>;
-const StandardNormal standard(0, 1);
 
-double Phi(double z) { return boost::math::cdf(standard, z); }
-double Q(double z) { return boost::math::cdf(boost::math::complement(standard, z)); }
+// Built per call (it is two doubles) rather than held as a namespace-scope
+// object, which another translation unit's static initializer could reach
+// before it is constructed.
+double Phi(double z) { return boost::math::cdf(StandardNormal(), z); }
+double Q(double z) { return boost::math::cdf(boost::math::complement(StandardNormal(), z)); }
 // Arguments clamped to [0, 1]: they are differences such as Q(α) - u·Z, which
 // rounding can push just outside.
-double Phi_inverse(double p) { return boost::math::quantile(standard, std::clamp(p, 0.0, 1.0)); }
-double Q_inverse(double q) {
-  return boost::math::quantile(boost::math::complement(standard, std::clamp(q, 0.0, 1.0)));
+double Phi_inverse(double p) {
+  return boost::math::quantile(StandardNormal(), std::clamp(p, 0.0, 1.0));
 }
-double density(double z) { return std::isfinite(z) ? boost::math::pdf(standard, z) : 0.0; }
+double Q_inverse(double q) {
+  return boost::math::quantile(boost::math::complement(StandardNormal(), std::clamp(q, 0.0, 1.0)));
+}
+double density(double z) { return std::isfinite(z) ? boost::math::pdf(StandardNormal(), z) : 0.0; }
 // z φ(z), which is 0 at ±∞ (where the product would be ∞ · 0).
 double z_density(double z) { return std::isfinite(z) ? z * density(z) : 0.0; }
 
