@@ -30,7 +30,10 @@ include(GNUInstallDirs)
 # Warnings for our own targets only (dependencies come in as SYSTEM includes).
 add_library(hps_warnings INTERFACE)
 target_compile_options(hps_warnings INTERFACE -Wall -Wextra -Wpedantic
-  $<$<BOOL:${HPS_WARNINGS_AS_ERRORS}>:-Werror>)
+  $<$<BOOL:${HPS_WARNINGS_AS_ERRORS}>:-Werror>
+  # GCC 12 reports -Wrestrict false positives inside std::string's own
+  # operator+ / insert at -O2 (GCC PR 105651, fixed in 13).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 add_subdirectory(engine)
 if(EXISTS ${PROJECT_SOURCE_DIR}/models/registry.cpp)

@@ -55,12 +55,16 @@ void read_parameters(TomlSection& root, uq::Scenario& scenario) {
   auto section = root.optional_section("parameters");
   if (!section) return;
   for (const std::string& name : section->keys()) {
-    const int index = info.parameter_index(name);
-    if (index < 0) {
+    if (info.parameter_index(name) < 0) {
       std::string known;
       for (const auto& p : info.parameter_names) known += " " + p;
       section->fail(name, "model '" + info.name + "' has no parameter of this name (its parameters:" + known + ")");
     }
+  }
+  // In the model's parameter order, which is the order of the germs.
+  for (int index = 0; index < info.ntheta(); ++index) {
+    const std::string& name = info.parameter_names[index];
+    if (!section->has(name)) continue;
     TomlSection p = section->section(name);
     if (p.has("value")) {
       scenario.nominal_theta(index) = p.number("value");

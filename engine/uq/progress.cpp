@@ -24,10 +24,12 @@ void Progress::update(std::int64_t done, std::int64_t failed) {
 }
 
 void Progress::finish(std::int64_t done, std::int64_t failed) {
-  if (enabled_) print(done, failed, true);
+  // A log line for the last state is enough once; a live bar needs its newline.
+  if (enabled_ && (terminal_ || done != printed_done_)) print(done, failed, true);
 }
 
 void Progress::print(std::int64_t done, std::int64_t failed, bool final_line) {
+  printed_done_ = done;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = rate > 0 ? (total_ - done) / rate : 0.0;

@@ -18,6 +18,7 @@ class Progress {
   void print(std::int64_t done, std::int64_t failed, bool final_line);
 
   std::int64_t total_;
+  std::int64_t printed_done_ = -1;
   bool enabled_;
   bool terminal_;
   std::chrono::steady_clock::time_point start_, last_;

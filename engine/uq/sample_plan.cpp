@@ -79,9 +79,10 @@ Eigen::VectorXd SamplePlan::unit_point(std::int64_t index) const {
   Eigen::VectorXd u(dim);
   switch (mc_.sampling) {
     case Sampling::Sobol: {
-      // Point index + 1: the origin would map to infinite quantiles.
+      // Boost's sequence starts after the origin (which would map to
+      // infinite quantiles): point 0 is (1/2, ..., 1/2).
       boost::random::sobol engine(static_cast<unsigned>(dim));
-      engine.discard(static_cast<std::uintmax_t>(index + 1) * static_cast<std::uintmax_t>(dim));
+      engine.discard(static_cast<std::uintmax_t>(index) * static_cast<std::uintmax_t>(dim));
       for (int d = 0; d < dim; ++d) u(d) = to_unit(engine());
       break;
     }

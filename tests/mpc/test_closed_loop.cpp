@@ -7,8 +7,8 @@
 #include "engine/mpc/invalid_setting.hpp"
 #include "models/cstr.hpp"
 #include "models/van_der_pol.hpp"
-#include "paper_problems.hpp"
-#include "test_models.hpp"
+#include "tests/support/paper_problems.hpp"
+#include "tests/support/test_models.hpp"
 
 namespace hps::mpc {
 namespace {

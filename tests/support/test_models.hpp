@@ -77,4 +77,37 @@ struct FailingAbove {
   static double value_of(const T& v) { return value_of(v.value()); }
 };
 
+// ẋ = A x + u + e θ, A = [[0, 1], [−2, −1]], e = (1, 0.5): the steady input
+// u_s(θ) = −eθ absorbs θ entirely, so in deviation coordinates every θ sees
+// the same MPC problem. The closed loop is then exactly linear in θ: x(t)
+// does not depend on θ and u(t) = u(t; θ̄) − e(θ − θ̄).
+struct ShiftedLinear {
+  static constexpr int nx = 2, nu = 2, ntheta = 1;
+  static Eigen::Vector2d disturbance() { return {1.0, 0.5}; }
+  mpc::ModelInfo info() const {
+    return {.name = "shifted_linear",
+            .description = "linear plant with an additive parametric offset",
+            .time_unit = "s",
+            .state_names = {"p", "v"},
+            .state_units = {"m", "m/s"},
+            .input_names = {"f1", "f2"},
+            .input_units = {"N", "N"},
+            .parameter_names = {"offset"},
+            .parameter_units = {"N"},
+            .nominal_parameters = Eigen::VectorXd::Constant(1, 0.0),
+            .target_state = Eigen::Vector2d::Zero(),
+            .state_lower = Eigen::Vector2d(-10.0, -10.0),
+            .state_upper = Eigen::Vector2d(10.0, 10.0),
+            .input_lower = Eigen::Vector2d(-10.0, -10.0),
+            .input_upper = Eigen::Vector2d(10.0, 10.0)};
+  }
+  template <class S>
+  mpc::Vec<S, 2> dynamics(const mpc::Vec<S, 2>& x, const mpc::Vec<S, 2>& u, const mpc::Vec<S, 1>& theta) const {
+    mpc::Vec<S, 2> f;
+    f(0) = x(1) + u(0) + 1.0 * theta(0);
+    f(1) = -2.0 * x(0) - x(1) + u(1) + 0.5 * theta(0);
+    return f;
+  }
+};
+
 }  // namespace hps::testing

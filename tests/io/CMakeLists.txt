@@ -1,0 +1,1 @@
+hps_add_test(test_io test_scenario_file.cpp test_fuzz_scenarios.cpp)

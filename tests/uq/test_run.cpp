@@ -1,0 +1,166 @@
+#include <gtest/gtest.h>
+
+#include <sys/resource.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/io/result_files.hpp"
+#include "engine/io/scenario_file.hpp"
+#include "engine/mpc/autodiff_model.hpp"
+#include "engine/mpc/closed_loop.hpp"
+#include "engine/uq/run.hpp"
+#include "models/cstr.hpp"
+#include "models/registry.hpp"
+#include "tests/support/test_models.hpp"
+
+namespace hps::uq {
+namespace {
+
+Scenario paper_scenario(const char* file) {
+  return io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/" + file, models::builtin_models());
+}
+
+// The shifted linear plant: x(t) does not depend on θ and u(t) is affine in θ.
+Scenario linear_scenario() {
+  Scenario s;
+  s.model = mpc::make_model(testing::ShiftedLinear{});
+  s.problem = mpc::MpcProblem::with_model_defaults(s.model->info());
+  s.problem.nodes = 6;
+  s.problem.horizon = 1.0;
+  s.problem.sample_time = 0.1;
+  s.problem.final_time = 1.0;
+  s.problem.state_weight = Eigen::Matrix2d::Identity();
+  s.problem.input_weight = Eigen::Matrix2d::Identity();
+  s.problem.initial_state = Eigen::Vector2d(1.0, 0.0);
+  s.problem.terminal.poles = Eigen::Vector2d(-1.0, -2.0);
+  s.problem.terminal.level = 10.0;
+  s.mpc.relative_cost_tolerance = 1e-14;
+  s.nominal_theta = Eigen::VectorXd::Constant(1, 0.3);
+  s.uncertain.push_back({"offset", 0, chaos::Distribution::normal(0.3, 0.1)});
+  return s;
+}
+
+TEST(Run, GpcReproducesClosedFormMomentsOfALinearClosedLoop) {
+  const Scenario s = linear_scenario();
+  RunOptions o;
+  o.gpc.points = {4};
+  o.gpc.order = 3;
+  o.threads = 2;
+  RunSummary summary;
+  const Result r = run(s, o, &summary);
+  ASSERT_EQ(summary.failed_samples, 0);
+  mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
+  const mpc::ClosedLoopResult nominal = loop.run(s.nominal_theta);
+  const Eigen::Vector2d e = testing::ShiftedLinear::disturbance();
+  for (int k = 0; k < r.instant_count(); ++k) {
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(r.mean(i, k), nominal.states(i, k), 1e-10);       // x does not depend on θ
+      EXPECT_NEAR(r.variance(i, k), 0.0, 1e-10);
+      EXPECT_NEAR(r.mean(2 + i, k), nominal.inputs(i, k), 1e-10);   // u is affine in θ
+      EXPECT_NEAR(r.variance(2 + i, k), e(i) * e(i) * 0.01, 1e-10);
+      EXPECT_NEAR(r.skewness(2 + i, k), 0.0, 1e-6);                 // and Gaussian
+      EXPECT_NEAR(r.kurtosis(2 + i, k), 3.0, 1e-6);
+    }
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
+  const Scenario s = paper_scenario("cstr_paper.toml");
+  for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
+    std::string files[2];
+    for (int threads : {1, 2}) {
+      RunOptions o = s.study;
+      o.method = method;
+      o.gpc.points = {3};
+      o.gpc.order = 2;
+      o.mc.samples = 12;
+      o.threads = threads;
+      o.max_in_flight = threads == 2 ? 3 : 1;  // let results arrive out of order
+      RunSummary summary;
+      const Result r = run(s, o, &summary);
+      const auto folder = std::filesystem::temp_directory_path() / ("hps_threads_" + std::to_string(threads));
+      std::filesystem::create_directories(folder);
+      io::write_result_files(folder.string(), s, o, r, summary);
+      files[threads - 1] = read_file((folder / "moments.csv").string());
+      if (method == Method::Gpc) files[threads - 1] += read_file((folder / "sobol.csv").string());
+      ASSERT_EQ(summary.failed_samples, 0);
+    }
+    EXPECT_FALSE(files[0].empty());
+    EXPECT_EQ(files[0], files[1]) << method_name(method);
+  }
+}
+
+TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {
+  Scenario s = paper_scenario("cstr_paper.toml");
+  testing::FailingAbove<models::Cstr> failing;
+  failing.parameter = 0;
+  failing.threshold = 7.2e10 + 3.6e9;  // k0 above mean + σ fails
+  s.model = mpc::make_model(failing);
+  RunOptions mc = s.study;
+  mc.method = Method::MonteCarlo;
+  mc.mc.samples = 30;
+  RunSummary summary;
+  const Result r = run(s, mc, &summary);
+  EXPECT_GT(summary.failed_samples, 0);
+  EXPECT_LT(summary.failed_samples, 30);
+  EXPECT_EQ(r.used_samples + summary.failed_samples, 30);
+  EXPECT_EQ(static_cast<std::int64_t>(r.failures.size()), summary.failed_samples);
+  for (const auto& f : r.failures) {
+    EXPECT_GT(f.theta(0), failing.threshold);
+    EXPECT_NE(f.reason.find("injected model failure"), std::string::npos) << f.reason;
+  }
+  EXPECT_TRUE(r.mean.allFinite());  // the good samples' statistics are intact
+  EXPECT_TRUE(summary.moments_valid);
+
+  RunOptions gpc = s.study;
+  gpc.gpc.points = {3};
+  gpc.gpc.order = 2;
+  const Result g = run(s, gpc, &summary);
+  EXPECT_EQ(summary.failed_samples, 3);  // the three nodes at ξ_k0 = +√3
+  EXPECT_FALSE(summary.moments_valid);
+  EXPECT_EQ(g.first_invalid_instant, 0);
+  EXPECT_TRUE(g.mean.array().isNaN().all());
+}
+
+long peak_rss_kb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+TEST(Run, DISABLED_MonteCarloMemoryDoesNotGrowWithSamples) {}
+#else
+TEST(Run, MonteCarloMemoryDoesNotGrowWithSamples) {
+  // A cheap study: one tiny MPC solve per sample.
+  Scenario s = linear_scenario();
+  s.problem.nodes = 2;
+  s.problem.final_time = 0.0;
+  RunOptions o;
+  o.method = Method::MonteCarlo;
+  o.threads = 2;
+  o.mc.samples = 1000;
+  run(s, o);
+  const long after_small = peak_rss_kb();
+  o.mc.samples = 100000;
+  RunSummary summary;
+  run(s, o, &summary);
+  const long after_large = peak_rss_kb();
+  EXPECT_EQ(summary.failed_samples, 0);
+  // 100× the samples, not a megabyte more at the peak.
+  EXPECT_LT(after_large - after_small, 1024) << after_small << " kB then " << after_large << " kB";
+}
+#endif
+
+}  // namespace
+}  // namespace hps::uq
