@@ -1,3 +1,6 @@
+# `hps_benchmarks` builds every benchmark (bench/run_benchmarks.sh uses it).
+add_custom_target(hps_benchmarks)
+
 # hps_add_bench(NAME source...): one Google Benchmark executable.
 function(hps_add_bench name)
   add_executable(${name} ${ARGN})
@@ -6,4 +9,12 @@ function(hps_add_bench name)
     target_link_libraries(${name} PRIVATE hps::models)
   endif()
   target_compile_definitions(${name} PRIVATE HPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(hps_benchmarks ${name})
 endfunction()
+
+# The MPC engine's cost at four scales, each per solver backend where a solver
+# runs (bench_support.hpp lists the backends):
+hps_add_bench(bench_nlp bench_nlp.cpp)                  # one NLP function evaluation
+hps_add_bench(bench_mpc_solve bench_mpc_solve.cpp)      # one MPC solve, cold and warm
+hps_add_bench(bench_closed_loop bench_closed_loop.cpp)  # one nominal closed loop
+hps_add_bench(bench_study bench_study.cpp)              # whole studies at 1 and 2 threads

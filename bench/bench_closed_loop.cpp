@@ -1,0 +1,54 @@
+// One nominal closed loop per scenario and backend: mpc::ClosedLoop::run at θ
+// = the means (what `hps simulate` runs), K + 1 MPC solves and K plant
+// intervals. The ClosedLoop (controller, optimizer, plant) is built once,
+// outside the timed region, as a worker of a study builds it once.
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "bench/bench_support.hpp"
+
+namespace {
+
+void closed_loop(benchmark::State& state, const hps::uq::Scenario& s) {
+  hps::mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
+  hps::mpc::ClosedLoopResult r;
+  double solves = 0, iterations = 0, retries = 0, failed = 0, solve_seconds = 0;
+  int max_iterations = 0;
+  for (auto _ : state) {
+    r = loop.run(s.nominal_theta);
+    solves += r.summary.solves();
+    iterations += r.summary.total_iterations();
+    retries += r.summary.retries();
+    failed += r.failed;
+    solve_seconds += r.summary.total_seconds();
+    max_iterations = std::max(max_iterations, r.summary.max_iterations());
+  }
+  if (r.failed) state.SkipWithError(("the nominal closed loop failed: " + r.failure).c_str());
+  using benchmark::Counter;
+  state.counters["solves"] = Counter(solves, Counter::kAvgIterations);
+  state.counters["mean_iterations"] = solves > 0 ? iterations / solves : 0.0;  // per solve
+  state.counters["max_iterations"] = max_iterations;                           // of any solve
+  state.counters["retries"] = Counter(retries, Counter::kAvgIterations);
+  state.counters["failed"] = Counter(failed, Counter::kAvgIterations);
+  // Time inside MpcController::solve per solve (the rest is the plant and the
+  // loop's bookkeeping).
+  state.counters["us_per_solve"] = solves > 0 ? 1e6 * solve_seconds / solves : 0.0;
+}
+
+void register_benchmarks() {
+  for (const auto& file : hps::bench::kScenarioFiles) {
+    const hps::uq::Scenario loaded = hps::bench::load(file);
+    for (const hps::mpc::SolverKind backend : hps::bench::kBackends) {
+      const std::string name = std::string("ClosedLoop/") + file.name + "/" + hps::mpc::solver_name(backend);
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [s = hps::bench::with_backend(loaded, backend)](
+                                                               benchmark::State& state) { closed_loop(state, s); });
+      hps::bench::report_medians(b, 5)->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hps::bench::run_main(argc, argv, register_benchmarks); }

@@ -1,0 +1,153 @@
+// Whole studies, uq::run, at 1 and 2 threads, per scenario, method and
+// backend, with sample counts small enough that one run takes seconds:
+//   CSTR: gPC on a 3 × 3 Gauss–Hermite grid (order 2), MC with 8 draws;
+//   Van der Pol: gPC on the file's 20 × 20 Gauss–Legendre grid (order 19),
+//   MC with 100 draws.
+// Times are wall-clock (the process' CPU time is the CPU column). After the
+// usual table, a second one gives the 2-thread speed-up from the medians.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/bench_support.hpp"
+#include "engine/uq/run.hpp"
+
+namespace {
+
+using hps::uq::Method;
+
+struct StudyCase {
+  const char* scenario;  // a kScenarioFiles name
+  Method method;
+  int gpc_points = 0;  // per uncertain parameter
+  int gpc_order = 0;
+  int mc_samples = 0;
+};
+
+const StudyCase kStudies[] = {
+    {"cstr", Method::Gpc, 3, 2, 0},
+    {"cstr", Method::MonteCarlo, 0, 0, 8},
+    {"vdp", Method::Gpc, 20, 19, 0},
+    {"vdp", Method::MonteCarlo, 0, 0, 100},
+};
+const int kThreads[] = {1, 2};
+
+// The file's study settings with this case's method, size and thread count.
+hps::uq::RunOptions study_options(const hps::uq::Scenario& s, const StudyCase& c, int threads) {
+  hps::uq::RunOptions o = s.study;
+  o.method = c.method;
+  if (c.method == Method::Gpc) {
+    o.gpc.points = {c.gpc_points};
+    o.gpc.order = c.gpc_order;
+  } else {
+    o.mc.samples = c.mc_samples;
+  }
+  o.threads = threads;
+  o.progress = false;
+  o.keep_samples = false;
+  return o;
+}
+
+void study(benchmark::State& state, const hps::uq::Scenario& s, const hps::uq::RunOptions& options) {
+  hps::uq::RunSummary summary;
+  double samples = 0, failed = 0, cpu = 0, wall = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hps::uq::run(s, options, &summary));
+    samples += static_cast<double>(summary.samples);
+    failed += static_cast<double>(summary.failed_samples);
+    cpu += summary.cpu_seconds;
+    wall += summary.wall_seconds;
+  }
+  using benchmark::Counter;
+  state.counters["samples"] = static_cast<double>(summary.samples);
+  state.counters["samples_per_s"] = Counter(samples, Counter::kIsRate);  // per wall second (UseRealTime)
+  state.counters["failed"] = Counter(failed, Counter::kAvgIterations);
+  // Busy cores: ~threads when the workers never wait (and the machine is quiet).
+  state.counters["cpu_per_wall"] = wall > 0 ? cpu / wall : 0.0;
+  state.counters["mean_iterations"] = summary.mean_sqp_iterations;  // per solve
+  state.counters["max_iterations"] = summary.max_sqp_iterations;
+  state.counters["solves"] = static_cast<double>(summary.solves);
+}
+
+// The console table as usual, and at the end one line per study with the
+// median wall time at each thread count and the ratio. Benchmarks are named
+// ".../threads:N"; the part before is the study.
+class SpeedupReporter : public benchmark::ConsoleReporter {
+ public:
+  SpeedupReporter() : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular) {}
+
+  void ReportRuns(const std::vector<Run>& reports) override {
+    ConsoleReporter::ReportRuns(reports);
+    for (const Run& run : reports) {
+      if (run.error_occurred || run.run_type != Run::RT_Aggregate || run.aggregate_name != "median") continue;
+      const std::string& name = run.run_name.function_name;
+      const auto at = name.rfind("/threads:");
+      if (at == std::string::npos) continue;
+      Row& row = rows_[name.substr(0, at)];
+      const auto samples = run.counters.find("samples");
+      if (samples != run.counters.end()) row.samples = samples->second.value;
+      row.seconds[std::stoi(name.substr(at + 9))] = run.GetAdjustedRealTime();  // time unit: seconds
+    }
+  }
+
+  void Finalize() override {
+    std::FILE* out = stdout;
+    std::fflush(out);
+    std::fprintf(out, "\nSpeed-up of a whole study (medians of wall time; noisy on a shared machine)\n");
+    std::fprintf(out, "%-26s %8s %10s %10s %12s %12s %9s\n", "study", "samples", "t(1) [s]", "t(2) [s]",
+                 "samples/s(1)", "samples/s(2)", "speed-up");
+    for (const auto& [name, row] : rows_) {
+      const double t1 = row.time(1), t2 = row.time(2);
+      std::fprintf(out, "%-26s %8.0f %10.3f %10.3f %12.2f %12.2f %9.2f\n", name.c_str(), row.samples, t1, t2,
+                   row.samples / t1, row.samples / t2, t1 / t2);
+    }
+    std::fflush(out);
+  }
+
+ private:
+  struct Row {
+    double samples = 0;
+    std::map<int, double> seconds;  // by thread count
+    double time(int threads) const {
+      const auto it = seconds.find(threads);
+      return it == seconds.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+    }
+  };
+  std::map<std::string, Row> rows_;
+};
+
+void register_benchmarks() {
+  std::map<std::string, hps::uq::Scenario> loaded;
+  for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
+  for (const StudyCase& c : kStudies) {
+    for (const hps::mpc::SolverKind backend : hps::bench::kBackends) {
+      const hps::uq::Scenario s = hps::bench::with_backend(loaded.at(c.scenario), backend);
+      for (const int threads : kThreads) {
+        const std::string name = std::string("Study/") + c.scenario + "/" + hps::uq::method_name(c.method) + "/" +
+                                 hps::mpc::solver_name(backend) + "/threads:" + std::to_string(threads);
+        auto* b = benchmark::RegisterBenchmark(
+            name.c_str(), [s, options = study_options(s, c, threads)](benchmark::State& state) { study(state, s, options); });
+        hps::bench::report_medians(b, 3)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kSecond);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hps::bench::note_command_line(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  register_benchmarks();
+  SpeedupReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
