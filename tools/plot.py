@@ -347,11 +347,11 @@ def fig_terminal_sets(run, out):
     meta, nodes = run["meta"], run["nodes"]
     p_columns = [h for h in nodes if re.fullmatch(r"P\d+", h)]
     n = math.isqrt(len(p_columns))
-    if n < 2 or "level" not in nodes:
+    if n < 2 or "terminal_level" not in nodes:
         print("skip terminal_sets: nodes.csv has no 2 × 2 (or larger) P", file=sys.stderr)
         return
     Ps = np.column_stack([numbers(nodes[h]) for h in p_columns]).reshape(-1, n, n)
-    levels, weights = numbers(nodes["level"]), numbers(nodes["weight"])
+    levels, weights = numbers(nodes["terminal_level"]), numbers(nodes["weight"])
     failed = numbers(nodes.get("failed", ["0"] * len(levels))) > 0
     # The ellipse in the plane of the first two states: the shadow (projection)
     # of the n-dimensional one, whose matrix is inv(inv(P)[:2, :2]).
@@ -408,8 +408,8 @@ def fig_terminal_sets(run, out):
         ax.legend(fontsize=7, loc="upper right")
     used = ", ".join(f"{v:g}" for v in sorted(set(levels[np.isfinite(levels)])))
     note = f"level a = {used}"
-    if "max_level" in nodes:
-        max_levels = numbers(nodes["max_level"])
+    if "terminal_max_level" in nodes:
+        max_levels = numbers(nodes["terminal_max_level"])
         note += f"; a_max(θ) ∈ [{np.nanmin(max_levels):.3g}, {np.nanmax(max_levels):.3g}]"
     fig.suptitle(f"{meta['description']}\nTerminal sets Xf(θ) = {{x : ½ xᵀP(θ)x ≤ a}} of the "
                  f"{len(levels)} gPC nodes ({note})", fontsize=10)

@@ -66,7 +66,7 @@ void write_nodes(const std::string& path, const uq::Scenario& scenario, const uq
   std::vector<std::string> header{"sample", "weight"};
   for (const auto& p : r.parameters) header.push_back("xi_" + p);
   for (const auto& p : info.parameter_names) header.push_back(p);
-  header.insert(header.end(), {"level", "max_level"});
+  header.insert(header.end(), {"terminal_level", "terminal_max_level"});
   for (int i = 0; i < info.nx(); ++i)
     for (int j = 0; j < info.nx(); ++j) header.push_back("P" + std::to_string(i + 1) + std::to_string(j + 1));
   header.push_back("failed");

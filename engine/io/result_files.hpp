@@ -17,7 +17,7 @@ namespace hps::io {
 //   sobol.csv     time,quantity,parameter,first_order,total      (gPC)
 //   mc_errors.csv time,quantity,mean_se,var_se,min,max            (Monte Carlo)
 //   samples.csv   sample,time,quantity,value                      (kept samples)
-//   nodes.csv     sample,weight,<germ coordinates>,<θ>,terminal level/max level and P (gPC)
+//   nodes.csv     sample,weight,xi_<p>...,<θ>...,terminal_level,terminal_max_level,P11..Pnn,failed (gPC)
 void write_result_files(const std::string& folder, const uq::Scenario& scenario, const uq::RunOptions& options,
                         const uq::Result& result, const uq::RunSummary& summary);
 

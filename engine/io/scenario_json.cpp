@@ -22,14 +22,18 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
   j["source"] = scenario.source;
   j["model"] = {{"name", info.name}, {"description", info.description}, {"time_unit", info.time_unit},
                 {"states", info.state_names}, {"state_units", info.state_units}, {"inputs", info.input_names},
-                {"input_units", info.input_units}, {"target_state", to_json(info.target_state)}};
+                {"input_units", info.input_units}, {"parameters", info.parameter_names},
+                {"parameter_units", info.parameter_units}, {"target_state", to_json(info.target_state)}};
   nlohmann::json parameters = nlohmann::json::object();
-  for (int i = 0; i < info.ntheta(); ++i) parameters[info.parameter_names[i]] = {{"value", scenario.nominal_theta(i)}};
+  for (int i = 0; i < info.ntheta(); ++i) {
+    parameters[info.parameter_names[i]] = {{"value", scenario.nominal_theta(i)}, {"unit", info.parameter_units[i]}};
+  }
   for (const auto& u : scenario.uncertain) {
     nlohmann::json d = {{"distribution", u.distribution.kind_name()},
                         {"germ", u.distribution.germ().name()},
                         {"mean", u.distribution.mean()},
-                        {"std", u.distribution.std()}};
+                        {"std", u.distribution.std()},
+                        {"unit", info.parameter_units[u.index]}};
     for (const auto& [name, value] : u.distribution.parameters()) d["parameters"][name] = value;
     parameters[u.name] = d;
   }

@@ -15,7 +15,8 @@ ClosedLoopResult ClosedLoop::run(const Eigen::VectorXd& theta) {
   const int steps = problem_.steps();
   const int nx = model_->nx(), nu = model_->nu();
   ClosedLoopResult r;
-  r.times = Eigen::VectorXd::LinSpaced(steps + 1, 0.0, steps * problem_.sample_time);
+  r.times.resize(steps + 1);
+  for (int k = 0; k <= steps; ++k) r.times(k) = problem_.time_of_step(k);
   r.states = Eigen::MatrixXd::Constant(nx, steps + 1, std::numeric_limits<double>::quiet_NaN());
   r.inputs = Eigen::MatrixXd::Constant(nu, steps + 1, std::numeric_limits<double>::quiet_NaN());
   r.summary.steps.reserve(steps + 1);

@@ -1,11 +1,10 @@
 #include "engine/mpc/linear_control.hpp"
 
 #include <algorithm>
-#include <complex>
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
+#include <cmath>
 
 namespace hps::mpc {
 
@@ -42,29 +41,37 @@ Eigen::MatrixXd lqr_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, con
   const Eigen::MatrixXd r_inv_bt = r.llt().solve(b.transpose());
   Eigen::MatrixXd hamiltonian(2 * n, 2 * n);
   hamiltonian << a, -b * r_inv_bt, -q, -a.transpose();
-  Eigen::ComplexEigenSolver<Eigen::MatrixXd> solver(hamiltonian);
-  if (solver.info() != Eigen::Success) throw std::invalid_argument("lqr_gain: eigen-decomposition failed");
-  std::vector<Eigen::Index> stable;
-  for (Eigen::Index i = 0; i < 2 * n; ++i) {
-    if (solver.eigenvalues()(i).real() < 0.0) stable.push_back(i);
+  // The matrix sign function by the scaled Newton iteration Z ← (cZ + (cZ)⁻¹)/2
+  // (Roberts 1971): real arithmetic and LU only, robust for the small systems
+  // here. The stable invariant subspace [I; X] is the kernel of sign(H) + I.
+  Eigen::MatrixXd z = hamiltonian;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(z);
+    const double det = std::abs(lu.determinant());
+    if (!(det > 0.0) || !std::isfinite(det)) {
+      throw std::invalid_argument("lqr_gain: the Hamiltonian has eigenvalues on the imaginary axis "
+                                  "((A, B) not stabilizable or (A, Q) not detectable?)");
+    }
+    const double c = std::pow(det, -1.0 / static_cast<double>(2 * n));
+    const Eigen::MatrixXd next = 0.5 * (c * z + lu.inverse() / c);
+    const double change = (next - z).norm();
+    z = next;
+    if (change <= 1e-13 * z.norm()) break;
   }
-  if (static_cast<Eigen::Index>(stable.size()) != n) {
+  Eigen::MatrixXd lhs(2 * n, n), rhs(2 * n, n);
+  lhs << z.topRightCorner(n, n), z.bottomRightCorner(n, n) + Eigen::MatrixXd::Identity(n, n);
+  rhs << z.topLeftCorner(n, n) + Eigen::MatrixXd::Identity(n, n), z.bottomLeftCorner(n, n);
+  Eigen::MatrixXd x = lhs.colPivHouseholderQr().solve(-rhs);
+  x = 0.5 * (x + x.transpose());
+  const Eigen::MatrixXd residual = a.transpose() * x + x * a - x * b * r_inv_bt * x + q;
+  if (!x.allFinite() || residual.norm() > 1e-8 * (q.norm() + x.norm() * (1.0 + a.norm()))) {
     throw std::invalid_argument("lqr_gain: no stabilizing Riccati solution ((A, B) not stabilizable?)");
   }
-  Eigen::MatrixXcd basis(2 * n, n);
-  for (Eigen::Index j = 0; j < n; ++j) basis.col(j) = solver.eigenvectors().col(stable[j]);
-  const Eigen::MatrixXcd top = basis.topRows(n);
-  Eigen::MatrixXd x = (top.transpose().partialPivLu().solve(basis.bottomRows(n).transpose())).transpose().real();
-  x = 0.5 * (x + x.transpose());
   return r_inv_bt * x;
 }
 
 Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w) {
   const Eigen::Index n = a.rows();
-  Eigen::EigenSolver<Eigen::MatrixXd> eig(a, false);
-  if ((eig.eigenvalues().real().array() >= 0.0).any()) {
-    throw std::invalid_argument("solve_lyapunov: A is not Hurwitz (the terminal controller does not stabilize)");
-  }
   // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major vec.
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd kron(n * n, n * n);
@@ -74,9 +81,19 @@ Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
     }
   }
   const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(w.data(), n * n);
-  const Eigen::VectorXd vec_p = kron.fullPivLu().solve(rhs);
-  Eigen::MatrixXd p = Eigen::Map<const Eigen::MatrixXd>(vec_p.data(), n, n);
-  return 0.5 * (p + p.transpose());
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(kron);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  if (lu.isInvertible()) {
+    const Eigen::VectorXd vec_p = lu.solve(rhs);
+    p = Eigen::Map<const Eigen::MatrixXd>(vec_p.data(), n, n);
+    p = 0.5 * (p + p.transpose());
+  }
+  // For a positive definite W, A is Hurwitz exactly when the solution is
+  // positive definite (Lyapunov's theorem), so no eigenvalues are needed.
+  if (!lu.isInvertible() || Eigen::LLT<Eigen::MatrixXd>(p).info() != Eigen::Success) {
+    throw std::invalid_argument("solve_lyapunov: A is not Hurwitz (the terminal controller does not stabilize)");
+  }
+  return p;
 }
 
 }  // namespace hps::mpc

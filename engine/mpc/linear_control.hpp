@@ -11,12 +11,14 @@ Eigen::MatrixXd place_poles(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, 
 
 // The LQR gain K = R⁻¹BᵀX, X the stabilizing solution of the continuous
 // algebraic Riccati equation AᵀX + XA − XBR⁻¹BᵀX + Q = 0, from the stable
-// invariant subspace of the Hamiltonian matrix. Throws when there is none.
+// invariant subspace of the Hamiltonian matrix (by its matrix sign
+// function). Throws when there is none.
 Eigen::MatrixXd lqr_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& q,
                          const Eigen::MatrixXd& r);
 
 // P solving the continuous Lyapunov equation AᵀP + PA + W = 0 for a stable A
-// (Kronecker form; n is small here). Throws when A is not Hurwitz.
+// and a positive definite W (Kronecker form; n is small here). Throws when A
+// is not Hurwitz.
 Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w);
 
 }  // namespace hps::mpc

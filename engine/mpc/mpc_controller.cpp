@@ -6,6 +6,7 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "engine/mpc/invalid_setting.hpp"
 #include "engine/mpc/slsqp_backend.hpp"
 #include "engine/spectral/barycentric.hpp"
 
@@ -13,6 +14,9 @@ namespace hps::mpc {
 namespace {
 
 std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcOptions& options) {
+  if (options.solver == SolverKind::Sqp) {
+    throw InvalidSetting("solver.name", "the \"sqp\" backend is not available in this build");
+  }
   return std::make_unique<SlsqpBackend>(nlp, options);
 }
 

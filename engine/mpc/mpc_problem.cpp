@@ -32,6 +32,13 @@ void require_positive_definite(const Eigen::MatrixXd& m, int size, const std::st
 
 int MpcProblem::steps() const { return static_cast<int>(std::lround(final_time / sample_time)); }
 
+double MpcProblem::time_of_step(int k) const {
+  const double t = k * sample_time;
+  if (t == 0.0) return 0.0;
+  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(t))) - 11.0);
+  return std::round(t / unit) * unit;
+}
+
 void MpcProblem::validate(const ModelInfo& model) const {
   const int nx = model.nx(), nu = model.nu();
   if (nodes < 2 || nodes > 64) throw InvalidSetting("mpc.nodes", "expected an integer in [2, 64], got " + std::to_string(nodes));

@@ -40,6 +40,9 @@ struct MpcProblem {
 
   // Number of sample intervals K = T/Δt (K + 1 solves).
   int steps() const;
+  // t_k = kΔt, rounded to 12 significant digits so that 12 × 0.025 is 0.3
+  // and not 0.30000000000000004 in every output.
+  double time_of_step(int k) const;
 
   // Throws InvalidSetting (keys as in the scenario file, e.g. "mpc.nodes")
   // when a size does not match the model or a value is out of range.

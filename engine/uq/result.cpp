@@ -23,6 +23,18 @@ std::pair<double, double> Result::band_extremes(int q, double k) const {
   return {low, high};
 }
 
+void Result::mask_unresolved() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int q = 0; q < quantity_count(); ++q) {
+    for (int k = 0; k < instant_count(); ++k) {
+      if (!(std::sqrt(variance(q, k)) < resolution(q))) continue;
+      skewness(q, k) = kurtosis(q, k) = nan;
+      for (auto& s : first_order_sobol) s(q, k) = nan;
+      for (auto& s : total_sobol) s(q, k) = nan;
+    }
+  }
+}
+
 Eigen::MatrixXd Result::surrogate(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
   if (!expansion) throw std::logic_error("Result::surrogate: only a gPC result has a surrogate");
   const Eigen::VectorXd y = expansion->evaluate(xi);

@@ -79,7 +79,8 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   result.method = options.method;
   result.quantities = scenario.quantity_names();
   for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
-  result.times = Eigen::VectorXd::LinSpaced(instants, 0.0, scenario.problem.steps() * scenario.problem.sample_time);
+  result.times.resize(instants);
+  for (int k = 0; k < instants; ++k) result.times(k) = scenario.problem.time_of_step(k);
 
   std::optional<McReducer> mc;
   std::optional<GpcReducer> gpc;
@@ -176,6 +177,10 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
 
   if (gpc) gpc->finish(result);
   if (mc) mc->finish(result);
+  result.resolution.resize(quantities);
+  result.resolution << scenario.problem.state_scale, scenario.problem.input_scale;
+  result.resolution *= Result::relative_resolution;
+  result.mask_unresolved();
   s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
   s.mean_sample_seconds = total > 0 ? sample_seconds / static_cast<double>(total) : 0.0;
   s.moments_valid = result.first_invalid_instant < 0 && (options.method == Method::Gpc || result.used_samples > 1);

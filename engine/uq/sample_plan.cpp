@@ -12,14 +12,6 @@
 namespace hps::uq {
 namespace {
 
-// A double in (0, 1) from the top 53 bits of a 64-bit draw: never 0 or 1,
-// so every quantile is finite.
-double to_unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
-
-std::mt19937_64 generator_for(std::uint64_t seed, std::uint64_t stream) {
-  return std::mt19937_64(splitmix64(splitmix64(seed) ^ splitmix64(stream + 0x632BE59BD9B4E019ULL)));
-}
-
 chaos::MultiIndexSet basis_indices(const GpcOptions& o, int dim) {
   switch (o.basis) {
     case BasisKind::Tensor: return chaos::MultiIndexSet::tensor(std::vector<int>(dim, o.order));
@@ -29,6 +21,12 @@ chaos::MultiIndexSet basis_indices(const GpcOptions& o, int dim) {
 }
 
 }  // namespace
+
+double to_unit_interval(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
+
+std::mt19937_64 seeded_generator(std::uint64_t seed, std::uint64_t stream) {
+  return std::mt19937_64(splitmix64(splitmix64(seed) ^ splitmix64(stream + 0x632BE59BD9B4E019ULL)));
+}
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
@@ -63,9 +61,9 @@ SamplePlan SamplePlan::monte_carlo(const Scenario& scenario, const McOptions& op
       std::vector<std::int64_t> strata(static_cast<std::size_t>(options.samples));
       std::iota(strata.begin(), strata.end(), std::int64_t{0});
       // Fisher–Yates with our own index draws (std::shuffle's is unspecified).
-      std::mt19937_64 rng = generator_for(options.seed, 0xFFFFFFFF00000000ULL + static_cast<std::uint64_t>(d));
+      std::mt19937_64 rng = seeded_generator(options.seed, 0xFFFFFFFF00000000ULL + static_cast<std::uint64_t>(d));
       for (std::size_t i = strata.size(); i > 1; --i) {
-        const std::size_t j = static_cast<std::size_t>(to_unit(rng()) * static_cast<double>(i));
+        const std::size_t j = static_cast<std::size_t>(to_unit_interval(rng()) * static_cast<double>(i));
         std::swap(strata[i - 1], strata[std::min(j, i - 1)]);
       }
       plan.strata_.push_back(std::move(strata));
@@ -83,20 +81,20 @@ Eigen::VectorXd SamplePlan::unit_point(std::int64_t index) const {
       // infinite quantiles): point 0 is (1/2, ..., 1/2).
       boost::random::sobol engine(static_cast<unsigned>(dim));
       engine.discard(static_cast<std::uintmax_t>(index) * static_cast<std::uintmax_t>(dim));
-      for (int d = 0; d < dim; ++d) u(d) = to_unit(engine());
+      for (int d = 0; d < dim; ++d) u(d) = to_unit_interval(engine());
       break;
     }
     case Sampling::LatinHypercube: {
-      std::mt19937_64 rng = generator_for(mc_.seed, static_cast<std::uint64_t>(index));
+      std::mt19937_64 rng = seeded_generator(mc_.seed, static_cast<std::uint64_t>(index));
       for (int d = 0; d < dim; ++d) {
-        u(d) = (static_cast<double>(strata_[d][static_cast<std::size_t>(index)]) + to_unit(rng())) /
+        u(d) = (static_cast<double>(strata_[d][static_cast<std::size_t>(index)]) + to_unit_interval(rng())) /
                static_cast<double>(size_);
       }
       break;
     }
     default: {
-      std::mt19937_64 rng = generator_for(mc_.seed, static_cast<std::uint64_t>(index));
-      for (int d = 0; d < dim; ++d) u(d) = to_unit(rng());
+      std::mt19937_64 rng = seeded_generator(mc_.seed, static_cast<std::uint64_t>(index));
+      for (int d = 0; d < dim; ++d) u(d) = to_unit_interval(rng());
     }
   }
   return u;

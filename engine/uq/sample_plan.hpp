@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -58,5 +59,13 @@ class SamplePlan {
 // SplitMix64 (Steele, Lea & Flood 2014): mixes (seed, index) into the seed of
 // sample index's own generator.
 std::uint64_t splitmix64(std::uint64_t x);
+
+// The generator of stream `stream` under `seed`: a 64-bit Mersenne twister
+// (its output is fixed by the C++ standard) seeded through SplitMix64.
+std::mt19937_64 seeded_generator(std::uint64_t seed, std::uint64_t stream);
+
+// A double in (0, 1) from the top 53 bits of a 64-bit draw: never 0 or 1,
+// so every quantile is finite.
+double to_unit_interval(std::uint64_t bits);
 
 }  // namespace hps::uq

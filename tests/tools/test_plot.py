@@ -71,7 +71,7 @@ def make_gpc_run(folder):
     write_csv(os.path.join(folder, "sobol.csv"), ["time", "quantity", "parameter", "first_order", "total"],
               [[t, q, p, "nan" if t == 0 else (0.7 if p == "k0" else 0.25), "nan" if t == 0 else 0.75]
                for t in TIMES for q in QUANTITIES for p in PARAMETERS])
-    header = ["sample", "weight", "xi_k0", "xi_dH", "k0", "dH", "level", "max_level",
+    header = ["sample", "weight", "xi_k0", "xi_dH", "k0", "dH", "terminal_level", "terminal_max_level",
               "P11", "P12", "P21", "P22", "failed"]
     write_csv(os.path.join(folder, "nodes.csv"), header, [
         [0, 0.5, -1, 0, 6.84e10, -4.78e4, 10, 0.03, 24.0, 2.2, 2.2, 0.48, 0],

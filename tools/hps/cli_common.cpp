@@ -2,9 +2,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "engine/io/scenario_file.hpp"
+#include "engine/io/surrogate_files.hpp"
 #include "models/registry.hpp"
 
 namespace hps::cli {
@@ -60,6 +63,27 @@ void write_text(const std::string& path, const std::string& text) {
   out << text << '\n';
   out.close();
   if (out.fail()) throw std::runtime_error("writing " + path + " failed");
+}
+
+uq::SurrogateAnalysis write_surrogate_analysis(const std::string& folder, const uq::Scenario& scenario,
+                                               const uq::Result& result, std::int64_t samples) {
+  uq::SurrogateOptions options;
+  options.samples = samples;
+  const uq::SurrogateAnalysis analysis = uq::analyze_surrogate(scenario, result, options);
+  io::write_surrogate_files(folder, result, analysis);
+  return analysis;
+}
+
+void run_plot_script(const std::string& folder) {
+  // matplotlib comes from Debian's python3-matplotlib, which only the system
+  // interpreter sees (a pyenv python3 earlier on PATH would not).
+  const char* override_script = std::getenv("HPS_PLOT_SCRIPT");
+  const std::string script = override_script ? override_script : HPS_PLOT_SCRIPT;
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + script + "' '" + folder + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "hps: plotting failed (%s); the data files are written\n", command.c_str());
+  }
 }
 
 }  // namespace hps::cli

@@ -8,6 +8,7 @@
 #include "engine/uq/result.hpp"
 #include "engine/uq/run_summary.hpp"
 #include "engine/uq/scenario.hpp"
+#include "engine/uq/surrogate_analysis.hpp"
 
 namespace hps::cli {
 
@@ -41,6 +42,16 @@ void add_simulate_command(CLI::App& app, int& exit_code);
 void add_check_command(CLI::App& app, int& exit_code);
 void add_models_command(CLI::App& app, int& exit_code);
 void add_run_command(CLI::App& app, int& exit_code);
+void add_compare_command(CLI::App& app, int& exit_code);
+void add_converge_command(CLI::App& app, int& exit_code);
+
+// Samples the gPC surrogate (quantiles, bound risk, actuator sizing) and
+// writes quantiles.csv, risk.csv and sizing.csv into `folder`.
+uq::SurrogateAnalysis write_surrogate_analysis(const std::string& folder, const uq::Scenario& scenario,
+                                               const uq::Result& result, std::int64_t samples);
+
+// Runs tools/plot.py on an output folder (prints why when it cannot).
+void run_plot_script(const std::string& folder);
 
 // The human summary of a study: what ran, time, failures, 3σ bands.
 void print_study_report(const uq::Scenario& scenario, const uq::Result& result, const uq::RunSummary& summary,

@@ -12,6 +12,7 @@ namespace {
 struct RunArguments {
   std::string scenario, method, out;
   bool dump_samples = false;
+  long long surrogate_samples = 100000;
   StudyArguments study;
 };
 
@@ -33,6 +34,9 @@ int run_study(const RunArguments& args) {
   uq::RunSummary summary;
   const uq::Result result = uq::run(scenario, options, &summary);
   io::write_result_files(folder, scenario, options, result, summary);
+  if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
+    write_surrogate_analysis(folder, scenario, result, args.surrogate_samples);
+  }
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
 }
@@ -65,6 +69,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--method", args->method, "gpc or mc (default: the scenario's)");
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/<method>)");
   cmd->add_flag("--dump-samples", args->dump_samples, "Also write every sample's trajectory (samples.csv)");
+  cmd->add_option("--surrogate-samples", args->surrogate_samples,
+                  "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
+      ->capture_default_str();
   args->study.add_to(*cmd, true);
   cmd->callback([args, &exit_code] { exit_code = run_study(*args); });
 }

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   hps::cli::add_check_command(app, exit_code);
   hps::cli::add_models_command(app, exit_code);
   hps::cli::add_run_command(app, exit_code);
+  hps::cli::add_compare_command(app, exit_code);
+  hps::cli::add_converge_command(app, exit_code);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
   try {
     app.parse(argc, argv);

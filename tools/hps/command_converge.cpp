@@ -1,0 +1,115 @@
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/io/csv_writer.hpp"
+#include "engine/io/scenario_json.hpp"
+#include "engine/uq/moment_comparison.hpp"
+#include "engine/uq/run.hpp"
+#include "tools/hps/cli_common.hpp"
+#include "tools/hps/run_arguments.hpp"
+
+namespace hps::cli {
+namespace {
+
+struct ConvergeArguments {
+  std::string scenario, out;
+  std::vector<int> orders;
+  std::vector<long long> mc_samples{50, 200, 800};
+  bool plot = false;
+  StudyArguments study;
+};
+
+struct Level {
+  std::string method, setting;
+  uq::RunSummary summary;
+  uq::Result result;
+};
+
+int converge(const ConvergeArguments& args) {
+  uq::Scenario scenario = load(args.scenario);
+  apply_solver(scenario, args.study.solver);
+  const uq::RunOptions base = args.study.apply(scenario);
+  std::vector<int> orders = args.orders;
+  if (orders.empty()) {
+    for (int p = 1; p <= base.gpc.order; ++p) orders.push_back(p);
+  }
+  std::sort(orders.begin(), orders.end());
+  const std::string folder = output_folder(args.out, args.scenario, "converge");
+
+  std::vector<Level> levels;
+  for (const int order : orders) {
+    uq::RunOptions o = base;
+    o.method = uq::Method::Gpc;
+    o.gpc.order = order;
+    o.gpc.points = {order + 1};
+    o.gpc.level = o.gpc.basis == uq::BasisKind::Tensor ? scenario.dimension() * order : order;
+    Level level{"gpc", "order " + std::to_string(order), {}, {}};
+    std::fprintf(stderr, "hps converge: gPC order %d\n", order);
+    level.result = uq::run(scenario, o, &level.summary);
+    levels.push_back(std::move(level));
+  }
+  for (const long long n : args.mc_samples) {
+    uq::RunOptions o = base;
+    o.method = uq::Method::MonteCarlo;
+    o.mc.samples = n;
+    Level level{"mc", std::to_string(n) + " samples", {}, {}};
+    std::fprintf(stderr, "hps converge: Monte Carlo, %lld samples\n", n);
+    level.result = uq::run(scenario, o, &level.summary);
+    levels.push_back(std::move(level));
+  }
+  // The reference: the highest gPC order.
+  const uq::Result& reference = levels[orders.size() - 1].result;
+  io::CsvWriter csv(folder + "/converge.csv", {"method", "setting", "samples", "wall_seconds", "quantity",
+                                               "max_mean_diff", "max_var_diff", "relative_mean_diff",
+                                               "relative_var_diff"});
+  std::printf("hps converge: %s — differences from gPC order %d (largest over time, relative to the largest std / variance)\n\n",
+              args.scenario.c_str(), orders.back());
+  std::printf("  %-6s %-14s %8s %9s", "method", "setting", "samples", "wall [s]");
+  for (const auto& q : reference.quantities) std::printf("  %9s mean %9s var", q.c_str(), q.c_str());
+  std::printf("\n");
+  for (const Level& level : levels) {
+    const std::vector<uq::QuantityGap> gaps = uq::compare_moments(reference, level.result);
+    std::printf("  %-6s %-14s %8lld %9.2f", level.method.c_str(), level.setting.c_str(),
+                static_cast<long long>(level.summary.samples), level.summary.wall_seconds);
+    for (const auto& gap : gaps) {
+      const double std_scale = gap.reference_max_std > 0 ? gap.reference_max_std : 1.0;
+      const double relative_mean = gap.max_mean_gap / std_scale;
+      const double relative_var = gap.max_variance_gap / (std_scale * std_scale);
+      std::printf("  %14.2e %13.2e", relative_mean, relative_var);
+      csv.field(level.method).field(level.setting).field(static_cast<long long>(level.summary.samples));
+      csv.field(level.summary.wall_seconds).field(gap.quantity).field(gap.max_mean_gap).field(gap.max_variance_gap);
+      csv.field(relative_mean).field(relative_var).end_row();
+    }
+    std::printf("%s\n", level.summary.failed_samples > 0 ? "  (failed samples!)" : "");
+  }
+  csv.close();
+  nlohmann::json j;
+  j["scenario"] = args.scenario;
+  j["reference"] = {{"method", "gpc"}, {"order", orders.back()}, {"samples", levels[orders.size() - 1].summary.samples}};
+  j["settings"] = io::scenario_json(scenario);
+  write_text(folder + "/converge.json", j.dump(2));
+  std::printf("\n  wrote %s/converge.csv and converge.json\n", folder.c_str());
+  if (args.plot) run_plot_script(folder);
+  return kSuccess;
+}
+
+}  // namespace
+
+void add_converge_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ConvergeArguments>();
+  CLI::App* cmd = app.add_subcommand("converge", "gPC at increasing order and MC at increasing N: how the moments settle");
+  cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
+  cmd->add_option("--orders", args->orders, "gPC orders (default 1..the scenario's order); tensor grids get order+1 points")
+      ->delimiter(',');
+  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")->delimiter(',')->capture_default_str();
+  cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/converge)");
+  cmd->add_flag("--plot", args->plot, "Write the convergence figure");
+  args->study.add_to(*cmd, false);
+  cmd->callback([args, &exit_code] { exit_code = converge(*args); });
+}
+
+}  // namespace hps::cli
