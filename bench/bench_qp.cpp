@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <memory>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -15,18 +15,27 @@ namespace {
 
 using namespace hps::mpc::qp;
 
-// A family of nearby problems: the same MPC step at slightly different
-// linearizations, like successive SQP iterations.
-std::vector<QpProblem> family(const testing::MpcCase& mpc, int count, double perturbation) {
+// The SQP's situation: a QP, then nearby ones (the next linearizations:
+// gradient, defects and curvature changed by ~1 %), each warm-started
+// from the first one's solution.
+std::vector<QpProblem> nearby(const QpProblem& base, int count, double change) {
   std::mt19937_64 rng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<QpProblem> out;
-  for (int i = 0; i < count; ++i) out.push_back(testing::mpc_qp(mpc, rng, perturbation));
+  for (int k = 0; k < count; ++k) {
+    QpProblem p = base;
+    for (int i = 0; i < p.g.size(); ++i) p.g[i] += change * normal(rng) * std::sqrt(p.H(i, i));
+    for (int i = 0; i < p.b.size(); ++i) p.b[i] *= 1.0 + change * normal(rng);
+    p.H.diagonal() *= 1.0 + change;
+    out.push_back(std::move(p));
+  }
   return out;
 }
 
 void run(benchmark::State& state, const testing::MpcCase& mpc, bool block, WarmStart warm) {
-  const std::vector<QpProblem> problems = family(mpc, 16, 0.05);
-  QpProblem base = testing::mpc_qp(mpc, *std::make_unique<std::mt19937_64>(7), 0.05);
+  std::mt19937_64 rng(7);
+  const QpProblem base = testing::mpc_qp(mpc, rng, 0.05);
+  const std::vector<QpProblem> problems = nearby(base, 16, 0.01);
   InteriorPointSolver solver(base.dimensions());
   QpOptions options;
   options.use_block_structure = block;
@@ -36,7 +45,9 @@ void run(benchmark::State& state, const testing::MpcCase& mpc, bool block, WarmS
   long iterations = 0, solves = 0, failures = 0;
   std::size_t i = 0;
   for (auto _ : state) {
-    solution = base_solution;  // warm start from the neighbouring problem's solution
+    state.PauseTiming();
+    solution = base_solution;
+    state.ResumeTiming();
     const QpSummary summary = solver.solve(options, problems[i], &solution);
     benchmark::DoNotOptimize(solution.z.data());
     iterations += summary.iterations;

@@ -255,6 +255,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
   }
 
   use_blocks_ = options.use_block_structure && !problem.block_sizes.empty();
+  kkt_.set_refinement_tolerance(options.refinement_tolerance);
   summary.block_structure = use_blocks_;
   rows_.build(problem, options.infinity);
   p_ = rows_.size();

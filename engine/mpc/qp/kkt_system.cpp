@@ -11,39 +11,83 @@ namespace {
 // column-major storage beat Eigen's dynamic-size dispatch by a wide margin
 // at these sizes, and the block path calls them hundreds of times a solve.
 
-// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
-bool cholesky_in_place(double* a, Eigen::Index lda, int n) {
-  for (int j = 0; j < n; ++j) {
-    double diagonal = a[j + j * lda];
-    for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
-    if (!(diagonal > 0.0)) return false;
-    diagonal = std::sqrt(diagonal);
-    a[j + j * lda] = diagonal;
-    for (int i = j + 1; i < n; ++i) {
-      double v = a[i + j * lda];
-      for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
-      a[i + j * lda] = v / diagonal;
-    }
+// Each kernel takes the block size as a template parameter when it is small
+// (so the compiler unrolls it) and falls back to the run-time size.
+template <int Fixed>
+struct Size {
+  int value;
+  constexpr int operator()() const { return Fixed > 0 ? Fixed : value; }
+};
+
+template <class Kernel>
+void dispatch(int size, Kernel&& kernel) {
+  switch (size) {
+    case 1: kernel(Size<1>{1}); break;
+    case 2: kernel(Size<2>{2}); break;
+    case 3: kernel(Size<3>{3}); break;
+    case 4: kernel(Size<4>{4}); break;
+    case 5: kernel(Size<5>{5}); break;
+    case 6: kernel(Size<6>{6}); break;
+    default: kernel(Size<0>{size}); break;
   }
-  return true;
+}
+
+// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
+bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
+  bool ok = true;
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int j = 0; j < n && ok; ++j) {
+      double diagonal = a[j + j * lda];
+      for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
+      if (!(diagonal > 0.0)) {
+        ok = false;
+        break;
+      }
+      diagonal = std::sqrt(diagonal);
+      a[j + j * lda] = diagonal;
+      for (int i = j + 1; i < n; ++i) {
+        double v = a[i + j * lda];
+        for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
+        a[i + j * lda] = v / diagonal;
+      }
+    }
+  });
+  return ok;
 }
 
 // x ← L⁻¹ x.
-void forward_substitute(const double* L, Eigen::Index lda, int n, double* x) {
-  for (int i = 0; i < n; ++i) {
-    double v = x[i];
-    for (int k = 0; k < i; ++k) v -= L[i + k * lda] * x[k];
-    x[i] = v / L[i + i * lda];
-  }
+void forward_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = 0; i < n; ++i) {
+      double v = x[i];
+      for (int k = 0; k < i; ++k) v -= L[i + k * lda] * x[k];
+      x[i] = v / L[i + i * lda];
+    }
+  });
 }
 
 // x ← L⁻ᵀ x.
-void back_substitute(const double* L, Eigen::Index lda, int n, double* x) {
-  for (int i = n - 1; i >= 0; --i) {
-    double v = x[i];
-    for (int k = i + 1; k < n; ++k) v -= L[k + i * lda] * x[k];
-    x[i] = v / L[i + i * lda];
-  }
+void back_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = n - 1; i >= 0; --i) {
+      double v = x[i];
+      for (int k = i + 1; k < n; ++k) v -= L[k + i * lda] * x[k];
+      x[i] = v / L[i + i * lda];
+    }
+  });
+}
+
+// y = B x for a square block B.
+void block_multiply(const double* B, Eigen::Index ldb, int size, const double* x, double* y) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = 0; i < n; ++i) y[i] = 0.0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) y[i] += B[i + j * ldb] * x[j];
+  });
 }
 
 }  // namespace
@@ -62,7 +106,7 @@ KktSystem::KktSystem(const QpDimensions& dims)
   sigma_.setZero(n_);
   if (!block_sizes_.empty()) {
     blocks_.setZero(n_, max_block);
-    V_.setZero(n_, m);
+    W_.setZero(m, n_);
     S_.setZero(m, m);
     schur_ = Eigen::LLT<Eigen::MatrixXd>(m);
     t_.setZero(n_);
@@ -86,12 +130,7 @@ void KktSystem::multiply_hessian(const QpProblem& problem, bool use_blocks,
   const Eigen::Index ld = problem.H.outerStride();
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];
-    const double* block = problem.H.data() + o + o * ld;
-    for (int i = 0; i < s; ++i) out[o + i] = 0.0;
-    for (int j = 0; j < s; ++j) {
-      const double xj = x[o + j];
-      for (int i = 0; i < s; ++i) out[o + i] += block[i + j * ld] * xj;
-    }
+    block_multiply(problem.H.data() + o + o * ld, ld, s, x.data() + o, out.data() + o);
   }
 }
 
@@ -136,15 +175,19 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
     if (!cholesky_in_place(&blocks_(o, 0), blocks_.outerStride(), s)) return false;
   }
   if (m == 0) return true;
-  if (me_ > 0) V_.leftCols(me_) = problem.A.transpose();
-  if (mi_ > 0) V_.rightCols(mi_) = problem.C.transpose();
+  // W = M L⁻ᵀ (m × n, so that each row of L⁻¹Mᵀ is a contiguous column here):
+  // per block, column i of W becomes (W_i − Σ_{k<i} L_ik W_k) / L_ii.
+  if (me_ > 0) W_.topRows(me_) = problem.A;
+  if (mi_ > 0) W_.bottomRows(mi_) = problem.C;
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];
-    for (int j = 0; j < m; ++j)
-      forward_substitute(&blocks_(o, 0), blocks_.outerStride(), s, &V_(o, j));
+    for (int i = 0; i < s; ++i) {
+      for (int j = 0; j < i; ++j) W_.col(o + i) -= blocks_(o + i, j) * W_.col(o + j);
+      W_.col(o + i) /= blocks_(o + i, i);
+    }
   }
   S_.setZero();
-  S_.selfadjointView<Eigen::Lower>().rankUpdate(V_.transpose());
+  S_.selfadjointView<Eigen::Lower>().rankUpdate(W_);
   S_.diagonal().head(me_).array() += delta;
   S_.diagonal().tail(mi_) += D_.head(mi_);
   schur_.compute(S_);
@@ -168,11 +211,11 @@ void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::Vector
       forward_substitute(&blocks_(o, 0), blocks_.outerStride(), s, &t_[o]);
     }
     if (m > 0) {
-      v_.noalias() = V_.transpose() * t_;
+      v_.noalias() = W_ * t_;
       v_.head(me_) -= ry.head(me_);
       v_.tail(mi_) -= rw.head(mi_);
       schur_.solveInPlace(v_);
-      t_.noalias() -= V_ * v_;
+      t_.noalias() -= W_.transpose() * v_;
     }
     for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
       const int o = block_offsets_[k], s = block_sizes_[k];

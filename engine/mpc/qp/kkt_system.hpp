@@ -21,7 +21,7 @@ namespace hps::mpc::qp::detail {
 /// The bound rows are eliminated first (they only add Σ = D⁻¹ to the
 /// diagonal of H), leaving K = H + Σ and the rows M = [A; C]. Then either
 ///   * block path: K is block diagonal; with K = L Lᵀ per block and
-///     V = L⁻¹Mᵀ, the Schur complement S = VᵀV + diag(δ, D_C) is an
+///     W = M L⁻ᵀ, the Schur complement S = W Wᵀ + diag(δ, D_C) is an
 ///     (m_e+m_i)² Cholesky — O(n·m²) instead of O((n+m)³);
 ///   * dense path: the quasi-definite [K + ρI, Mᵀ; M, −diag(δ, D_C)] of
 ///     size n + m_e + m_i is factored by LDLᵀ, and its inertia checked.
@@ -70,7 +70,7 @@ class KktSystem {
   Eigen::VectorXd sigma_;  // n: Σ + ρ
   // Block path.
   Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in rows of block k
-  Eigen::MatrixXd V_;       // n × m
+  Eigen::MatrixXd W_;       // m × n: M L⁻ᵀ, i.e. (L⁻¹Mᵀ)ᵀ
   Eigen::MatrixXd S_;       // m × m
   Eigen::LLT<Eigen::MatrixXd> schur_;
   Eigen::VectorXd t_, v_;
@@ -80,7 +80,7 @@ class KktSystem {
   Eigen::VectorXd rhs_dense_, sol_dense_;
   // Refinement.
   Eigen::VectorXd ex_, ey_, ew_, cx_, cy_, cw_, px_, pw_, hx_;
-  double refinement_tolerance_ = 1e-13;
+  double refinement_tolerance_ = 1e-9;
 
  public:
   /// Relative residual below which solve() stops refining.

@@ -34,11 +34,17 @@ struct QpOptions {
 
   /// Static regularization of the KKT matrix: +rho on H + Σ and −delta on
   /// the equality block. Iterative refinement against the unregularized
-  /// system removes its effect on the step. rho grows by 100× (up to 4
-  /// times) when H + Σ + rho I is not numerically positive definite.
+  /// system removes its effect on the step and, more importantly, the
+  /// rounding error of eliminating the bound rows when a slack is near zero
+  /// (without it the iteration can stall; with one step it does not). rho
+  /// grows by 100× (up to 4 times) when H + Σ + rho I is not numerically
+  /// positive definite. The predictor step is never refined.
   double primal_regularization = 1e-9;
   double dual_regularization = 1e-9;
   int max_refinement_steps = 2;
+  /// A solve is refined while its residual exceeds this times the
+  /// right-hand side's max-norm.
+  double refinement_tolerance = 1e-9;
 
   /// |bound| ≥ infinity means no bound.
   double infinity = 1e20;
