@@ -93,7 +93,11 @@ void block_multiply(const double* B, Eigen::Index ldb, int size, const double* x
 }  // namespace
 
 KktSystem::KktSystem(const QpDimensions& dims)
-    : n_(dims.num_variables), me_(dims.num_equalities), mi_(dims.num_inequalities) {
+    : n_(dims.num_variables),
+      me_(dims.num_equalities),
+      mi_(dims.num_inequalities),
+      schur_(dims.num_equalities + dims.num_inequalities),
+      ldlt_(dims.num_variables + dims.num_equalities + dims.num_inequalities) {
   const int m = me_ + mi_, p = mi_ + 2 * n_, nd = n_ + m;
   int max_block = 0, offset = 0;
   for (const int size : dims.block_sizes) {
@@ -108,12 +112,10 @@ KktSystem::KktSystem(const QpDimensions& dims)
     blocks_.setZero(n_, max_block);
     W_.setZero(m, n_);
     S_.setZero(m, m);
-    schur_ = Eigen::LLT<Eigen::MatrixXd>(m);
     t_.setZero(n_);
     v_.setZero(m);
   }
   dense_.setZero(nd, nd);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(nd);
   rhs_dense_.setZero(nd);
   sol_dense_.setZero(nd);
   for (Eigen::VectorXd* v : {&ex_, &cx_, &px_, &hx_}) v->setZero(n_);

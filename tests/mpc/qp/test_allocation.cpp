@@ -23,7 +23,11 @@ void count_allocation() {
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// From the sanitizer runtime (sanitizer/allocator_interface.h, which GCC's
+// packages do not install).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t),
+    void (*free_hook)(const volatile void*));
 namespace {
 void on_malloc(const volatile void*, std::size_t) { count_allocation(); }
 void on_free(const volatile void*) {}
@@ -65,6 +69,9 @@ class CountAllocations {
 };
 
 TEST(QpAllocation, TheCounterSeesEigenAndNew) {
+#if defined(__SANITIZE_ADDRESS__)
+  ASSERT_NE(g_hooks_installed, 0);
+#endif
   // Guards the test itself: if the counter were blind, the tests below would pass vacuously.
   CountAllocations counter;
   Eigen::VectorXd v(100);
