@@ -325,7 +325,9 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
                     solution, start);
     summary.iterations = iteration + 1;
 
-    // Newton system for this iterate.
+    // Newton system for this iterate (refining every iteration: skipping it
+    // while μ is large saves ~4 % and loses robustness).
+    const int refinement = options.max_refinement_steps;
     if (p > 0) D_.head(p) = s_.head(p).cwiseQuotient(w_.head(p));
     if (!factor(problem, options, summary))
       return finish(summary, QpStatus::NumericalError,
@@ -335,7 +337,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     if (me > 0) by_ = problem.b;
     if (p > 0) bw_.head(p) = h_.head(p);
     summary.refinement_steps +=
-        kkt_.solve(bx_, by_, bw_, x1_, y1_, w1_, options.max_refinement_steps);
+        kkt_.solve(bx_, by_, bw_, x1_, y1_, w1_, refinement);
     // The τ-row coefficient −κ/τ + (g + 2Hx/τ)ᵀx1 + bᵀy1 + hᵀw1 − xᵀHx/τ² equals,
     // by the KKT equations of sol1, −κ/τ − (x/τ − x1)ᵀH(x/τ − x1) − w1ᵀD w1 < 0.
     // Evaluated in this form it keeps its sign however inexact the solve.
@@ -367,7 +369,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
                              .array() -
                          target;
     direction(problem, summary, 1.0 - sigma, tau_ * kappa_ + dtau_affine * dkappa_affine - target,
-              options.max_refinement_steps);
+              refinement);
     // Close to the solution, going nearer the boundary is safe and turns the
     // 1/(1 − fraction) residual reduction per step into a much larger one.
     // (Capped, so that no slack or multiplier lands exactly on zero.)

@@ -107,6 +107,7 @@ KktSystem::KktSystem(const QpDimensions& dims)
     max_block = std::max(max_block, size);
   }
   D_.setZero(p);
+  D_inverse_.setZero(p);
   sigma_.setZero(n_);
   if (!block_sizes_.empty()) {
     blocks_.setZero(n_, max_block);
@@ -143,12 +144,13 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
   use_blocks_ = use_blocks && !block_sizes_.empty();
   const int p = rows.size(), m = me_ + mi_;
   D_.head(p) = D.head(p);
+  D_inverse_.head(p) = D_.head(p).cwiseInverse();
 
   sigma_.setConstant(rho);
   for (int k = 0; k < rows.num_lower(); ++k)
-    sigma_[rows.lower_variable(k)] += 1.0 / D_[rows.lower_offset() + k];
+    sigma_[rows.lower_variable(k)] += D_inverse_[rows.lower_offset() + k];
   for (int k = 0; k < rows.num_upper(); ++k)
-    sigma_[rows.upper_variable(k)] += 1.0 / D_[rows.upper_offset() + k];
+    sigma_[rows.upper_variable(k)] += D_inverse_[rows.upper_offset() + k];
 
   if (!use_blocks_) {
     dense_.topLeftCorner(n_, n_) = problem.H;
@@ -204,8 +206,10 @@ void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::Vector
   // Eliminate the bound rows: rhs of the reduced x-row.
   Eigen::VectorXd& phat = use_blocks_ ? t_ : hx_;
   phat = rx.head(n_);
-  for (int k = 0; k < rows.num_lower(); ++k) phat[rows.lower_variable(k)] -= rw[lo + k] / D_[lo + k];
-  for (int k = 0; k < rows.num_upper(); ++k) phat[rows.upper_variable(k)] += rw[up + k] / D_[up + k];
+  for (int k = 0; k < rows.num_lower(); ++k)
+    phat[rows.lower_variable(k)] -= rw[lo + k] * D_inverse_[lo + k];
+  for (int k = 0; k < rows.num_upper(); ++k)
+    phat[rows.upper_variable(k)] += rw[up + k] * D_inverse_[up + k];
 
   if (use_blocks_) {
     for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
@@ -237,9 +241,9 @@ void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::Vector
   }
   // Back out the bound multipliers from −x_i − D w = r (lower), x_i − D w = r (upper).
   for (int k = 0; k < rows.num_lower(); ++k)
-    w[lo + k] = -(x[rows.lower_variable(k)] + rw[lo + k]) / D_[lo + k];
+    w[lo + k] = -(x[rows.lower_variable(k)] + rw[lo + k]) * D_inverse_[lo + k];
   for (int k = 0; k < rows.num_upper(); ++k)
-    w[up + k] = (x[rows.upper_variable(k)] - rw[up + k]) / D_[up + k];
+    w[up + k] = (x[rows.upper_variable(k)] - rw[up + k]) * D_inverse_[up + k];
 }
 
 double KktSystem::residual(const Eigen::VectorXd& rx, const Eigen::VectorXd& ry,

@@ -67,6 +67,7 @@ class KktSystem {
   bool use_blocks_ = false;
 
   Eigen::VectorXd D_;      // copy of the slack ratios
+  Eigen::VectorXd D_inverse_;
   Eigen::VectorXd sigma_;  // n: Σ + ρ
   // Block path.
   Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in rows of block k
