@@ -30,6 +30,10 @@ void shift_to_interior(Eigen::VectorXd& v, int size) {
 InteriorPointSolver::InteriorPointSolver(const QpDimensions& dims)
     : dims_(dims), rows_(dims.num_variables, dims.num_inequalities), kkt_(dims) {
   const int n = dims.num_variables, me = dims.num_equalities, p = dims.num_inequalities + 2 * n;
+  best_x_.setZero(n);
+  best_y_.setZero(me);
+  best_w_.setZero(p);
+  best_s_.setZero(p);
   for (Eigen::VectorXd* v : {&x_, &hx_, &aty_, &gtw_, &rx_, &x1_, &x2_, &bx_, &dx_}) v->setZero(n);
   for (Eigen::VectorXd* v : {&y_, &ax_, &ry_, &y1_, &y2_, &by_, &dy_}) v->setZero(me);
   for (Eigen::VectorXd* v : {&w_, &s_, &h_, &gx_, &rw_, &w1_, &w2_, &bw_, &D_, &dw_, &ds_,
@@ -288,17 +292,61 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
                     solution, start);
   }
 
+  // The best iterate so far (by its largest measure relative to its
+  // tolerance) is what a stalled or capped run returns.
+  double best_merit = std::numeric_limits<double>::infinity();
+  int best_iteration = 0;
+  QpSummary best = summary;
+  auto stop_with_best = [&](QpStatus status, const char* message) {
+    if (std::isfinite(best_merit)) {
+      x_ = best_x_;
+      y_ = best_y_;
+      w_ = best_w_;
+      s_ = best_s_;
+      tau_ = best_tau_;
+      kappa_ = best_kappa_;
+      summary.primal_residual = best.primal_residual;
+      summary.dual_residual = best.dual_residual;
+      summary.gap = best.gap;
+      summary.objective = best.objective;
+      if (std::max({best.primal_residual, best.dual_residual, best.gap}) <= options.tol_reduced)
+        return finish(summary, QpStatus::SolvedInaccurate,
+                      "stopped short of the tolerances; reduced accuracy reached", problem,
+                      solution, start);
+    }
+    return finish(summary, status, message, problem, solution, start);
+  };
+
   int short_steps = 0;
   for (int iteration = 0;; ++iteration) {
     compute_residuals(problem);
     measure(problem, summary);
     if (!std::isfinite(summary.primal_residual + summary.dual_residual + summary.gap) ||
         !std::isfinite(tau_ + kappa_))
-      return finish(summary, QpStatus::NumericalError, "non-finite iterate", problem, solution,
-                    start);
+      return stop_with_best(QpStatus::NumericalError, "non-finite iterate");
     if (summary.primal_residual <= options.tol_primal &&
         summary.dual_residual <= options.tol_dual && summary.gap <= options.tol_gap)
       return finish(summary, QpStatus::Solved, "converged", problem, solution, start);
+    const double merit = std::max({summary.primal_residual / options.tol_primal,
+                                   summary.dual_residual / options.tol_dual,
+                                   summary.gap / options.tol_gap});
+    if (merit < best_merit) {
+      best_merit = merit;
+      best_iteration = iteration;
+      best = summary;
+      best_x_ = x_;
+      best_y_ = y_;
+      best_w_ = w_;
+      best_s_ = s_;
+      best_tau_ = tau_;
+      best_kappa_ = kappa_;
+    } else if (iteration - best_iteration >= options.stall_iterations &&
+               std::max({best.primal_residual, best.dual_residual, best.gap}) <=
+                   options.tol_reduced) {
+      // Only at an accuracy floor: far from it, worse iterates on the way
+      // (a poor warm start, an infeasible problem's certificate) are normal.
+      return stop_with_best(QpStatus::NumericalError, "no progress (accuracy limit reached)");
+    }
 
     // Certificates, on the unnormalized iterate (their tests are scale-free).
     const double eps = options.tol_infeasibility;
@@ -321,8 +369,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
       }
     }
     if (iteration >= options.max_iterations)
-      return finish(summary, QpStatus::MaxIterations, "iteration limit reached", problem,
-                    solution, start);
+      return stop_with_best(QpStatus::MaxIterations, "iteration limit reached");
     summary.iterations = iteration + 1;
 
     // Newton system for this iterate (refining every iteration: skipping it
@@ -394,8 +441,22 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
                    tau_, kappa_, sigma, alpha);
     short_steps = alpha < 1e-8 ? short_steps + 1 : 0;
     if (short_steps >= 3)
-      return finish(summary, QpStatus::NumericalError, "no progress (step length below 1e-8)",
-                    problem, solution, start);
+      return stop_with_best(QpStatus::NumericalError, "no progress (step length below 1e-8)");
+    // The embedding is homogeneous: rescaling the whole iterate changes
+    // neither the normalized point nor the next direction, and keeps a
+    // drifting τ (seen when an accuracy floor is hit) from overflowing.
+    const double scale = std::max(tau_, kappa_);
+    if (scale > 1e3 || scale < 1e-3) {
+      const double c = 1.0 / scale;
+      x_ *= c;
+      if (me > 0) y_ *= c;
+      if (p > 0) {
+        w_.head(p) *= c;
+        s_.head(p) *= c;
+      }
+      tau_ *= c;
+      kappa_ *= c;
+    }
   }
 }
 

@@ -83,6 +83,9 @@ class InteriorPointSolver {
   double dtau_ = 0.0, dkappa_ = 0.0;
   double den_ = 0.0;  // τ-equation coefficient, fixed per factorization
   double rho_ = 0.0;
+  // Best iterate so far.
+  Eigen::VectorXd best_x_, best_y_, best_w_, best_s_;
+  double best_tau_ = 1.0, best_kappa_ = 1.0;
 };
 
 }  // namespace hps::mpc::qp

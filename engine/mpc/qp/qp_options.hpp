@@ -23,6 +23,15 @@ struct QpOptions {
   double tol_dual = 1e-10;
   double tol_gap = 1e-11;
 
+  /// A run that stops early returns its best iterate, as
+  /// QpStatus::SolvedInaccurate when all three measures are ≤ tol_reduced.
+  /// It stops early at the iteration cap, after three steps shorter than
+  /// 1e-8, or when the best iterate is within tol_reduced and has not been
+  /// bettered for stall_iterations iterations (an accuracy floor: badly
+  /// scaled data, huge multipliers).
+  double tol_reduced = 1e-6;
+  int stall_iterations = 5;
+
   /// Certificates of infeasibility / unboundedness are accepted when the
   /// normalized ray residual is below tol_infeasibility times its
   /// (negative) objective; see QpSummary::status.

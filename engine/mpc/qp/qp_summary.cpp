@@ -7,6 +7,7 @@ namespace hps::mpc::qp {
 std::string_view to_string(QpStatus status) {
   switch (status) {
     case QpStatus::Solved: return "Solved";
+    case QpStatus::SolvedInaccurate: return "SolvedInaccurate";
     case QpStatus::Infeasible: return "Infeasible";
     case QpStatus::Unbounded: return "Unbounded";
     case QpStatus::MaxIterations: return "MaxIterations";

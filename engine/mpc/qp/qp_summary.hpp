@@ -8,6 +8,7 @@ namespace hps::mpc::qp {
 
 enum class QpStatus {
   Solved,          ///< all scaled KKT measures below their tolerances
+  SolvedInaccurate,  ///< stopped early (stall, cap), best iterate within QpOptions::tol_reduced
   Infeasible,      ///< primal infeasible; a Farkas certificate is in the multipliers
   Unbounded,       ///< dual infeasible; a descent ray is in z
   MaxIterations,   ///< iteration cap reached; the last iterate is returned
@@ -42,6 +43,8 @@ struct QpSummary {
   double solve_seconds = 0.0;   ///< wall time of solve()
 
   bool solved() const { return status == QpStatus::Solved; }
+  /// Solved, or solved to the reduced tolerance: the point can be used.
+  bool usable() const { return solved() || status == QpStatus::SolvedInaccurate; }
   /// One line: status, iterations, measures, time.
   std::string brief_report() const;
   /// Several lines, every field.

@@ -161,3 +161,43 @@ TEST(QpStructure, LglRuleIsExactForPolynomials) {
 
 }  // namespace
 }  // namespace hps::mpc::qp
+
+namespace hps::mpc::qp {
+namespace {
+
+TEST(QpStructure, MpcProblemsOverTheStateBoxSolveOrProveInfeasibility) {
+  // The SQP meets these QPs over a closed loop: initial states anywhere in
+  // the box, nearly linear to strongly perturbed linearizations.
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int solved = 0, inaccurate = 0, infeasible = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    testing::MpcCase mpc = trial % 2 == 0 ? testing::cstr_case() : testing::vdp_case();
+    mpc.x0 = mpc.x_max.cwiseProduct(Eigen::Vector2d(unit(rng), unit(rng))) * 0.5;
+    const QpProblem problem = testing::mpc_qp(mpc, rng, 0.1 * (trial % 4));
+    InteriorPointSolver solver(problem.dimensions());
+    QpSolution solution(problem.dimensions());
+    const QpSummary summary = solver.solve({}, problem, &solution);
+    // Far from the target the data get large (Vf(x0) ~ 1e5, multipliers ~ 1e6)
+    // and the last digits out of reach: SolvedInaccurate is then the answer.
+    ASSERT_TRUE(summary.usable() || summary.status == QpStatus::Infeasible)
+        << trial << summary.full_report();
+    EXPECT_LE(summary.iterations, 30) << trial;
+    if (summary.usable()) {
+      solved += summary.solved() ? 1 : 0;
+      inaccurate += summary.solved() ? 0 : 1;
+      const double tol = summary.solved() ? 1e-10 : 1e-6;
+      EXPECT_LE(summary.primal_residual, tol) << trial;
+      const QpKktResiduals kkt = kkt_residuals(problem, solution);
+      const double scale = std::max(1.0, problem.b.lpNorm<Eigen::Infinity>());
+      EXPECT_LE(kkt.equality, 10 * tol * scale) << trial;
+      EXPECT_LE(std::max(kkt.bounds, kkt.inequality), 10 * tol * scale) << trial;
+    } else {
+      ++infeasible;
+    }
+  }
+  EXPECT_GE(solved, 90) << "inaccurate " << inaccurate << ", infeasible " << infeasible;
+}
+
+}  // namespace
+}  // namespace hps::mpc::qp
