@@ -279,11 +279,14 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
   }
   rows_.right_hand_side(problem, h_);
 
-  if (options.warm_start == WarmStart::PrimalDual) {
+  const bool finite_guess = solution.z.allFinite() && solution.y.allFinite() &&
+                            solution.lambda.allFinite() && solution.bound_lower.allFinite() &&
+                            solution.bound_upper.allFinite();
+  if (options.warm_start == WarmStart::PrimalDual && finite_guess) {
     warm_start(problem, options, solution);
     summary.warm_started = true;
   } else {
-    const bool keep_primal = options.warm_start == WarmStart::Primal;
+    const bool keep_primal = options.warm_start == WarmStart::Primal && finite_guess;
     if (keep_primal) x_ = solution.z;
     summary.warm_started = keep_primal;
     if (!cold_start(problem, options, summary, keep_primal))

@@ -3,7 +3,8 @@
 
 namespace hps::mpc::qp {
 
-/// What solve() does with the QpSolution passed in.
+/// What solve() does with the QpSolution passed in (a guess with a
+/// non-finite entry is ignored: cold start).
 enum class WarmStart {
   None,        ///< ignore it; start from the standard point (one extra factorization)
   Primal,      ///< take z from it, duals from the standard start

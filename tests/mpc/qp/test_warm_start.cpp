@@ -65,3 +65,23 @@ TEST(QpWarmStart, FromTheSolutionOfANearbyProblemSavesIterations) {
 
 }  // namespace
 }  // namespace hps::mpc::qp
+
+namespace hps::mpc::qp {
+namespace {
+
+TEST(QpWarmStart, ANonFiniteGuessFallsBackToAColdStart) {
+  std::mt19937_64 rng(23);
+  const QpProblem p = testing::mpc_qp(testing::cstr_case(), rng, 0.05);
+  InteriorPointSolver solver(p.dimensions());
+  QpSolution guess(p.dimensions());
+  guess.z[3] = std::nan("");
+  QpOptions options;
+  options.warm_start = WarmStart::PrimalDual;
+  const QpSummary summary = solver.solve(options, p, &guess);
+  EXPECT_TRUE(summary.solved()) << summary.full_report();
+  EXPECT_FALSE(summary.warm_started);
+  EXPECT_TRUE(guess.z.allFinite());
+}
+
+}  // namespace
+}  // namespace hps::mpc::qp
