@@ -1,0 +1,80 @@
+// Latency of one QP subproblem solve at the MPC's sizes (CSTR: n = 38,
+// m_e = 20, m_i = 1, 4×4 blocks; Van der Pol: n = 10, m_e = 8), cold and
+// warm-started from the solution of a nearby problem (the SQP's situation).
+
+#include "engine/mpc/qp/qp.hpp"
+#include "tests/mpc/qp/mpc_like_qp.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+using namespace hps::mpc::qp;
+
+// The SQP's situation: a QP, then nearby ones (the next linearizations:
+// gradient, defects and curvature changed by ~1 %), each warm-started
+// from the first one's solution.
+std::vector<QpProblem> nearby(const QpProblem& base, int count, double change) {
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<QpProblem> out;
+  for (int k = 0; k < count; ++k) {
+    QpProblem p = base;
+    for (int i = 0; i < p.g.size(); ++i) p.g[i] += change * normal(rng) * std::sqrt(p.H(i, i));
+    for (int i = 0; i < p.b.size(); ++i) p.b[i] *= 1.0 + change * normal(rng);
+    p.H.diagonal() *= 1.0 + change;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void run(benchmark::State& state, const testing::MpcCase& mpc, bool block, WarmStart warm) {
+  std::mt19937_64 rng(7);
+  const QpProblem base = testing::mpc_qp(mpc, rng, 0.05);
+  const std::vector<QpProblem> problems = nearby(base, 16, 0.01);
+  InteriorPointSolver solver(base.dimensions());
+  QpOptions options;
+  options.use_block_structure = block;
+  QpSolution base_solution(base.dimensions()), solution(base.dimensions());
+  solver.solve(options, base, &base_solution);
+  options.warm_start = warm;
+  long iterations = 0, solves = 0, failures = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    solution = base_solution;
+    state.ResumeTiming();
+    const QpSummary summary = solver.solve(options, problems[i], &solution);
+    benchmark::DoNotOptimize(solution.z.data());
+    iterations += summary.iterations;
+    failures += summary.solved() ? 0 : 1;
+    ++solves;
+    i = (i + 1) % problems.size();
+  }
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+void BM_CstrBlockCold(benchmark::State& s) { run(s, testing::cstr_case(), true, WarmStart::None); }
+void BM_CstrBlockWarm(benchmark::State& s) { run(s, testing::cstr_case(), true, WarmStart::PrimalDual); }
+void BM_CstrBlockWarmPrimal(benchmark::State& s) { run(s, testing::cstr_case(), true, WarmStart::Primal); }
+void BM_CstrDenseCold(benchmark::State& s) { run(s, testing::cstr_case(), false, WarmStart::None); }
+void BM_VdpBlockCold(benchmark::State& s) { run(s, testing::vdp_case(), true, WarmStart::None); }
+void BM_VdpBlockWarm(benchmark::State& s) { run(s, testing::vdp_case(), true, WarmStart::PrimalDual); }
+void BM_VdpDenseCold(benchmark::State& s) { run(s, testing::vdp_case(), false, WarmStart::None); }
+
+BENCHMARK(BM_CstrBlockCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CstrBlockWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CstrBlockWarmPrimal)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CstrDenseCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_VdpBlockCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_VdpBlockWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_VdpDenseCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();
