@@ -1,2 +1,7 @@
 # tools/plot.py against tiny synthetic output folders; needs Debian's python3-matplotlib.
 add_test(NAME plot.figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
+
+# End-to-end runs of the hps program.
+hps_add_test(test_cli test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
+add_dependencies(test_cli hps)

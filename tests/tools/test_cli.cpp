@@ -1,0 +1,215 @@
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/io/number_format.hpp"
+#include "engine/io/scenario_file.hpp"
+#include "engine/uq/run.hpp"
+#include "models/registry.hpp"
+
+// End-to-end runs of every hps command on both paper scenarios with small
+// sample counts: exit codes, the schema of every output, and values equal to
+// what the library API gives for the same settings (the program is a thin
+// layer over it).
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Command {
+  int exit_code;
+  std::string output;
+};
+
+Command hps(const std::string& arguments) {
+  const fs::path log = fs::temp_directory_path() / "hps_cli_test_output.txt";
+  const std::string command = std::string(HPS_BINARY) + " " + arguments + " --no-progress > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+Command hps_plain(const std::string& arguments) {  // commands without --no-progress
+  const fs::path log = fs::temp_directory_path() / "hps_cli_test_output.txt";
+  const std::string command = std::string(HPS_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream s(line);
+    std::string field;
+    while (std::getline(s, field, ',')) fields.push_back(field);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+std::string header_of(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string scenario(const char* name) { return std::string(HPS_SOURCE_DIR) + "/models/" + name; }
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("hps_cli_" + name);
+  fs::remove_all(folder);
+  return folder;
+}
+
+TEST(Cli, ModelsListsBothModelsWithUnits) {
+  const Command c = hps_plain("models");
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("cstr"), std::string::npos);
+  EXPECT_NE(c.output.find("van_der_pol"), std::string::npos);
+  EXPECT_NE(c.output.find("kJ/s"), std::string::npos);
+}
+
+TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {
+  for (const char* file : {"cstr_paper.toml", "vdp_paper.toml"}) {
+    const Command c = hps_plain("check " + scenario(file));
+    EXPECT_EQ(c.exit_code, 0) << c.output;
+    EXPECT_NE(c.output.find("valid"), std::string::npos);
+  }
+  const fs::path bad = fs::temp_directory_path() / "hps_cli_bad.toml";
+  std::ofstream(bad) << "[model]\nname = \"cstr\"\n[mpc]\nnodes = \"ten\"\n";
+  const Command c = hps_plain("check " + bad.string());
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.output.find(bad.string() + ":4: mpc.nodes: expected an integer"), std::string::npos) << c.output;
+}
+
+TEST(Cli, SimulateWritesTheTrajectory) {
+  for (const char* file : {"cstr_paper.toml", "vdp_paper.toml"}) {
+    const fs::path out = fresh_folder(std::string("simulate_") + file);
+    const Command c = hps_plain("simulate " + scenario(file) + " --out " + out.string());
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    EXPECT_NE(c.output.find("MPC solves"), std::string::npos);
+    const auto rows = read_csv(out / "trajectory.csv");
+    EXPECT_EQ(header_of(out / "trajectory.csv"), "time,quantity,value");
+    const auto s = hps::io::load_scenario(scenario(file), hps::models::builtin_models());
+    const std::size_t quantities = s.quantity_names().size();
+    ASSERT_EQ(rows.size(), 1 + (s.problem.steps() + 1) * quantities);
+    EXPECT_EQ(rows[1][0], "0");
+    EXPECT_EQ(rows[1][1], s.quantity_names()[0]);
+    EXPECT_EQ(std::stod(rows[1][2]), s.problem.initial_state(0));
+    const auto summary = read_json(out / "simulate.json");
+    EXPECT_FALSE(summary["failed"].get<bool>());
+    EXPECT_EQ(summary["solves"].get<int>(), s.problem.steps() + 1);
+    EXPECT_EQ(summary["terminal"]["P"].size(), 2u);
+  }
+  const Command bad = hps_plain("simulate " + scenario("cstr_paper.toml") + " --theta k1=3");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("no parameter 'k1'"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, RunGpcMatchesTheLibraryAndWritesEveryFile) {
+  const fs::path out = fresh_folder("run_gpc");
+  const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 4 --order 3 --threads 2 --surrogate-samples 2000 --out " + out.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("mean ± 3 std"), std::string::npos) << c.output;
+  EXPECT_EQ(header_of(out / "moments.csv"), "time,quantity,mean,var,std,skewness,kurtosis");
+  EXPECT_EQ(header_of(out / "sobol.csv"), "time,quantity,parameter,first_order,total");
+  EXPECT_EQ(header_of(out / "quantiles.csv"), "time,quantity,level,value");
+  EXPECT_EQ(header_of(out / "risk.csv"), "time,quantity,p_touch_lower,p_touch_upper");
+  EXPECT_EQ(header_of(out / "sizing.csv"), "quantity,lower_bound,upper_bound,probability,peak_abs,p_touch_any");
+  EXPECT_TRUE(fs::exists(out / "nodes.csv"));
+  const auto summary = read_json(out / "summary.json");
+  for (const char* key : {"method", "samples", "failed_samples", "threads", "wall_seconds", "cpu_seconds",
+                          "mean_sqp_iterations", "max_sqp_iterations", "scenario", "version"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["method"], "gpc");
+  EXPECT_EQ(summary["samples"].get<int>(), 16);
+  EXPECT_EQ(summary["scenario"]["mpc"]["nodes"].get<int>(), 4);
+
+  // The same study through the library gives the same numbers, digit for digit.
+  const auto s = hps::io::load_scenario(scenario("vdp_paper.toml"), hps::models::builtin_models());
+  hps::uq::RunOptions o = s.study;
+  o.gpc.points = {4};
+  o.gpc.order = 3;
+  const hps::uq::Result r = hps::uq::run(s, o);
+  const auto rows = read_csv(out / "moments.csv");
+  ASSERT_EQ(rows.size(), 1u + r.instant_count() * r.quantity_count());
+  for (std::size_t i = 1; i < rows.size(); i += 37) {
+    const int k = static_cast<int>((i - 1) / r.quantity_count()), q = static_cast<int>((i - 1) % r.quantity_count());
+    EXPECT_EQ(rows[i][1], r.quantities[q]);
+    EXPECT_EQ(rows[i][2], hps::io::format_number(r.mean(q, k)));
+    EXPECT_EQ(rows[i][3], hps::io::format_number(r.variance(q, k)));
+  }
+}
+
+TEST(Cli, RunMonteCarloDumpsSamples) {
+  const fs::path out = fresh_folder("run_mc");
+  const Command c = hps("run " + scenario("cstr_paper.toml") + " --method mc --samples 4 --dump-samples --out " + out.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_EQ(header_of(out / "samples.csv"), "sample,time,quantity,value");
+  EXPECT_EQ(header_of(out / "mc_errors.csv"), "time,quantity,mean_se,var_se,min,max");
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["method"], "mc");
+  ASSERT_EQ(summary["sample_parameters"].size(), 4u);
+  EXPECT_TRUE(summary["sample_parameters"][0]["theta"].contains("k0"));
+  EXPECT_EQ(read_csv(out / "samples.csv").size(), 1u + 4 * 121 * 4);
+}
+
+TEST(Cli, CompareAndConvergeWriteTheirTables) {
+  const fs::path out = fresh_folder("compare");
+  const Command c = hps("compare " + scenario("vdp_paper.toml") + " --points 4 --order 3 --mc-samples 8 --out " + out.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("speed-up"), std::string::npos);
+  const auto j = read_json(out / "compare.json");
+  EXPECT_EQ(j["gpc"]["samples"].get<int>(), 16);
+  EXPECT_EQ(j["mc"]["samples"].get<int>(), 8);
+  for (const char* q : {"x1", "x2", "u"}) {
+    EXPECT_TRUE(j["quantities"][q].contains("max_mean_diff")) << q;
+    EXPECT_TRUE(j["quantities"][q].contains("mc_var_standard_error_there")) << q;
+  }
+  EXPECT_TRUE(fs::exists(out / "gpc" / "moments.csv"));
+  EXPECT_TRUE(fs::exists(out / "mc" / "moments.csv"));
+
+  const fs::path conv = fresh_folder("converge");
+  const Command v = hps("converge " + scenario("cstr_paper.toml") + " --orders 1,2 --mc-samples 3 --out " + conv.string());
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_EQ(header_of(conv / "converge.csv"),
+            "method,setting,samples,wall_seconds,quantity,max_mean_diff,max_var_diff,relative_mean_diff,relative_var_diff");
+  const auto rows = read_csv(conv / "converge.csv");
+  EXPECT_EQ(rows.size(), 1u + 3 * 4);  // (two orders + one MC size) × four quantities
+  EXPECT_EQ(read_json(conv / "converge.json")["reference"]["order"].get<int>(), 2);
+}
+
+TEST(Cli, BadCommandLinesExitWithTwo) {
+  EXPECT_EQ(hps_plain("run").exit_code, 2);
+  EXPECT_EQ(hps("run " + scenario("vdp_paper.toml") + " --method both").exit_code, 2);
+  const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 2 --order 3");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.output.find("too few nodes"), std::string::npos) << c.output;
+}
+
+}  // namespace

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/io/scenario_file.hpp"
+#include "engine/uq/run.hpp"
+#include "engine/uq/surrogate_analysis.hpp"
+#include "models/registry.hpp"
+
+namespace hps::uq {
+namespace {
+
+// The surrogate's quantiles against an independent Monte Carlo of the real
+// closed loops: each surrogate quantile must fall inside the distribution-free
+// confidence interval of the MC sample quantile (order statistics
+// N p ± 4 √(N p (1 − p))).
+TEST(SurrogateAnalysis, QuantilesAgreeWithMonteCarloOrderStatistics) {
+  const Scenario s =
+      io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/vdp_paper.toml", models::builtin_models());
+  RunOptions gpc = s.study;
+  gpc.gpc.points = {12};
+  gpc.gpc.order = 11;
+  const Result g = run(s, gpc);
+  RunOptions mc = s.study;
+  mc.method = Method::MonteCarlo;
+  mc.mc.samples = 600;
+  mc.keep_samples = true;
+  const Result m = run(s, mc);
+  ASSERT_EQ(m.samples.size(), 600u);
+
+  SurrogateOptions options;
+  options.samples = 20000;
+  options.levels = {0.05, 0.5, 0.95};
+  const SurrogateAnalysis a = analyze_surrogate(s, g, options);
+  ASSERT_EQ(a.quantiles.size(), 3u);
+  const double n = 600;
+  int checked = 0, inside = 0;
+  for (int q = 0; q < g.quantity_count(); ++q) {
+    for (int k = 1; k < g.instant_count(); k += 5) {
+      std::vector<double> values;
+      for (const auto& smp : m.samples) values.push_back(smp.values(q, k));
+      std::sort(values.begin(), values.end());
+      if (values.back() - values.front() < m.resolution(q)) continue;  // settled to solver noise
+      for (std::size_t l = 0; l < options.levels.size(); ++l) {
+        const double p = options.levels[l];
+        const double half = 4.0 * std::sqrt(n * p * (1 - p));
+        const auto lo = static_cast<std::size_t>(std::max(0.0, std::floor(n * p - half)));
+        const auto hi = static_cast<std::size_t>(std::min(n - 1, std::ceil(n * p + half)));
+        const double sq = a.quantiles[l](q, k);
+        ++checked;
+        if (sq >= values[lo] - 1e-9 && sq <= values[hi] + 1e-9) ++inside;
+        EXPECT_GE(sq, values[lo] - 1e-9) << g.quantities[q] << " t=" << g.times(k) << " p=" << p;
+        EXPECT_LE(sq, values[hi] + 1e-9) << g.quantities[q] << " t=" << g.times(k) << " p=" << p;
+      }
+    }
+  }
+  EXPECT_GT(checked, 30);
+  std::printf("surrogate quantiles inside the MC intervals: %d of %d\n", inside, checked);
+  // Sizing is the quantile of the trajectory's peak |u|: at least the largest
+  // |median| over time, and within the input bounds (inputs are clipped).
+  const int u = g.quantity_index("u");
+  EXPECT_GT(a.peak_size(u), 0.0);
+  EXPECT_LE(a.peak_size(u), 100.0);
+  double peak_median = 0;
+  for (int k = 0; k < g.instant_count(); ++k) peak_median = std::max(peak_median, std::abs(a.quantiles[1](u, k)));
+  EXPECT_GE(a.peak_size(u), peak_median);
+}
+
+TEST(SurrogateAnalysis, BoundRiskCountsSaturation) {
+  // The CSTR's u1 sits at its bound −1 at t = 0 for every θ: the probability
+  // of touching the lower bound there is 1, and 0 for the upper one.
+  const Scenario s =
+      io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
+  RunOptions o = s.study;
+  o.gpc.points = {3};
+  o.gpc.order = 2;
+  const Result g = run(s, o);
+  SurrogateOptions options;
+  options.samples = 5000;
+  const SurrogateAnalysis a = analyze_surrogate(s, g, options);
+  const int u1 = g.quantity_index("u1");
+  EXPECT_EQ(a.p_touch_lower(u1, 0), 1.0);
+  EXPECT_EQ(a.p_touch_upper(u1, 0), 0.0);
+  EXPECT_EQ(a.p_touch_any(u1), 1.0);
+  EXPECT_NEAR(a.peak_size(u1), 1.0, 1e-12);  // clipped to the box, and saturated
+  // States never come near their bounds (|CA| ≤ 1 with x0 = 0.27).
+  EXPECT_EQ(a.p_touch_any(g.quantity_index("CA")), 0.0);
+}
+
+}  // namespace
+}  // namespace hps::uq
