@@ -164,41 +164,28 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   s.finish();
 }
 
+// An optional string key naming one of an enumeration's values.
+template <class Enum>
+Enum read_choice(TomlSection& s, const std::string& key, Enum fallback, std::optional<Enum> (*parse)(std::string_view),
+                 const char* expected) {
+  if (!s.has(key)) return fallback;
+  const std::string text = s.string(key);
+  if (const auto value = parse(text)) return *value;
+  s.fail(key, std::string("expected ") + expected + ", got \"" + text + "\"");
+}
+
 void read_study(TomlSection& root, uq::Scenario& scenario) {
   uq::RunOptions& r = scenario.study;
   auto section = root.optional_section("study");
   if (!section) return;
   TomlSection& s = *section;
-  const std::string method = s.optional_string("method").value_or("gpc");
-  if (method == "gpc") {
-    r.method = uq::Method::Gpc;
-  } else if (method == "mc") {
-    r.method = uq::Method::MonteCarlo;
-  } else {
-    s.fail("method", "expected \"gpc\" or \"mc\", got \"" + method + "\"");
-  }
+  r.method = read_choice(s, "method", r.method, uq::parse_method, "\"gpc\" or \"mc\"");
   if (auto g = s.optional_section("gpc")) {
-    const std::string grid = g->optional_string("grid").value_or("tensor");
-    if (grid == "tensor") {
-      r.gpc.grid = uq::GridKind::Tensor;
-    } else if (grid == "smolyak") {
-      r.gpc.grid = uq::GridKind::Smolyak;
-    } else {
-      g->fail("grid", "expected \"tensor\" or \"smolyak\", got \"" + grid + "\"");
-    }
+    r.gpc.grid = read_choice(*g, "grid", r.gpc.grid, uq::parse_grid, "\"tensor\" or \"smolyak\"");
     if (g->has("points")) r.gpc.points = g->integers("points");
     if (const auto level = g->optional_integer("level")) r.gpc.level = static_cast<int>(*level);
     if (const auto order = g->optional_integer("order")) r.gpc.order = static_cast<int>(*order);
-    const std::string basis = g->optional_string("basis").value_or("total");
-    if (basis == "total") {
-      r.gpc.basis = uq::BasisKind::TotalDegree;
-    } else if (basis == "tensor") {
-      r.gpc.basis = uq::BasisKind::Tensor;
-    } else if (basis == "hyperbolic") {
-      r.gpc.basis = uq::BasisKind::Hyperbolic;
-    } else {
-      g->fail("basis", "expected \"total\", \"tensor\" or \"hyperbolic\", got \"" + basis + "\"");
-    }
+    r.gpc.basis = read_choice(*g, "basis", r.gpc.basis, uq::parse_basis, "\"total\", \"tensor\" or \"hyperbolic\"");
     r.gpc.q = g->optional_number("q").value_or(r.gpc.q);
     g->finish();
   }
@@ -208,16 +195,7 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
       if (*seed < 0) m->fail("seed", "expected a non-negative integer");
       r.mc.seed = static_cast<std::uint64_t>(*seed);
     }
-    const std::string sampling = m->optional_string("sampling").value_or("random");
-    if (sampling == "random") {
-      r.mc.sampling = uq::Sampling::Random;
-    } else if (sampling == "lhs") {
-      r.mc.sampling = uq::Sampling::LatinHypercube;
-    } else if (sampling == "sobol") {
-      r.mc.sampling = uq::Sampling::Sobol;
-    } else {
-      m->fail("sampling", "expected \"random\", \"lhs\" or \"sobol\", got \"" + sampling + "\"");
-    }
+    r.mc.sampling = read_choice(*m, "sampling", r.mc.sampling, uq::parse_sampling, "\"random\", \"lhs\" or \"sobol\"");
     m->finish();
   }
   s.finish();

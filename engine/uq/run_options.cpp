@@ -19,4 +19,34 @@ const char* sampling_name(Sampling sampling) {
   }
 }
 
+namespace {
+
+// The enumerator whose name is `name`, trying each of `values`.
+template <class Enum, std::size_t n>
+std::optional<Enum> by_name(std::string_view name, const Enum (&values)[n], const char* (*name_of)(Enum)) {
+  for (const Enum v : values) {
+    if (name == name_of(v)) return v;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Method> parse_method(std::string_view name) {
+  static constexpr Method all[] = {Method::Gpc, Method::MonteCarlo};
+  return by_name(name, all, method_name);
+}
+std::optional<GridKind> parse_grid(std::string_view name) {
+  static constexpr GridKind all[] = {GridKind::Tensor, GridKind::Smolyak};
+  return by_name(name, all, grid_name);
+}
+std::optional<BasisKind> parse_basis(std::string_view name) {
+  static constexpr BasisKind all[] = {BasisKind::TotalDegree, BasisKind::Tensor, BasisKind::Hyperbolic};
+  return by_name(name, all, basis_name);
+}
+std::optional<Sampling> parse_sampling(std::string_view name) {
+  static constexpr Sampling all[] = {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol};
+  return by_name(name, all, sampling_name);
+}
+
 }  // namespace hps::uq

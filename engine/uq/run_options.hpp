@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -40,9 +42,14 @@ struct RunOptions {
   bool progress = false;      // report progress on stderr
 };
 
+// The names used in scenario files and on the command line, both ways.
 const char* method_name(Method method);
 const char* grid_name(GridKind grid);
 const char* basis_name(BasisKind basis);
 const char* sampling_name(Sampling sampling);
+std::optional<Method> parse_method(std::string_view name);      // "gpc", "mc"
+std::optional<GridKind> parse_grid(std::string_view name);      // "tensor", "smolyak"
+std::optional<BasisKind> parse_basis(std::string_view name);    // "total", "tensor", "hyperbolic"
+std::optional<Sampling> parse_sampling(std::string_view name);  // "random", "lhs", "sobol"
 
 }  // namespace hps::uq

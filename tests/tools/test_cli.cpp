@@ -30,17 +30,8 @@ struct Command {
   std::string output;
 };
 
-Command hps(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "hps_cli_test_output.txt";
-  const std::string command = std::string(HPS_BINARY) + " " + arguments + " --no-progress > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
-
-Command hps_plain(const std::string& arguments) {  // commands without --no-progress
+// Runs the program; `hps_plain` for commands without a progress report.
+Command hps_plain(const std::string& arguments) {
   const fs::path log = fs::temp_directory_path() / "hps_cli_test_output.txt";
   const std::string command = std::string(HPS_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
   const int status = std::system(command.c_str());
@@ -49,6 +40,8 @@ Command hps_plain(const std::string& arguments) {  // commands without --no-prog
   text << in.rdbuf();
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
 }
+
+Command hps(const std::string& arguments) { return hps_plain(arguments + " --no-progress"); }
 
 std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
   std::ifstream in(path);

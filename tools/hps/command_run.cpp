@@ -10,7 +10,7 @@ namespace hps::cli {
 namespace {
 
 struct RunArguments {
-  std::string scenario, method, out;
+  std::string scenario, out;
   bool dump_samples = false;
   long long surrogate_samples = 100000;
   StudyArguments study;
@@ -20,15 +20,6 @@ int run_study(const RunArguments& args) {
   uq::Scenario scenario = load(args.scenario);
   apply_solver(scenario, args.study.solver);
   uq::RunOptions options = args.study.apply(scenario);
-  if (!args.method.empty()) {
-    if (args.method == "gpc") {
-      options.method = uq::Method::Gpc;
-    } else if (args.method == "mc") {
-      options.method = uq::Method::MonteCarlo;
-    } else {
-      throw std::invalid_argument("--method " + args.method + ": expected gpc or mc");
-    }
-  }
   options.keep_samples = args.dump_samples;
   const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
   uq::RunSummary summary;
@@ -66,7 +57,6 @@ void add_run_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* cmd = app.add_subcommand("run", "Run a gPC or Monte Carlo study and write its moments");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--method", args->method, "gpc or mc (default: the scenario's)");
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/<method>)");
   cmd->add_flag("--dump-samples", args->dump_samples, "Also write every sample's trajectory (samples.csv)");
   cmd->add_option("--surrogate-samples", args->surrogate_samples,

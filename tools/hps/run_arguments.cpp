@@ -15,6 +15,14 @@ long long parse_integer(const std::string& option, const std::string& text) {
   throw std::invalid_argument(option + " " + text + ": expected an integer");
 }
 
+// The enumerator named on the command line, or a clear error.
+template <class Enum>
+Enum parse_choice(const std::string& option, const std::string& text, std::optional<Enum> (*parse)(std::string_view),
+                  const char* expected) {
+  if (const auto value = parse(text)) return *value;
+  throw std::invalid_argument(option + " " + text + ": expected " + expected);
+}
+
 }  // namespace
 
 void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
@@ -23,6 +31,7 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
   command.add_option("--points", points, "gPC tensor grid points per parameter (one value, or one per parameter)");
   command.add_option("--level", level, "gPC Smolyak level");
   if (with_method_options) {
+    command.add_option("--method", method, "gpc or mc (default: the scenario's)");
     command.add_option("--samples", samples, "Monte Carlo samples");
   }
   command.add_option("--seed", seed, "Monte Carlo seed");
@@ -35,15 +44,7 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
 uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   uq::RunOptions o = scenario.study;
   if (!order.empty()) o.gpc.order = static_cast<int>(parse_integer("--order", order));
-  if (!grid.empty()) {
-    if (grid == "tensor") {
-      o.gpc.grid = uq::GridKind::Tensor;
-    } else if (grid == "smolyak") {
-      o.gpc.grid = uq::GridKind::Smolyak;
-    } else {
-      throw std::invalid_argument("--grid " + grid + ": expected tensor or smolyak");
-    }
-  }
+  if (!grid.empty()) o.gpc.grid = parse_choice("--grid", grid, uq::parse_grid, "tensor or smolyak");
   if (!points.empty()) o.gpc.points = points;
   if (!level.empty()) o.gpc.level = static_cast<int>(parse_integer("--level", level));
   if (!samples.empty()) o.mc.samples = parse_integer("--samples", samples);
@@ -52,18 +53,9 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
     if (s < 0) throw std::invalid_argument("--seed: expected a non-negative integer");
     o.mc.seed = static_cast<std::uint64_t>(s);
   }
-  if (!sampling.empty()) {
-    if (sampling == "random") {
-      o.mc.sampling = uq::Sampling::Random;
-    } else if (sampling == "lhs") {
-      o.mc.sampling = uq::Sampling::LatinHypercube;
-    } else if (sampling == "sobol") {
-      o.mc.sampling = uq::Sampling::Sobol;
-    } else {
-      throw std::invalid_argument("--sampling " + sampling + ": expected random, lhs or sobol");
-    }
-  }
+  if (!sampling.empty()) o.mc.sampling = parse_choice("--sampling", sampling, uq::parse_sampling, "random, lhs or sobol");
   if (!threads.empty()) o.threads = static_cast<int>(parse_integer("--threads", threads));
+  if (!method.empty()) o.method = parse_choice("--method", method, uq::parse_method, "gpc or mc");
   o.progress = progress;
   return o;
 }

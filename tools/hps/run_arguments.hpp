@@ -13,7 +13,7 @@ namespace hps::cli {
 // The study options every study command shares (run, compare, converge),
 // as given on the command line; unset ones keep the scenario's values.
 struct StudyArguments {
-  std::string order, grid, level, samples, seed, sampling, threads, solver;
+  std::string method, order, grid, level, samples, seed, sampling, threads, solver;
   std::vector<int> points;
   bool progress = true;
 
