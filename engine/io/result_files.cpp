@@ -143,6 +143,12 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
   }
   nlohmann::json run = {{"threads", options.threads}, {"max_in_flight", options.max_in_flight}};
   j["run_options"] = run;
+  // The terminal design at the nominal parameters (each gPC node's is in nodes.csv).
+  try {
+    j["terminal_nominal"] = terminal_json(mpc::design_terminal(*scenario.model, scenario.nominal_theta, scenario.problem));
+  } catch (const std::exception& e) {
+    j["terminal_nominal"] = {{"error", e.what()}};
+  }
   j["scenario"] = scenario_json(scenario);
   return j;
 }

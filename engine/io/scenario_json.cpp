@@ -16,6 +16,16 @@ nlohmann::json to_json(const Eigen::MatrixXd& m) {
   return out;
 }
 
+nlohmann::json terminal_json(const mpc::TerminalIngredients& t) {
+  nlohmann::json poles = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < t.closed_loop_poles.size(); ++i) {
+    poles.push_back({t.closed_loop_poles(i).real(), t.closed_loop_poles(i).imag()});
+  }
+  return {{"steady_input", to_json(t.steady_input)}, {"A", to_json(t.a)}, {"B", to_json(t.b)},
+          {"K", to_json(t.k)}, {"P", to_json(t.p)}, {"closed_loop_poles", poles},
+          {"level", t.level}, {"max_level", t.max_level}, {"level_exceeds_max", t.level_exceeds_max()}};
+}
+
 nlohmann::json scenario_json(const uq::Scenario& scenario) {
   const mpc::ModelInfo& info = scenario.model->info();
   nlohmann::json j;

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/mpc/terminal.hpp"
 #include "engine/uq/scenario.hpp"
 
 namespace hps::io {
@@ -9,6 +10,10 @@ namespace hps::io {
 // The full settings of a scenario, as used (defaults filled in): the echo in
 // summary.json, so a result says exactly what produced it.
 nlohmann::json scenario_json(const uq::Scenario& scenario);
+
+// The terminal ingredients of one θ: A, B, K, P, u_s, a, a_max and the poles
+// of A − BK (as [re, im] pairs).
+nlohmann::json terminal_json(const mpc::TerminalIngredients& terminal);
 
 // Eigen values as JSON arrays (matrices as arrays of rows).
 nlohmann::json to_json(const Eigen::VectorXd& v);

@@ -47,12 +47,7 @@ int simulate(const SimulateArguments& args) {
   summary["theta"] = nlohmann::json::object();
   for (int i = 0; i < info.ntheta(); ++i) summary["theta"][info.parameter_names[i]] = theta(i);
   const mpc::TerminalIngredients& t = result.terminal;
-  if (t.p.size() > 0) {
-    summary["terminal"] = {{"steady_input", io::to_json(t.steady_input)}, {"A", io::to_json(t.a)},
-                           {"B", io::to_json(t.b)},  {"K", io::to_json(t.k)},
-                           {"P", io::to_json(t.p)},  {"level", t.level},
-                           {"max_level", t.max_level}};
-  }
+  if (t.p.size() > 0) summary["terminal"] = io::terminal_json(t);
   summary["failed"] = result.failed;
   if (result.failed) summary["failure"] = {{"step", result.failed_step}, {"reason", result.failure}};
   summary["solves"] = result.summary.solves();
