@@ -19,8 +19,7 @@ namespace hps::bench {
 
 // Every benchmark that runs a solver runs once per backend in this list, side
 // by side (the backend's name is part of the benchmark's name).
-// Add mpc::SolverKind::Sqp here when the SQP backend lands.
-inline const std::vector<mpc::SolverKind> kBackends = {mpc::SolverKind::Slsqp};
+inline const std::vector<mpc::SolverKind> kBackends = {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp};
 
 // The two benchmark systems of SCENARIOS.md, read from the files hps ships.
 struct ScenarioFile {

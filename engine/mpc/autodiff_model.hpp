@@ -68,11 +68,13 @@ class AutoDiffModel final : public Model {
       for (int j = 0; j < nz; ++j) ta(i).derivatives()(j) = Inner(0.0, Eigen::Matrix<double, nz, 1>::Zero());
     }
     const Vec<Outer, nx> fa = definition_.template dynamics<Outer>(xa, ua, ta);
-    hessian.setZero();
+    // Accumulated in a fixed-size matrix: symmetrizing a dynamic one in place
+    // would need a heap temporary, and the SQP calls this inside its solves.
+    Eigen::Matrix<double, nz, nz> sum = Eigen::Matrix<double, nz, nz>::Zero();
     for (int k = 0; k < nx; ++k) {
-      for (int j = 0; j < nz; ++j) hessian.row(j) += mu(k) * fa(k).derivatives()(j).derivatives().transpose();
+      for (int j = 0; j < nz; ++j) sum.row(j) += mu(k) * fa(k).derivatives()(j).derivatives().transpose();
     }
-    hessian = (0.5 * (hessian + hessian.transpose())).eval();
+    hessian = 0.5 * (sum + sum.transpose());
   }
 
   std::optional<Eigen::VectorXd> closed_form_steady_input(

@@ -52,11 +52,24 @@ LglTranscription::LglTranscription(std::shared_ptr<const Model> model, const Mpc
   u_work_.resize(nu_);
   ru_work_.resize(nu_);
   defect_work_.resize(defect_count());
+
+  const Eigen::VectorXd& sx = problem_.state_scale;
+  const Eigen::VectorXd& su = problem_.input_scale;
+  scaled_q_ = sx.asDiagonal() * problem_.state_weight * sx.asDiagonal();
+  scaled_r_ = su.asDiagonal() * problem_.input_weight * su.asDiagonal();
+  scaled_p_ = Eigen::MatrixXd::Zero(nx_, nx_);
+  Eigen::VectorXd node_scale(nx_ + nu_);
+  node_scale << sx, su;
+  node_scale_outer_ = node_scale * node_scale.transpose();
+  model_hessian_.resize(nx_ + nu_, nx_ + nu_);
+  hessian_weights_.resize(nx_);
 }
 
 void LglTranscription::set_parameters(const Eigen::VectorXd& theta, const TerminalIngredients& terminal) {
   theta_ = theta;
   terminal_ = terminal;
+  const Eigen::VectorXd& sx = problem_.state_scale;
+  scaled_p_ = sx.asDiagonal() * terminal_.p * sx.asDiagonal();
   cache_valid_ = false;
 }
 
@@ -153,6 +166,51 @@ double LglTranscription::terminal_constraint(const Eigen::Ref<const Eigen::Vecto
     gradient->segment(o, nx_) = factor * qx_work_.cwiseProduct(problem_.state_scale);
   }
   return factor * (0.5 * x_work_.dot(qx_work_) - terminal_.level);
+}
+
+std::vector<int> LglTranscription::block_sizes() const {
+  std::vector<int> sizes(nodes_);
+  for (int k = 0; k < nodes_; ++k) sizes[k] = block_size(k);
+  return sizes;
+}
+
+void LglTranscription::lagrangian_hessian(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                          const Eigen::Ref<const Eigen::VectorXd>& defect_multipliers,
+                                          double terminal_multiplier, Eigen::Ref<Eigen::MatrixXd> hessian) {
+  evaluate_nodes(z);
+  hessian.setZero();
+  const Eigen::VectorXd& target = model_->info().target_state;
+  for (int k = 0; k < nodes_; ++k) {
+    // Defect row (k, i) is (Σ_j D_kj X_j − h F_i)/s_x,i: only −h F_i/s_x,i is
+    // curved, so the defect part of the Hessian is ∇²(μᵀF) with this μ.
+    hessian_weights_ = -h_ * defect_multipliers.segment(k * nx_, nx_).cwiseQuotient(problem_.state_scale);
+    absolute_state_ = target + states_.col(k);
+    model_->weighted_hessian(absolute_state_, inputs_.col(k), theta_, hessian_weights_, model_hessian_);
+    model_hessian_.array() *= node_scale_outer_.array();  // physical → scaled variables
+    const double hw = h_ * weights_(k);
+    const int o = block_offset(k);
+    auto uu = hessian.block(input_offset(k), input_offset(k), nu_, nu_);
+    uu = model_hessian_.bottomRightCorner(nu_, nu_) + hw * scaled_r_;
+    if (k == 0) continue;  // X_0 is fixed: block 0 is U_0 only
+    hessian.block(o, o, nx_ + nu_, nx_ + nu_).topRows(nx_) = model_hessian_.topRows(nx_);
+    hessian.block(o + nx_, o, nu_, nx_) = model_hessian_.bottomLeftCorner(nu_, nx_);
+    hessian.block(o, o, nx_, nx_) += hw * scaled_q_;
+    if (k == nodes_ - 1) {
+      // Vf in the cost and μ·γ(Vf − a)/a in the terminal row.
+      const double terminal_factor = 1.0 + terminal_multiplier * problem_.terminal_scale / terminal_.level;
+      hessian.block(o, o, nx_, nx_) += terminal_factor * scaled_p_;
+    }
+  }
+  // Q, R, P are symmetric only to rounding: make every block exactly so.
+  for (int k = 0; k < nodes_; ++k) {
+    const int o = block_offset(k), size = block_size(k);
+    for (int i = 0; i < size; ++i) {
+      for (int j = i + 1; j < size; ++j) {
+        const double mean = 0.5 * (hessian(o + i, o + j) + hessian(o + j, o + i));
+        hessian(o + i, o + j) = hessian(o + j, o + i) = mean;
+      }
+    }
+  }
 }
 
 double LglTranscription::cost_curvature() const {

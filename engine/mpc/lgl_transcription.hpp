@@ -78,6 +78,22 @@ class LglTranscription {
                Eigen::MatrixXd* jacobian);
   double terminal_constraint(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient);
 
+  // The Lagrangian Hessian is block diagonal, one block per node: block 0 is
+  // U_0 (nu × nu; X_0 is not a variable), block k ≥ 1 is (X_k, U_k).
+  int block_offset(int k) const { return k == 0 ? 0 : state_offset(k); }
+  int block_size(int k) const { return k == 0 ? nu_ : nx_ + nu_; }
+  std::vector<int> block_sizes() const;
+
+  // ∇²_z L of L = J + yᵀc + μ·t (y = defect_multipliers, one per defect row;
+  // μ = terminal_multiplier; bounds are linear and do not enter), in scaled z,
+  // as a full variable_count² matrix that is zero outside the node blocks.
+  // Per block: h w_k diag(S_x Q S_x, S_u R S_u), (1 + μγ/a)·S_x P S_x at the
+  // last node, and −h S ∇²(Σ_i (y_ki/s_x,i) F_i) S from the model's nested
+  // AutoDiff. Exact (no convexification: that is the solver's business).
+  void lagrangian_hessian(const Eigen::Ref<const Eigen::VectorXd>& z,
+                          const Eigen::Ref<const Eigen::VectorXd>& defect_multipliers, double terminal_multiplier,
+                          Eigen::Ref<Eigen::MatrixXd> hessian);
+
   // The mean diagonal entry of the cost's (constant) Hessian in scaled z: a
   // natural unit for the cost, so a quasi-Newton solver starting from the
   // identity starts at the right curvature.
@@ -113,6 +129,10 @@ class LglTranscription {
   Eigen::VectorXd absolute_state_;
   // Scratch, so that evaluations do not allocate.
   Eigen::VectorXd x_work_, qx_work_, u_work_, ru_work_, defect_work_;
+  // Lagrangian Hessian: S_x Q S_x, S_u R S_u, S_x P S_x (per θ), the outer
+  // product s sᵀ of the node scales (x, u), and scratch.
+  Eigen::MatrixXd scaled_q_, scaled_r_, scaled_p_, node_scale_outer_, model_hessian_;
+  Eigen::VectorXd hessian_weights_;
 };
 
 }  // namespace hps::mpc

@@ -8,15 +8,14 @@
 
 #include "engine/mpc/invalid_setting.hpp"
 #include "engine/mpc/slsqp_backend.hpp"
+#include "engine/mpc/sqp_backend.hpp"
 #include "engine/spectral/barycentric.hpp"
 
 namespace hps::mpc {
 namespace {
 
 std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcOptions& options) {
-  if (options.solver == SolverKind::Sqp) {
-    throw InvalidSetting("solver.name", "the \"sqp\" backend is not available in this build");
-  }
+  if (options.solver == SolverKind::Sqp) return std::make_unique<SqpBackend>(nlp, options);
   return std::make_unique<SlsqpBackend>(nlp, options);
 }
 
@@ -40,10 +39,22 @@ MpcController::MpcController(std::shared_ptr<const Model> model, const MpcProble
   interpolated_nodes_ = static_cast<int>(inside.size());
   shift_rows_ = spectral::interpolation_matrix(tau, Eigen::Map<const Eigen::VectorXd>(inside.data(), interpolated_nodes_));
   z_.resize(nlp_.variable_count());
+  solution_z_.setZero(nlp_.variable_count());
+  multipliers_.resize(nlp_.defect_count(), nlp_.variable_count());
+  solution_multipliers_.resize(nlp_.defect_count(), nlp_.variable_count());
   states_.resize(nlp_.nx(), n);
   inputs_.resize(nlp_.nu(), n);
   shifted_states_.resize(nlp_.nx(), n);
   shifted_inputs_.resize(nlp_.nu(), n);
+  state_nodes_.resize(nlp_.nx(), n);
+  input_nodes_.resize(nlp_.nu(), n);
+  shifted_state_nodes_.resize(nlp_.nx(), n);
+  shifted_input_nodes_.resize(nlp_.nu(), n);
+  tail_state_.resize(nlp_.nx());
+  tail_absolute_.resize(nlp_.nx());
+  tail_input_.resize(nlp_.nu());
+  tail_rate_.resize(nlp_.nx());
+  tail_buffer_.resize(nlp_.nx());
 }
 
 MpcController::~MpcController() = default;
@@ -51,6 +62,8 @@ MpcController::~MpcController() = default;
 void MpcController::reset(const Eigen::VectorXd& theta, const TerminalIngredients& terminal) {
   nlp_.set_parameters(theta, terminal);
   has_solution_ = false;
+  multipliers_.set_zero();
+  solution_multipliers_.set_zero();
 }
 
 Eigen::VectorXd MpcController::first_input() const { return inputs_.col(0); }
@@ -66,63 +79,107 @@ void MpcController::cold_start(const Eigen::VectorXd& x) {
     shifted_inputs_.col(k) = u;
   }
   nlp_.pack(shifted_states_, shifted_inputs_, z_);
+  multipliers_.set_zero();
+}
+
+void MpcController::shift_nodes(const Eigen::MatrixXd& values, Eigen::MatrixXd& shifted) const {
+  const int n = nlp_.nodes();
+  shifted.leftCols(interpolated_nodes_).noalias() = values * shift_rows_.transpose();
+  for (int i = interpolated_nodes_; i < n; ++i) shifted.col(i) = values.col(n - 1);
+}
+
+void MpcController::shift_multipliers() {
+  // A collocation multiplier is a costate times its quadrature weight (the
+  // Lagrangian's Σ_k y_k·c_k is a quadrature of ∫ p·(ẋ − F) dt), and so is a
+  // bound multiplier (of ∫ ν·(bound − x) dt): the densities y_k/w_k are what
+  // is smooth in time, so they are what is shifted. Beyond the old horizon
+  // they are held at its end. The terminal multiplier is kept.
+  const int n = nlp_.nodes(), nx = nlp_.nx(), nu = nlp_.nu();
+  const Eigen::VectorXd& w = nlp_.quadrature_weights();
+  const NlpMultipliers& old = solution_multipliers_;
+  for (int k = 0; k < n; ++k) state_nodes_.col(k) = old.defects.segment(k * nx, nx) / w(k);
+  shift_nodes(state_nodes_, shifted_state_nodes_);
+  for (int k = 0; k < n; ++k) multipliers_.defects.segment(k * nx, nx) = shifted_state_nodes_.col(k) * w(k);
+  for (Eigen::VectorXd NlpMultipliers::*bound : {&NlpMultipliers::bound_lower, &NlpMultipliers::bound_upper}) {
+    const Eigen::VectorXd& from = old.*bound;
+    Eigen::VectorXd& to = multipliers_.*bound;
+    for (int k = 0; k < n; ++k) {
+      input_nodes_.col(k) = from.segment(nlp_.input_offset(k), nu) / w(k);
+      // X_0 has no bounds (it is not a variable): its column copies node 1's.
+      state_nodes_.col(k) = from.segment(nlp_.state_offset(std::max(k, 1)), nx) / w(std::max(k, 1));
+    }
+    shift_nodes(input_nodes_, shifted_input_nodes_);
+    shift_nodes(state_nodes_, shifted_state_nodes_);
+    for (int k = 0; k < n; ++k) {
+      to.segment(nlp_.input_offset(k), nu) = (shifted_input_nodes_.col(k) * w(k)).cwiseMax(0.0);
+      if (k >= 1) to.segment(nlp_.state_offset(k), nx) = (shifted_state_nodes_.col(k) * w(k)).cwiseMax(0.0);
+    }
+  }
+  multipliers_.terminal = old.terminal;
 }
 
 void MpcController::shifted_start() {
   const int n = nlp_.nodes();
   const MpcProblem& p = nlp_.problem();
   const TerminalIngredients& t = nlp_.terminal();
-  shifted_states_.leftCols(interpolated_nodes_).noalias() = states_ * shift_rows_.transpose();
-  shifted_inputs_.leftCols(interpolated_nodes_).noalias() = inputs_ * shift_rows_.transpose();
+  shift_nodes(states_, shifted_states_);
+  shift_nodes(inputs_, shifted_inputs_);
   if (interpolated_nodes_ < n) {
     // Past the old horizon: the terminal controller u = u_s − Kx on the
     // model, from the old end state. A guess only, so fixed-step RK4 will do.
     using State = std::vector<double>;
     const Model& model = nlp_.model();
     const Eigen::VectorXd& target = model.info().target_state;
-    Eigen::VectorXd x = states_.col(n - 1), absolute(nlp_.nx()), u(nlp_.nu()), rate(nlp_.nx());
-    const auto control = [&](const Eigen::VectorXd& state) {
-      return Eigen::VectorXd((t.steady_input - t.k * state).cwiseMax(p.input_lower).cwiseMin(p.input_upper));
+    const auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& state) {
+      tail_input_.noalias() = -t.k * state;
+      tail_input_ += t.steady_input;
+      tail_input_ = tail_input_.cwiseMax(p.input_lower).cwiseMin(p.input_upper);
     };
     const auto rhs = [&](const State& s, State& dsdt, double) {
       const Eigen::Map<const Eigen::VectorXd> state(s.data(), nlp_.nx());
-      absolute = target + state;
-      model.dynamics(absolute, control(state), nlp_.parameters(), rate);
-      Eigen::Map<Eigen::VectorXd>(dsdt.data(), nlp_.nx()) = rate;
+      tail_absolute_ = target + state;
+      control(state);
+      model.dynamics(tail_absolute_, tail_input_, nlp_.parameters(), tail_rate_);
+      Eigen::Map<Eigen::VectorXd>(dsdt.data(), nlp_.nx()) = tail_rate_;
     };
-    State s(x.data(), x.data() + x.size());
+    Eigen::Map<Eigen::VectorXd>(tail_buffer_.data(), nlp_.nx()) = states_.col(n - 1);
     double elapsed = 0.0;
-    boost::numeric::odeint::runge_kutta4<State> rk4;
     for (int i = interpolated_nodes_; i < n; ++i) {
       const double until = tail_offsets_[i - interpolated_nodes_];
       const double span = until - elapsed;
-      if (span > 0.0) boost::numeric::odeint::integrate_n_steps(rk4, rhs, s, elapsed, span / 8.0, 8);
+      if (span > 0.0) boost::numeric::odeint::integrate_n_steps(tail_stepper_, rhs, tail_buffer_, elapsed, span / 8.0, 8);
       elapsed = until;
-      x = Eigen::Map<const Eigen::VectorXd>(s.data(), nlp_.nx());
-      if (!x.allFinite()) x = states_.col(n - 1);
-      shifted_states_.col(i) = x.cwiseMax(p.state_lower).cwiseMin(p.state_upper);
-      shifted_inputs_.col(i) = control(x);
+      tail_state_ = Eigen::Map<const Eigen::VectorXd>(tail_buffer_.data(), nlp_.nx());
+      if (!tail_state_.allFinite()) tail_state_ = states_.col(n - 1);
+      shifted_states_.col(i) = tail_state_.cwiseMax(p.state_lower).cwiseMin(p.state_upper);
+      control(tail_state_);
+      shifted_inputs_.col(i) = tail_input_;
     }
   }
   nlp_.pack(shifted_states_, shifted_inputs_, z_);
+  shift_multipliers();
 }
 
 bool MpcController::attempt(MpcStepStats& stats) {
   z_ = z_.cwiseMax(nlp_.lower_bounds()).cwiseMin(nlp_.upper_bounds());  // SLSQP rejects starts outside the bounds
-  BackendResult result = backend_->solve(nlp_, z_);
-  stats.iterations += result.iterations;
+  BackendResult result = backend_->solve(nlp_, z_, multipliers_);
+  const auto count = [&](const BackendResult& r) {
+    stats.iterations += r.iterations;
+    stats.qp_iterations += r.qp_iterations;
+    stats.fell_back = stats.fell_back || r.fell_back;
+  };
+  count(result);
   if (!result.stopped_normally && nlp_.violation(z_).max() > options_.constraint_tolerance) {
     // SLSQP often stalls (roundoff limited) with its quasi-Newton matrix worn
     // out; a restart from where it stopped, with a fresh one, usually finishes.
-    result = backend_->solve(nlp_, z_);
-    stats.iterations += result.iterations;
+    result = backend_->solve(nlp_, z_, multipliers_);
+    count(result);
   }
   stats.message = result.message;
   const ConstraintViolation v = nlp_.violation(z_);
   stats.violation = v.max();
   const bool feasible = std::isfinite(stats.violation) && stats.violation <= options_.feasibility_tolerance;
-  // The iteration cap leaves a point that may be feasible but is not optimal.
-  const bool accepted = feasible && std::string_view(result.message) != "iteration cap reached";
+  const bool accepted = feasible && result.accept_if_feasible;
   if (accepted) stats.cost = nlp_.cost(z_, nullptr);
   return accepted;
 }
@@ -148,6 +205,8 @@ MpcStepStats MpcController::solve(int step, double time, const Eigen::VectorXd& 
   stats.converged = ok;
   if (ok) {
     nlp_.unpack(z_, states_, inputs_);
+    solution_z_ = z_;
+    solution_multipliers_ = multipliers_;
     has_solution_ = true;
   }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <Eigen/Dense>
 
 #include "engine/mpc/lgl_transcription.hpp"
@@ -14,9 +15,12 @@ namespace hps::mpc {
 
 // The receding-horizon controller: at each sample instant it solves the LGL
 // NLP from the measured state, warm-started from the previous solution shifted
-// by Δt (the part beyond the old horizon filled in by the terminal controller),
-// checks the returned point itself and retries a failure from a cold start.
-// One per worker; reset() per sample.
+// by Δt (the part beyond the old horizon filled in by the terminal controller)
+// and, for backends that use them, from the previous multipliers shifted the
+// same way; it checks the returned point itself and retries a failure from a
+// cold start (zero multipliers). One per worker; reset() per sample. Its
+// results depend only on the sample's θ and the states measured so far.
+// No allocation inside solve() with the SQP backend (SLSQP's NLopt allocates).
 class MpcController {
  public:
   MpcController(std::shared_ptr<const Model> model, const MpcProblem& problem, const MpcOptions& options);
@@ -38,6 +42,11 @@ class MpcController {
   // column 0 = the measured state) and inputs nu × N.
   const Eigen::MatrixXd& predicted_states() const { return states_; }
   const Eigen::MatrixXd& predicted_inputs() const { return inputs_; }
+  // Multipliers of the last accepted solution (zero from SLSQP).
+  const NlpMultipliers& multipliers() const { return solution_multipliers_; }
+  // z (scaled) of the last accepted solution.
+  const Eigen::VectorXd& solution() const { return solution_z_; }
+  NlpBackend& backend() { return *backend_; }
 
   const LglTranscription& transcription() const { return nlp_; }
   LglTranscription& transcription() { return nlp_; }
@@ -45,6 +54,10 @@ class MpcController {
  private:
   void cold_start(const Eigen::VectorXd& x);
   void shifted_start();
+  void shift_multipliers();
+  // Node-wise values (rows × N) moved by Δt like the states: interpolated
+  // where the new node lies on the old horizon, held at the old end beyond it.
+  void shift_nodes(const Eigen::MatrixXd& values, Eigen::MatrixXd& shifted) const;
   // One attempt from z_; true when the result is feasible.
   bool attempt(MpcStepStats& stats);
 
@@ -60,9 +73,17 @@ class MpcController {
   std::vector<double> tail_offsets_;
 
   bool has_solution_ = false;
-  Eigen::VectorXd z_;
+  Eigen::VectorXd z_, solution_z_;
+  NlpMultipliers multipliers_;           // the solve's guess in, its multipliers out
+  NlpMultipliers solution_multipliers_;  // of the last accepted solution
   Eigen::MatrixXd states_, inputs_;
   Eigen::MatrixXd shifted_states_, shifted_inputs_;
+  // Workspaces of the shifts (the terminal-controller tail is integrated by
+  // RK4 on std::vector states).
+  Eigen::MatrixXd state_nodes_, input_nodes_, shifted_state_nodes_, shifted_input_nodes_;
+  Eigen::VectorXd tail_state_, tail_absolute_, tail_input_, tail_rate_;
+  std::vector<double> tail_buffer_;
+  boost::numeric::odeint::runge_kutta4<std::vector<double>> tail_stepper_;
 };
 
 }  // namespace hps::mpc

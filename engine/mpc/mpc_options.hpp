@@ -1,5 +1,7 @@
 #pragma once
 
+#include "engine/mpc/sqp_options.hpp"
+
 namespace hps::mpc {
 
 enum class SolverKind { Slsqp, Sqp };
@@ -26,6 +28,10 @@ struct MpcOptions {
   double stall_step_tolerance = 1e-7;
   // Cap on SLSQP evaluations (each with a gradient) per solve.
   int max_iterations = 500;
+
+  // The SQP backend's settings (solver = Sqp). Its fallback to SLSQP uses the
+  // SLSQP settings above.
+  SqpOptions sqp;
 
   // After every solve hps checks the point itself: a solution violating a
   // scaled constraint by more than this is rejected (then retried cold).

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "engine/mpc/lgl_transcription.hpp"
+#include "engine/mpc/nlp_multipliers.hpp"
 
 namespace hps::mpc {
 
@@ -10,20 +11,30 @@ namespace hps::mpc {
 // controller afterwards, with the transcription's own violation measure.
 struct BackendResult {
   bool stopped_normally = false;  // the solver met its own convergence test
+  // Whether the final point is a solution if it is feasible: false after an
+  // iteration cap (SLSQP) or any failed SQP solve.
+  bool accept_if_feasible = false;
+  // SLSQP: evaluations with gradient. SQP: SQP iterations (QP subproblems
+  // solved), plus the SLSQP evaluations of a fallback.
   int iterations = 0;
+  int qp_iterations = 0;          // SQP: interior-point iterations, all QPs summed
+  bool fell_back = false;         // SQP: the step failed and was solved by SLSQP
   double cost = 0.0;
   const char* message = "";       // static string
 };
 
 // An NLP solver for the LGL transcription, one per worker (not thread-safe),
-// reused across steps and samples.
+// reused across steps and samples. A backend keeps no state from one solve
+// to the next that is not passed in: results depend only on the arguments.
 class NlpBackend {
  public:
   virtual ~NlpBackend() = default;
   // z: the start on entry (within bounds), the solver's final point on exit.
+  // multipliers: the guess on entry (zero: none), the multipliers at the final
+  // point on exit (zero from backends that do not compute them).
   // Throws only for errors raised by the model itself (they are the sample's
   // failure reason, not the solver's).
-  virtual BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z) = 0;
+  virtual BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) = 0;
 };
 
 }  // namespace hps::mpc

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
 
 namespace hps::mpc {
 
@@ -82,8 +83,9 @@ double SlsqpBackend::terminal_row(unsigned n, const double* x, double* grad, voi
   return value;
 }
 
-BackendResult SlsqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z) {
+BackendResult SlsqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) {
   nlp_ = &nlp;
+  multipliers.set_zero();
   evaluations_ = 0;
   model_error_ = nullptr;
   // A cost change of ½·c·δ² is what a scaled step δ costs near the optimum
@@ -122,6 +124,10 @@ BackendResult SlsqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z) {
   } catch (const std::runtime_error&) {
     result.message = "SLSQP failure";  // e.g. more than iter SQP iterations, singular LSQ subproblem
   }
+  // Roundoff-limited and similar stops are judged by their point's
+  // feasibility; an iteration cap leaves a point that may be feasible but is
+  // not optimal.
+  result.accept_if_feasible = result.message != std::string_view("iteration cap reached");
   if (model_error_) std::rethrow_exception(model_error_);
   z = Eigen::Map<const Eigen::VectorXd>(x_.data(), z.size());
   result.iterations = evaluations_;

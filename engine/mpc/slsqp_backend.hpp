@@ -16,7 +16,8 @@ namespace hps::mpc {
 class SlsqpBackend final : public NlpBackend {
  public:
   SlsqpBackend(const LglTranscription& nlp, const MpcOptions& options);
-  BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z) override;
+  // The multipliers are neither read nor computed: they come back zero.
+  BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) override;
 
  private:
   static double objective(unsigned n, const double* x, double* grad, void* self);
