@@ -40,6 +40,7 @@ MpcController::MpcController(std::shared_ptr<const Model> model, const MpcProble
   shift_rows_ = spectral::interpolation_matrix(tau, Eigen::Map<const Eigen::VectorXd>(inside.data(), interpolated_nodes_));
   z_.resize(nlp_.variable_count());
   solution_z_.setZero(nlp_.variable_count());
+  start_z_.setZero(nlp_.variable_count());
   multipliers_.resize(nlp_.defect_count(), nlp_.variable_count());
   solution_multipliers_.resize(nlp_.defect_count(), nlp_.variable_count());
   states_.resize(nlp_.nx(), n);
@@ -196,6 +197,7 @@ MpcStepStats MpcController::solve(int step, double time, const Eigen::VectorXd& 
   } else {
     cold_start(x);
   }
+  start_z_ = z_.cwiseMax(nlp_.lower_bounds()).cwiseMin(nlp_.upper_bounds());
   bool ok = attempt(stats);
   if (!ok && stats.warm_started && options_.retry_cold_start) {
     stats.retried = true;

@@ -46,6 +46,10 @@ class MpcController {
   const NlpMultipliers& multipliers() const { return solution_multipliers_; }
   // z (scaled) of the last accepted solution.
   const Eigen::VectorXd& solution() const { return solution_z_; }
+  // The point the last solve's first attempt started from (the shifted
+  // previous solution, or the cold start), within the bounds: for comparing
+  // solvers from the same start.
+  const Eigen::VectorXd& last_start() const { return start_z_; }
   NlpBackend& backend() { return *backend_; }
 
   const LglTranscription& transcription() const { return nlp_; }
@@ -73,7 +77,7 @@ class MpcController {
   std::vector<double> tail_offsets_;
 
   bool has_solution_ = false;
-  Eigen::VectorXd z_, solution_z_;
+  Eigen::VectorXd z_, solution_z_, start_z_;
   NlpMultipliers multipliers_;           // the solve's guess in, its multipliers out
   NlpMultipliers solution_multipliers_;  // of the last accepted solution
   Eigen::MatrixXd states_, inputs_;

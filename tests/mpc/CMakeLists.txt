@@ -1,4 +1,5 @@
-hps_add_test(test_mpc test_terminal.cpp test_transcription.cpp test_closed_loop.cpp)
+hps_add_test(test_mpc test_terminal.cpp test_transcription.cpp test_closed_loop.cpp test_lagrangian_hessian.cpp
+  test_sqp_parts.cpp qp/reference_qp.cpp test_sqp_backend.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
   add_subdirectory(qp)
 endif()

@@ -18,12 +18,17 @@ struct Case {
   std::shared_ptr<const Model> model;
   MpcProblem problem;
   Eigen::VectorXd theta;
+  Eigen::VectorXd other_theta;  // another plausible sample
 };
 
 Case cstr_case() {
-  return {"cstr", make_model(models::Cstr{}), testing::cstr_problem(), Eigen::Vector2d(7.2e10, -4.78e4)};
+  return {"cstr", make_model(models::Cstr{}), testing::cstr_problem(), Eigen::Vector2d(7.2e10, -4.78e4),
+          Eigen::Vector2d(7.0e10, -4.9e4)};
 }
-Case vdp_case() { return {"vdp", make_model(models::VanDerPol{}), testing::vdp_problem(), Eigen::Vector2d(0.0, 0.1)}; }
+Case vdp_case() {
+  return {"vdp", make_model(models::VanDerPol{}), testing::vdp_problem(), Eigen::Vector2d(0.0, 0.1),
+          Eigen::Vector2d(-0.01, 0.5)};
+}
 
 void expect_converged_and_feasible(const Case& c, const ClosedLoopResult& r, const MpcOptions& options) {
   ASSERT_FALSE(r.failed) << c.name << ": " << r.failure;
@@ -49,6 +54,14 @@ void expect_converged_and_feasible(const Case& c, const ClosedLoopResult& r, con
       << c.name;
 }
 
+MpcOptions with_solver(SolverKind solver) {
+  MpcOptions options;
+  options.solver = solver;
+  return options;
+}
+
+class BothSolvers : public ::testing::TestWithParam<SolverKind> {};
+
 TEST(ClosedLoop, NominalCstrReachesTargetWithinAllBounds) {
   const Case c = cstr_case();
   const MpcOptions options;
@@ -70,23 +83,9 @@ TEST(ClosedLoop, NominalVanDerPolReachesTargetWithinAllBounds) {
   expect_converged_and_feasible(c, loop.run(c.theta), options);
 }
 
-TEST(ClosedLoop, OffNominalParametersStillConverge) {
-  const MpcOptions options;
-  for (const double factor : {-3.0, 3.0}) {
-    Case c = cstr_case();
-    c.theta = Eigen::Vector2d(7.2e10 + factor * 3.6e9, -4.78e4 + factor * 2390.0);
-    ClosedLoop loop(c.model, c.problem, options);
-    expect_converged_and_feasible(c, loop.run(c.theta), options);
-    Case v = vdp_case();
-    v.theta = Eigen::Vector2d(0.01 * factor / 3.0, factor > 0 ? 0.6 : 0.0);
-    ClosedLoop vloop(v.model, v.problem, options);
-    expect_converged_and_feasible(v, vloop.run(v.theta), options);
-  }
-}
-
-TEST(ClosedLoop, WarmStartNeedsFewerIterationsThanColdStart) {
+TEST_P(BothSolvers, WarmStartNeedsFewerIterationsThanColdStart) {
   const Case c = cstr_case();
-  MpcOptions warm, cold;
+  MpcOptions warm = with_solver(GetParam()), cold = with_solver(GetParam());
   cold.warm_start = false;
   ClosedLoop warm_loop(c.model, c.problem, warm), cold_loop(c.model, c.problem, cold);
   const ClosedLoopResult w = warm_loop.run(c.theta), k = cold_loop.run(c.theta);
@@ -97,28 +96,62 @@ TEST(ClosedLoop, WarmStartNeedsFewerIterationsThanColdStart) {
   EXPECT_LT((w.states - k.states).cwiseAbs().maxCoeff(), 1e-3);
 }
 
-TEST(ClosedLoop, RunsAreBitIdentical) {
-  const Case c = cstr_case();
-  const MpcOptions options;
-  ClosedLoop loop(c.model, c.problem, options), other(c.model, c.problem, options);
-  const ClosedLoopResult first = loop.run(c.theta);
-  // Reuse across samples must leave no trace: run another θ in between.
-  (void)loop.run(Eigen::Vector2d(7.0e10, -4.9e4));
-  const ClosedLoopResult second = loop.run(c.theta), third = other.run(c.theta);
-  EXPECT_TRUE((first.states.array() == second.states.array()).all());
-  EXPECT_TRUE((first.inputs.array() == second.inputs.array()).all());
-  EXPECT_TRUE((first.states.array() == third.states.array()).all());
-  EXPECT_TRUE((first.inputs.array() == third.inputs.array()).all());
+TEST_P(BothSolvers, RunsAreBitIdentical) {
+  for (Case c : {cstr_case(), vdp_case()}) {
+    const MpcOptions options = with_solver(GetParam());
+    ClosedLoop loop(c.model, c.problem, options), other(c.model, c.problem, options);
+    const ClosedLoopResult first = loop.run(c.theta);
+    // Reuse across samples must leave no trace: run another θ in between
+    // (the SQP's multipliers and QP warm starts included).
+    (void)loop.run(c.other_theta);
+    const ClosedLoopResult second = loop.run(c.theta), third = other.run(c.theta);
+    ASSERT_FALSE(first.failed) << c.name;
+    EXPECT_TRUE((first.states.array() == second.states.array()).all()) << c.name;
+    EXPECT_TRUE((first.inputs.array() == second.inputs.array()).all()) << c.name;
+    EXPECT_TRUE((first.states.array() == third.states.array()).all()) << c.name;
+    EXPECT_TRUE((first.inputs.array() == third.inputs.array()).all()) << c.name;
+    for (std::size_t k = 0; k < first.summary.steps.size(); ++k) {
+      EXPECT_EQ(first.summary.steps[k].iterations, second.summary.steps[k].iterations) << c.name << " step " << k;
+      EXPECT_EQ(first.summary.steps[k].qp_iterations, third.summary.steps[k].qp_iterations) << c.name << " step " << k;
+    }
+  }
 }
 
-TEST(ClosedLoop, ModelFailuresAreRecordedNotThrown) {
+TEST_P(BothSolvers, NominalAndOffNominalLoopsReachTheTargetWithinAllBounds) {
+  const MpcOptions options = with_solver(GetParam());
+  for (const double factor : {0.0, -3.0, 3.0}) {
+    Case c = cstr_case();
+    c.theta = Eigen::Vector2d(7.2e10 + factor * 3.6e9, -4.78e4 + factor * 2390.0);
+    ClosedLoop loop(c.model, c.problem, options);
+    const ClosedLoopResult r = loop.run(c.theta);
+    expect_converged_and_feasible(c, r, options);
+    EXPECT_NEAR(r.inputs(0, 0), -1.0, 1e-6);  // u1 saturates at first
+    EXPECT_EQ(r.summary.fallbacks(), 0);
+    Case v = vdp_case();
+    v.theta = Eigen::Vector2d(0.01 * factor / 3.0, factor > 0 ? 0.6 : (factor < 0 ? 0.0 : 0.1));
+    ClosedLoop vloop(v.model, v.problem, options);
+    const ClosedLoopResult vr = vloop.run(v.theta);
+    expect_converged_and_feasible(v, vr, options);
+    EXPECT_EQ(vr.summary.fallbacks(), 0);
+    if (GetParam() == SolverKind::Slsqp) {
+      EXPECT_EQ(r.summary.total_qp_iterations(), 0);
+    } else {
+      EXPECT_GT(r.summary.total_qp_iterations(), r.summary.total_iterations());
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, BothSolvers, ::testing::Values(SolverKind::Slsqp, SolverKind::Sqp),
+                         [](const auto& info) { return std::string(solver_name(info.param)); });
+
+TEST_P(BothSolvers, ModelFailuresAreRecordedNotThrown) {
   for (const bool throws : {true, false}) {
     testing::FailingAbove<models::Cstr> failing;
     failing.parameter = 0;
     failing.threshold = 7.5e10;
     failing.throw_instead_of_nan = throws;
     const auto model = make_model(failing);
-    ClosedLoop loop(model, testing::cstr_problem(), MpcOptions{});
+    ClosedLoop loop(model, testing::cstr_problem(), with_solver(GetParam()));
     const ClosedLoopResult bad = loop.run(Eigen::Vector2d(7.6e10, -4.78e4));
     EXPECT_TRUE(bad.failed);
     EXPECT_EQ(bad.failed_step, 0);
