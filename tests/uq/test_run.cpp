@@ -75,28 +75,31 @@ std::string read_file(const std::string& path) {
 }
 
 TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
-  const Scenario s = paper_scenario("cstr_paper.toml");
-  for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
-    std::string files[2];
-    for (int threads : {1, 2}) {
-      RunOptions o = s.study;
-      o.method = method;
-      o.gpc.points = {3};
-      o.gpc.order = 2;
-      o.mc.samples = 12;
-      o.threads = threads;
-      o.max_in_flight = threads == 2 ? 3 : 1;  // let results arrive out of order
-      RunSummary summary;
-      const Result r = run(s, o, &summary);
-      const auto folder = std::filesystem::temp_directory_path() / ("hps_threads_" + std::to_string(threads));
-      std::filesystem::create_directories(folder);
-      io::write_result_files(folder.string(), s, o, r, summary);
-      files[threads - 1] = read_file((folder / "moments.csv").string());
-      if (method == Method::Gpc) files[threads - 1] += read_file((folder / "sobol.csv").string());
-      ASSERT_EQ(summary.failed_samples, 0);
+  Scenario s = paper_scenario("cstr_paper.toml");
+  for (const mpc::SolverKind solver : {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp}) {
+    s.mpc.solver = solver;
+    for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
+      std::string files[2];
+      for (int threads : {1, 2}) {
+        RunOptions o = s.study;
+        o.method = method;
+        o.gpc.points = {3};
+        o.gpc.order = 2;
+        o.mc.samples = 12;
+        o.threads = threads;
+        o.max_in_flight = threads == 2 ? 3 : 1;  // let results arrive out of order
+        RunSummary summary;
+        const Result r = run(s, o, &summary);
+        const auto folder = std::filesystem::temp_directory_path() / ("hps_threads_" + std::to_string(threads));
+        std::filesystem::create_directories(folder);
+        io::write_result_files(folder.string(), s, o, r, summary);
+        files[threads - 1] = read_file((folder / "moments.csv").string());
+        if (method == Method::Gpc) files[threads - 1] += read_file((folder / "sobol.csv").string());
+        ASSERT_EQ(summary.failed_samples, 0);
+      }
+      EXPECT_FALSE(files[0].empty());
+      EXPECT_EQ(files[0], files[1]) << method_name(method) << " " << mpc::solver_name(solver);
     }
-    EXPECT_FALSE(files[0].empty());
-    EXPECT_EQ(files[0], files[1]) << method_name(method);
   }
 }
 
