@@ -148,7 +148,11 @@ void MpcController::shifted_start() {
     for (int i = interpolated_nodes_; i < n; ++i) {
       const double until = tail_offsets_[i - interpolated_nodes_];
       const double span = until - elapsed;
-      if (span > 0.0) boost::numeric::odeint::integrate_n_steps(tail_stepper_, rhs, tail_buffer_, elapsed, span / 8.0, 8);
+      // do_step, not integrate_n_steps: that takes the stepper by value, and
+      // copying it allocates its buffers at every call.
+      if (span > 0.0) {
+        for (int j = 0; j < 8; ++j) tail_stepper_.do_step(rhs, tail_buffer_, elapsed + j * (span / 8.0), span / 8.0);
+      }
       elapsed = until;
       tail_state_ = Eigen::Map<const Eigen::VectorXd>(tail_buffer_.data(), nlp_.nx());
       if (!tail_state_.allFinite()) tail_state_ = states_.col(n - 1);

@@ -7,14 +7,20 @@
 namespace hps::mpc {
 
 // Keeps the SQP's QP convex: projects each diagonal block B of a block-
-// diagonal Hessian onto {eigenvalues ≥ floor}, floor = relative_floor ×
-// max|eig(B)|, by clipping its eigenvalues (B = V diag(max(λ, floor)) Vᵀ).
-// This is the nearest such matrix in the Frobenius norm. A block that already
-// satisfies it (B − floor·I has a Cholesky factorization) is left bit for bit
-// as it is, so where the exact Hessian is convex the SQP is exact Newton.
-// Sized once for the block sizes; project() allocates nothing.
+// diagonal Hessian onto {eigenvalues ≥ floor} by clipping its eigenvalues,
+// B ← V diag(max(λ, floor)) Vᵀ with floor = relative_floor × max|λ| (the
+// nearest such matrix in the Frobenius norm). A block that passes a cheaper
+// test first — B − relative_floor·‖B‖_F·I has a Cholesky factorization
+// (‖B‖_F ≥ max|λ|) — is left bit for bit as it is, so where the exact
+// Hessian is convex the SQP takes exact Newton steps.
+//
+// Sized once for the block sizes; project() allocates nothing for blocks of
+// up to kInlineSize variables (Eigen's eigensolver needs heap workspace for
+// dynamic sizes, so small blocks use fixed-capacity matrices).
 class BlockConvexification {
  public:
+  static constexpr int kInlineSize = 16;
+
   explicit BlockConvexification(const std::vector<int>& block_sizes);
 
   // Projects the blocks of the square matrix `hessian` (blocks in order along
@@ -22,19 +28,23 @@ class BlockConvexification {
   int project(Eigen::Ref<Eigen::MatrixXd> hessian, double relative_floor);
 
  private:
-  // One set of workspaces per distinct block size.
+  template <class Matrix>
   struct Workspace {
     int size = 0;
-    Eigen::MatrixXd block, shifted, scaled_vectors;
-    Eigen::LLT<Eigen::MatrixXd> cholesky;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
-    Eigen::VectorXd clipped;
+    Matrix block, shifted, scaled_vectors;
+    Eigen::LLT<Matrix> cholesky;
+    Eigen::SelfAdjointEigenSolver<Matrix> eigen;
+    typename Eigen::SelfAdjointEigenSolver<Matrix>::RealVectorType clipped;
     explicit Workspace(int n);
+    // True when the block changed.
+    bool project(Eigen::Ref<Eigen::MatrixXd> target, double relative_floor);
   };
-  Workspace& workspace(int size);
+  using Inline = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kInlineSize, kInlineSize>;
 
   std::vector<int> block_sizes_;
-  std::vector<Workspace> workspaces_;
+  // One workspace per distinct block size.
+  std::vector<Workspace<Inline>> inline_workspaces_;
+  std::vector<Workspace<Eigen::MatrixXd>> heap_workspaces_;
 };
 
 }  // namespace hps::mpc
