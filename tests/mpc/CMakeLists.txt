@@ -1,5 +1,7 @@
 hps_add_test(test_mpc test_terminal.cpp test_transcription.cpp test_closed_loop.cpp test_lagrangian_hessian.cpp
   test_sqp_parts.cpp qp/reference_qp.cpp test_sqp_backend.cpp)
+# Whole gPC studies with both solvers (engine/uq, engine/io).
+hps_add_test(test_sqp_moments test_sqp_moments.cpp)
 # Separate executable: it replaces malloc for the whole process.
 hps_add_test(test_sqp_allocation test_sqp_allocation.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
