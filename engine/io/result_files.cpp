@@ -101,6 +101,7 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
   j["samples_per_second"] = s.samples_per_second();
   j["mpc_solves"] = s.solves;
   j["mpc_retries"] = s.retries;
+  j["mpc_fallbacks"] = s.fallbacks;
   j["mean_sqp_iterations"] = s.mean_sqp_iterations;
   j["max_sqp_iterations"] = s.max_sqp_iterations;
   j["mean_closed_loop_seconds"] = s.mean_sample_seconds;

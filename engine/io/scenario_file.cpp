@@ -126,6 +126,25 @@ void read_mpc(TomlSection& root, uq::Scenario& scenario) {
   scenario.problem = p;
 }
 
+// [solver.sqp]: the SQP backend's own settings (mpc::SqpOptions).
+void read_sqp_solver(TomlSection& s, mpc::SqpOptions& o) {
+  const auto positive = [&](const std::string& key, double& target) {
+    if (!s.has(key)) return;
+    target = s.number(key);
+    if (!(target > 0.0)) s.fail(key, "expected a positive number");
+  };
+  if (const auto cap = s.optional_integer("max_iterations")) {
+    if (*cap < 1 || *cap > 10000) s.fail("max_iterations", "expected an integer in [1, 10000]");
+    o.max_iterations = static_cast<int>(*cap);
+  }
+  positive("stationarity_tolerance", o.stationarity_tolerance);
+  positive("feasibility_tolerance", o.feasibility_tolerance);
+  positive("complementarity_tolerance", o.complementarity_tolerance);
+  positive("eigenvalue_floor", o.eigenvalue_floor);
+  o.fall_back_to_slsqp = s.optional_boolean("fall_back_to_slsqp").value_or(o.fall_back_to_slsqp);
+  s.finish();
+}
+
 void read_solver(TomlSection& root, uq::Scenario& scenario) {
   mpc::MpcOptions& o = scenario.mpc;
   auto section = root.optional_section("solver");
@@ -161,6 +180,7 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   }
   o.warm_start = s.optional_boolean("warm_start").value_or(o.warm_start);
   o.retry_cold_start = s.optional_boolean("retry_cold_start").value_or(o.retry_cold_start);
+  if (auto sqp = s.optional_section("sqp")) read_sqp_solver(*sqp, o.sqp);
   s.finish();
 }
 

@@ -79,7 +79,14 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                  {"feasibility_tolerance", o.feasibility_tolerance},
                  {"warm_start", o.warm_start},
                  {"retry_cold_start", o.retry_cold_start},
-                 {"plant_tolerance", o.plant_tolerance}};
+                 {"plant_tolerance", o.plant_tolerance},
+                 {"sqp",
+                  {{"max_iterations", o.sqp.max_iterations},
+                   {"stationarity_tolerance", o.sqp.stationarity_tolerance},
+                   {"feasibility_tolerance", o.sqp.feasibility_tolerance},
+                   {"complementarity_tolerance", o.sqp.complementarity_tolerance},
+                   {"eigenvalue_floor", o.sqp.eigenvalue_floor},
+                   {"fall_back_to_slsqp", o.sqp.fall_back_to_slsqp}}}};
   const uq::RunOptions& r = scenario.study;
   j["study"] = {{"method", uq::method_name(r.method)},
                 {"gpc",

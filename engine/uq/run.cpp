@@ -55,6 +55,7 @@ SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample) {
   }
   out.solves = r.summary.solves();
   out.retries = r.summary.retries();
+  out.fallbacks = r.summary.fallbacks();
   out.total_iterations = r.summary.total_iterations();
   out.max_iterations = r.summary.max_iterations();
   out.terminal_p = r.terminal.p;
@@ -111,6 +112,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     }
     s.solves += r.solves;
     s.retries += r.retries;
+    s.fallbacks += r.fallbacks;
     iterations += r.total_iterations;
     s.max_sqp_iterations = std::max(s.max_sqp_iterations, r.max_iterations);
     sample_seconds += r.seconds;

@@ -19,6 +19,7 @@ struct RunSummary {
   // MPC solves over all samples.
   std::int64_t solves = 0;
   std::int64_t retries = 0;
+  std::int64_t fallbacks = 0;  // SQP steps that SLSQP solved instead
   double mean_sqp_iterations = 0.0;  // per solve
   int max_sqp_iterations = 0;
   double mean_sample_seconds = 0.0;  // one closed loop on one worker

@@ -23,6 +23,7 @@ struct SampleResult {
   // Solver statistics of the loop.
   int solves = 0;
   int retries = 0;
+  int fallbacks = 0;  // SQP steps solved by SLSQP instead
   int total_iterations = 0;
   int max_iterations = 0;
   double seconds = 0.0;  // wall time of this closed loop on its worker

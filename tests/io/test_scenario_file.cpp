@@ -60,6 +60,40 @@ TEST(ScenarioFile, PaperVanDerPolFileIsTheScenarioOfScenariosMd) {
   EXPECT_EQ(s.study.gpc.points, std::vector<int>({20, 20}));
 }
 
+TEST(ScenarioFile, ReadsTheSqpSolverSection) {
+  const uq::Scenario s = parse_scenario(R"(
+[model]
+name = "van_der_pol"
+[parameters.A]
+distribution = "uniform"
+lower = -0.01
+upper = 0.01
+[mpc]
+nodes = 4
+horizon = 0.6
+sample_time = 0.1
+final_time = 1.0
+Q = [1000.0, 1000.0]
+R = [1e-4]
+x0 = [3.0, 3.0]
+[mpc.terminal]
+poles = [-2.0, -1.0]
+level = 10.0
+[solver]
+name = "sqp"
+[solver.sqp]
+max_iterations = 12
+stationarity_tolerance = 1e-9
+fall_back_to_slsqp = false
+)",
+                                        "sqp.toml", models::builtin_models());
+  EXPECT_EQ(s.mpc.solver, mpc::SolverKind::Sqp);
+  EXPECT_EQ(s.mpc.sqp.max_iterations, 12);
+  EXPECT_EQ(s.mpc.sqp.stationarity_tolerance, 1e-9);
+  EXPECT_FALSE(s.mpc.sqp.fall_back_to_slsqp);
+  EXPECT_EQ(s.mpc.sqp.feasibility_tolerance, mpc::SqpOptions{}.feasibility_tolerance);  // unset keeps the default
+}
+
 // A minimal valid scenario, edited by each bad-input case below.
 const std::string valid = R"(
 [model]
@@ -145,7 +179,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"not_definite", edited("Q = [1000.0, 1000.0]", "Q = [1000.0, -1.0]"), "mpc.Q", "positive definite", 0},
         BadInput{"nodes_range", edited("nodes = 4", "nodes = 1"), "mpc.nodes", "[2, 64]", 0},
         BadInput{"final_time_multiple", edited("final_time = 1.0", "final_time = 1.05"), "mpc.final_time", "multiple", 0},
-        BadInput{"syntax", edited("nodes = 4", "nodes = = 4"), "", "not valid TOML", 9}),
+        BadInput{"syntax", edited("nodes = 4", "nodes = = 4"), "", "not valid TOML", 9},
+        BadInput{"unknown_solver", valid + "[solver]\nname = \"ipopt\"\n", "solver.name", "\"sqp\"", 0},
+        BadInput{"sqp_tolerance", valid + "[solver.sqp]\nstationarity_tolerance = 0.0\n",
+                 "solver.sqp.stationarity_tolerance", "positive", 0},
+        BadInput{"sqp_unknown_key", valid + "[solver.sqp]\nhessian = \"bfgs\"\n", "solver.sqp.hessian", "unknown key", 0}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ScenarioFile, MissingFileIsAClearError) {

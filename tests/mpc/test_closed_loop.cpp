@@ -22,11 +22,11 @@ struct Case {
 };
 
 Case cstr_case() {
-  return {"cstr", make_model(models::Cstr{}), testing::cstr_problem(), Eigen::Vector2d(7.2e10, -4.78e4),
+  return {"cstr", testing::cstr_model(), testing::cstr_problem(), Eigen::Vector2d(7.2e10, -4.78e4),
           Eigen::Vector2d(7.0e10, -4.9e4)};
 }
 Case vdp_case() {
-  return {"vdp", make_model(models::VanDerPol{}), testing::vdp_problem(), Eigen::Vector2d(0.0, 0.1),
+  return {"vdp", testing::vdp_model(), testing::vdp_problem(), Eigen::Vector2d(0.0, 0.1),
           Eigen::Vector2d(-0.01, 0.5)};
 }
 
@@ -170,7 +170,7 @@ TEST(ClosedLoop, InvalidProblemIsRejectedWithItsKey) {
   auto problem = testing::cstr_problem();
   problem.initial_state(0) = 2.0;  // outside |x1| ≤ 1
   try {
-    ClosedLoop loop(make_model(models::Cstr{}), problem, MpcOptions{});
+    ClosedLoop loop(testing::cstr_model(), problem, MpcOptions{});
     FAIL() << "expected InvalidSetting";
   } catch (const InvalidSetting& e) {
     EXPECT_EQ(e.key(), "mpc.x0");

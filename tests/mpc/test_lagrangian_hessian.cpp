@@ -6,7 +6,6 @@
 
 #include <random>
 
-#include "engine/mpc/autodiff_model.hpp"
 #include "engine/mpc/lgl_transcription.hpp"
 #include "models/cstr.hpp"
 #include "models/van_der_pol.hpp"
@@ -22,8 +21,8 @@ struct Scenario {
 };
 
 Scenario scenario(bool cstr) {
-  if (cstr) return {make_model(models::Cstr{}), testing::cstr_problem(), Eigen::Vector2d(7.5e10, -4.9e4)};
-  return {make_model(models::VanDerPol{}), testing::vdp_problem(), Eigen::Vector2d(0.004, 0.3)};
+  if (cstr) return {testing::cstr_model(), testing::cstr_problem(), Eigen::Vector2d(7.5e10, -4.9e4)};
+  return {testing::vdp_model(), testing::vdp_problem(), Eigen::Vector2d(0.004, 0.3)};
 }
 
 class LagrangianHessian : public ::testing::TestWithParam<bool> {};

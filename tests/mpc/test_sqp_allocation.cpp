@@ -3,7 +3,6 @@
 // of the process is counted, as in tests/mpc/qp/test_allocation.cpp: malloc
 // is interposed, or under AddressSanitizer its allocation hook counts.
 
-#include "engine/mpc/autodiff_model.hpp"
 #include "engine/mpc/mpc_controller.hpp"
 #include "engine/mpc/plant.hpp"
 #include "engine/mpc/sqp_backend.hpp"
@@ -95,7 +94,7 @@ class SqpAllocation : public ::testing::TestWithParam<bool> {};
 
 TEST_P(SqpAllocation, ClosedLoopStepsAllocateNothing) {
   const bool cstr = GetParam();
-  const auto model = cstr ? make_model(models::Cstr{}) : make_model(models::VanDerPol{});
+  const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
   const MpcProblem problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
   const Eigen::VectorXd theta = model->info().nominal_parameters;
   MpcController controller(model, problem, sqp_options());
@@ -124,7 +123,7 @@ TEST_P(SqpAllocation, ClosedLoopStepsAllocateNothing) {
 
 TEST_P(SqpAllocation, ColdBackendSolvesAllocateNothing) {
   const bool cstr = GetParam();
-  const auto model = cstr ? make_model(models::Cstr{}) : make_model(models::VanDerPol{});
+  const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
   const MpcProblem problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
   const Eigen::VectorXd theta = model->info().nominal_parameters;
   LglTranscription nlp(model, problem);

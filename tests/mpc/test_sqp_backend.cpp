@@ -5,7 +5,6 @@
 
 #include <cstdio>
 
-#include "engine/mpc/autodiff_model.hpp"
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/mpc/mpc_controller.hpp"
 #include "engine/mpc/plant.hpp"
@@ -29,10 +28,10 @@ struct Loop {
 // 0 and 0.6, beyond the 20-point grid's largest node 0.57).
 Loop loop_case(bool cstr, int sigma) {
   if (cstr) {
-    return {"cstr", make_model(models::Cstr{}), testing::cstr_problem(),
+    return {"cstr", testing::cstr_model(), testing::cstr_problem(),
             Eigen::Vector2d(7.2e10 + sigma * 3.6e9, -4.78e4 + sigma * 2390.0)};
   }
-  return {"vdp", make_model(models::VanDerPol{}), testing::vdp_problem(),
+  return {"vdp", testing::vdp_model(), testing::vdp_problem(),
           Eigen::Vector2d(0.01 * sigma / 3.0, sigma > 0 ? 0.6 : (sigma < 0 ? 0.0 : 0.1))};
 }
 

@@ -21,7 +21,7 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 TEST(Terminal, CstrNominalMatchesScenarioValues) {
-  const auto model = make_model(models::Cstr{});
+  const auto model = testing::cstr_model();
   const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, testing::cstr_problem());
   Eigen::Matrix2d a, b, k, p;
   a << -1.74409, -0.027299, 148.817, 4.45975;
@@ -47,7 +47,7 @@ TEST(Terminal, CstrNominalMatchesScenarioValues) {
 }
 
 TEST(Terminal, VanDerPolNominalMatchesScenarioValues) {
-  const auto model = make_model(models::VanDerPol{});
+  const auto model = testing::vdp_model();
   const TerminalIngredients t = design_terminal(*model, Eigen::Vector2d::Zero(), testing::vdp_problem());
   EXPECT_LT(relative_error(t.k, Eigen::RowVector2d(1.0, 4.0)), 1e-12);
   Eigen::Matrix2d p;
@@ -61,7 +61,7 @@ TEST(Terminal, VanDerPolNominalMatchesScenarioValues) {
 }
 
 TEST(Terminal, NewtonSteadyInputEqualsClosedForm) {
-  const auto closed = make_model(models::Cstr{});
+  const auto closed = testing::cstr_model();
   const auto newton = make_model(testing::WithoutClosedFormSteadyInput<models::Cstr>{});
   const Eigen::Vector2d theta(7.2e10 * 1.1, -4.78e4 * 0.9);
   ASSERT_TRUE(closed->closed_form_steady_input(theta).has_value());
@@ -156,7 +156,7 @@ TEST(LinearControl, LqrMatchesScalarClosedForm) {
 }
 
 TEST(LinearControl, LqrSolvesTheRiccatiEquationForTheCstr) {
-  const auto model = make_model(models::Cstr{});
+  const auto model = testing::cstr_model();
   auto problem = testing::cstr_problem();
   problem.terminal.gain = TerminalGain::Lqr;
   const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, problem);
@@ -173,7 +173,7 @@ TEST(LinearControl, LqrSolvesTheRiccatiEquationForTheCstr) {
 
 TEST(Terminal, MaxLevelIsTheLargestLevelInsideTheBounds) {
   for (const bool cstr : {true, false}) {
-    const auto model = cstr ? make_model(models::Cstr{}) : make_model(models::VanDerPol{});
+    const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
     const auto problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
     const Eigen::VectorXd theta = cstr ? Eigen::VectorXd(Eigen::Vector2d(7.4e10, -4.6e4))
                                        : Eigen::VectorXd(Eigen::Vector2d(0.005, 0.2));

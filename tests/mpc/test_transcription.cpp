@@ -95,7 +95,7 @@ class TranscriptionGradients : public ::testing::TestWithParam<bool> {};
 
 TEST_P(TranscriptionGradients, MatchCentralFiniteDifferences) {
   const bool cstr = GetParam();
-  const auto model = cstr ? make_model(models::Cstr{}) : make_model(models::VanDerPol{});
+  const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
   const auto problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
   const Eigen::VectorXd theta = cstr ? Eigen::VectorXd(Eigen::Vector2d(7.5e10, -4.9e4))
                                      : Eigen::VectorXd(Eigen::Vector2d(0.004, 0.3));
@@ -134,7 +134,7 @@ INSTANTIATE_TEST_SUITE_P(BothScenarios, TranscriptionGradients, ::testing::Value
                          [](const auto& info) { return info.param ? "Cstr" : "VanDerPol"; });
 
 TEST(AutoDiffModel, JacobianAndHessianMatchFiniteDifferences) {
-  const auto model = make_model(models::Cstr{});
+  const auto model = testing::cstr_model();
   const Eigen::Vector2d x(0.6, 390.0), u(0.2, -10.0), theta(7.2e10, -4.78e4);
   Eigen::VectorXd f(2);
   Eigen::MatrixXd fx(2, 2), fu(2, 2);

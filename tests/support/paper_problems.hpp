@@ -2,13 +2,22 @@
 
 // The two benchmark MPC problems of SCENARIOS.md, built in code so the MPC
 // tests do not depend on the scenario-file reader (whose own tests check that
-// models/*.toml give the same problems).
+// models/*.toml give the same problems). The models come from the built-in
+// registry, compiled once, rather than each test instantiating the AutoDiff
+// templates again.
 
+#include <memory>
+
+#include "engine/mpc/model.hpp"
 #include "engine/mpc/mpc_problem.hpp"
 #include "models/cstr.hpp"
+#include "models/registry.hpp"
 #include "models/van_der_pol.hpp"
 
 namespace hps::testing {
+
+inline std::shared_ptr<const mpc::Model> cstr_model() { return models::builtin_models().make("cstr"); }
+inline std::shared_ptr<const mpc::Model> vdp_model() { return models::builtin_models().make("van_der_pol"); }
 
 inline mpc::MpcProblem cstr_problem() {
   auto p = mpc::MpcProblem::with_model_defaults(models::Cstr{}.info());

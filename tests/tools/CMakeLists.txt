@@ -1,5 +1,8 @@
 # tools/plot.py against tiny synthetic output folders; needs Debian's python3-matplotlib.
-add_test(NAME plot.figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
+# Pure Python, so only in the unsanitized builds: a sanitizer has nothing to check there.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME plot.figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
+endif()
 
 # End-to-end runs of the hps program.
 hps_add_test(test_cli test_cli.cpp)

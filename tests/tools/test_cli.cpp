@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -117,6 +118,24 @@ TEST(Cli, SimulateWritesTheTrajectory) {
     EXPECT_FALSE(summary["failed"].get<bool>());
     EXPECT_EQ(summary["solves"].get<int>(), s.problem.steps() + 1);
     EXPECT_EQ(summary["terminal"]["P"].size(), 2u);
+  }
+  // The SQP backend from the command line: its totals, and the trajectory
+  // of the SLSQP run above to that solver's accuracy (1e-3 of each
+  // quantity's scale in the scenario file).
+  const fs::path sqp_out = fresh_folder("simulate_sqp");
+  const fs::path slsqp_out = fs::temp_directory_path() / "hps_cli_simulate_cstr_paper.toml";
+  const Command sqp = hps_plain("simulate " + scenario("cstr_paper.toml") + " --solver sqp --out " + sqp_out.string());
+  ASSERT_EQ(sqp.exit_code, 0) << sqp.output;
+  EXPECT_NE(sqp.output.find("fell back to SLSQP"), std::string::npos) << sqp.output;
+  const auto sqp_summary = read_json(sqp_out / "simulate.json");
+  EXPECT_EQ(sqp_summary["scenario"]["solver"]["name"], "sqp");
+  EXPECT_EQ(sqp_summary["fallbacks"].get<int>(), 0);
+  const auto sqp_rows = read_csv(sqp_out / "trajectory.csv"), slsqp_rows = read_csv(slsqp_out / "trajectory.csv");
+  ASSERT_EQ(sqp_rows.size(), slsqp_rows.size());
+  for (std::size_t i = 1; i < sqp_rows.size(); ++i) {
+    const std::map<std::string, double> scale = {{"CA", 0.3}, {"T", 10.0}, {"u1", 1.0}, {"u2", 92.0}};
+    EXPECT_NEAR(std::stod(sqp_rows[i][2]), std::stod(slsqp_rows[i][2]), 1e-3 * scale.at(sqp_rows[i][1]))
+        << sqp_rows[i][0] << " " << sqp_rows[i][1];
   }
   const Command bad = hps_plain("simulate " + scenario("cstr_paper.toml") + " --theta k1=3");
   EXPECT_EQ(bad.exit_code, 2);

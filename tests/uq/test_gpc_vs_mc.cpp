@@ -11,20 +11,22 @@ namespace {
 
 // The paper's validation, on this engine: gPC on the 6 × 6 Hermite grid and
 // an independent Monte Carlo agree within the Monte Carlo standard errors,
-// for every state and input at every instant.
+// for every state and input at every instant. Both runs use the SQP backend:
+// it reaches the same optimum as SLSQP (tests/mpc/test_sqp_moments.cpp) about
+// 25 times faster, which buys a Monte Carlo 2.5 times larger in less time.
 TEST(GpcVsMonteCarlo, CstrMomentsAgreeWithinStandardErrors) {
-  const Scenario s =
-      io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
+  Scenario s = io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
+  s.mpc.solver = mpc::SolverKind::Sqp;
   RunOptions gpc = s.study, mc = s.study;
   mc.method = Method::MonteCarlo;
-  mc.mc.samples = 240;
+  mc.mc.samples = 600;
   mc.mc.seed = 7;
   RunSummary gs, ms;
   const Result g = run(s, gpc, &gs), m = run(s, mc, &ms);
   ASSERT_EQ(gs.failed_samples, 0);
   ASSERT_EQ(ms.failed_samples, 0);
   // Solver noise floor: the closed loops are accurate to ~1e-6 of each
-  // quantity's characteristic size (SLSQP's own termination), so differences
+  // quantity's characteristic size (the solvers' termination), so differences
   // below it are not statistical.
   Eigen::VectorXd scale(4);
   scale << s.problem.state_scale, s.problem.input_scale;

@@ -109,6 +109,7 @@ TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {
   failing.parameter = 0;
   failing.threshold = 7.2e10 + 3.6e9;  // k0 above mean + σ fails
   s.model = mpc::make_model(failing);
+  s.mpc.solver = mpc::SolverKind::Sqp;  // for speed: how failures are kept does not depend on the solver
   RunOptions mc = s.study;
   mc.method = Method::MonteCarlo;
   mc.mc.samples = 30;
@@ -135,15 +136,15 @@ TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {
   EXPECT_TRUE(g.mean.array().isNaN().all());
 }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+TEST(Run, DISABLED_MonteCarloMemoryDoesNotGrowWithSamples) {}
+#else
 long peak_rss_kb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss;
 }
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-TEST(Run, DISABLED_MonteCarloMemoryDoesNotGrowWithSamples) {}
-#else
 TEST(Run, MonteCarloMemoryDoesNotGrowWithSamples) {
   // A cheap study: one tiny MPC solve per sample.
   Scenario s = linear_scenario();

@@ -4,16 +4,15 @@
 #include <cmath>
 #include <set>
 
-#include "engine/mpc/autodiff_model.hpp"
 #include "engine/uq/sample_plan.hpp"
-#include "models/cstr.hpp"
+#include "tests/support/paper_problems.hpp"
 
 namespace hps::uq {
 namespace {
 
 Scenario two_parameter_scenario() {
   Scenario s;
-  s.model = mpc::make_model(models::Cstr{});
+  s.model = testing::cstr_model();
   s.nominal_theta = s.model->info().nominal_parameters;
   s.uncertain.push_back({"k0", 0, chaos::Distribution::normal(7.2e10, 3.6e9)});
   s.uncertain.push_back({"dH", 1, chaos::Distribution::uniform(-5e4, -4.5e4)});

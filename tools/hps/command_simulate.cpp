@@ -54,6 +54,7 @@ int simulate(const SimulateArguments& args) {
   summary["mean_sqp_iterations"] = result.summary.mean_iterations();
   summary["max_sqp_iterations"] = result.summary.max_iterations();
   summary["retries"] = result.summary.retries();
+  summary["fallbacks"] = result.summary.fallbacks();
   summary["wall_seconds"] = wall;
   summary["scenario"] = io::scenario_json(scenario);
   write_text(folder + "/simulate.json", summary.dump(2));
