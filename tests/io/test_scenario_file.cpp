@@ -60,40 +60,6 @@ TEST(ScenarioFile, PaperVanDerPolFileIsTheScenarioOfScenariosMd) {
   EXPECT_EQ(s.study.gpc.points, std::vector<int>({20, 20}));
 }
 
-TEST(ScenarioFile, ReadsTheSqpSolverSection) {
-  const uq::Scenario s = parse_scenario(R"(
-[model]
-name = "van_der_pol"
-[parameters.A]
-distribution = "uniform"
-lower = -0.01
-upper = 0.01
-[mpc]
-nodes = 4
-horizon = 0.6
-sample_time = 0.1
-final_time = 1.0
-Q = [1000.0, 1000.0]
-R = [1e-4]
-x0 = [3.0, 3.0]
-[mpc.terminal]
-poles = [-2.0, -1.0]
-level = 10.0
-[solver]
-name = "sqp"
-[solver.sqp]
-max_iterations = 12
-stationarity_tolerance = 1e-9
-fall_back_to_slsqp = false
-)",
-                                        "sqp.toml", models::builtin_models());
-  EXPECT_EQ(s.mpc.solver, mpc::SolverKind::Sqp);
-  EXPECT_EQ(s.mpc.sqp.max_iterations, 12);
-  EXPECT_EQ(s.mpc.sqp.stationarity_tolerance, 1e-9);
-  EXPECT_FALSE(s.mpc.sqp.fall_back_to_slsqp);
-  EXPECT_EQ(s.mpc.sqp.feasibility_tolerance, mpc::SqpOptions{}.feasibility_tolerance);  // unset keeps the default
-}
-
 // A minimal valid scenario, edited by each bad-input case below.
 const std::string valid = R"(
 [model]
@@ -123,6 +89,23 @@ std::string edited(const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   if (at == std::string::npos) throw std::logic_error("fixture has no '" + from + "'");
   return text.replace(at, from.size(), to);
+}
+
+TEST(ScenarioFile, ReadsTheSqpSolverSection) {
+  const uq::Scenario s = parse_scenario(valid + R"(
+[solver]
+name = "sqp"
+[solver.sqp]
+max_iterations = 12
+stationarity_tolerance = 1e-9
+fall_back_to_slsqp = false
+)",
+                                        "sqp.toml", models::builtin_models());
+  EXPECT_EQ(s.mpc.solver, mpc::SolverKind::Sqp);
+  EXPECT_EQ(s.mpc.sqp.max_iterations, 12);
+  EXPECT_EQ(s.mpc.sqp.stationarity_tolerance, 1e-9);
+  EXPECT_FALSE(s.mpc.sqp.fall_back_to_slsqp);
+  EXPECT_EQ(s.mpc.sqp.feasibility_tolerance, mpc::SqpOptions{}.feasibility_tolerance);  // unset keeps the default
 }
 
 struct BadInput {

@@ -1,7 +1,6 @@
 // The SQP's MPC step must not allocate once a worker's controller exists
 // (SqpBackend and MpcController::solve with the SQP). Every heap allocation
-// of the process is counted, as in tests/mpc/qp/test_allocation.cpp: malloc
-// is interposed, or under AddressSanitizer its allocation hook counts.
+// of the process is counted (tests/support/allocation_counter.hpp).
 
 #include "engine/mpc/mpc_controller.hpp"
 #include "engine/mpc/plant.hpp"
@@ -9,72 +8,21 @@
 #include "engine/mpc/sqp_qp_polish.hpp"
 #include "models/cstr.hpp"
 #include "models/van_der_pol.hpp"
+#include "tests/mpc/degenerate_qp.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/paper_problems.hpp"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <random>
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void count_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// From the sanitizer runtime (sanitizer/allocator_interface.h, which GCC's
-// packages do not install).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
-namespace {
-void on_malloc(const volatile void*, std::size_t) { count_allocation(); }
-void on_free(const volatile void*) {}
-const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
-}  // namespace
-#else
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  count_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count_allocation();
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) { __libc_free(pointer); }
-}
-#endif
 
 namespace hps::mpc {
 namespace {
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
+using testing::CountAllocations;
 
 TEST(SqpAllocation, TheCounterSeesEigenAndNew) {
-#if defined(__SANITIZE_ADDRESS__)
-  ASSERT_NE(g_hooks_installed, 0);
-#endif
+  ASSERT_TRUE(testing::allocation_counter_installed());
   CountAllocations counter;
   Eigen::VectorXd v(100);
   auto* p = new int[10];
@@ -143,17 +91,7 @@ TEST_P(SqpAllocation, ColdBackendSolvesAllocateNothing) {
 }
 
 TEST(SqpAllocation, QpPolishAllocatesNothing) {
-  // A degenerate QP (z0 on its bound with a zero multiplier), as in
-  // test_sqp_parts.cpp.
-  qp::QpProblem p(qp::QpDimensions{4, 1, 1, {}});
-  p.H.setIdentity();
-  p.g = -Eigen::Vector4d(-1.0, 0.5, 2.0, 0.0);
-  p.A << 0.0, 1.0, 0.0, 1.0;
-  p.b << 1.0;
-  p.C << 0.0, 1.0, 0.0, 0.0;
-  p.d << 0.75;
-  p.lower.setConstant(-1.0);
-  p.upper.setConstant(1.0);
+  const qp::QpProblem p = testing::degenerate_qp();
   qp::InteriorPointSolver solver(p.dimensions());
   qp::QpSolution s(p.dimensions());
   qp::QpOptions options;

@@ -9,6 +9,7 @@
 #include "engine/mpc/sqp_convexification.hpp"
 #include "engine/mpc/sqp_qp_polish.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
+#include "tests/mpc/degenerate_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 
 namespace hps::mpc {
@@ -57,22 +58,7 @@ TEST(BlockConvexification, LeavesConvexBlocksAloneAndClipsTheOthersEigenvalues) 
   EXPECT_TRUE((h.array() == once.array()).all());
 }
 
-// A QP whose solution is degenerate twice over: z0 sits on its lower bound
-// with a zero multiplier and the row z1 ≤ 3/4 is active with a zero
-// multiplier. min ½‖z − c‖², c = (−1, ½, 2, 0), −1 ≤ z ≤ 1, z1 + z3 = 1:
-// z = (−1, ¾, 1, ¼), y = −¼, ν_u(z2) = 1, everything else 0.
-qp::QpProblem degenerate_qp() {
-  qp::QpProblem p(qp::QpDimensions{4, 1, 1, {}});
-  p.H.setIdentity();
-  p.g = -Eigen::Vector4d(-1.0, 0.5, 2.0, 0.0);
-  p.A << 0.0, 1.0, 0.0, 1.0;
-  p.b << 1.0;
-  p.C << 0.0, 1.0, 0.0, 0.0;
-  p.d << 0.75;
-  p.lower.setConstant(-1.0);
-  p.upper.setConstant(1.0);
-  return p;
-}
+using testing::degenerate_qp;
 
 TEST(QpPolish, RecoversTheExactSolutionOfADegenerateQp) {
   const qp::QpProblem p = degenerate_qp();

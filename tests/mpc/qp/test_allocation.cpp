@@ -1,77 +1,22 @@
-// solve() must not allocate once the solver is constructed. Every heap
-// allocation of the process is counted: malloc itself is interposed (glibc
-// supports replacing it), or, under AddressSanitizer, which owns malloc,
-// the sanitizer's allocation hook counts instead. This catches Eigen's
-// temporaries (std::malloc) as well as operator new.
+// solve() must not allocate once the solver is constructed (every heap
+// allocation of the process is counted: tests/support/allocation_counter.hpp).
 
 #include "engine/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <random>
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void count_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// From the sanitizer runtime (sanitizer/allocator_interface.h, which GCC's
-// packages do not install).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
-namespace {
-void on_malloc(const volatile void*, std::size_t) { count_allocation(); }
-void on_free(const volatile void*) {}
-const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
-}  // namespace
-#else
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  count_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count_allocation();
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) { __libc_free(pointer); }
-}
-#endif
 
 namespace hps::mpc::qp {
 namespace {
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
+using hps::testing::CountAllocations;
 
 TEST(QpAllocation, TheCounterSeesEigenAndNew) {
-#if defined(__SANITIZE_ADDRESS__)
-  ASSERT_NE(g_hooks_installed, 0);
-#endif
+  ASSERT_TRUE(hps::testing::allocation_counter_installed());
   // Guards the test itself: if the counter were blind, the tests below would pass vacuously.
   CountAllocations counter;
   Eigen::VectorXd v(100);
