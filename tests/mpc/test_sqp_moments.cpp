@@ -57,7 +57,7 @@ TEST(SqpMoments, VanDerPolFullGridEqualsTheSlsqpRun) {
 
 TEST(SqpMoments, CstrEqualsATightSlsqpRunAndTheDefaultOneToItsAccuracy) {
   // 3 × 3 nodes here to keep the test short; the 6 × 6 grid behaves alike
-  // (BENCHMARKS.md): SQP vs tight SLSQP 5e-7, vs default SLSQP 2.2e-4.
+  // (BENCHMARKS.md: SQP vs default SLSQP on 6 × 6, 2.2e-4 for u1).
   const uq::Scenario s = paper_scenario("cstr_paper.toml");
   uq::RunOptions o = s.study;
   o.gpc.points = {3};

@@ -2,8 +2,8 @@
 
 // Counts every heap allocation of the process, for tests that a hot path
 // allocates nothing. malloc itself is interposed (glibc supports replacing
-// it), or, under AddressSanitizer, which owns malloc, the sanitizer's
-// allocation hook counts instead. This catches Eigen's temporaries
+// it), or, under AddressSanitizer or ThreadSanitizer, which own malloc, the
+// sanitizer's allocation hook counts instead. This catches Eigen's temporaries
 // (std::malloc) as well as operator new.
 //
 // It defines malloc: include it from exactly one source file of a test
@@ -22,7 +22,7 @@ inline void count() {
 }  // namespace allocation_detail
 }  // namespace hps::testing
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 // From the sanitizer runtime (sanitizer/allocator_interface.h, which GCC's
 // packages do not install).
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
@@ -71,7 +71,7 @@ class CountAllocations {
 
 // False only when the sanitizer refused the hook (the counter would be blind).
 inline bool allocation_counter_installed() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   return allocation_detail::hooks_installed != 0;
 #else
   return true;

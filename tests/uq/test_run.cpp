@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -161,6 +162,7 @@ TEST(Run, MonteCarloMemoryDoesNotGrowWithSamples) {
   run(s, o, &summary);
   const long after_large = peak_rss_kb();
   EXPECT_EQ(summary.failed_samples, 0);
+  std::printf("peak RSS %ld kB after 10^3 samples, %ld kB after 10^5 more\n", after_small, after_large);
   // 100× the samples, not a megabyte more at the peak.
   EXPECT_LT(after_large - after_small, 1024) << after_small << " kB then " << after_large << " kB";
 }
