@@ -21,16 +21,6 @@ namespace {
 
 using testing::CountAllocations;
 
-TEST(SqpAllocation, TheCounterSeesEigenAndNew) {
-  ASSERT_TRUE(testing::allocation_counter_installed());
-  CountAllocations counter;
-  Eigen::VectorXd v(100);
-  auto* p = new int[10];
-  delete[] p;
-  v.resize(1000);
-  EXPECT_GE(counter.count(), 2);
-}
-
 MpcOptions sqp_options() {
   MpcOptions o;
   o.solver = SolverKind::Sqp;

@@ -6,11 +6,14 @@
 // sanitizer's allocation hook counts instead. This catches Eigen's temporaries
 // (std::malloc) as well as operator new.
 //
-// It defines malloc: include it from exactly one source file of a test
-// executable of its own.
+// It defines malloc and a test that the counter is not blind: include it
+// from exactly one source file of a test executable of its own.
 
 #include <atomic>
 #include <cstddef>
+
+#include <gtest/gtest.h>
+#include <Eigen/Core>
 
 namespace hps::testing {
 namespace allocation_detail {
@@ -78,4 +81,22 @@ inline bool allocation_counter_installed() {
 #endif
 }
 
+}  // namespace hps::testing
+
+namespace hps::testing {
+namespace {
+
+// Guards the allocation tests of this executable: if the counter were blind,
+// they would pass vacuously.
+TEST(AllocationCounter, SeesEigenAndNew) {
+  ASSERT_TRUE(allocation_counter_installed());
+  CountAllocations counter;
+  Eigen::VectorXd v(100);
+  auto* p = new int[10];
+  delete[] p;
+  v.resize(1000);
+  EXPECT_GE(counter.count(), 2);
+}
+
+}  // namespace
 }  // namespace hps::testing

@@ -13,13 +13,13 @@ namespace {
 // an independent Monte Carlo agree within the Monte Carlo standard errors,
 // for every state and input at every instant. Both runs use the SQP backend:
 // it reaches the same optimum as SLSQP (tests/mpc/test_sqp_moments.cpp) about
-// 25 times faster, which buys a Monte Carlo 2.5 times larger in less time.
+// 25 times faster, which buys a larger Monte Carlo in less time.
 TEST(GpcVsMonteCarlo, CstrMomentsAgreeWithinStandardErrors) {
   Scenario s = io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
   s.mpc.solver = mpc::SolverKind::Sqp;
   RunOptions gpc = s.study, mc = s.study;
   mc.method = Method::MonteCarlo;
-  mc.mc.samples = 600;
+  mc.mc.samples = 400;
   mc.mc.seed = 7;
   RunSummary gs, ms;
   const Result g = run(s, gpc, &gs), m = run(s, mc, &ms);

@@ -15,17 +15,6 @@ namespace {
 
 using hps::testing::CountAllocations;
 
-TEST(QpAllocation, TheCounterSeesEigenAndNew) {
-  ASSERT_TRUE(hps::testing::allocation_counter_installed());
-  // Guards the test itself: if the counter were blind, the tests below would pass vacuously.
-  CountAllocations counter;
-  Eigen::VectorXd v(100);
-  auto* p = new int[10];
-  delete[] p;
-  v.resize(1000);
-  EXPECT_GE(counter.count(), 2);
-}
-
 void expect_no_allocation(const QpProblem& problem, const std::vector<QpProblem>& others) {
   InteriorPointSolver solver(problem.dimensions());
   QpSolution solution(problem.dimensions());
