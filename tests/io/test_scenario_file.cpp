@@ -5,13 +5,10 @@
 #include "engine/io/scenario_file.hpp"
 #include "models/registry.hpp"
 #include "tests/support/paper_problems.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::io {
 namespace {
-
-uq::Scenario load_paper(const char* file) {
-  return load_scenario(std::string(HPS_SOURCE_DIR) + "/models/" + file, models::builtin_models());
-}
 
 void expect_same_problem(const mpc::MpcProblem& a, const mpc::MpcProblem& b) {
   EXPECT_EQ(a.nodes, b.nodes);
@@ -33,7 +30,7 @@ void expect_same_problem(const mpc::MpcProblem& a, const mpc::MpcProblem& b) {
 }
 
 TEST(ScenarioFile, PaperCstrFileIsTheScenarioOfScenariosMd) {
-  const uq::Scenario s = load_paper("cstr_paper.toml");
+  const uq::Scenario s = testing::shipped_scenario("cstr_paper.toml");
   EXPECT_EQ(s.model->info().name, "cstr");
   expect_same_problem(s.problem, testing::cstr_problem());
   ASSERT_EQ(s.dimension(), 2);
@@ -49,7 +46,7 @@ TEST(ScenarioFile, PaperCstrFileIsTheScenarioOfScenariosMd) {
 }
 
 TEST(ScenarioFile, PaperVanDerPolFileIsTheScenarioOfScenariosMd) {
-  const uq::Scenario s = load_paper("vdp_paper.toml");
+  const uq::Scenario s = testing::shipped_scenario("vdp_paper.toml");
   expect_same_problem(s.problem, testing::vdp_problem());
   ASSERT_EQ(s.dimension(), 2);
   EXPECT_EQ(s.uncertain[1].distribution.kind_name(), "weibull");

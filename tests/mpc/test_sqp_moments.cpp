@@ -5,16 +5,11 @@
 
 #include <cstdio>
 
-#include "engine/io/scenario_file.hpp"
 #include "engine/uq/run.hpp"
-#include "models/registry.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::mpc {
 namespace {
-
-uq::Scenario paper_scenario(const char* file) {
-  return io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/" + file, models::builtin_models());
-}
 
 uq::Result gpc_run(uq::Scenario s, const MpcOptions& solver, const uq::RunOptions& options) {
   s.mpc = solver;
@@ -47,7 +42,7 @@ MpcOptions sqp() {
 }
 
 TEST(SqpMoments, VanDerPolFullGridEqualsTheSlsqpRun) {
-  const uq::Scenario s = paper_scenario("vdp_paper.toml");  // 20 × 20 Gauss–Legendre nodes, order 19
+  const uq::Scenario s = testing::shipped_scenario("vdp_paper.toml");  // 20 × 20 Gauss–Legendre nodes, order 19
   uq::RunOptions o = s.study;
   o.threads = 2;
   const uq::Result slsqp = gpc_run(s, MpcOptions{}, o), with_sqp = gpc_run(s, sqp(), o);
@@ -58,7 +53,7 @@ TEST(SqpMoments, VanDerPolFullGridEqualsTheSlsqpRun) {
 TEST(SqpMoments, CstrEqualsATightSlsqpRunAndTheDefaultOneToItsAccuracy) {
   // 3 × 3 nodes here to keep the test short; the 6 × 6 grid behaves alike
   // (BENCHMARKS.md: SQP vs default SLSQP on 6 × 6, 2.2e-4 for u1).
-  const uq::Scenario s = paper_scenario("cstr_paper.toml");
+  const uq::Scenario s = testing::shipped_scenario("cstr_paper.toml");
   uq::RunOptions o = s.study;
   o.gpc.points = {3};
   o.gpc.order = 2;

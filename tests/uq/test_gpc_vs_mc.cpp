@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include "engine/io/scenario_file.hpp"
 #include "engine/uq/run.hpp"
-#include "models/registry.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
 namespace {
@@ -15,7 +14,7 @@ namespace {
 // it reaches the same optimum as SLSQP (tests/mpc/test_sqp_moments.cpp) about
 // 25 times faster, which buys a larger Monte Carlo in less time.
 TEST(GpcVsMonteCarlo, CstrMomentsAgreeWithinStandardErrors) {
-  Scenario s = io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
+  Scenario s = testing::shipped_scenario("cstr_paper.toml");
   s.mpc.solver = mpc::SolverKind::Sqp;
   RunOptions gpc = s.study, mc = s.study;
   mc.method = Method::MonteCarlo;

@@ -16,13 +16,10 @@
 #include "models/cstr.hpp"
 #include "models/registry.hpp"
 #include "tests/support/test_models.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
 namespace {
-
-Scenario paper_scenario(const char* file) {
-  return io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/" + file, models::builtin_models());
-}
 
 // The shifted linear plant: x(t) does not depend on θ and u(t) is affine in θ.
 Scenario linear_scenario() {
@@ -76,7 +73,7 @@ std::string read_file(const std::string& path) {
 }
 
 TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
-  Scenario s = paper_scenario("cstr_paper.toml");
+  Scenario s = testing::shipped_scenario("cstr_paper.toml");
   for (const mpc::SolverKind solver : {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp}) {
     s.mpc.solver = solver;
     for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
@@ -105,7 +102,7 @@ TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
 }
 
 TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {
-  Scenario s = paper_scenario("cstr_paper.toml");
+  Scenario s = testing::shipped_scenario("cstr_paper.toml");
   testing::FailingAbove<models::Cstr> failing;
   failing.parameter = 0;
   failing.threshold = 7.2e10 + 3.6e9;  // k0 above mean + σ fails

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/io/scenario_file.hpp"
 #include "engine/uq/run.hpp"
 #include "engine/uq/surrogate_analysis.hpp"
-#include "models/registry.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
 namespace {
@@ -16,8 +15,7 @@ namespace {
 // confidence interval of the MC sample quantile (order statistics
 // N p ± 4 √(N p (1 − p))).
 TEST(SurrogateAnalysis, QuantilesAgreeWithMonteCarloOrderStatistics) {
-  const Scenario s =
-      io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/vdp_paper.toml", models::builtin_models());
+  const Scenario s = testing::shipped_scenario("vdp_paper.toml");
   RunOptions gpc = s.study;
   gpc.gpc.points = {12};
   gpc.gpc.order = 11;
@@ -70,8 +68,7 @@ TEST(SurrogateAnalysis, QuantilesAgreeWithMonteCarloOrderStatistics) {
 TEST(SurrogateAnalysis, BoundRiskCountsSaturation) {
   // The CSTR's u1 sits at its bound −1 at t = 0 for every θ: the probability
   // of touching the lower bound there is 1, and 0 for the upper one.
-  const Scenario s =
-      io::load_scenario(std::string(HPS_SOURCE_DIR) + "/models/cstr_paper.toml", models::builtin_models());
+  const Scenario s = testing::shipped_scenario("cstr_paper.toml");
   RunOptions o = s.study;
   o.gpc.points = {3};
   o.gpc.order = 2;
