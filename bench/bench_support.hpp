@@ -21,7 +21,7 @@ namespace hps::bench {
 // by side (the backend's name is part of the benchmark's name).
 inline const std::vector<mpc::SolverKind> kBackends = {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp};
 
-// The two benchmark systems of SCENARIOS.md, read from the files hps ships.
+// The two benchmark systems of docs/scenarios.md, read from the files hps ships.
 struct ScenarioFile {
   const char* name;  // in benchmark names
   const char* file;  // under models/

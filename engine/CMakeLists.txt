@@ -1,5 +1,6 @@
 # One library for the whole engine; each folder adds its own sources and
-# headers to it (one concept per file, see ../DESIGN.md in shared/).
+# headers to it (one concept per file, see docs/README.md, "Code
+# conventions").
 add_library(hps_engine STATIC)
 add_library(hps::engine ALIAS hps_engine)
 set_target_properties(hps_engine PROPERTIES EXPORT_NAME engine POSITION_INDEPENDENT_CODE ON)

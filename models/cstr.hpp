@@ -8,9 +8,10 @@ namespace hps::models {
 
 // Irreversible exothermic A → B in a continuous stirred tank reactor (the
 // paper's Example 1, Mhaskar / El-Farra / Christofides parameter set; see
-// SCENARIOS.md). Time unit: minutes. States (CA, T); inputs u1 = CA0 − CA0s
-// (kmol/m³) and u2 = Q, the heat input in kJ/s (hence the factor 60 in the
-// minute-based energy balance). Uncertain parameters θ = (k0, ΔH).
+// docs/scenarios.md, "Scenario 1: CSTR (paper Example 1)"). Time unit:
+// minutes. States (CA, T); inputs u1 = CA0 − CA0s (kmol/m³) and u2 = Q, the
+// heat input in kJ/s (hence the factor 60 in the minute-based energy
+// balance). Uncertain parameters θ = (k0, ΔH).
 struct Cstr {
   static constexpr int nx = 2, nu = 2, ntheta = 2;
 

@@ -6,7 +6,8 @@ namespace hps::models {
 
 // The paper's Example 2, a Van der Pol oscillator with uncertain stiffness A
 // and damping B; with A = B = 0 it is the classic ẍ − (1 − x²)ẋ + x = u
-// (SCENARIOS.md restores the minus signs the paper's text lost). Time unit: s.
+// (hps restores the minus signs the paper's text lost: docs/scenarios.md,
+// "Readings chosen"). Time unit: s.
 struct VanDerPol {
   static constexpr int nx = 2, nu = 1, ntheta = 2;
 

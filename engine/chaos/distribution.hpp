@@ -16,7 +16,8 @@
 //   weibull(k, s)               default germ Legendre
 //   lognormal(μ, σ)             default germ Hermite, then θ = exp(μ + σ ξ) exactly
 //   truncated_normal(μ, σ, a, b) default germ Legendre
-// Example 2 of the paper (SCENARIOS.md) is weibull(1, 0.1) with the Legendre
+// Example 2 of the paper (docs/scenarios.md, "Scenario 2: Van der Pol-type
+// system (paper Example 2)") is weibull(1, 0.1) with the Legendre
 // germ: b = (ξ + 1)/2, θ = -0.1 ln(1 - b).
 //
 // Accuracy: a map from a bounded germ onto an unbounded support is singular

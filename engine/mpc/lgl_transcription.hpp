@@ -21,7 +21,7 @@ struct ConstraintViolation {
 };
 
 // The Legendre–Gauss–Lobatto transcription of the MPC problem at one sample
-// instant (SCENARIOS.md): X_0 = x(t) is substituted; the decision variables
+// instant (docs/nlp.md): X_0 = x(t) is substituted; the decision variables
 // are X_1..X_{N-1} and U_0..U_{N-1}, scaled by the characteristic sizes and
 // laid out node by node, z = [U_0 | X_1 U_1 | ... | X_{N-1} U_{N-1}], so that
 // the Lagrangian Hessian is block diagonal. Defects at every node,

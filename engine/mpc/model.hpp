@@ -15,7 +15,8 @@ using Vec = Eigen::Matrix<S, n, 1>;
 // What a model says about itself: names and units for reports, the nominal
 // parameters, the target (the state the controller steers to, in absolute
 // coordinates) and default bounds. States are bounded in deviation coordinates
-// x - target; inputs in absolute terms (SCENARIOS.md, "The MPC problem").
+// x - target; inputs in absolute terms (docs/nlp.md, "Coordinates and
+// bounds").
 struct ModelInfo {
   std::string name;
   std::string description;

@@ -7,8 +7,8 @@ namespace hps::mpc {
 enum class SolverKind { Slsqp, Sqp };
 
 // How each MPC step is solved. Defaults are what made every step of both
-// benchmark scenarios converge on Debian's NLopt 2.7.1 (SCENARIOS.md, solver
-// notes).
+// benchmark scenarios converge on Debian's NLopt 2.7.1 (docs/nlp.md, "Solver
+// notes").
 struct MpcOptions {
   SolverKind solver = SolverKind::Slsqp;
 

@@ -19,9 +19,9 @@ struct TerminalSettings {
   double level_fraction = 1.0;  // a = fraction · a_max(θ), when level_rule is Maximal
 };
 
-// The optimal control problem solved at every sample instant (SCENARIOS.md,
-// "The MPC problem"): what to optimize, over which horizon, under which
-// constraints. Solver choices live in MpcOptions.
+// The optimal control problem solved at every sample instant (docs/nlp.md,
+// "The problem at one sample instant"): what to optimize, over which
+// horizon, under which constraints. Solver choices live in MpcOptions.
 struct MpcProblem {
   int nodes = 10;            // N LGL points per horizon
   double horizon = 0.0;      // Tp

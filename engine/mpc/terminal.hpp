@@ -8,9 +8,9 @@
 namespace hps::mpc {
 
 // The terminal ingredients of the MPC for one parameter value θ (paper
-// section 2.1, SCENARIOS.md): the linearization at the target, the local
-// controller u = u_s − Kx, the terminal cost Vf = ½xᵀPx and the level a of
-// the terminal set Xf = {x : Vf(x) ≤ a}.
+// section 2.1; docs/nlp.md, "Terminal ingredients"): the linearization at
+// the target, the local controller u = u_s − Kx, the terminal cost
+// Vf = ½xᵀPx and the level a of the terminal set Xf = {x : Vf(x) ≤ a}.
 struct TerminalIngredients {
   Eigen::VectorXd steady_input;  // u_s(θ), F(target, u_s, θ) = 0
   Eigen::MatrixXd a, b;          // ∂F/∂x, ∂F/∂u at (target, u_s)

@@ -144,7 +144,8 @@ TEST(Distribution, AskeyMapsReproduceMomentsExactly) {
 }
 
 TEST(Distribution, PaperWeibullThroughUniformGerm) {
-  // SCENARIOS.md: b = (ξ + 1)/2, B = -0.1 ln(1 - b).
+  // docs/scenarios.md, "Scenario 2: Van der Pol-type system (paper Example 2)":
+  // b = (ξ + 1)/2, B = -0.1 ln(1 - b).
   const Distribution w = Distribution::weibull(1, 0.1);
   EXPECT_EQ(w.germ(), Germ::legendre());
   // The reference is written in whichever form keeps its digits: log1p(-b)

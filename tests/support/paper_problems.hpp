@@ -1,6 +1,6 @@
 #pragma once
 
-// The two benchmark MPC problems of SCENARIOS.md, built in code so the MPC
+// The two benchmark MPC problems of docs/scenarios.md, built in code so the MPC
 // tests do not depend on the scenario-file reader (whose own tests check that
 // models/*.toml give the same problems). The models come from the built-in
 // registry, compiled once, rather than each test instantiating the AutoDiff

@@ -57,7 +57,7 @@ struct MpcCase {
   double level = 10.0;               // terminal level a
 };
 
-/// Scenario 1 of SCENARIOS.md at the nominal parameters.
+/// Scenario 1 of docs/scenarios.md (the CSTR) at the nominal parameters.
 inline MpcCase cstr_case() {
   MpcCase c;
   c.nx = 2, c.nu = 2, c.points = 10, c.horizon = 0.25;
@@ -77,7 +77,7 @@ inline MpcCase cstr_case() {
   return c;
 }
 
-/// Scenario 2 of SCENARIOS.md, linearized at the origin.
+/// Scenario 2 of docs/scenarios.md (Van der Pol), linearized at the origin.
 inline MpcCase vdp_case() {
   MpcCase c;
   c.nx = 2, c.nu = 1, c.points = 4, c.horizon = 0.6;

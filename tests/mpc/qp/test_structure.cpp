@@ -98,7 +98,8 @@ TEST(QpStructure, BlockPathEqualsDensePathOnMpcProblems) {
 }
 
 TEST(QpStructure, CstrProblemSaturatesTheFirstInput) {
-  // SCENARIOS.md: u1 saturates at −1 in the first steps.
+  // docs/scenarios.md (Scenario 1, "Expected behaviour"): u1 saturates at −1
+  // in the first steps.
   std::mt19937_64 rng(1);
   const QpProblem problem = testing::mpc_qp(testing::cstr_case(), rng);
   InteriorPointSolver solver(problem.dimensions());
