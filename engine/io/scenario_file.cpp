@@ -157,7 +157,7 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   auto section = root.optional_section("solver");
   if (!section) return;
   TomlSection& s = *section;
-  const std::string name = s.optional_string("name").value_or("slsqp");
+  const std::string name = s.optional_string("name").value_or(mpc::solver_name(o.solver));
   if (name == "slsqp") {
     o.solver = mpc::SolverKind::Slsqp;
   } else if (name == "sqp") {
@@ -254,7 +254,7 @@ uq::Scenario parse_scenario(std::string_view text, const std::string& name, cons
   read_study(top, scenario);
   top.finish();
   try {
-    scenario.problem.validate(scenario.model->info());
+    scenario.validate();
     uq::validate_run_options(scenario.study, scenario.dimension());
   } catch (const mpc::InvalidSetting& e) {
     throw ScenarioError(name, line_of_path(root, e.key()), e.key(), e.expectation());

@@ -8,8 +8,7 @@ namespace hps::mpc {
 
 ClosedLoop::ClosedLoop(std::shared_ptr<const Model> model, const MpcProblem& problem, const MpcOptions& options)
     : model_(model), problem_(problem), controller_(model, problem, options), plant_(model, options.plant_tolerance) {
-  problem_.validate(model_->info());
-}
+}  // the controller validates the problem and the options before it sizes anything
 
 ClosedLoopResult ClosedLoop::run(const Eigen::VectorXd& theta) {
   const int steps = problem_.steps();

@@ -4,13 +4,23 @@
 #include <limits>
 #include <utility>
 
+#include "engine/mpc/invalid_setting.hpp"
 #include "engine/spectral/lgl.hpp"
 
 namespace hps::mpc {
 
+namespace {
+
+const Model& require_model(const std::shared_ptr<const Model>& model) {
+  if (!model) throw InvalidSetting("model", "expected a model, got none");
+  return *model;
+}
+
+}  // namespace
+
 LglTranscription::LglTranscription(std::shared_ptr<const Model> model, const MpcProblem& problem)
     : model_(std::move(model)),
-      problem_(problem),
+      problem_(validated(problem, require_model(model_).info())),
       nodes_(problem.nodes),
       nx_(model_->nx()),
       nu_(model_->nu()),

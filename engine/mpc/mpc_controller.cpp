@@ -9,6 +9,7 @@
 #include "engine/mpc/invalid_setting.hpp"
 #include "engine/mpc/slsqp_backend.hpp"
 #include "engine/mpc/sqp_backend.hpp"
+#include "engine/mpc/validate_mpc_options.hpp"
 #include "engine/spectral/barycentric.hpp"
 
 namespace hps::mpc {
@@ -23,7 +24,7 @@ std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcO
 
 MpcController::MpcController(std::shared_ptr<const Model> model, const MpcProblem& problem,
                              const MpcOptions& options)
-    : nlp_(std::move(model), problem), options_(options), backend_(make_backend(nlp_, options)) {
+    : nlp_(std::move(model), problem), options_(validated(options)), backend_(make_backend(nlp_, options)) {
   const int n = nlp_.nodes();
   const double delta = 2.0 * problem.sample_time / problem.horizon;
   const Eigen::VectorXd& tau = nlp_.tau();

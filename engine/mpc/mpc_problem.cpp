@@ -98,6 +98,11 @@ void MpcProblem::validate(const ModelInfo& model) const {
   }
 }
 
+const MpcProblem& validated(const MpcProblem& problem, const ModelInfo& model) {
+  problem.validate(model);
+  return problem;
+}
+
 MpcProblem MpcProblem::with_model_defaults(const ModelInfo& model) {
   MpcProblem p;
   p.state_lower = model.state_lower;

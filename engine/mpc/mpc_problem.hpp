@@ -52,4 +52,8 @@ struct MpcProblem {
   static MpcProblem with_model_defaults(const ModelInfo& model);
 };
 
+// `problem` after problem.validate(model), for member initializer lists:
+// everything built from a problem checks it before any numerics see it.
+const MpcProblem& validated(const MpcProblem& problem, const ModelInfo& model);
+
 }  // namespace hps::mpc

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 
+#include "engine/mpc/invalid_setting.hpp"
 #include "engine/mpc/linear_control.hpp"
 
 namespace hps::mpc {
@@ -61,6 +63,10 @@ double max_terminal_level(const Eigen::MatrixXd& p, const Eigen::MatrixXd& k, co
 
 TerminalIngredients design_terminal(const Model& model, const Eigen::VectorXd& theta, const MpcProblem& problem) {
   const ModelInfo& info = model.info();
+  problem.validate(info);
+  if (theta.size() != info.ntheta() || !theta.allFinite()) {
+    throw InvalidSetting("theta", "expected " + std::to_string(info.ntheta()) + " finite parameter values");
+  }
   const int nx = info.nx(), nu = info.nu();
   TerminalIngredients t;
   t.steady_input = find_steady_input(model, theta);

@@ -1,6 +1,30 @@
 #include "engine/uq/scenario.hpp"
 
+#include <set>
+
+#include "engine/mpc/invalid_setting.hpp"
+#include "engine/mpc/validate_mpc_options.hpp"
+
 namespace hps::uq {
+
+void Scenario::validate() const {
+  using mpc::InvalidSetting;
+  if (!model) throw InvalidSetting("model", "expected a model, got none");
+  const mpc::ModelInfo& info = model->info();
+  if (nominal_theta.size() != info.ntheta() || !nominal_theta.allFinite()) {
+    throw InvalidSetting("parameters", "expected " + std::to_string(info.ntheta()) +
+                                           " finite nominal parameter values (one per model parameter)");
+  }
+  std::set<int> seen;
+  for (const UncertainParameter& u : uncertain) {
+    if (u.index < 0 || u.index >= info.ntheta()) {
+      throw InvalidSetting("parameters." + u.name, "expected a parameter of model '" + info.name + "'");
+    }
+    if (!seen.insert(u.index).second) throw InvalidSetting("parameters." + u.name, "expected each parameter once");
+  }
+  problem.validate(info);
+  mpc::validate_mpc_options(mpc);
+}
 
 Eigen::VectorXd Scenario::theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
   Eigen::VectorXd theta = nominal_theta;

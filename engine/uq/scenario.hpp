@@ -41,6 +41,13 @@ struct Scenario {
   Eigen::VectorXd theta_from_unit(const Eigen::Ref<const Eigen::VectorXd>& u) const;
   // Names of the reported quantities: states then inputs.
   std::vector<std::string> quantity_names() const;
+
+  // Throws mpc::InvalidSetting naming the field (scenario keys, e.g.
+  // "mpc.Q", "solver.sqp.max_iterations", "parameters.k0") when the model is
+  // missing, θ or an uncertain parameter does not fit the model, or the MPC
+  // problem or the solver options are invalid. The study settings are
+  // checked by validate_run_options.
+  void validate() const;
 };
 
 }  // namespace hps::uq

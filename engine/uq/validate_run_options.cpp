@@ -10,11 +10,16 @@ void validate_run_options(const RunOptions& options, int dimension) {
   using mpc::InvalidSetting;
   if (options.threads < 0) throw InvalidSetting("threads", "expected a non-negative thread count (0: all cores)");
   if (options.max_in_flight < 0) throw InvalidSetting("max_in_flight", "expected a non-negative count");
-  if (options.method == Method::MonteCarlo) {
-    if (options.mc.samples < 2) throw InvalidSetting("study.mc.samples", "expected at least 2 samples");
-    return;
+  if (options.noise_probes < 0 || options.noise_probes > 100) {
+    throw InvalidSetting("noise_probes", "expected a number of probe samples in [0, 100]");
   }
-  if (dimension < 1) throw InvalidSetting("parameters", "gPC needs at least one uncertain parameter");
+  // Both methods' settings are checked whatever the method: a scenario file
+  // is valid or not as a whole, and `hps compare` runs both.
+  if (options.mc.samples < 2) throw InvalidSetting("study.mc.samples", "expected at least 2 samples");
+  if (dimension < 1) {
+    if (options.method == Method::Gpc) throw InvalidSetting("parameters", "gPC needs at least one uncertain parameter");
+    return;  // the gPC grid has nothing to be checked against
+  }
   const GpcOptions& g = options.gpc;
   if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
   if (g.basis == BasisKind::Hyperbolic && !(g.q > 0.0 && g.q <= 1.0)) {

@@ -8,7 +8,8 @@ namespace hps::uq {
 // parameters; throws mpc::InvalidSetting with the scenario key (e.g.
 // "study.gpc.points") and what was expected. Among others: a tensor grid
 // needs at least order + 1 points per germ and a Smolyak grid level ≥ order,
-// or the projection's quadrature is not exact for the basis' squares.
+// or the projection's quadrature is not exact for the basis' squares. The
+// settings of both methods are checked, whichever `options.method` names.
 void validate_run_options(const RunOptions& options, int dimension);
 
 }  // namespace hps::uq
