@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every test with ctest. By default the release
-# build (what CI runs: it must finish in 20 minutes on 2 cores, and the
-# sanitizer build alone takes ~12); set HPS_TEST_PRESETS="release asan" (or
-# "release asan tsan") to add the sanitizer builds, as before every landing.
+# Sets up, builds and runs every test with ctest: the release build, then the
+# AddressSanitizer + UndefinedBehaviorSanitizer build (CI runs exactly this;
+# ~25 minutes on 2 cores, within CI's 45). HPS_TEST_PRESETS chooses other
+# presets, e.g. "release" alone for a quick run or "release asan tsan".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/setup.sh
-for preset in ${HPS_TEST_PRESETS:-release}; do
+for preset in ${HPS_TEST_PRESETS:-release asan}; do
   echo "== test: preset $preset" >&2
   ./tools/build.sh "$preset"
   ctest --preset "$preset" -j "$(nproc)"

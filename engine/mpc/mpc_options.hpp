@@ -10,7 +10,9 @@ enum class SolverKind { Slsqp, Sqp };
 // benchmark scenarios converge on Debian's NLopt 2.7.1 (docs/nlp.md, "Solver
 // notes").
 struct MpcOptions {
-  SolverKind solver = SolverKind::Slsqp;
+  // The SQP converges to 1e-10 scaled KKT residuals; SLSQP (the paper's
+  // solver) stays selectable and is the SQP's per-step fallback.
+  SolverKind solver = SolverKind::Sqp;
 
   // SLSQP stops when the cost changes by less than this, relatively (NLopt
   // ftol_rel; ftol_abs is avoided: in 2.7.1 it can stop at infeasible iterates).

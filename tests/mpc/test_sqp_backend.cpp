@@ -44,8 +44,14 @@ MpcOptions sqp_options() {
 // SLSQP as tight as it gets on NLopt 2.7.1: its cost test at 1e-14, rows at
 // 1e-11, no stall stop. (A whole closed loop at these settings fails near the
 // target, where ftol_rel meets rounding; here every step starts afresh.)
-MpcOptions tight_slsqp_options() {
+MpcOptions slsqp_options() {
   MpcOptions o;
+  o.solver = SolverKind::Slsqp;
+  return o;
+}
+
+MpcOptions tight_slsqp_options() {
+  MpcOptions o = slsqp_options();
   o.relative_cost_tolerance = 1e-14;
   o.constraint_tolerance = 1e-11;
   o.stall_step_tolerance = 0.0;
@@ -145,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(NominalAndThreeSigma, SqpLoops,
 
 TEST(SqpBackend, MultipliersAreKeptPerSampleAndZeroFromSlsqp) {
   const Loop c = loop_case(true, 0);
-  MpcController sqp(c.model, c.problem, sqp_options()), slsqp(c.model, c.problem, MpcOptions{});
+  MpcController sqp(c.model, c.problem, sqp_options()), slsqp(c.model, c.problem, slsqp_options());
   const TerminalIngredients terminal = design_terminal(*c.model, c.theta, c.problem);
   for (MpcController* controller : {&sqp, &slsqp}) {
     controller->reset(c.theta, terminal);
