@@ -55,13 +55,12 @@ struct Result {
   std::vector<Eigen::MatrixXd> first_order_sobol, total_sobol;
   int first_invalid_instant = -1;
 
-  // Per quantity: the spread below which shape statistics are noise. The
-  // closed loops are accurate to about 1e-6 of each quantity's characteristic
-  // size (the solver's termination), so where the standard deviation is below
-  // that, skewness, kurtosis and Sobol indices are NaN (mean and variance
-  // are still reported).
+  // Per quantity: the spread below which the statistics are solver noise,
+  // measured for this run (engine/uq/noise_floor.hpp). Where the standard
+  // deviation is below it, skewness, kurtosis and Sobol indices are NaN;
+  // mean and variance are still reported, and RunSummary counts those
+  // instants.
   Eigen::VectorXd resolution;
-  static constexpr double relative_resolution = 1e-6;
   void mask_unresolved();
 
   std::vector<FailedSample> failures;

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <cmath>
 #include <optional>
+#include <string>
+
+#include <spdlog/spdlog.h>
 
 #include <sys/resource.h>
 
@@ -12,9 +16,11 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "engine/log.hpp"
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/uq/gpc_reducer.hpp"
 #include "engine/uq/mc_reducer.hpp"
+#include "engine/uq/noise_floor.hpp"
 #include "engine/uq/progress.hpp"
 #include "engine/uq/sample_plan.hpp"
 #include "engine/uq/validate_run_options.hpp"
@@ -58,16 +64,39 @@ SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample) {
   out.fallbacks = r.summary.fallbacks();
   out.total_iterations = r.summary.total_iterations();
   out.max_iterations = r.summary.max_iterations();
+  for (const mpc::MpcStepStats& step : r.summary.steps) {
+    if (!step.retried && !step.fell_back) continue;
+    out.first_trouble = "step " + std::to_string(step.step) + " (t = " + std::to_string(step.time) + ") " +
+                        (step.fell_back ? "fell back to SLSQP" : "was retried cold") + ": " + step.message;
+    break;
+  }
   out.terminal_p = r.terminal.p;
   out.terminal_level = r.terminal.level;
   out.terminal_max_level = r.terminal.max_level;
   return out;
 }
 
+// Per quantity, max over time of |a − b|; empty if either has a NaN.
+Eigen::VectorXd largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (!a.allFinite() || !b.allFinite() || a.rows() != b.rows() || a.cols() != b.cols()) return {};
+  return (a - b).cwiseAbs().rowwise().maxCoeff();
+}
+
+std::string theta_text(const Scenario& scenario, const Eigen::VectorXd& theta) {
+  const mpc::ModelInfo& info = scenario.model->info();
+  std::string text;
+  for (Eigen::Index i = 0; i < theta.size() && i < info.ntheta(); ++i) {
+    text += fmt::format("{}{}={:.10g}", i > 0 ? ", " : "", info.parameter_names[i], theta(i));
+  }
+  return text;
+}
+
 }  // namespace
 
 Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  scenario.validate();
   validate_run_options(options, scenario.dimension());
+  const std::shared_ptr<spdlog::logger> log = engine_log();
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;
   const SamplePlan plan = options.method == Method::Gpc ? SamplePlan::gpc(scenario, options.gpc)
@@ -99,6 +128,12 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   s.max_max_level = -std::numeric_limits<double>::infinity();
   std::int64_t iterations = 0;
   double sample_seconds = 0.0;
+  Eigen::VectorXd probe_difference = Eigen::VectorXd::Zero(quantities);
+  int probes = 0;
+  const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, total));
+  const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
+  log->info("study: {} of {} samples on {} threads, solver {}, model {}{}", method_name(options.method), total,
+            threads, s.solver, scenario.model->info().name, scenario.source.empty() ? "" : " (" + scenario.source + ")");
   Progress progress(total, options.progress);
 
   // The reducer: runs serially, in index order (behind the sequencer).
@@ -109,7 +144,18 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
       ++s.failed_samples;
       const double time = r.failed_step >= 0 ? result.times(std::min<Eigen::Index>(r.failed_step, instants - 1)) : 0.0;
       result.failures.push_back({r.index, r.theta, r.failed_step, time, r.failure});
+      log->warn("sample {} failed at t = {} ({}): {}", r.index, time, theta_text(scenario, r.theta), r.failure);
     }
+    if (r.retries > 0 || r.fallbacks > 0) {
+      log->info("sample {} ({}): {} step(s) retried cold, {} fell back to SLSQP; first: {}", r.index,
+                theta_text(scenario, r.theta), r.retries, r.fallbacks, r.first_trouble);
+    }
+    if (r.probe_difference.size() == quantities) {
+      probe_difference = probe_difference.cwiseMax(r.probe_difference);
+      ++probes;
+    }
+    log->debug("sample {}: {:.2f} ms, {} solves, {} iterations{}", r.index, 1e3 * r.seconds, r.solves,
+               r.total_iterations, r.index < probe_count ? " (noise probe)" : "");
     s.solves += r.solves;
     s.retries += r.retries;
     s.fallbacks += r.fallbacks;
@@ -128,7 +174,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   tbb::task_arena arena(threads);
   arena.execute([&] {
     namespace flow = tbb::flow;
-    tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops;
+    tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops, reference_loops;
     flow::graph g;
     std::int64_t next = 0;
     flow::input_node<std::int64_t> source(g, [&](tbb::flow_control& control) -> std::int64_t {
@@ -144,7 +190,14 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
       if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
       const Sample sample = plan.sample(i);
       try {
-        return run_sample(*loop, sample);
+        SampleResult out = run_sample(*loop, sample);
+        if (i < probe_count && !out.failed) {
+          std::unique_ptr<mpc::ClosedLoop>& reference = reference_loops.local();
+          if (!reference) reference = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, reference_options);
+          const SampleResult tight = run_sample(*reference, sample);
+          if (!tight.failed) out.probe_difference = largest_difference(out.values, tight.values);
+        }
+        return out;
       } catch (const std::exception& e) {  // e.g. out of memory: still only this sample's failure
         SampleResult failed;
         failed.index = i;
@@ -179,13 +232,25 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
 
   if (gpc) gpc->finish(result);
   if (mc) mc->finish(result);
-  result.resolution.resize(quantities);
-  result.resolution << scenario.problem.state_scale, scenario.problem.input_scale;
-  result.resolution *= Result::relative_resolution;
+  const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
+  result.resolution = floor.resolution;
   result.mask_unresolved();
+  s.noise_floor_source = floor.source;
+  s.quantities = result.quantities;
+  s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
+  s.instants = instants;
+  s.unresolved_instants.assign(quantities, 0);
+  for (int q = 0; q < quantities; ++q) {
+    for (int k = 0; k < instants; ++k) {
+      if (std::sqrt(result.variance(q, k)) < result.resolution(q)) ++s.unresolved_instants[q];
+    }
+  }
+  log->info("solver noise floor: {}", floor.source);
   s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
   s.mean_sample_seconds = total > 0 ? sample_seconds / static_cast<double>(total) : 0.0;
   s.moments_valid = result.first_invalid_instant < 0 && (options.method == Method::Gpc || result.used_samples > 1);
+  log->info("study finished: {} samples, {} failed, {:.2f} s wall, {:.2f} s CPU, {} retries, {} fallbacks", total,
+            s.failed_samples, s.wall_seconds, s.cpu_seconds, s.retries, s.fallbacks);
   if (summary) *summary = s;
   return result;
 }

@@ -39,6 +39,10 @@ struct RunOptions {
   int threads = 0;            // 0: all cores
   int max_in_flight = 0;      // samples in flight at once; 0: 4 × threads
   bool keep_samples = false;  // keep every sample's trajectory in the Result (--dump-samples)
+  // The first this many samples are solved again by a much tighter reference
+  // solver to measure the closed loops' accuracy (engine/uq/noise_floor.hpp);
+  // 0: assume the configured solver's typical accuracy instead.
+  int noise_probes = 3;
   bool progress = false;      // report progress on stderr
 };
 

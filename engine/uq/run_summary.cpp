@@ -24,7 +24,26 @@ std::string RunSummary::full_report() const {
                 max_sqp_iterations, static_cast<long long>(retries), static_cast<long long>(fallbacks), 1e3 * mean_sample_seconds, min_max_level,
                 max_max_level, static_cast<long long>(samples_level_exceeds_max),
                 moments_valid ? "valid" : "INVALID from the first failed instant on (failed gPC nodes)");
-  return text;
+  std::string report = text;
+  report += "\n  solver noise floor (" + noise_floor_source + "):";
+  for (std::size_t q = 0; q < noise_floor.size() && q < quantities.size(); ++q) {
+    char entry[96];
+    std::snprintf(entry, sizeof entry, " %s %.2g", quantities[q].c_str(), noise_floor[q]);
+    report += entry;
+  }
+  std::string unresolved;
+  for (std::size_t q = 0; q < unresolved_instants.size() && q < quantities.size(); ++q) {
+    if (unresolved_instants[q] == 0) continue;
+    char entry[96];
+    std::snprintf(entry, sizeof entry, "%s %s at %d of %d instants", unresolved.empty() ? "" : ",",
+                  quantities[q].c_str(), unresolved_instants[q], instants);
+    unresolved += entry;
+  }
+  if (!unresolved.empty()) {
+    report += "\n  spread below the noise floor (variance there is solver noise; skewness, kurtosis, Sobol nan):" +
+              unresolved;
+  }
+  return report;
 }
 
 }  // namespace hps::uq

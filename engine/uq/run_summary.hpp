@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/uq/run_options.hpp"
 
@@ -29,6 +30,14 @@ struct RunSummary {
   std::int64_t samples_level_exceeds_max = 0;
   // gPC: false when a node failed (moments NaN from first_invalid_instant on).
   bool moments_valid = true;
+  // The closed loops' accuracy (engine/uq/noise_floor.hpp): how it was found,
+  // and per quantity the instants whose standard deviation is below it (there
+  // the variance is solver noise; skewness, kurtosis and Sobol are NaN).
+  std::string noise_floor_source;
+  std::vector<std::string> quantities;
+  std::vector<double> noise_floor;
+  std::vector<int> unresolved_instants;
+  int instants = 0;
 
   double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
   std::string brief_report() const;

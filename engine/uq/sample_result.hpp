@@ -27,6 +27,13 @@ struct SampleResult {
   int total_iterations = 0;
   int max_iterations = 0;
   double seconds = 0.0;  // wall time of this closed loop on its worker
+  // The first step that was retried or fell back, and why ("" if none).
+  std::string first_trouble;
+
+  // A noise probe (the first RunOptions::noise_probes samples): per quantity,
+  // max over time of |this loop − the reference solver's loop|; empty for
+  // other samples and when either loop failed.
+  Eigen::VectorXd probe_difference;
 
   // The terminal design of this θ, for reports and the terminal-set figure.
   Eigen::MatrixXd terminal_p;

@@ -1,9 +1,10 @@
 #include "engine/mpc/qp/interior_point_solver.hpp"
 
+#include "engine/log.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace hps::mpc::qp {
@@ -436,12 +437,12 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     tau_ += alpha * dtau_;
     kappa_ += alpha * dkappa_;
 
-    if (options.verbose)
-      std::fprintf(stderr,
-                   "qp %3d  primal %.2e  dual %.2e  gap %.2e  mu %.2e  tau %.2e  kappa %.2e  "
-                   "sigma %.2e  alpha %.3f\n",
-                   iteration, summary.primal_residual, summary.dual_residual, summary.gap, mu_,
-                   tau_, kappa_, sigma, alpha);
+    if (options.verbose) {
+      engine_log()->trace("qp {:3d}  primal {:.2e}  dual {:.2e}  gap {:.2e}  mu {:.2e}  tau {:.2e}  kappa {:.2e}  "
+                          "sigma {:.2e}  alpha {:.3f}",
+                          iteration, summary.primal_residual, summary.dual_residual, summary.gap, mu_, tau_, kappa_,
+                          sigma, alpha);
+    }
     short_steps = alpha < 1e-8 ? short_steps + 1 : 0;
     if (short_steps >= 3)
       return stop_with_best(QpStatus::NumericalError, "no progress (step length below 1e-8)");

@@ -76,7 +76,8 @@ struct QpOptions {
   bool validate_input = true;
 #endif
 
-  /// Print one line per iteration to stderr.
+  /// Log one line per iteration to the engine logger at trace level (engine/log.hpp);
+  /// off by default so that the iteration loop never looks a logger up.
   bool verbose = false;
 };
 
