@@ -126,6 +126,14 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     peaks[result.quantities[q]] = {{"min_mean_minus_3std", number_or_null(low)}, {"max_mean_plus_3std", number_or_null(high)}};
   }
   j["band_3std"] = peaks;
+  // The measured accuracy of the closed loops (engine/uq/noise_floor.hpp):
+  // below `resolution` a standard deviation is solver noise.
+  nlohmann::json floor = {{"source", s.noise_floor_source}, {"noise_probes", options.noise_probes}};
+  for (std::size_t q = 0; q < s.quantities.size() && q < s.noise_floor.size(); ++q) {
+    floor["resolution"][s.quantities[q]] = s.noise_floor[q];
+    if (q < s.unresolved_instants.size()) floor["instants_below_resolution"][s.quantities[q]] = s.unresolved_instants[q];
+  }
+  j["noise_floor"] = floor;
   nlohmann::json failures = nlohmann::json::array();
   const mpc::ModelInfo& info = scenario.model->info();
   const auto theta_json = [&](const Eigen::VectorXd& theta) {
