@@ -149,6 +149,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "mpc.state_lower", "below its upper bound", 0},
         BadInput{"x0_outside_bounds", edited("x0 = [3.0, 3.0]", "x0 = [300.0, 3.0]"), "mpc.x0", "inside its bounds", 0},
         BadInput{"too_few_nodes", edited("points = 4", "points = 3"), "study.gpc.points", "too few nodes", 0},
+        // Every section is checked, whatever the method names.
+        BadInput{"mc_samples_in_a_gpc_study", valid + "[study.mc]\nsamples = -5\n", "study.mc.samples", "at least 2",
+                 0},
+        BadInput{"gpc_points_in_an_mc_study", edited("points = 4", "points = 3") + "[study]\nmethod = \"mc\"\n",
+                 "study.gpc.points", "too few nodes", 0},
         BadInput{"smolyak_level", edited("points = 4", "grid = \"smolyak\"\nlevel = 2"), "study.gpc.level", "too few nodes", 0},
         BadInput{"unknown_model", edited("name = \"van_der_pol\"", "name = \"pendulum\""), "model.name", "unknown model", 0},
         BadInput{"unknown_parameter", edited("[parameters.A]", "[parameters.C]"), "parameters.C", "no parameter", 0},
