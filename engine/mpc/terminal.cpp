@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "engine/mpc/linear_control.hpp"
+#include "engine/mpc/steady_state.hpp"
 
 namespace hps::mpc {
 
@@ -15,17 +16,16 @@ Eigen::VectorXd find_steady_input(const Model& model, const Eigen::VectorXd& the
   if (auto closed_form = model.closed_form_steady_input(theta)) return *closed_form;
   const ModelInfo& info = model.info();
   const int nx = info.nx(), nu = info.nu();
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu), f(nx);
-  Eigen::MatrixXd fx(nx, nx), fu(nx, nu);
+  Eigen::MatrixXd fx(nx, nx);
   const double scale = 1.0 + info.target_state.cwiseAbs().maxCoeff();
-  for (int iteration = 0; iteration < 50; ++iteration) {
-    model.linearize(info.target_state, u, theta, f, fx, fu);
-    if (!f.allFinite()) break;
-    if (f.norm() <= 1e-12 * scale) return u;
-    const Eigen::VectorXd step = fu.completeOrthogonalDecomposition().solve(f);
-    u -= step;
-    if (step.norm() <= 1e-15 * (1.0 + u.norm())) break;
-  }
+  const Eigen::VectorXd u = newton_root(
+      [&](const Eigen::VectorXd& z, Eigen::VectorXd& f, Eigen::MatrixXd& fu) {
+        f.resize(nx);
+        fu.resize(nx, nu);
+        model.linearize(info.target_state, z, theta, f, fx, fu);
+      },
+      Eigen::VectorXd::Zero(nu), 1e-12 * scale);
+  Eigen::VectorXd f(nx);
   model.dynamics(info.target_state, u, theta, f);
   if (f.allFinite() && f.norm() <= 1e-8 * scale) return u;
   throw std::invalid_argument("no steady input holds model '" + info.name +
