@@ -1,0 +1,174 @@
+#include "engine/mpc/equation_model.hpp"
+
+#include <array>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace hps::mpc {
+namespace {
+
+// Register files are arrays on the stack; most models fit the small one,
+// whose SecondOrder array is about 47 kB (the large one about 190 kB).
+constexpr int kSmallRegisterFile = 32;
+
+// Seeds the symbols: states and inputs are the differentiation variables
+// (unit directions), parameters are constants (zero derivatives), as in
+// AutoDiffModel.
+template <class S, std::size_t C, class Seed>
+void load_symbols(std::array<S, C>& r, const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& theta,
+                  const Seed& seed) {
+  const int nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size());
+  for (int i = 0; i < nx; ++i) r[static_cast<std::size_t>(i)] = seed(x(i), i);
+  for (int i = 0; i < nu; ++i) r[static_cast<std::size_t>(nx + i)] = seed(u(i), nx + i);
+  for (int i = 0; i < theta.size(); ++i) r[static_cast<std::size_t>(nx + nu + i)] = seed(theta(i), -1);
+}
+
+}  // namespace
+
+EquationModel::EquationModel(EquationSystem system) : system_(std::move(system)), info_(system_.info) {
+  const int nx = info_.nx(), nu = info_.nu(), ntheta = info_.ntheta();
+  if (static_cast<int>(system_.equations.size()) != nx) {
+    throw std::invalid_argument("an equation model needs one equation per state");
+  }
+  if (nx + nu > kMaxEquationVariables) {
+    throw std::invalid_argument("an equation model may have at most " + std::to_string(kMaxEquationVariables) +
+                                " states and inputs together, got " + std::to_string(nx + nu));
+  }
+  if (!system_.steady_inputs.empty() && static_cast<int>(system_.steady_inputs.size()) != nu) {
+    throw std::invalid_argument("a closed-form steady input needs one expression per input");
+  }
+  const int symbols = nx + nu + ntheta;
+  dynamics_program_ = ExpressionProgram(symbols, system_.intermediates, system_.equations);
+  if (!system_.steady_inputs.empty()) {
+    steady_program_ = ExpressionProgram(symbols, system_.intermediates, system_.steady_inputs);
+  }
+}
+
+EquationModel EquationModel::with_target(const Eigen::VectorXd& target) const {
+  EquationSystem s = system_;
+  s.info.target_state = target;
+  return EquationModel(std::move(s));
+}
+
+template <int Capacity>
+void EquationModel::dynamics_in(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+                                const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f) const {
+  std::array<double, Capacity> r;
+  load_symbols(r, x, u, theta, [](double v, int) { return v; });
+  dynamics_program_.run(r.data());
+  for (int i = 0; i < dynamics_program_.output_count(); ++i) {
+    const ProgramValue& out = dynamics_program_.output(i);
+    f(i) = out.slot < 0 ? out.constant : r[static_cast<std::size_t>(out.slot)];
+  }
+}
+
+template <int Capacity>
+void EquationModel::linearize_in(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                                 const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
+                                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
+  const int nx = info_.nx(), nu = info_.nu(), nz = nx + nu;
+  std::array<FirstOrder, Capacity> r;
+  load_symbols(r, x, u, theta, [nz](double v, int i) {
+    return FirstOrder(v, i < 0 ? EquationGradient(EquationGradient::Zero(nz)) : EquationGradient(EquationGradient::Unit(nz, i)));
+  });
+  dynamics_program_.run(r.data());
+  for (int i = 0; i < nx; ++i) {
+    const ProgramValue& out = dynamics_program_.output(i);
+    if (out.slot < 0) {
+      f(i) = out.constant;
+      fx.row(i).setZero();
+      fu.row(i).setZero();
+      continue;
+    }
+    const FirstOrder& v = r[static_cast<std::size_t>(out.slot)];
+    f(i) = v.value();
+    fx.row(i) = v.derivatives().head(nx).transpose();
+    fu.row(i) = v.derivatives().tail(nu).transpose();
+  }
+}
+
+template <int Capacity>
+void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+                               const Eigen::Ref<const Eigen::VectorXd>& theta,
+                               const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::MatrixXd> hessian) const {
+  const int nz = info_.nx() + info_.nu();
+  using Inner = FirstOrder;
+  using Outer = SecondOrder;
+  using InnerVector = Eigen::Matrix<Inner, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>;
+  std::array<Outer, Capacity> r;
+  // The seeds of AutoDiffModel::weighted_hessian: the outer derivatives of a
+  // variable are unit values with zero inner derivatives.
+  load_symbols(r, x, u, theta, [nz](double v, int index) {
+    Outer s(Inner(v, index < 0 ? EquationGradient(EquationGradient::Zero(nz)) : EquationGradient(EquationGradient::Unit(nz, index))),
+            InnerVector(nz));
+    for (int j = 0; j < nz; ++j) s.derivatives()(j) = Inner(j == index ? 1.0 : 0.0, EquationGradient::Zero(nz));
+    return s;
+  });
+  dynamics_program_.run(r.data());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables> sum =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables>::Zero(nz,
+                                                                                                               nz);
+  for (int k = 0; k < dynamics_program_.output_count(); ++k) {
+    const ProgramValue& out = dynamics_program_.output(k);
+    if (out.slot < 0) continue;  // a constant right-hand side has no curvature
+    const Outer& v = r[static_cast<std::size_t>(out.slot)];
+    for (int j = 0; j < nz; ++j) sum.row(j) += mu(k) * v.derivatives()(j).derivatives().transpose();
+  }
+  hessian = 0.5 * (sum + sum.transpose());
+}
+
+void EquationModel::dynamics(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+                             const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f) const {
+  if (dynamics_program_.register_count() <= kSmallRegisterFile) {
+    dynamics_in<kSmallRegisterFile>(x, u, theta, f);
+  } else {
+    dynamics_in<kMaxEquationRegisters>(x, u, theta, f);
+  }
+}
+
+void EquationModel::linearize(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+                              const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
+                              Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
+  if (dynamics_program_.register_count() <= kSmallRegisterFile) {
+    linearize_in<kSmallRegisterFile>(x, u, theta, f, fx, fu);
+  } else {
+    linearize_in<kMaxEquationRegisters>(x, u, theta, f, fx, fu);
+  }
+}
+
+void EquationModel::weighted_hessian(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                                     const Eigen::Ref<const Eigen::VectorXd>& theta,
+                                     const Eigen::Ref<const Eigen::VectorXd>& mu,
+                                     Eigen::Ref<Eigen::MatrixXd> hessian) const {
+  if (dynamics_program_.register_count() <= kSmallRegisterFile) {
+    hessian_in<kSmallRegisterFile>(x, u, theta, mu, hessian);
+  } else {
+    hessian_in<kMaxEquationRegisters>(x, u, theta, mu, hessian);
+  }
+}
+
+std::optional<Eigen::VectorXd> EquationModel::closed_form_steady_input(
+    const Eigen::Ref<const Eigen::VectorXd>& theta) const {
+  if (!steady_program_) return std::nullopt;
+  const int nx = info_.nx(), nu = info_.nu();
+  // Inputs are NaN: the reader lets no steady-input expression depend on one,
+  // and a mistake there would show as NaN rather than as a plausible number.
+  std::vector<double> r(static_cast<std::size_t>(steady_program_->register_count()));
+  for (int i = 0; i < nx; ++i) r[static_cast<std::size_t>(i)] = info_.target_state(i);
+  for (int i = 0; i < nu; ++i) r[static_cast<std::size_t>(nx + i)] = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < theta.size(); ++i) r[static_cast<std::size_t>(nx + nu + i)] = theta(i);
+  steady_program_->run(r.data());
+  Eigen::VectorXd us(nu);
+  for (int i = 0; i < nu; ++i) {
+    const ProgramValue& out = steady_program_->output(i);
+    us(i) = out.slot < 0 ? out.constant : r[static_cast<std::size_t>(out.slot)];
+  }
+  return us;
+}
+
+}  // namespace hps::mpc

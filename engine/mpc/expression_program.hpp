@@ -1,0 +1,78 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "engine/mpc/expression.hpp"
+
+namespace hps::mpc {
+
+// The scalar types an equation model is evaluated in: values, first
+// derivatives by forward-mode AutoDiff, and second derivatives by AutoDiff
+// nested in AutoDiff, as engine/mpc/autodiff_model.hpp does for compiled
+// models. The derivative vectors have a run-time size (states + inputs) but a
+// fixed maximum, so they live inside the scalar: no evaluation allocates.
+inline constexpr int kMaxEquationVariables = 12;  // states + inputs of an equation model
+using EquationGradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>;
+using FirstOrder = Eigen::AutoDiffScalar<EquationGradient>;
+using SecondOrder =
+    Eigen::AutoDiffScalar<Eigen::Matrix<FirstOrder, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>>;
+
+// How many registers (symbols, intermediates, outputs and temporaries
+// together) one program may use: the register file is an array on the C++
+// stack of the evaluating thread.
+inline constexpr int kMaxEquationRegisters = 128;
+
+// Operand of a program's result: a register, or a number.
+struct ProgramValue {
+  int slot = -1;  // register, or -1 for `constant`
+  double constant = 0.0;
+};
+
+// Postfix expressions compiled once into three-address code over a register
+// file. Registers [0, symbols) are the caller's (states, inputs, parameters);
+// assignment k (an intermediate) writes register symbols + k, so expressions
+// refer to it as symbol `symbols + k`; each output then gets a register of
+// its own, and the temporaries come last, allocated like a stack. A result
+// never shares a register with its operands, because the AutoDiff scalars'
+// lazy derivative expressions must not read what they are writing.
+class ExpressionProgram {
+ public:
+  ExpressionProgram() = default;
+  // Throws std::invalid_argument if more than kMaxEquationRegisters are needed.
+  ExpressionProgram(int symbols, std::span<const Expression> assignments, std::span<const Expression> outputs);
+
+  int register_count() const { return registers_; }
+  int output_count() const { return static_cast<int>(outputs_.size()); }
+  const ProgramValue& output(int i) const { return outputs_[static_cast<std::size_t>(i)]; }
+
+  // Runs the code on `registers` (register_count() of them, the first
+  // `symbols` set by the caller). Instantiated for double, FirstOrder and
+  // SecondOrder.
+  template <class S>
+  void run(S* registers) const;
+
+ private:
+  struct Instruction {
+    Operation operation;
+    Operands operands;
+    std::int32_t result, left, right;  // registers; left/right unused for a constant operand
+    double constant;
+  };
+
+  ProgramValue compile(const Expression& e, int result, int temporaries_base, int& temporaries_used);
+
+  std::vector<Instruction> code_;
+  std::vector<ProgramValue> outputs_;
+  int registers_ = 0;
+};
+
+extern template void ExpressionProgram::run<double>(double*) const;
+extern template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
+extern template void ExpressionProgram::run<SecondOrder>(SecondOrder*) const;
+
+}  // namespace hps::mpc
