@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/io/equation_model_file.hpp"
 #include "engine/io/toml_section.hpp"
 #include "engine/mpc/invalid_setting.hpp"
 #include "engine/uq/validate_run_options.hpp"
@@ -241,11 +242,15 @@ uq::Scenario parse_scenario(std::string_view text, const std::string& name, cons
   TomlSection top(root, "", name);
   top.optional_string("description");
   TomlSection model = top.section("model");
-  const std::string model_name = model.string("name");
-  try {
-    scenario.model = models.make(model_name);
-  } catch (const std::invalid_argument& e) {
-    model.fail("name", e.what());
+  if (defines_equation_model(model)) {
+    scenario.model = read_equation_model(model, text, scenario.warnings);
+  } else {
+    const std::string model_name = model.string("name");
+    try {
+      scenario.model = models.make(model_name);
+    } catch (const std::invalid_argument& e) {
+      model.fail("name", e.what());
+    }
   }
   model.finish();
   read_parameters(top, scenario);

@@ -20,6 +20,7 @@ class TomlSection {
   TomlSection(const toml::table& table, std::string path, std::string file);
 
   const std::string& path() const { return path_; }
+  const toml::table& table() const { return table_; }
   bool has(const std::string& key) const {
     asked_.insert(key);
     return table_.contains(key);
@@ -47,6 +48,8 @@ class TomlSection {
   TomlSection section(const std::string& key);
   std::optional<TomlSection> optional_section(const std::string& key);
 
+  // The value of a required key, for readers of their own value types.
+  const toml::node& node(const std::string& key) { return require(key); }
   // Marks a key as read without reading it (its caller handles it).
   void accept(const std::string& key) {
     asked_.insert(key);

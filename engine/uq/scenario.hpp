@@ -33,6 +33,10 @@ struct Scenario {
   Eigen::VectorXd nominal_theta;
   std::vector<UncertainParameter> uncertain;
   RunOptions study;
+  // Things the reader accepted but the user should know (e.g. a non-smooth
+  // function in an equation model); the library prints nothing, the program
+  // shows them.
+  std::vector<std::string> warnings;
 
   int dimension() const { return static_cast<int>(uncertain.size()); }
   // θ for a point of the germs (one coordinate per uncertain parameter).
