@@ -9,6 +9,7 @@ namespace {
 
 int check(const std::string& path) {
   const uq::Scenario s = load(path);
+  for (const auto& w : s.warnings) std::fprintf(stderr, "hps: warning: %s\n", w.c_str());
   const mpc::ModelInfo& info = s.model->info();
   const mpc::MpcProblem& p = s.problem;
   std::printf("%s: valid\n", path.c_str());

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <memory>
 
 #include "models/registry.hpp"
 #include "tools/hps/cli_common.hpp"
@@ -12,29 +13,39 @@ void print_names(const char* what, const std::vector<std::string>& names, const 
   std::printf("\n");
 }
 
-int list_models() {
-  const mpc::ModelRegistry& registry = models::builtin_models();
-  for (const std::string& name : registry.names()) {
-    const auto model = registry.make(name);
-    const mpc::ModelInfo& info = model->info();
-    std::printf("%s: %s (time unit %s)\n", info.name.c_str(), info.description.c_str(), info.time_unit.c_str());
-    print_names("states", info.state_names, info.state_units);
-    print_names("inputs", info.input_names, info.input_units);
-    print_names("parameters", info.parameter_names, info.parameter_units);
-    std::printf("    %-11s", "nominal");
-    for (int i = 0; i < info.ntheta(); ++i) {
-      std::printf(" %s=%g", info.parameter_names[i].c_str(), info.nominal_parameters(i));
-    }
-    std::printf("\n");
+void describe(const mpc::ModelInfo& info) {
+  std::printf("%s: %s (time unit %s)\n", info.name.c_str(), info.description.c_str(), info.time_unit.c_str());
+  print_names("states", info.state_names, info.state_units);
+  print_names("inputs", info.input_names, info.input_units);
+  print_names("parameters", info.parameter_names, info.parameter_units);
+  std::printf("    %-11s", "nominal");
+  for (int i = 0; i < info.ntheta(); ++i) std::printf(" %s=%g", info.parameter_names[i].c_str(), info.nominal_parameters(i));
+  std::printf("\n    %-11s", "target");
+  for (int i = 0; i < info.nx(); ++i) std::printf(" %s=%.10g", info.state_names[i].c_str(), info.target_state(i));
+  std::printf("\n");
+}
+
+// Every built-in model, or the model a scenario file defines (or names).
+int list_models(const std::string& scenario) {
+  if (!scenario.empty()) {
+    const uq::Scenario s = load(scenario);
+    for (const auto& w : s.warnings) std::fprintf(stderr, "hps: warning: %s\n", w.c_str());
+    describe(s.model->info());
+    return kSuccess;
   }
+  const mpc::ModelRegistry& registry = models::builtin_models();
+  for (const std::string& name : registry.names()) describe(registry.make(name)->info());
   return kSuccess;
 }
 
 }  // namespace
 
 void add_models_command(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("models", "List the built-in models with states, inputs, parameters and units");
-  cmd->callback([&exit_code] { exit_code = list_models(); });
+  auto scenario = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "models", "List the built-in models, or a scenario file's model, with states, inputs, parameters and units");
+  cmd->add_option("scenario", *scenario, "Scenario file whose model to describe (e.g. one defined by equations)");
+  cmd->callback([scenario, &exit_code] { exit_code = list_models(*scenario); });
 }
 
 }  // namespace hps::cli

@@ -18,6 +18,7 @@ struct RunArguments {
 
 int run_study(const RunArguments& args) {
   uq::Scenario scenario = load(args.scenario);
+  for (const auto& w : scenario.warnings) std::fprintf(stderr, "hps: warning: %s\n", w.c_str());
   apply_solver(scenario, args.study.solver);
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
