@@ -29,6 +29,10 @@ const char* kind_name(Kind k) {
   return "name";
 }
 
+std::string with_article(Kind k) {
+  return std::string(k == Kind::Input || k == Kind::Intermediate ? "an " : "a ") + kind_name(k);
+}
+
 struct Symbol {
   Kind kind = Kind::Constant;
   int line = 0;
@@ -75,10 +79,10 @@ class EquationReader {
     note_later_names("intermediates");
     read_constants();
     read_intermediates();
-    system_.equations = read_outputs("equations", Kind::State, info_.state_names, all_symbols(), "an equation");
+    system_.equations = read_outputs("equations", Kind::State, info_.state_names, all_symbols(), "equation");
     if (model_.has("steady_input")) {
       system_.steady_inputs = read_outputs("steady_input", Kind::Input, info_.input_names, steady_symbols(),
-                                           "a steady-input expression");
+                                           "steady-input expression");
     }
     system_.info = info_;
     std::shared_ptr<const mpc::EquationModel> model;
@@ -323,7 +327,7 @@ class EquationReader {
       std::string known;
       for (const auto& n : names) known += " " + n;
       section.fail(k, "no " + std::string(kind_name(kind)) + " is named " + quoted(k) +
-                          (it != symbols_.end() ? " (it is a " + std::string(kind_name(it->second.kind)) + ")" : "") +
+                          (it != symbols_.end() ? " (" + quoted(k) + " is " + with_article(it->second.kind) + ")" : "") +
                           "; the " + kind_name(kind) + "s are:" + known);
     }
     std::vector<mpc::Expression> out;

@@ -1,1 +1,4 @@
 hps_add_test(test_io test_scenario_file.cpp test_fuzz_scenarios.cpp)
+# Equation models: the expression language, the [model] reader, and the
+# paper's CSTR as equations against the compiled model.
+hps_add_test(test_equations test_expression_parser.cpp test_equation_model_file.cpp test_equation_cstr.cpp)

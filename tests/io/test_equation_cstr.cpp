@@ -1,0 +1,156 @@
+// models/cstr_equations.toml (the paper's CSTR written as equations) against
+// the compiled model "cstr" (models/cstr.hpp): the same derivatives, the same
+// closed loops at the nominal θ and at ±3σ with both solvers, and the same
+// gPC moments. The interpreter performs the compiled model's floating-point
+// operations in the same order (constants folded exactly as the C++ folds
+// them), so agreement is expected to the last bit; the tests allow 1e-9 of
+// each quantity's range and print what they measure.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
+#include "engine/mpc/closed_loop.hpp"
+#include "engine/mpc/equation_model.hpp"
+#include "engine/uq/run.hpp"
+#include "tests/support/shipped_scenarios.hpp"
+
+namespace hps::io {
+namespace {
+
+const uq::Scenario& compiled() {
+  static const uq::Scenario s = testing::shipped_scenario("cstr_paper.toml");
+  return s;
+}
+const uq::Scenario& equations() {
+  static const uq::Scenario s = testing::shipped_scenario("cstr_equations.toml");
+  return s;
+}
+
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
+}
+
+TEST(EquationCstr, TheFileDescribesTheCompiledModelAndProblem) {
+  const mpc::ModelInfo &e = equations().model->info(), &c = compiled().model->info();
+  EXPECT_NE(dynamic_cast<const mpc::EquationModel*>(equations().model.get()), nullptr);
+  EXPECT_EQ(e.state_names, c.state_names);
+  EXPECT_EQ(e.state_units, c.state_units);
+  EXPECT_EQ(e.input_names, c.input_names);
+  EXPECT_EQ(e.input_units, c.input_units);
+  EXPECT_EQ(e.parameter_names, c.parameter_names);
+  EXPECT_EQ(e.nominal_parameters, c.nominal_parameters);
+  EXPECT_EQ(e.target_state, c.target_state);
+  EXPECT_EQ(e.state_lower, c.state_lower);
+  EXPECT_EQ(e.input_upper, c.input_upper);
+  EXPECT_TRUE(equations().warnings.empty());
+  const mpc::MpcProblem &pe = equations().problem, &pc = compiled().problem;
+  EXPECT_EQ(pe.nodes, pc.nodes);
+  EXPECT_EQ(pe.state_scale, pc.state_scale);
+  EXPECT_EQ(pe.terminal.poles, pc.terminal.poles);
+  EXPECT_EQ(equations().nominal_theta, compiled().nominal_theta);
+  EXPECT_EQ(equations().uncertain.size(), 2u);
+}
+
+TEST(EquationCstr, ValuesJacobiansAndHessiansEqualTheCompiledModel) {
+  const mpc::Model &e = *equations().model, &c = *compiled().model;
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst_f = 0.0, worst_j = 0.0, worst_h = 0.0, worst_us = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector2d x(0.57 + 0.4 * unit(rng), 395.0 + 60.0 * unit(rng));
+    const Eigen::Vector2d u(unit(rng), 92.0 * unit(rng));
+    const Eigen::Vector2d theta(7.2e10 * (1.0 + 0.15 * unit(rng)), -4.78e4 * (1.0 + 0.15 * unit(rng)));
+    const Eigen::Vector2d mu(10.0 * unit(rng), 10.0 * unit(rng));
+    Eigen::VectorXd fe(2), fc(2), ge(2), gc(2);
+    Eigen::MatrixXd ae(2, 2), ac(2, 2), be(2, 2), bc(2, 2), he(4, 4), hc(4, 4);
+    e.dynamics(x, u, theta, fe);
+    c.dynamics(x, u, theta, fc);
+    e.linearize(x, u, theta, ge, ae, be);
+    c.linearize(x, u, theta, gc, ac, bc);
+    e.weighted_hessian(x, u, theta, mu, he);
+    c.weighted_hessian(x, u, theta, mu, hc);
+    worst_f = std::max({worst_f, relative(fe, fc), relative(ge, gc)});
+    worst_j = std::max({worst_j, relative(ae, ac), relative(be, bc)});
+    worst_h = std::max(worst_h, relative(he, hc));
+    worst_us = std::max(worst_us, relative(*e.closed_form_steady_input(theta), *c.closed_form_steady_input(theta)));
+  }
+  std::printf("  largest relative differences: F %.1e, Jacobians %.1e, Hessian %.1e, u_s %.1e\n", worst_f, worst_j,
+              worst_h, worst_us);
+  EXPECT_LE(worst_f, 1e-14);
+  EXPECT_LE(worst_j, 1e-12);
+  EXPECT_LE(worst_h, 1e-12);
+  EXPECT_LE(worst_us, 1e-14);
+}
+
+// The largest difference over all instants of states and inputs, as a
+// fraction of each quantity's range over time in `reference`.
+double trajectory_gap(const mpc::ClosedLoopResult& a, const mpc::ClosedLoopResult& reference) {
+  double worst = 0.0;
+  const auto compare = [&](const Eigen::MatrixXd& x, const Eigen::MatrixXd& r) {
+    for (Eigen::Index q = 0; q < r.rows(); ++q) {
+      const double range = r.row(q).maxCoeff() - r.row(q).minCoeff();
+      worst = std::max(worst, (x.row(q) - r.row(q)).cwiseAbs().maxCoeff() / range);
+    }
+  };
+  compare(a.states, reference.states);
+  compare(a.inputs, reference.inputs);
+  return worst;
+}
+
+class EquationCstrClosedLoop : public ::testing::TestWithParam<mpc::SolverKind> {};
+
+TEST_P(EquationCstrClosedLoop, EqualsTheCompiledModelAtTheNominalAndAtThreeSigma) {
+  mpc::MpcOptions options = compiled().mpc;
+  options.solver = GetParam();
+  mpc::ClosedLoop with_equations(equations().model, equations().problem, options);
+  mpc::ClosedLoop with_compiled(compiled().model, compiled().problem, options);
+  const Eigen::Vector2d sigma(3.6e9, 2390.0), nominal = compiled().nominal_theta;
+  double worst = 0.0;
+  for (const Eigen::Vector2d& shift : {Eigen::Vector2d(0, 0), Eigen::Vector2d(3, 3), Eigen::Vector2d(-3, -3),
+                                       Eigen::Vector2d(3, -3), Eigen::Vector2d(-3, 3)}) {
+    const Eigen::VectorXd theta = nominal + shift.cwiseProduct(sigma);
+    const mpc::ClosedLoopResult e = with_equations.run(theta), c = with_compiled.run(theta);
+    ASSERT_FALSE(c.failed) << c.failure;
+    ASSERT_FALSE(e.failed) << e.failure;
+    EXPECT_EQ(e.summary.total_iterations(), c.summary.total_iterations());
+    const double gap = trajectory_gap(e, c);
+    std::printf("  %s, theta = nominal + (%+g, %+g) sigma: largest difference %.1e of the range\n",
+                mpc::solver_name(GetParam()), shift(0), shift(1), gap);
+    worst = std::max(worst, gap);
+  }
+  EXPECT_LE(worst, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, EquationCstrClosedLoop,
+                         ::testing::Values(mpc::SolverKind::Sqp, mpc::SolverKind::Slsqp),
+                         [](const auto& info) { return std::string(mpc::solver_name(info.param)); });
+
+TEST(EquationCstr, GpcMomentsEqualTheCompiledModel) {
+  uq::RunOptions o = compiled().study;
+  o.gpc.points = {3};  // 3 × 3 nodes
+  o.gpc.order = 2;
+  o.threads = 2;
+  for (const mpc::SolverKind solver : {mpc::SolverKind::Sqp, mpc::SolverKind::Slsqp}) {
+    uq::Scenario e = equations(), c = compiled();
+    e.mpc.solver = c.mpc.solver = solver;
+    uq::RunSummary se, sc;
+    const uq::Result re = uq::run(e, o, &se), rc = uq::run(c, o, &sc);
+    ASSERT_EQ(se.failed_samples, 0);
+    ASSERT_EQ(sc.failed_samples, 0);
+    double worst = 0.0;
+    for (int q = 0; q < rc.quantity_count(); ++q) {
+      const double range = rc.mean.row(q).maxCoeff() - rc.mean.row(q).minCoeff();
+      worst = std::max({worst, (re.mean.row(q) - rc.mean.row(q)).cwiseAbs().maxCoeff() / range,
+                        (re.variance.row(q).cwiseSqrt() - rc.variance.row(q).cwiseSqrt()).cwiseAbs().maxCoeff() / range});
+    }
+    std::printf("  gPC 3 x 3, %s: largest difference of mean and std %.1e of the range\n", mpc::solver_name(solver),
+                worst);
+    EXPECT_LE(worst, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace hps::io
