@@ -1,6 +1,7 @@
 // The SQP's MPC step must not allocate once a worker's controller exists
-// (SqpBackend and MpcController::solve with the SQP). Every heap allocation
-// of the process is counted (tests/support/allocation_counter.hpp).
+// (SqpBackend and MpcController::solve with the SQP), with compiled models
+// and with a model read from equations (models/cstr_equations.toml). Every
+// heap allocation of the process is counted (tests/support/allocation_counter.hpp).
 
 #include "engine/mpc/mpc_controller.hpp"
 #include "engine/mpc/plant.hpp"
@@ -11,6 +12,7 @@
 #include "tests/mpc/degenerate_qp.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/support/paper_problems.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,12 +30,22 @@ MpcOptions sqp_options() {
   return o;
 }
 
-class SqpAllocation : public ::testing::TestWithParam<bool> {};
+enum class PlantModel { Cstr, VanDerPol, CstrEquations };
+
+std::shared_ptr<const Model> model_of(PlantModel p) {
+  if (p == PlantModel::CstrEquations) return testing::shipped_scenario("cstr_equations.toml").model;
+  return p == PlantModel::Cstr ? testing::cstr_model() : testing::vdp_model();
+}
+MpcProblem problem_of(PlantModel p) {
+  if (p == PlantModel::CstrEquations) return testing::shipped_scenario("cstr_equations.toml").problem;
+  return p == PlantModel::Cstr ? testing::cstr_problem() : testing::vdp_problem();
+}
+
+class SqpAllocation : public ::testing::TestWithParam<PlantModel> {};
 
 TEST_P(SqpAllocation, ClosedLoopStepsAllocateNothing) {
-  const bool cstr = GetParam();
-  const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
-  const MpcProblem problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
+  const auto model = model_of(GetParam());
+  const MpcProblem problem = problem_of(GetParam());
   const Eigen::VectorXd theta = model->info().nominal_parameters;
   MpcController controller(model, problem, sqp_options());
   controller.reset(theta, design_terminal(*model, theta, problem));
@@ -60,9 +72,8 @@ TEST_P(SqpAllocation, ClosedLoopStepsAllocateNothing) {
 }
 
 TEST_P(SqpAllocation, ColdBackendSolvesAllocateNothing) {
-  const bool cstr = GetParam();
-  const auto model = cstr ? testing::cstr_model() : testing::vdp_model();
-  const MpcProblem problem = cstr ? testing::cstr_problem() : testing::vdp_problem();
+  const auto model = model_of(GetParam());
+  const MpcProblem problem = problem_of(GetParam());
   const Eigen::VectorXd theta = model->info().nominal_parameters;
   LglTranscription nlp(model, problem);
   nlp.set_parameters(theta, design_terminal(*model, theta, problem));
@@ -97,8 +108,13 @@ TEST(SqpAllocation, QpPolishAllocatesNothing) {
   EXPECT_TRUE(polished);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothScenarios, SqpAllocation, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "Cstr" : "VanDerPol"; });
+INSTANTIATE_TEST_SUITE_P(Plants, SqpAllocation,
+                         ::testing::Values(PlantModel::Cstr, PlantModel::VanDerPol, PlantModel::CstrEquations),
+                         [](const auto& info) {
+                           return info.param == PlantModel::Cstr        ? "Cstr"
+                                  : info.param == PlantModel::VanDerPol ? "VanDerPol"
+                                                                   : "CstrEquations";
+                         });
 
 }  // namespace
 }  // namespace hps::mpc
