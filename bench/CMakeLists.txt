@@ -18,6 +18,8 @@ hps_add_bench(bench_nlp bench_nlp.cpp)                  # one NLP function evalu
 hps_add_bench(bench_mpc_solve bench_mpc_solve.cpp)      # one MPC solve, cold and warm
 hps_add_bench(bench_closed_loop bench_closed_loop.cpp)  # one nominal closed loop
 hps_add_bench(bench_study bench_study.cpp)              # whole studies at 1 and 2 threads
+# A plant read from equations against the same plant compiled (CSTR, SQP).
+hps_add_bench(bench_equation_model bench_equation_model.cpp)
 # The SQP's QP subproblem on its own (CSTR- and Van der Pol-shaped QPs).
 hps_add_bench(bench_qp bench_qp.cpp)
 target_include_directories(bench_qp PRIVATE ${PROJECT_SOURCE_DIR})

@@ -13,17 +13,33 @@ namespace {
 // whose SecondOrder array is about 47 kB (the large one about 190 kB).
 constexpr int kSmallRegisterFile = 32;
 
-// Seeds the symbols: states and inputs are the differentiation variables
-// (unit directions), parameters are constants (zero derivatives), as in
-// AutoDiffModel.
-template <class S, std::size_t C, class Seed>
+// Seeds the symbols in place (the scalars are large enough for copies to
+// show): states and inputs are the differentiation variables (unit
+// directions), parameters are constants (zero derivatives), as in
+// AutoDiffModel. `direction` is the variable's index, or -1.
+void seed(double& s, double value, int, int) { s = value; }
+
+void seed(FirstOrder& s, double value, int direction, int nz) {
+  s.value() = value;
+  s.derivatives().setZero(nz);
+  if (direction >= 0) s.derivatives()(direction) = 1.0;
+}
+
+// The seeds of AutoDiffModel::weighted_hessian: the outer derivatives of a
+// variable are unit values with zero inner derivatives.
+void seed(SecondOrder& s, double value, int direction, int nz) {
+  seed(s.value(), value, direction, nz);
+  s.derivatives().resize(nz);
+  for (int j = 0; j < nz; ++j) seed(s.derivatives()(j), j == direction ? 1.0 : 0.0, -1, nz);
+}
+
+template <class S, std::size_t C>
 void load_symbols(std::array<S, C>& r, const Eigen::Ref<const Eigen::VectorXd>& x,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& theta,
-                  const Seed& seed) {
-  const int nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size());
-  for (int i = 0; i < nx; ++i) r[static_cast<std::size_t>(i)] = seed(x(i), i);
-  for (int i = 0; i < nu; ++i) r[static_cast<std::size_t>(nx + i)] = seed(u(i), nx + i);
-  for (int i = 0; i < theta.size(); ++i) r[static_cast<std::size_t>(nx + nu + i)] = seed(theta(i), -1);
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& theta) {
+  const int nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size()), nz = nx + nu;
+  for (int i = 0; i < nx; ++i) seed(r[static_cast<std::size_t>(i)], x(i), i, nz);
+  for (int i = 0; i < nu; ++i) seed(r[static_cast<std::size_t>(nx + i)], u(i), nx + i, nz);
+  for (int i = 0; i < theta.size(); ++i) seed(r[static_cast<std::size_t>(nz + i)], theta(i), -1, nz);
 }
 
 }  // namespace
@@ -57,7 +73,7 @@ template <int Capacity>
 void EquationModel::dynamics_in(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                                 const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f) const {
   std::array<double, Capacity> r;
-  load_symbols(r, x, u, theta, [](double v, int) { return v; });
+  load_symbols(r, x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < dynamics_program_.output_count(); ++i) {
     const ProgramValue& out = dynamics_program_.output(i);
@@ -70,11 +86,9 @@ void EquationModel::linearize_in(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& u,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
                                  Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
-  const int nx = info_.nx(), nu = info_.nu(), nz = nx + nu;
+  const int nx = info_.nx(), nu = info_.nu();
   std::array<FirstOrder, Capacity> r;
-  load_symbols(r, x, u, theta, [nz](double v, int i) {
-    return FirstOrder(v, i < 0 ? EquationGradient(EquationGradient::Zero(nz)) : EquationGradient(EquationGradient::Unit(nz, i)));
-  });
+  load_symbols(r, x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < nx; ++i) {
     const ProgramValue& out = dynamics_program_.output(i);
@@ -96,18 +110,9 @@ void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const
                                const Eigen::Ref<const Eigen::VectorXd>& theta,
                                const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::MatrixXd> hessian) const {
   const int nz = info_.nx() + info_.nu();
-  using Inner = FirstOrder;
   using Outer = SecondOrder;
-  using InnerVector = Eigen::Matrix<Inner, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>;
   std::array<Outer, Capacity> r;
-  // The seeds of AutoDiffModel::weighted_hessian: the outer derivatives of a
-  // variable are unit values with zero inner derivatives.
-  load_symbols(r, x, u, theta, [nz](double v, int index) {
-    Outer s(Inner(v, index < 0 ? EquationGradient(EquationGradient::Zero(nz)) : EquationGradient(EquationGradient::Unit(nz, index))),
-            InnerVector(nz));
-    for (int j = 0; j < nz; ++j) s.derivatives()(j) = Inner(j == index ? 1.0 : 0.0, EquationGradient::Zero(nz));
-    return s;
-  });
+  load_symbols(r, x, u, theta);
   dynamics_program_.run(r.data());
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables> sum =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables>::Zero(nz,
