@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/mpc/equation_model.hpp"
@@ -98,6 +100,27 @@ double trajectory_gap(const mpc::ClosedLoopResult& a, const mpc::ClosedLoopResul
   compare(a.states, reference.states);
   compare(a.inputs, reference.inputs);
   return worst;
+}
+
+// The same file with the target found by Newton's method from a start near
+// the unstable steady state: the paper's (CA_s, T_s), given to 10 digits.
+TEST(EquationCstr, NewtonFindsThePapersTarget) {
+  std::ifstream file(std::string(HPS_SOURCE_DIR) + "/models/cstr_equations.toml");
+  std::ostringstream buffer;
+  buffer << file.rdbuf();
+  std::string text = buffer.str();
+  for (const std::string given : {"target = 0.5733662365, ", "target = 395.3267526968, "}) {
+    const auto at = text.find(given);
+    ASSERT_NE(at, std::string::npos);
+    text.erase(at, given.size());
+  }
+  const auto at = text.find("[model.constants]");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "[model.target]\ninput = [0.0, 0.0]\nstart = [0.5, 400.0]\n");
+  const uq::Scenario s = parse_scenario(text, "cstr_newton.toml", models::builtin_models());
+  const Eigen::VectorXd found = s.model->info().target_state;
+  EXPECT_NEAR(found(0), 0.5733662365, 1e-10);
+  EXPECT_NEAR(found(1), 395.3267526968, 1e-10);
 }
 
 class EquationCstrClosedLoop : public ::testing::TestWithParam<mpc::SolverKind> {};
