@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/io/scenario_file.hpp"
+#include "engine/mpc/expression_program.hpp"
 #include "engine/mpc/terminal.hpp"
 #include "models/registry.hpp"
 
@@ -173,6 +174,23 @@ TEST(EquationModelFile, DefinitionErrors) {
   EXPECT_ERROR(tank(3, "time_units = \"s\""), "tank.toml:3: model.time_units: unknown key");
   EXPECT_ERROR(tank(4, "states = [{ name = \"h\", target = 1.0, lower = -1.0, upper = 1.0, scale = 2.0 }]"),
                "model.states[1].scale: unknown key");
+}
+
+TEST(EquationModelFile, SizeLimitsAreErrors) {
+  // 12 states + 1 input: one more than the AutoDiff vectors hold.
+  std::string states = "states = [", equations;
+  for (int i = 0; i < mpc::kMaxEquationVariables; ++i) {
+    states += std::string(i ? ", " : "") + "{ name = \"x" + std::to_string(i) + "\", target = 0.0, lower = -1.0, upper = 1.0 }";
+    equations += "x" + std::to_string(i) + " = \"-x" + std::to_string(i) + " + q\"\n";
+  }
+  EXPECT_ERROR(replaced(tank(4, states + "]"), "h = \"(q - k * sqrt(h)) / area\"", equations),
+               "tank.toml:1: model: an equation model may have at most 12 states and inputs together, got 13");
+  // More intermediates than registers.
+  std::string chain = "[model.intermediates]\nv0 = \"h * q\"\n";
+  for (int i = 1; i < mpc::kMaxEquationRegisters; ++i) {
+    chain += "v" + std::to_string(i) + " = \"v" + std::to_string(i - 1) + " * q\"\n";
+  }
+  EXPECT_ERROR(tank(0, chain), "evaluation registers, more than 128");
 }
 
 TEST(EquationModelFile, NonSmoothFunctionsAreWarnings) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "engine/io/expression_parser.hpp"
@@ -189,6 +190,44 @@ TEST(ExpressionParser, NestingIsBoundedNotAStackOverflow) {
   std::string sum = "x";
   for (int i = 0; i < 20000; ++i) sum += "+x";
   EXPECT_EQ(parse(sum).steps.size(), 40001u);
+}
+
+// Random text from the language's alphabet: the parser either accepts it
+// or throws ExpressionError (never anything else, never a crash), and what
+// it accepts evaluates, in double and in AutoDiff, to the same value.
+TEST(ExpressionParser, RandomTextIsParsedOrRejectedCleanly) {
+  const std::string alphabet = "xuab0123456789.eE+-*/^(),  expsqrtlogminmaxabs";
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> length(1, 40);
+  std::uniform_int_distribution<std::size_t> pick(0, alphabet.size() - 1);
+  int accepted = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::string text;
+    for (int i = length(rng); i > 0; --i) text += alphabet[pick(rng)];
+    mpc::Expression e;
+    try {
+      e = parse(text);
+    } catch (const ExpressionError& error) {
+      EXPECT_LE(error.offset(), text.size()) << text;
+      continue;
+    }
+    ++accepted;
+    mpc::EquationSystem s;
+    s.info.state_names = {"x"};
+    s.info.input_names = {"u"};
+    s.info.target_state = Eigen::VectorXd::Zero(1);
+    s.equations.push_back(e);
+    const mpc::EquationModel m(std::move(s));
+    const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 0.7), u = Eigen::VectorXd::Constant(1, 1.3), theta(0);
+    Eigen::VectorXd f(1), g(1);
+    Eigen::MatrixXd fx(1, 1), fu(1, 1);
+    m.dynamics(x, u, theta, f);
+    m.linearize(x, u, theta, g, fx, fu);
+    if (std::isfinite(f(0))) {
+      EXPECT_EQ(f(0), g(0)) << text;
+    }
+  }
+  EXPECT_GT(accepted, 100);
 }
 
 }  // namespace
