@@ -10,7 +10,8 @@ namespace hps::mpc {
 namespace {
 
 // Register files are arrays on the stack; most models fit the small one,
-// whose SecondOrder array is about 47 kB (the large one about 190 kB).
+// whose SecondOrder array is 54 kB (the large one 215 kB: 1680 bytes a
+// scalar with 12 derivative directions).
 constexpr int kSmallRegisterFile = 32;
 
 // Seeds the symbols in place (the scalars are large enough for copies to
