@@ -51,7 +51,7 @@ class Parser {
   // counting there bounds the recursion.
   class DepthGuard {
    public:
-    DepthGuard(Parser& p) : parser_(p) {
+    explicit DepthGuard(Parser& p) : parser_(p) {
       if (++parser_.depth_ > kMaxExpressionDepth) {
         parser_.fail(parser_.position_,
                      "expression nested deeper than " + std::to_string(kMaxExpressionDepth) + " levels");

@@ -164,7 +164,7 @@ std::optional<Eigen::VectorXd> EquationModel::closed_form_steady_input(
   const int nx = info_.nx(), nu = info_.nu();
   // Inputs are NaN: the reader lets no steady-input expression depend on one,
   // and a mistake there would show as NaN rather than as a plausible number.
-  std::vector<double> r(static_cast<std::size_t>(steady_program_->register_count()));
+  std::array<double, kMaxEquationRegisters> r{};
   for (int i = 0; i < nx; ++i) r[static_cast<std::size_t>(i)] = info_.target_state(i);
   for (int i = 0; i < nu; ++i) r[static_cast<std::size_t>(nx + i)] = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < theta.size(); ++i) r[static_cast<std::size_t>(nx + nu + i)] = theta(i);
