@@ -2,7 +2,7 @@
 
 #include <sys/wait.h>
 
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +16,7 @@
 #include "engine/io/scenario_file.hpp"
 #include "engine/uq/run.hpp"
 #include "models/registry.hpp"
+#include "tests/support/test_folder.hpp"
 
 // End-to-end runs of every hps command on both paper scenarios with small
 // sample counts: exit codes, the schema of every output, and values equal to
@@ -25,21 +26,24 @@
 namespace {
 
 namespace fs = std::filesystem;
+using hps::testing::TestFolder;
 
 struct Command {
   int exit_code;
   std::string output;
 };
 
-// Runs the program; `hps_plain` for commands without a progress report.
+// Runs the program and reads what it prints (stdout and stderr) through a
+// pipe; `hps_plain` for commands without a progress report.
 Command hps_plain(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "hps_cli_test_output.txt";
-  const std::string command = std::string(HPS_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  const std::string command = std::string(HPS_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {-1, "popen failed: " + command};
+  std::string text;
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
 }
 
 Command hps(const std::string& arguments) { return hps_plain(arguments + " --no-progress"); }
@@ -73,12 +77,6 @@ nlohmann::json read_json(const fs::path& path) {
 
 std::string scenario(const char* name) { return std::string(HPS_SOURCE_DIR) + "/models/" + name; }
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::temp_directory_path() / ("hps_cli_" + name);
-  fs::remove_all(folder);
-  return folder;
-}
-
 TEST(Cli, ModelsListsBothModelsWithUnits) {
   const Command c = hps_plain("models");
   EXPECT_EQ(c.exit_code, 0) << c.output;
@@ -93,7 +91,8 @@ TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {
     EXPECT_EQ(c.exit_code, 0) << c.output;
     EXPECT_NE(c.output.find("valid"), std::string::npos);
   }
-  const fs::path bad = fs::temp_directory_path() / "hps_cli_bad.toml";
+  const TestFolder folder;
+  const fs::path bad = folder / "bad.toml";
   std::ofstream(bad) << "[model]\nname = \"cstr\"\n[mpc]\nnodes = \"ten\"\n";
   const Command c = hps_plain("check " + bad.string());
   EXPECT_EQ(c.exit_code, 2);
@@ -101,8 +100,9 @@ TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {
 }
 
 TEST(Cli, SimulateWritesTheTrajectory) {
+  const TestFolder folder;
   for (const char* file : {"cstr_paper.toml", "vdp_paper.toml"}) {
-    const fs::path out = fresh_folder(std::string("simulate_") + file);
+    const fs::path out = folder / (std::string("simulate_") + file);
     const Command c = hps_plain("simulate " + scenario(file) + " --out " + out.string());
     ASSERT_EQ(c.exit_code, 0) << c.output;
     EXPECT_NE(c.output.find("MPC solves"), std::string::npos);
@@ -122,8 +122,8 @@ TEST(Cli, SimulateWritesTheTrajectory) {
   // The SQP backend from the command line: its totals, and the trajectory
   // of the SLSQP run above to that solver's accuracy (1e-3 of each
   // quantity's scale in the scenario file).
-  const fs::path sqp_out = fresh_folder("simulate_sqp");
-  const fs::path slsqp_out = fs::temp_directory_path() / "hps_cli_simulate_cstr_paper.toml";
+  const fs::path sqp_out = folder / "simulate_sqp";
+  const fs::path slsqp_out = folder / "simulate_cstr_paper.toml";
   const Command sqp = hps_plain("simulate " + scenario("cstr_paper.toml") + " --solver sqp --out " + sqp_out.string());
   ASSERT_EQ(sqp.exit_code, 0) << sqp.output;
   EXPECT_NE(sqp.output.find("fell back to SLSQP"), std::string::npos) << sqp.output;
@@ -143,7 +143,8 @@ TEST(Cli, SimulateWritesTheTrajectory) {
 }
 
 TEST(Cli, RunGpcMatchesTheLibraryAndWritesEveryFile) {
-  const fs::path out = fresh_folder("run_gpc");
+  const TestFolder folder;
+  const fs::path out = folder / "run_gpc";
   const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 4 --order 3 --threads 2 --surrogate-samples 2000 --out " + out.string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find("mean ± 3 std"), std::string::npos) << c.output;
@@ -179,7 +180,8 @@ TEST(Cli, RunGpcMatchesTheLibraryAndWritesEveryFile) {
 }
 
 TEST(Cli, RunMonteCarloDumpsSamples) {
-  const fs::path out = fresh_folder("run_mc");
+  const TestFolder folder;
+  const fs::path out = folder / "run_mc";
   const Command c = hps("run " + scenario("cstr_paper.toml") + " --method mc --samples 4 --dump-samples --out " + out.string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_EQ(header_of(out / "samples.csv"), "sample,time,quantity,value");
@@ -192,7 +194,8 @@ TEST(Cli, RunMonteCarloDumpsSamples) {
 }
 
 TEST(Cli, CompareAndConvergeWriteTheirTables) {
-  const fs::path out = fresh_folder("compare");
+  const TestFolder folder;
+  const fs::path out = folder / "compare";
   const Command c = hps("compare " + scenario("vdp_paper.toml") + " --points 4 --order 3 --mc-samples 8 --out " + out.string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find("speed-up"), std::string::npos);
@@ -206,7 +209,7 @@ TEST(Cli, CompareAndConvergeWriteTheirTables) {
   EXPECT_TRUE(fs::exists(out / "gpc" / "moments.csv"));
   EXPECT_TRUE(fs::exists(out / "mc" / "moments.csv"));
 
-  const fs::path conv = fresh_folder("converge");
+  const fs::path conv = folder / "converge";
   const Command v = hps("converge " + scenario("cstr_paper.toml") + " --orders 1,2 --mc-samples 3 --out " + conv.string());
   ASSERT_EQ(v.exit_code, 0) << v.output;
   EXPECT_EQ(header_of(conv / "converge.csv"),

@@ -17,6 +17,7 @@
 #include "models/registry.hpp"
 #include "tests/support/test_models.hpp"
 #include "tests/support/shipped_scenarios.hpp"
+#include "tests/support/test_folder.hpp"
 
 namespace hps::uq {
 namespace {
@@ -74,6 +75,7 @@ std::string read_file(const std::string& path) {
 
 TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
   Scenario s = testing::shipped_scenario("cstr_paper.toml");
+  const testing::TestFolder scratch;
   for (const mpc::SolverKind solver : {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp}) {
     s.mpc.solver = solver;
     for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
@@ -88,7 +90,7 @@ TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
         o.max_in_flight = threads == 2 ? 3 : 1;  // let results arrive out of order
         RunSummary summary;
         const Result r = run(s, o, &summary);
-        const auto folder = std::filesystem::temp_directory_path() / ("hps_threads_" + std::to_string(threads));
+        const auto folder = scratch / ("threads_" + std::to_string(threads));
         std::filesystem::create_directories(folder);
         io::write_result_files(folder.string(), s, o, r, summary);
         files[threads - 1] = read_file((folder / "moments.csv").string());
