@@ -152,19 +152,22 @@ void read_sqp_solver(TomlSection& s, mpc::SqpOptions& o) {
   s.finish();
 }
 
+// An optional string key naming one of an enumeration's values.
+template <class Enum>
+Enum read_choice(TomlSection& s, const std::string& key, Enum fallback, std::optional<Enum> (*parse)(std::string_view),
+                 const char* expected) {
+  if (!s.has(key)) return fallback;
+  const std::string text = s.string(key);
+  if (const auto value = parse(text)) return *value;
+  s.fail(key, std::string("expected ") + expected + ", got \"" + text + "\"");
+}
+
 void read_solver(TomlSection& root, uq::Scenario& scenario) {
   mpc::MpcOptions& o = scenario.mpc;
   auto section = root.optional_section("solver");
   if (!section) return;
   TomlSection& s = *section;
-  const std::string name = s.optional_string("name").value_or("slsqp");
-  if (name == "slsqp") {
-    o.solver = mpc::SolverKind::Slsqp;
-  } else if (name == "sqp") {
-    o.solver = mpc::SolverKind::Sqp;
-  } else {
-    s.fail("name", "expected \"slsqp\" or \"sqp\", got \"" + name + "\"");
-  }
+  o.solver = read_choice(s, "name", o.solver, mpc::parse_solver, "\"slsqp\" or \"sqp\"");
   read_positive(s, "relative_cost_tolerance", o.relative_cost_tolerance);
   read_non_negative(s, "relative_step_tolerance", o.relative_step_tolerance);
   read_positive(s, "constraint_tolerance", o.constraint_tolerance);
@@ -179,16 +182,6 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   o.retry_cold_start = s.optional_boolean("retry_cold_start").value_or(o.retry_cold_start);
   if (auto sqp = s.optional_section("sqp")) read_sqp_solver(*sqp, o.sqp);
   s.finish();
-}
-
-// An optional string key naming one of an enumeration's values.
-template <class Enum>
-Enum read_choice(TomlSection& s, const std::string& key, Enum fallback, std::optional<Enum> (*parse)(std::string_view),
-                 const char* expected) {
-  if (!s.has(key)) return fallback;
-  const std::string text = s.string(key);
-  if (const auto value = parse(text)) return *value;
-  s.fail(key, std::string("expected ") + expected + ", got \"" + text + "\"");
 }
 
 void read_study(TomlSection& root, uq::Scenario& scenario) {

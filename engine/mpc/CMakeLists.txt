@@ -1,6 +1,6 @@
 target_sources(hps_engine PRIVATE
     model.cpp mpc_problem.cpp linear_control.cpp terminal.cpp lgl_transcription.cpp
-    mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
+    mpc_options.cpp mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
     model.hpp autodiff_model.hpp invalid_setting.hpp mpc_problem.hpp linear_control.hpp terminal.hpp
     lgl_transcription.hpp mpc_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_multipliers.hpp slsqp_backend.hpp

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <optional>
+#include <string_view>
+
 #include "engine/mpc/sqp_options.hpp"
 
 namespace hps::mpc {
@@ -47,6 +50,8 @@ struct MpcOptions {
   double plant_tolerance = 1e-12;
 };
 
+// The names used in scenario files and on the command line, both ways.
 const char* solver_name(SolverKind kind);
+std::optional<SolverKind> parse_solver(std::string_view name);  // "slsqp", "sqp"
 
 }  // namespace hps::mpc

@@ -4,11 +4,7 @@
 #include <cstdio>
 #include <numeric>
 
-#include "engine/mpc/mpc_options.hpp"
-
 namespace hps::mpc {
-
-const char* solver_name(SolverKind kind) { return kind == SolverKind::Sqp ? "sqp" : "slsqp"; }
 
 int MpcSummary::failures() const {
   return static_cast<int>(std::count_if(steps.begin(), steps.end(), [](const auto& s) { return !s.converged; }));

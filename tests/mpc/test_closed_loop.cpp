@@ -144,6 +144,12 @@ TEST_P(BothSolvers, NominalAndOffNominalLoopsReachTheTargetWithinAllBounds) {
 INSTANTIATE_TEST_SUITE_P(Solvers, BothSolvers, ::testing::Values(SolverKind::Slsqp, SolverKind::Sqp),
                          [](const auto& info) { return std::string(solver_name(info.param)); });
 
+TEST(SolverName, ParsesBackWhatItPrints) {
+  for (const SolverKind kind : {SolverKind::Slsqp, SolverKind::Sqp}) EXPECT_EQ(parse_solver(solver_name(kind)), kind);
+  EXPECT_EQ(parse_solver("ipopt"), std::nullopt);
+  EXPECT_EQ(parse_solver("SQP"), std::nullopt);  // names are exact, as in scenario files
+}
+
 TEST_P(BothSolvers, ModelFailuresAreRecordedNotThrown) {
   for (const bool throws : {true, false}) {
     testing::FailingAbove<models::Cstr> failing;
