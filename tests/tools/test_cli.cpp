@@ -221,10 +221,41 @@ TEST(Cli, CompareAndConvergeWriteTheirTables) {
 
 TEST(Cli, BadCommandLinesExitWithTwo) {
   EXPECT_EQ(hps_plain("run").exit_code, 2);
-  EXPECT_EQ(hps("run " + scenario("vdp_paper.toml") + " --method both").exit_code, 2);
   const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 2 --order 3");
   EXPECT_EQ(c.exit_code, 2);
-  EXPECT_NE(c.output.find("too few nodes"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("study.gpc.points: too few nodes"), std::string::npos) << c.output;
+}
+
+// Every typed option rejects a value outside its domain by name, before the
+// scenario is even read.
+TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
+  const std::string vdp = scenario("vdp_paper.toml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run " + vdp + " --method both", "--method: expected gpc or mc, got 'both'"},
+      {"run " + vdp + " --grid sparse", "--grid: expected tensor or smolyak, got 'sparse'"},
+      {"run " + vdp + " --sampling halton", "--sampling: expected random, lhs or sobol, got 'halton'"},
+      {"run " + vdp + " --solver ipopt", "--solver: expected slsqp or sqp, got 'ipopt'"},
+      {"simulate " + vdp + " --solver SQP", "--solver: expected slsqp or sqp, got 'SQP'"},
+      {"run " + vdp + " --order x", "--order: expected an integer in [0, 60], got 'x'"},
+      {"run " + vdp + " --order 61", "--order: expected an integer in [0, 60], got '61'"},
+      {"run " + vdp + " --order 3.0", "--order: expected an integer in [0, 60], got '3.0'"},
+      {"run " + vdp + " --level 21", "--level: expected an integer in [0, 20], got '21'"},
+      {"run " + vdp + " --points 4 0", "--points: expected a positive integer, got '0'"},
+      {"run " + vdp + " --method mc --samples 0", "--samples: expected a positive integer, got '0'"},
+      {"run " + vdp + " --samples 99999999999999999999", "--samples: expected a positive integer"},
+      {"run " + vdp + " --seed -1", "--seed: expected a non-negative integer, got '-1'"},
+      {"run " + vdp + " --threads -2", "--threads: expected a non-negative integer, got '-2'"},
+      {"run " + vdp + " --surrogate-samples many", "--surrogate-samples: expected a non-negative integer"},
+      {"compare " + vdp + " --mc-samples 0", "--mc-samples: expected a positive integer, got '0'"},
+      {"converge " + vdp + " --orders 1,x", "--orders: expected an integer in [0, 60], got 'x'"},
+      {"converge " + vdp + " --mc-samples 10,-3", "--mc-samples: expected a positive integer, got '-3'"},
+      {"--log-level loud models", "--log-level: loud not in {trace,debug,info,warn,error,critical,off}"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const Command c = hps_plain(arguments);
+    EXPECT_EQ(c.exit_code, 2) << arguments << "\n" << c.output;
+    EXPECT_NE(c.output.find(message), std::string::npos) << arguments << "\n" << c.output;
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/surrogate_files.hpp"
 #include "models/registry.hpp"
+#include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {
 
@@ -39,15 +40,13 @@ Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::Vecto
   return theta;
 }
 
-void apply_solver(uq::Scenario& scenario, const std::string& solver) {
-  if (solver.empty()) return;
-  if (solver == "slsqp") {
-    scenario.mpc.solver = mpc::SolverKind::Slsqp;
-  } else if (solver == "sqp") {
-    scenario.mpc.solver = mpc::SolverKind::Sqp;
-  } else {
-    throw std::invalid_argument("--solver " + solver + ": expected slsqp or sqp");
-  }
+void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver) {
+  command.add_option("--solver", solver, "MPC solver: slsqp or sqp (default: the scenario's)")
+      ->transform(named(mpc::parse_solver, mpc::solver_name, {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp}));
+}
+
+void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver) {
+  if (solver) scenario.mpc.solver = *solver;
 }
 
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command) {

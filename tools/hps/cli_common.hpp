@@ -1,10 +1,12 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "engine/mpc/mpc_options.hpp"
 #include "engine/uq/result.hpp"
 #include "engine/uq/run_summary.hpp"
 #include "engine/uq/scenario.hpp"
@@ -28,8 +30,10 @@ uq::Scenario load(const std::string& path);
 Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
                                       const std::vector<std::string>& overrides);
 
-// Applies --solver to the scenario's MPC options.
-void apply_solver(uq::Scenario& scenario, const std::string& solver);
+// Adds --solver (slsqp or sqp) to a command; unset keeps the scenario's.
+void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver);
+// Applies --solver, when given, to the scenario's MPC options.
+void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver);
 
 // The output folder: --out, or out/<scenario file stem>/<command>; created.
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command);

@@ -12,6 +12,7 @@
 #include "engine/uq/run.hpp"
 #include "engine/uq/surrogate_analysis.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/option_checks.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -19,7 +20,7 @@ namespace {
 
 struct CompareArguments {
   std::string scenario, out;
-  std::string mc_samples;
+  std::optional<long long> mc_samples;
   bool plot = false;
   StudyArguments study;
 };
@@ -33,11 +34,7 @@ int compare(const CompareArguments& args) {
   gpc.method = uq::Method::Gpc;
   uq::RunOptions mc = gpc;
   mc.method = uq::Method::MonteCarlo;
-  if (!args.mc_samples.empty()) {
-    StudyArguments samples;
-    samples.samples = args.mc_samples;
-    mc.mc.samples = samples.apply(scenario).mc.samples;
-  }
+  if (args.mc_samples) mc.mc.samples = *args.mc_samples;
   const std::string folder = output_folder(args.out, args.scenario, "compare");
   const std::string gpc_folder = folder + "/gpc", mc_folder = folder + "/mc";
   std::filesystem::create_directories(gpc_folder);
@@ -122,7 +119,8 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CompareArguments>();
   CLI::App* cmd = app.add_subcommand("compare", "Run gPC and Monte Carlo on one scenario and compare (paper Tables 3-4)");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo samples (default: the scenario's)");
+  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo samples (default: the scenario's)")
+      ->check(integer_in(1LL));
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/compare)");
   cmd->add_flag("--plot", args->plot, "Write the figures (tools/plot.py, matplotlib)");
   args->study.add_to(*cmd, false);

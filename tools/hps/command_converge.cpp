@@ -10,6 +10,7 @@
 #include "engine/uq/moment_comparison.hpp"
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/option_checks.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -104,8 +105,12 @@ void add_converge_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("converge", "gPC at increasing order and MC at increasing N: how the moments settle");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--orders", args->orders, "gPC orders (default 1..the scenario's order); tensor grids get order+1 points")
-      ->delimiter(',');
-  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")->delimiter(',')->capture_default_str();
+      ->delimiter(',')
+      ->check(integer_in(0, 60));
+  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")
+      ->delimiter(',')
+      ->check(integer_in(1LL))
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/converge)");
   cmd->add_flag("--plot", args->plot, "Write the convergence figure");
   args->study.add_to(*cmd, false);

@@ -4,6 +4,7 @@
 #include "engine/io/result_files.hpp"
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/option_checks.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -61,6 +62,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--dump-samples", args->dump_samples, "Also write every sample's trajectory (samples.csv)");
   cmd->add_option("--surrogate-samples", args->surrogate_samples,
                   "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
+      ->check(integer_in(0LL))
       ->capture_default_str();
   args->study.add_to(*cmd, true);
   cmd->callback([args, &exit_code] { exit_code = run_study(*args); });

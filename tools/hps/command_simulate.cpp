@@ -17,7 +17,7 @@ struct SimulateArguments {
   std::string scenario;
   std::vector<std::string> theta;
   std::string out;
-  std::string solver;
+  std::optional<mpc::SolverKind> solver;
   bool report = false;
 };
 
@@ -93,7 +93,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--theta", args->theta, "Parameter value, name=value (repeatable); default: the means");
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/simulate)");
-  cmd->add_option("--solver", args->solver, "MPC solver: slsqp or sqp (default: the scenario's)");
+  add_solver_option(*cmd, args->solver);
   cmd->add_flag("--report", args->report, "Print every MPC step");
   cmd->callback([args, &exit_code] { exit_code = simulate(*args); });
 }

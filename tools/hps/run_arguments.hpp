@@ -1,10 +1,12 @@
 #pragma once
 
-#include <string>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "engine/mpc/mpc_options.hpp"
 #include "engine/uq/run_options.hpp"
 #include "engine/uq/scenario.hpp"
 
@@ -13,8 +15,14 @@ namespace hps::cli {
 // The study options every study command shares (run, compare, converge),
 // as given on the command line; unset ones keep the scenario's values.
 struct StudyArguments {
-  std::string method, order, grid, level, samples, seed, sampling, threads, solver;
+  std::optional<uq::Method> method;
+  std::optional<int> order, level, threads;
+  std::optional<uq::GridKind> grid;
   std::vector<int> points;
+  std::optional<long long> samples;
+  std::optional<std::uint64_t> seed;
+  std::optional<uq::Sampling> sampling;
+  std::optional<mpc::SolverKind> solver;
   bool progress = true;
 
   void add_to(CLI::App& command, bool with_method_options);
