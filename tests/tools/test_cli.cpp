@@ -258,4 +258,28 @@ TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
   }
 }
 
+// Input that parses but cannot run is rejected before the output folder is made.
+TEST(Cli, InvalidInputCreatesNoOutputFolder) {
+  const TestFolder folder;
+  const fs::path bad_scenario = folder / "bad.toml";
+  std::ofstream(bad_scenario) << "[model]\nname = \"cstr\"\n";
+  const std::string vdp = scenario("vdp_paper.toml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run " + vdp + " --method mc --samples 1", "study.mc.samples: expected at least 2 samples"},
+      {"run " + vdp + " --points 2 --order 3", "study.gpc.points: too few nodes"},
+      {"run " + bad_scenario.string(), "mpc"},
+      {"compare " + vdp + " --mc-samples 1", "study.mc.samples: expected at least 2 samples"},
+      {"compare " + vdp + " --points 2 --order 3", "study.gpc.points: too few nodes"},
+      {"converge " + vdp + " --orders 1,2 --mc-samples 50,1", "study.mc.samples: expected at least 2 samples"},
+      {"simulate " + vdp + " --theta A=fast", "--theta A=fast: expected a number"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path out = folder / ("out_" + std::to_string(i));
+    const Command c = hps_plain(cases[i].first + " --out " + out.string());
+    EXPECT_EQ(c.exit_code, 2) << cases[i].first << "\n" << c.output;
+    EXPECT_NE(c.output.find(cases[i].second), std::string::npos) << cases[i].first << "\n" << c.output;
+    EXPECT_FALSE(fs::exists(out)) << cases[i].first;
+  }
+}
+
 }  // namespace

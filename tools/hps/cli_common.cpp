@@ -8,6 +8,8 @@
 
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/surrogate_files.hpp"
+#include "engine/mpc/invalid_setting.hpp"
+#include "engine/uq/validate_run_options.hpp"
 #include "models/registry.hpp"
 #include "tools/hps/option_checks.hpp"
 
@@ -47,6 +49,14 @@ void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver
 
 void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver) {
   if (solver) scenario.mpc.solver = *solver;
+}
+
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options) {
+  try {
+    uq::validate_run_options(options, scenario.dimension());
+  } catch (const mpc::InvalidSetting& e) {
+    throw std::invalid_argument(scenario.source + " with the command line's study options: " + e.what());
+  }
 }
 
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command) {

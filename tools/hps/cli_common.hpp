@@ -35,6 +35,11 @@ void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver
 // Applies --solver, when given, to the scenario's MPC options.
 void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver);
 
+// Checks a study's settings after the command line's overrides, before
+// anything is written; throws std::invalid_argument naming the scenario file,
+// the setting's key and what was expected.
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options);
+
 // The output folder: --out, or out/<scenario file stem>/<command>; created.
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command);
 

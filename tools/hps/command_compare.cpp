@@ -35,6 +35,8 @@ int compare(const CompareArguments& args) {
   uq::RunOptions mc = gpc;
   mc.method = uq::Method::MonteCarlo;
   if (args.mc_samples) mc.mc.samples = *args.mc_samples;
+  validate_study(scenario, gpc);
+  validate_study(scenario, mc);
   const std::string folder = output_folder(args.out, args.scenario, "compare");
   const std::string gpc_folder = folder + "/gpc", mc_folder = folder + "/mc";
   std::filesystem::create_directories(gpc_folder);

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -38,29 +40,33 @@ int converge(const ConvergeArguments& args) {
   if (orders.empty()) {
     for (int p = 1; p <= base.gpc.order; ++p) orders.push_back(p);
   }
+  if (orders.empty()) throw std::invalid_argument("--orders: expected at least one order (the scenario's order is 0)");
   std::sort(orders.begin(), orders.end());
-  const std::string folder = output_folder(args.out, args.scenario, "converge");
 
   std::vector<Level> levels;
+  std::vector<uq::RunOptions> options;
   for (const int order : orders) {
     uq::RunOptions o = base;
     o.method = uq::Method::Gpc;
     o.gpc.order = order;
     o.gpc.points = {order + 1};
     o.gpc.level = o.gpc.basis == uq::BasisKind::Tensor ? scenario.dimension() * order : order;
-    Level level{"gpc", "order " + std::to_string(order), {}, {}};
-    std::fprintf(stderr, "hps converge: gPC order %d\n", order);
-    level.result = uq::run(scenario, o, &level.summary);
-    levels.push_back(std::move(level));
+    levels.push_back({"gpc", "order " + std::to_string(order), {}, {}});
+    options.push_back(o);
   }
   for (const long long n : args.mc_samples) {
     uq::RunOptions o = base;
     o.method = uq::Method::MonteCarlo;
     o.mc.samples = n;
-    Level level{"mc", std::to_string(n) + " samples", {}, {}};
-    std::fprintf(stderr, "hps converge: Monte Carlo, %lld samples\n", n);
-    level.result = uq::run(scenario, o, &level.summary);
-    levels.push_back(std::move(level));
+    levels.push_back({"mc", std::to_string(n) + " samples", {}, {}});
+    options.push_back(o);
+  }
+  for (const uq::RunOptions& o : options) validate_study(scenario, o);
+  const std::string folder = output_folder(args.out, args.scenario, "converge");
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    std::fprintf(stderr, "hps converge: %s, %s\n", levels[i].method == "gpc" ? "gPC" : "Monte Carlo",
+                 levels[i].setting.c_str());
+    levels[i].result = uq::run(scenario, options[i], &levels[i].summary);
   }
   // The reference: the highest gPC order.
   const uq::Result& reference = levels[orders.size() - 1].result;

@@ -22,6 +22,7 @@ int run_study(const RunArguments& args) {
   apply_solver(scenario, args.study.solver);
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
+  validate_study(scenario, options);
   const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
   uq::RunSummary summary;
   const uq::Result result = uq::run(scenario, options, &summary);
