@@ -1,7 +1,14 @@
-# The hps command-line program: a thin layer over the library.
-add_executable(hps
-  hps/main.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
+# The hps command-line program: a thin layer over the library. Its body is
+# the hps_cli library (hps::cli::main in hps/cli.hpp), so that a program of
+# its own can run every command on models it registers.
+add_library(hps_cli STATIC
+  hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
   hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/command_compare.cpp hps/command_converge.cpp)
-target_compile_definitions(hps PRIVATE HPS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
-target_link_libraries(hps PRIVATE hps::engine hps::models CLI11::CLI11 hps_warnings)
+add_library(hps::cli ALIAS hps_cli)
+target_sources(hps_cli PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES hps/cli.hpp)
+target_compile_definitions(hps_cli PRIVATE HPS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
+target_link_libraries(hps_cli PUBLIC hps::engine PRIVATE CLI11::CLI11 hps_warnings)
+
+add_executable(hps hps/main.cpp)
+target_link_libraries(hps PRIVATE hps_cli hps::models hps_warnings)
 install(TARGETS hps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

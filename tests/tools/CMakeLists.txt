@@ -8,3 +8,7 @@ endif()
 hps_add_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
 add_dependencies(test_cli hps)
+
+# hps::cli::main called as a library, with a registry of the test's own.
+hps_add_test(test_cli_library test_cli_library.cpp)
+target_link_libraries(test_cli_library PRIVATE hps_cli)

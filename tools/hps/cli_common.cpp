@@ -10,12 +10,13 @@
 #include "engine/io/surrogate_files.hpp"
 #include "engine/mpc/invalid_setting.hpp"
 #include "engine/uq/validate_run_options.hpp"
-#include "models/registry.hpp"
 #include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {
 
-uq::Scenario load(const std::string& path) { return io::load_scenario(path, models::builtin_models()); }
+uq::Scenario load(const std::string& path, const mpc::ModelRegistry& registry) {
+  return io::load_scenario(path, registry);
+}
 
 Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
                                       const std::vector<std::string>& overrides) {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/mpc/model_registry.hpp"
 #include "engine/mpc/mpc_options.hpp"
 #include "engine/uq/result.hpp"
 #include "engine/uq/run_summary.hpp"
@@ -22,8 +23,8 @@ enum ExitCode : int {
   kInternalError = 3,
 };
 
-// Loads a scenario with the built-in models; ScenarioError propagates.
-uq::Scenario load(const std::string& path);
+// Loads a scenario whose model is one of `registry`'s; ScenarioError propagates.
+uq::Scenario load(const std::string& path, const mpc::ModelRegistry& registry);
 
 // Applies --theta name=value overrides to a parameter vector; throws
 // std::invalid_argument naming a bad override.
@@ -47,12 +48,13 @@ std::string output_folder(const std::string& requested, const std::string& scena
 void write_text(const std::string& path, const std::string& text);
 
 // The commands; each adds a subcommand whose callback sets `exit_code`.
-void add_simulate_command(CLI::App& app, int& exit_code);
-void add_check_command(CLI::App& app, int& exit_code);
-void add_models_command(CLI::App& app, int& exit_code);
-void add_run_command(CLI::App& app, int& exit_code);
-void add_compare_command(CLI::App& app, int& exit_code);
-void add_converge_command(CLI::App& app, int& exit_code);
+// `registry` must outlive the parse (the callbacks run inside it).
+void add_simulate_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_check_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_models_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 
 // Samples the gPC surrogate (quantiles, bound risk, actuator sizing) and
 // writes quantiles.csv, risk.csv and sizing.csv into `folder`.

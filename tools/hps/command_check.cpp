@@ -7,8 +7,8 @@
 namespace hps::cli {
 namespace {
 
-int check(const std::string& path) {
-  const uq::Scenario s = load(path);
+int check(const std::string& path, const mpc::ModelRegistry& registry) {
+  const uq::Scenario s = load(path, registry);
   const mpc::ModelInfo& info = s.model->info();
   const mpc::MpcProblem& p = s.problem;
   std::printf("%s: valid\n", path.c_str());
@@ -41,11 +41,11 @@ int check(const std::string& path) {
 
 }  // namespace
 
-void add_check_command(CLI::App& app, int& exit_code) {
+void add_check_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto path = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("check", "Validate a scenario file without running it");
   cmd->add_option("scenario", *path, "Scenario file (TOML)")->required();
-  cmd->callback([path, &exit_code] { exit_code = check(*path); });
+  cmd->callback([path, &registry, &exit_code] { exit_code = check(*path, registry); });
 }
 
 }  // namespace hps::cli

@@ -27,8 +27,8 @@ struct CompareArguments {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-int compare(const CompareArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
+int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
   uq::RunOptions gpc = args.study.apply(scenario);
   gpc.method = uq::Method::Gpc;
@@ -117,7 +117,7 @@ int compare(const CompareArguments& args) {
 
 }  // namespace
 
-void add_compare_command(CLI::App& app, int& exit_code) {
+void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<CompareArguments>();
   CLI::App* cmd = app.add_subcommand("compare", "Run gPC and Monte Carlo on one scenario and compare (paper Tables 3-4)");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -126,7 +126,7 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/compare)");
   cmd->add_flag("--plot", args->plot, "Write the figures (tools/plot.py, matplotlib)");
   args->study.add_to(*cmd, false);
-  cmd->callback([args, &exit_code] { exit_code = compare(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = compare(*args, registry); });
 }
 
 }  // namespace hps::cli

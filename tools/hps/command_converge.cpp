@@ -32,8 +32,8 @@ struct Level {
   uq::Result result;
 };
 
-int converge(const ConvergeArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
+int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
   const uq::RunOptions base = args.study.apply(scenario);
   std::vector<int> orders = args.orders;
@@ -106,7 +106,7 @@ int converge(const ConvergeArguments& args) {
 
 }  // namespace
 
-void add_converge_command(CLI::App& app, int& exit_code) {
+void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<ConvergeArguments>();
   CLI::App* cmd = app.add_subcommand("converge", "gPC at increasing order and MC at increasing N: how the moments settle");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -120,7 +120,7 @@ void add_converge_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/converge)");
   cmd->add_flag("--plot", args->plot, "Write the convergence figure");
   args->study.add_to(*cmd, false);
-  cmd->callback([args, &exit_code] { exit_code = converge(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = converge(*args, registry); });
 }
 
 }  // namespace hps::cli

@@ -1,6 +1,5 @@
 #include <cstdio>
 
-#include "models/registry.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {
@@ -12,8 +11,7 @@ void print_names(const char* what, const std::vector<std::string>& names, const 
   std::printf("\n");
 }
 
-int list_models() {
-  const mpc::ModelRegistry& registry = models::builtin_models();
+int list_models(const mpc::ModelRegistry& registry) {
   for (const std::string& name : registry.names()) {
     const auto model = registry.make(name);
     const mpc::ModelInfo& info = model->info();
@@ -32,9 +30,9 @@ int list_models() {
 
 }  // namespace
 
-void add_models_command(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("models", "List the built-in models with states, inputs, parameters and units");
-  cmd->callback([&exit_code] { exit_code = list_models(); });
+void add_models_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand("models", "List the models (states, inputs, parameters, units) scenarios can name");
+  cmd->callback([&registry, &exit_code] { exit_code = list_models(registry); });
 }
 
 }  // namespace hps::cli

@@ -17,8 +17,8 @@ struct RunArguments {
   StudyArguments study;
 };
 
-int run_study(const RunArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
+int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
@@ -55,7 +55,7 @@ void print_study_report(const uq::Scenario& scenario, const uq::Result& result, 
   std::printf("  wrote %s/\n", folder.c_str());
 }
 
-void add_run_command(CLI::App& app, int& exit_code) {
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* cmd = app.add_subcommand("run", "Run a gPC or Monte Carlo study and write its moments");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -66,7 +66,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(integer_in(0LL))
       ->capture_default_str();
   args->study.add_to(*cmd, true);
-  cmd->callback([args, &exit_code] { exit_code = run_study(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = run_study(*args, registry); });
 }
 
 }  // namespace hps::cli

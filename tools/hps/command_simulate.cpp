@@ -30,8 +30,8 @@ void print_matrix(const char* name, const Eigen::MatrixXd& m) {
   }
 }
 
-int simulate(const SimulateArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
+int simulate(const SimulateArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.solver);
   const Eigen::VectorXd theta = apply_theta_overrides(scenario, scenario.nominal_theta, args.theta);
   const mpc::ModelInfo& info = scenario.model->info();
@@ -87,7 +87,7 @@ int simulate(const SimulateArguments& args) {
 
 }  // namespace
 
-void add_simulate_command(CLI::App& app, int& exit_code) {
+void add_simulate_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* cmd = app.add_subcommand("simulate", "One closed loop at the nominal (or given) parameters");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -95,7 +95,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/simulate)");
   add_solver_option(*cmd, args->solver);
   cmd->add_flag("--report", args->report, "Print every MPC step");
-  cmd->callback([args, &exit_code] { exit_code = simulate(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = simulate(*args, registry); });
 }
 
 }  // namespace hps::cli

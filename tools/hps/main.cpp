@@ -1,50 +1,7 @@
 // hps: uncertainty quantification of nonlinear MPC by the hybrid
-// pseudo-spectral method. A thin layer over the library: every command is a
-// few calls a C++ user could make themselves.
+// pseudo-spectral method, on the built-in models.
 
-#include <cstdio>
-#include <exception>
+#include "models/registry.hpp"
+#include "tools/hps/cli.hpp"
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
-#include "engine/io/scenario_error.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/version.hpp"
-#include "tools/hps/cli_common.hpp"
-
-int main(int argc, char** argv) {
-  CLI::App app{"hps: how parametric uncertainty propagates through a nonlinear MPC (hybrid pseudo-spectral method)"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(hps::version()));
-  std::string log_level = "warn";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
-      ->capture_default_str();
-  int exit_code = hps::cli::kSuccess;
-  hps::cli::add_simulate_command(app, exit_code);
-  hps::cli::add_check_command(app, exit_code);
-  hps::cli::add_models_command(app, exit_code);
-  hps::cli::add_run_command(app, exit_code);
-  hps::cli::add_compare_command(app, exit_code);
-  hps::cli::add_converge_command(app, exit_code);
-  app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? hps::cli::kSuccess : hps::cli::kBadInput;
-  } catch (const hps::io::ScenarioError& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return hps::cli::kBadInput;
-  } catch (const hps::mpc::InvalidSetting& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return hps::cli::kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return hps::cli::kBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hps: error: %s\n", e.what());
-    return hps::cli::kInternalError;
-  }
-  return exit_code;
-}
+int main(int argc, char** argv) { return hps::cli::main(argc, argv, hps::models::builtin_models()); }
