@@ -49,7 +49,6 @@ hps::uq::RunOptions study_options(const hps::uq::Scenario& s, const StudyCase& c
     o.mc.samples = c.mc_samples;
   }
   o.threads = threads;
-  o.progress = false;
   o.keep_samples = false;
   return o;
 }

@@ -15,7 +15,6 @@
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/uq/gpc_reducer.hpp"
 #include "engine/uq/mc_reducer.hpp"
-#include "engine/uq/progress.hpp"
 #include "engine/uq/sample_plan.hpp"
 #include "engine/uq/validate_run_options.hpp"
 
@@ -99,7 +98,6 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   s.max_max_level = -std::numeric_limits<double>::infinity();
   std::int64_t iterations = 0;
   double sample_seconds = 0.0;
-  Progress progress(total, options.progress);
 
   // The reducer: runs serially, in index order (behind the sequencer).
   const auto reduce = [&](const SampleResult& r) {
@@ -125,6 +123,10 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
 
   const double cpu_start = process_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();
+  const auto progress = [&](std::int64_t done) {
+    return RunProgress{done, total, s.failed_samples,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()};
+  };
   tbb::task_arena arena(threads);
   arena.execute([&] {
     namespace flow = tbb::flow;
@@ -162,7 +164,8 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     std::int64_t done = 0;
     flow::function_node<SampleResult, flow::continue_msg> reducer(g, flow::serial, [&](const SampleResult& r) {
       reduce(r);
-      progress.update(++done, s.failed_samples);
+      ++done;
+      if (options.observer) options.observer->on_sample(progress(done));
       return flow::continue_msg();
     });
     flow::make_edge(source, limiter);
@@ -172,7 +175,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     flow::make_edge(reducer, limiter.decrementer());
     source.activate();
     g.wait_for_all();
-    progress.finish(done, s.failed_samples);
+    if (options.observer) options.observer->on_finish(progress(done));
   });
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   s.cpu_seconds = process_cpu_seconds() - cpu_start;

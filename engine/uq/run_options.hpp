@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/uq/run_observer.hpp"
+
 namespace hps::uq {
 
 enum class Method { Gpc, MonteCarlo };
@@ -39,7 +41,9 @@ struct RunOptions {
   int threads = 0;            // 0: all cores
   int max_in_flight = 0;      // samples in flight at once; 0: 4 × threads
   bool keep_samples = false;  // keep every sample's trajectory in the Result (--dump-samples)
-  bool progress = false;      // report progress on stderr
+  // Told of every reduced sample and of the end (progress reports); not
+  // owned, must outlive the run; may be null.
+  RunObserver* observer = nullptr;
 };
 
 // The names used in scenario files and on the command line, both ways.

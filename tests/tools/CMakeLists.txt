@@ -9,6 +9,7 @@ hps_add_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
 add_dependencies(test_cli hps)
 
-# hps::cli::main called as a library, with a registry of the test's own.
-hps_add_test(test_cli_library test_cli_library.cpp)
+# hps::cli::main called as a library, with a registry of the test's own, and
+# the program's parts (progress report).
+hps_add_test(test_cli_library test_cli_library.cpp test_progress_bar.cpp)
 target_link_libraries(test_cli_library PRIVATE hps_cli)

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "engine/io/result_files.hpp"
 #include "engine/io/scenario_file.hpp"
@@ -134,6 +136,57 @@ TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {
   EXPECT_FALSE(summary.moments_valid);
   EXPECT_EQ(g.first_invalid_instant, 0);
   EXPECT_TRUE(g.mean.array().isNaN().all());
+}
+
+// Records what a run tells its observer.
+struct RecordingObserver : RunObserver {
+  std::vector<RunProgress> samples, finishes;
+  void on_sample(const RunProgress& p) override { samples.push_back(p); }
+  void on_finish(const RunProgress& p) override { finishes.push_back(p); }
+};
+
+TEST(Run, TellsTheObserverOfEverySampleInOrderAndPrintsNothing) {
+  Scenario s = linear_scenario();
+  s.problem.final_time = 0.3;
+  testing::FailingAbove<testing::ShiftedLinear> failing;
+  failing.threshold = 0.35;  // about 30 % of the offsets fail
+  s.model = mpc::make_model(failing);
+  RunOptions o;
+  o.method = Method::MonteCarlo;
+  o.mc.samples = 40;
+  o.threads = 2;
+  o.max_in_flight = 6;  // results arrive out of order; the observer must not see that
+  RecordingObserver observer;
+  o.observer = &observer;
+  RunSummary summary;
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const Result r = run(s, o, &summary);
+  const std::string out = ::testing::internal::GetCapturedStdout(), err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+
+  ASSERT_GT(summary.failed_samples, 0);
+  ASSERT_EQ(observer.samples.size(), 40u);
+  std::int64_t failed_so_far = 0;
+  std::size_t next_failure = 0;
+  for (std::size_t i = 0; i < observer.samples.size(); ++i) {
+    const RunProgress& p = observer.samples[i];
+    EXPECT_EQ(p.done, static_cast<std::int64_t>(i) + 1);
+    EXPECT_EQ(p.total, 40);
+    // Reduced in index order: sample i's failure is counted at done = i + 1.
+    if (next_failure < r.failures.size() && r.failures[next_failure].index == static_cast<std::int64_t>(i)) {
+      ++failed_so_far;
+      ++next_failure;
+    }
+    EXPECT_EQ(p.failed, failed_so_far) << "sample " << i;
+    EXPECT_GE(p.elapsed_seconds, i == 0 ? 0.0 : observer.samples[i - 1].elapsed_seconds);
+  }
+  ASSERT_EQ(observer.finishes.size(), 1u);
+  EXPECT_EQ(observer.finishes[0].done, 40);
+  EXPECT_EQ(observer.finishes[0].failed, summary.failed_samples);
+  EXPECT_GE(observer.finishes[0].elapsed_seconds, observer.samples.back().elapsed_seconds);
+  EXPECT_LE(observer.finishes[0].elapsed_seconds, summary.wall_seconds);
 }
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)

@@ -13,6 +13,7 @@
 #include "engine/uq/surrogate_analysis.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
+#include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -30,8 +31,10 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
+  ProgressBar bar;  // one after the other: the gPC study, then the Monte Carlo one
   uq::RunOptions gpc = args.study.apply(scenario);
   gpc.method = uq::Method::Gpc;
+  if (args.study.progress) gpc.observer = &bar;
   uq::RunOptions mc = gpc;
   mc.method = uq::Method::MonteCarlo;
   if (args.mc_samples) mc.mc.samples = *args.mc_samples;

@@ -13,6 +13,7 @@
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
+#include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -35,7 +36,9 @@ struct Level {
 int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) {
   uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
-  const uq::RunOptions base = args.study.apply(scenario);
+  ProgressBar bar;  // serves every level in turn
+  uq::RunOptions base = args.study.apply(scenario);
+  if (args.study.progress) base.observer = &bar;
   std::vector<int> orders = args.orders;
   if (orders.empty()) {
     for (int p = 1; p <= base.gpc.order; ++p) orders.push_back(p);

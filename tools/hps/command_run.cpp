@@ -5,6 +5,7 @@
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
+#include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -20,8 +21,10 @@ struct RunArguments {
 int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
   uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
+  ProgressBar bar;
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
+  if (args.study.progress) options.observer = &bar;
   validate_study(scenario, options);
   const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
   uq::RunSummary summary;

@@ -40,7 +40,6 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (seed) o.mc.seed = *seed;
   if (sampling) o.mc.sampling = *sampling;
   if (threads) o.threads = *threads;
-  o.progress = progress;
   return o;
 }
 

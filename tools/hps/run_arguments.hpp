@@ -23,7 +23,7 @@ struct StudyArguments {
   std::optional<std::uint64_t> seed;
   std::optional<uq::Sampling> sampling;
   std::optional<mpc::SolverKind> solver;
-  bool progress = true;
+  bool progress = true;  // --no-progress clears it; the command then sets no observer
 
   void add_to(CLI::App& command, bool with_method_options);
   // The scenario's study settings with these overrides applied.

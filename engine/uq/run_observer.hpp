@@ -1,0 +1,27 @@
+#pragma once
+
+#include <cstdint>
+
+namespace hps::uq {
+
+// Where a study stands after a sample has been reduced.
+struct RunProgress {
+  std::int64_t done = 0;       // samples reduced so far
+  std::int64_t total = 0;      // samples of the study
+  std::int64_t failed = 0;     // of those done
+  double elapsed_seconds = 0;  // wall time since the samples started
+};
+
+// Told how a study advances, so that a caller can report progress: the
+// library itself prints nothing. Both calls come from one thread at a time
+// (the serial reducer), on_sample in sample-index order with done = 1, 2, ...,
+// total, then on_finish once; they should return quickly (the reducer waits)
+// and not throw.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_sample(const RunProgress&) {}
+  virtual void on_finish(const RunProgress&) {}
+};
+
+}  // namespace hps::uq
