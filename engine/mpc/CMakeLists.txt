@@ -1,6 +1,6 @@
 target_sources(hps_engine PRIVATE
     model.cpp mpc_problem.cpp linear_control.cpp terminal.cpp lgl_transcription.cpp
-    mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
+    mpc_options.cpp mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
     validate_mpc_options.cpp
     steady_state.cpp expression.cpp expression_program.cpp equation_model.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES

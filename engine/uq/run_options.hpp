@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/uq/run_observer.hpp"
+
 namespace hps::uq {
 
 enum class Method { Gpc, MonteCarlo };
@@ -43,7 +45,9 @@ struct RunOptions {
   // solver to measure the closed loops' accuracy (engine/uq/noise_floor.hpp);
   // 0: assume the configured solver's typical accuracy instead.
   int noise_probes = 3;
-  bool progress = false;      // report progress on stderr
+  // Told of every reduced sample and of the end (progress reports); not
+  // owned, must outlive the run; may be null.
+  RunObserver* observer = nullptr;
 };
 
 // The names used in scenario files and on the command line, both ways.

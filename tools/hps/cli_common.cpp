@@ -8,11 +8,17 @@
 
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/surrogate_files.hpp"
-#include "models/registry.hpp"
+#include "engine/mpc/invalid_setting.hpp"
+#include "engine/uq/validate_run_options.hpp"
+#include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {
 
-uq::Scenario load(const std::string& path) { return io::load_scenario(path, models::builtin_models()); }
+uq::Scenario load(const std::string& path, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = io::load_scenario(path, registry);
+  for (const std::string& warning : scenario.warnings) std::fprintf(stderr, "hps: warning: %s\n", warning.c_str());
+  return scenario;
+}
 
 Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
                                       const std::vector<std::string>& overrides) {
@@ -39,14 +45,20 @@ Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::Vecto
   return theta;
 }
 
-void apply_solver(uq::Scenario& scenario, const std::string& solver) {
-  if (solver.empty()) return;
-  if (solver == "slsqp") {
-    scenario.mpc.solver = mpc::SolverKind::Slsqp;
-  } else if (solver == "sqp") {
-    scenario.mpc.solver = mpc::SolverKind::Sqp;
-  } else {
-    throw std::invalid_argument("--solver " + solver + ": expected slsqp or sqp");
+void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver) {
+  command.add_option("--solver", solver, "MPC solver: slsqp or sqp (default: the scenario's)")
+      ->transform(named(mpc::parse_solver, mpc::solver_name, {mpc::SolverKind::Slsqp, mpc::SolverKind::Sqp}));
+}
+
+void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver) {
+  if (solver) scenario.mpc.solver = *solver;
+}
+
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options) {
+  try {
+    uq::validate_run_options(options, scenario.dimension());
+  } catch (const mpc::InvalidSetting& e) {
+    throw std::invalid_argument(scenario.source + " with the command line's study options: " + e.what());
   }
 }
 

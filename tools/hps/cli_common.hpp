@@ -1,10 +1,13 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "engine/mpc/model_registry.hpp"
+#include "engine/mpc/mpc_options.hpp"
 #include "engine/uq/result.hpp"
 #include "engine/uq/run_summary.hpp"
 #include "engine/uq/scenario.hpp"
@@ -20,16 +23,25 @@ enum ExitCode : int {
   kInternalError = 3,
 };
 
-// Loads a scenario with the built-in models; ScenarioError propagates.
-uq::Scenario load(const std::string& path);
+// Loads a scenario whose model is one of `registry`'s; ScenarioError propagates.
+// Prints the scenario's warnings (e.g. a non-smooth function in an equation
+// model) on stderr.
+uq::Scenario load(const std::string& path, const mpc::ModelRegistry& registry);
 
 // Applies --theta name=value overrides to a parameter vector; throws
 // std::invalid_argument naming a bad override.
 Eigen::VectorXd apply_theta_overrides(const uq::Scenario& scenario, Eigen::VectorXd theta,
                                       const std::vector<std::string>& overrides);
 
-// Applies --solver to the scenario's MPC options.
-void apply_solver(uq::Scenario& scenario, const std::string& solver);
+// Adds --solver (slsqp or sqp) to a command; unset keeps the scenario's.
+void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver);
+// Applies --solver, when given, to the scenario's MPC options.
+void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver);
+
+// Checks a study's settings after the command line's overrides, before
+// anything is written; throws std::invalid_argument naming the scenario file,
+// the setting's key and what was expected.
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options);
 
 // The output folder: --out, or out/<scenario file stem>/<command>; created.
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command);
@@ -38,12 +50,13 @@ std::string output_folder(const std::string& requested, const std::string& scena
 void write_text(const std::string& path, const std::string& text);
 
 // The commands; each adds a subcommand whose callback sets `exit_code`.
-void add_simulate_command(CLI::App& app, int& exit_code);
-void add_check_command(CLI::App& app, int& exit_code);
-void add_models_command(CLI::App& app, int& exit_code);
-void add_run_command(CLI::App& app, int& exit_code);
-void add_compare_command(CLI::App& app, int& exit_code);
-void add_converge_command(CLI::App& app, int& exit_code);
+// `registry` must outlive the parse (the callbacks run inside it).
+void add_simulate_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_check_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_models_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 
 // Samples the gPC surrogate (quantiles, bound risk, actuator sizing) and
 // writes quantiles.csv, risk.csv and sizing.csv into `folder`.

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +12,8 @@
 #include "engine/uq/moment_comparison.hpp"
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/option_checks.hpp"
+#include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -29,37 +33,43 @@ struct Level {
   uq::Result result;
 };
 
-int converge(const ConvergeArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
+int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
-  const uq::RunOptions base = args.study.apply(scenario);
+  ProgressBar bar;  // serves every level in turn
+  uq::RunOptions base = args.study.apply(scenario);
+  if (args.study.progress) base.observer = &bar;
   std::vector<int> orders = args.orders;
   if (orders.empty()) {
     for (int p = 1; p <= base.gpc.order; ++p) orders.push_back(p);
   }
+  if (orders.empty()) throw std::invalid_argument("--orders: expected at least one order (the scenario's order is 0)");
   std::sort(orders.begin(), orders.end());
-  const std::string folder = output_folder(args.out, args.scenario, "converge");
 
   std::vector<Level> levels;
+  std::vector<uq::RunOptions> options;
   for (const int order : orders) {
     uq::RunOptions o = base;
     o.method = uq::Method::Gpc;
     o.gpc.order = order;
     o.gpc.points = {order + 1};
     o.gpc.level = o.gpc.basis == uq::BasisKind::Tensor ? scenario.dimension() * order : order;
-    Level level{"gpc", "order " + std::to_string(order), {}, {}};
-    std::fprintf(stderr, "hps converge: gPC order %d\n", order);
-    level.result = uq::run(scenario, o, &level.summary);
-    levels.push_back(std::move(level));
+    levels.push_back({"gpc", "order " + std::to_string(order), {}, {}});
+    options.push_back(o);
   }
   for (const long long n : args.mc_samples) {
     uq::RunOptions o = base;
     o.method = uq::Method::MonteCarlo;
     o.mc.samples = n;
-    Level level{"mc", std::to_string(n) + " samples", {}, {}};
-    std::fprintf(stderr, "hps converge: Monte Carlo, %lld samples\n", n);
-    level.result = uq::run(scenario, o, &level.summary);
-    levels.push_back(std::move(level));
+    levels.push_back({"mc", std::to_string(n) + " samples", {}, {}});
+    options.push_back(o);
+  }
+  for (const uq::RunOptions& o : options) validate_study(scenario, o);
+  const std::string folder = output_folder(args.out, args.scenario, "converge");
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    std::fprintf(stderr, "hps converge: %s, %s\n", levels[i].method == "gpc" ? "gPC" : "Monte Carlo",
+                 levels[i].setting.c_str());
+    levels[i].result = uq::run(scenario, options[i], &levels[i].summary);
   }
   // The reference: the highest gPC order.
   const uq::Result& reference = levels[orders.size() - 1].result;
@@ -99,17 +109,21 @@ int converge(const ConvergeArguments& args) {
 
 }  // namespace
 
-void add_converge_command(CLI::App& app, int& exit_code) {
+void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<ConvergeArguments>();
   CLI::App* cmd = app.add_subcommand("converge", "gPC at increasing order and MC at increasing N: how the moments settle");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--orders", args->orders, "gPC orders (default 1..the scenario's order); tensor grids get order+1 points")
-      ->delimiter(',');
-  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")->delimiter(',')->capture_default_str();
+      ->delimiter(',')
+      ->check(integer_in(0, 60));
+  cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")
+      ->delimiter(',')
+      ->check(integer_in(1LL))
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/converge)");
   cmd->add_flag("--plot", args->plot, "Write the convergence figure");
   args->study.add_to(*cmd, false);
-  cmd->callback([args, &exit_code] { exit_code = converge(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = converge(*args, registry); });
 }
 
 }  // namespace hps::cli

@@ -1,7 +1,6 @@
 #include <cstdio>
 #include <memory>
 
-#include "models/registry.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {
@@ -25,27 +24,24 @@ void describe(const mpc::ModelInfo& info) {
   std::printf("\n");
 }
 
-// Every built-in model, or the model a scenario file defines (or names).
-int list_models(const std::string& scenario) {
+// Every model of the registry, or the model a scenario file defines (or names).
+int list_models(const std::string& scenario, const mpc::ModelRegistry& registry) {
   if (!scenario.empty()) {
-    const uq::Scenario s = load(scenario);
-    for (const auto& w : s.warnings) std::fprintf(stderr, "hps: warning: %s\n", w.c_str());
-    describe(s.model->info());
+    describe(load(scenario, registry).model->info());
     return kSuccess;
   }
-  const mpc::ModelRegistry& registry = models::builtin_models();
   for (const std::string& name : registry.names()) describe(registry.make(name)->info());
   return kSuccess;
 }
 
 }  // namespace
 
-void add_models_command(CLI::App& app, int& exit_code) {
+void add_models_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto scenario = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "models", "List the built-in models, or a scenario file's model, with states, inputs, parameters and units");
+      "models", "List the models scenarios can name, or a scenario file's model, with states, inputs, parameters and units");
   cmd->add_option("scenario", *scenario, "Scenario file whose model to describe (e.g. one defined by equations)");
-  cmd->callback([scenario, &exit_code] { exit_code = list_models(*scenario); });
+  cmd->callback([scenario, &registry, &exit_code] { exit_code = list_models(*scenario, registry); });
 }
 
 }  // namespace hps::cli

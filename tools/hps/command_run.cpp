@@ -4,6 +4,8 @@
 #include "engine/io/result_files.hpp"
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/option_checks.hpp"
+#include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 
 namespace hps::cli {
@@ -16,12 +18,14 @@ struct RunArguments {
   StudyArguments study;
 };
 
-int run_study(const RunArguments& args) {
-  uq::Scenario scenario = load(args.scenario);
-  for (const auto& w : scenario.warnings) std::fprintf(stderr, "hps: warning: %s\n", w.c_str());
+int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
+  uq::Scenario scenario = load(args.scenario, registry);
   apply_solver(scenario, args.study.solver);
+  ProgressBar bar;
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
+  if (args.study.progress) options.observer = &bar;
+  validate_study(scenario, options);
   const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
   uq::RunSummary summary;
   const uq::Result result = uq::run(scenario, options, &summary);
@@ -54,7 +58,7 @@ void print_study_report(const uq::Scenario& scenario, const uq::Result& result, 
   std::printf("  wrote %s/\n", folder.c_str());
 }
 
-void add_run_command(CLI::App& app, int& exit_code) {
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* cmd = app.add_subcommand("run", "Run a gPC or Monte Carlo study and write its moments");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -62,9 +66,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--dump-samples", args->dump_samples, "Also write every sample's trajectory (samples.csv)");
   cmd->add_option("--surrogate-samples", args->surrogate_samples,
                   "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
+      ->check(integer_in(0LL))
       ->capture_default_str();
   args->study.add_to(*cmd, true);
-  cmd->callback([args, &exit_code] { exit_code = run_study(*args); });
+  cmd->callback([args, &registry, &exit_code] { exit_code = run_study(*args, registry); });
 }
 
 }  // namespace hps::cli
