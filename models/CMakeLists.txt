@@ -4,4 +4,4 @@ add_library(hps::models ALIAS hps_models)
 set_target_properties(hps_models PROPERTIES EXPORT_NAME models POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hps_models PUBLIC hps::engine PRIVATE hps_warnings)
 target_sources(hps_models PRIVATE registry.cpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES registry.hpp cstr.hpp van_der_pol.hpp)
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES registry.hpp cstr.hpp van_der_pol.hpp cart_pole.hpp)

@@ -1,6 +1,7 @@
 #include "models/registry.hpp"
 
 #include "engine/mpc/autodiff_model.hpp"
+#include "models/cart_pole.hpp"
 #include "models/cstr.hpp"
 #include "models/van_der_pol.hpp"
 
@@ -11,6 +12,7 @@ const mpc::ModelRegistry& builtin_models() {
     mpc::ModelRegistry r;
     r.add("cstr", [] { return mpc::make_model(Cstr{}); });
     r.add("van_der_pol", [] { return mpc::make_model(VanDerPol{}); });
+    r.add("cart_pole", [] { return mpc::make_model(CartPole{}); });
     return r;
   }();
   return registry;
