@@ -1,4 +1,5 @@
 hps_add_test(test_io test_scenario_file.cpp test_fuzz_scenarios.cpp)
 # Equation models: the expression language, the [model] reader, and the
-# paper's CSTR as equations against the compiled model.
-hps_add_test(test_equations test_expression_parser.cpp test_equation_model_file.cpp test_equation_cstr.cpp)
+# paper's CSTR and the cart–pole as equations against the compiled models.
+hps_add_test(test_equations test_expression_parser.cpp test_equation_model_file.cpp test_equation_cstr.cpp
+  test_equation_cart_pole.cpp)

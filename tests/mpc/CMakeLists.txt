@@ -8,3 +8,5 @@ hps_add_test(test_sqp_allocation test_sqp_allocation.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
   add_subdirectory(qp)
 endif()
+# The cart–pole model against closed forms, and its shipped MPC design.
+hps_add_test(test_cart_pole test_cart_pole.cpp)
