@@ -2,7 +2,8 @@
 // from Florian's (2007) equations: without friction, the Lagrange equations
 // of a cart with a uniform rod (mass matrix and right-hand side written out
 // below), and at the upright equilibrium the textbook linearization. Then the
-// shipped MPC design (models/cart_pole.toml) in closed loop at the nominal θ.
+// shipped MPC design (models/cart_pole.toml) in closed loop at the nominal θ
+// and at every node of the shipped gPC grid.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/mpc/terminal.hpp"
+#include "engine/uq/run.hpp"
 #include "models/cart_pole.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -110,6 +112,32 @@ TEST(CartPole, NominalClosedLoopReachesTheTargetWithinTheBounds) {
   EXPECT_LE(std::abs(r.inputs(0, last)), 1e-2);
   // The design uses the input: the first push saturates (|F| = 10 N).
   EXPECT_NEAR(r.inputs.cwiseAbs().maxCoeff(), 10.0, 1e-6);
+}
+
+// The shipped 5 × 5 gPC study: every node's loop succeeds with its terminal
+// level inside a_max, and every node ends at the target (a mean and a
+// standard deviation at T near zero mean every node is near zero: the
+// quadrature weights are positive).
+TEST(CartPole, EveryNodeOfTheShippedGpcGridIsStabilized) {
+  const uq::Scenario s = testing::shipped_scenario("cart_pole.toml");
+  uq::RunOptions options = s.study;
+  options.threads = 2;
+  uq::RunSummary summary;
+  const uq::Result r = uq::run(s, options, &summary);
+  EXPECT_EQ(summary.samples, 25);
+  EXPECT_EQ(summary.failed_samples, 0);
+  EXPECT_EQ(summary.fallbacks, 0);
+  EXPECT_EQ(summary.samples_level_exceeds_max, 0);
+  EXPECT_GT(summary.min_max_level, 0.0);
+  const Eigen::Index last = r.mean.cols() - 1;
+  for (int q = 0; q < 4; ++q) {
+    EXPECT_LE(std::abs(r.mean(q, last)), 1e-3) << s.quantity_names()[q];
+    EXPECT_LE(std::sqrt(r.variance(q, last)), 1e-3) << s.quantity_names()[q];
+  }
+  // The pole mass's spread shows where the force leaves its bound: σ of F
+  // at t = 0.1 s is about 0.1 N (0.097 N measured), not rounding noise.
+  EXPECT_GT(std::sqrt(r.variance(4, 2)), 0.05);
+  EXPECT_LT(std::sqrt(r.variance(4, 2)), 0.2);
 }
 
 }  // namespace
