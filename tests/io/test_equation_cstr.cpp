@@ -17,6 +17,7 @@
 #include "engine/mpc/closed_loop.hpp"
 #include "engine/mpc/equation_model.hpp"
 #include "engine/uq/run.hpp"
+#include "tests/support/equation_twin.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::io {
@@ -31,22 +32,14 @@ const uq::Scenario& equations() {
   return s;
 }
 
-double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
-}
+using testing::derivative_gaps;
+using testing::relative;
+using testing::trajectory_gap;
 
 TEST(EquationCstr, TheFileDescribesTheCompiledModelAndProblem) {
   const mpc::ModelInfo &e = equations().model->info(), &c = compiled().model->info();
   EXPECT_NE(dynamic_cast<const mpc::EquationModel*>(equations().model.get()), nullptr);
-  EXPECT_EQ(e.state_names, c.state_names);
-  EXPECT_EQ(e.state_units, c.state_units);
-  EXPECT_EQ(e.input_names, c.input_names);
-  EXPECT_EQ(e.input_units, c.input_units);
-  EXPECT_EQ(e.parameter_names, c.parameter_names);
-  EXPECT_EQ(e.nominal_parameters, c.nominal_parameters);
-  EXPECT_EQ(e.target_state, c.target_state);
-  EXPECT_EQ(e.state_lower, c.state_lower);
-  EXPECT_EQ(e.input_upper, c.input_upper);
+  testing::expect_same_model_info(e, c);
   EXPECT_TRUE(equations().warnings.empty());
   const mpc::MpcProblem &pe = equations().problem, &pc = compiled().problem;
   EXPECT_EQ(pe.nodes, pc.nodes);
@@ -60,46 +53,22 @@ TEST(EquationCstr, ValuesJacobiansAndHessiansEqualTheCompiledModel) {
   const mpc::Model &e = *equations().model, &c = *compiled().model;
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  double worst_f = 0.0, worst_j = 0.0, worst_h = 0.0, worst_us = 0.0;
+  testing::DerivativeGaps worst;
+  double worst_us = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::Vector2d x(0.57 + 0.4 * unit(rng), 395.0 + 60.0 * unit(rng));
     const Eigen::Vector2d u(unit(rng), 92.0 * unit(rng));
     const Eigen::Vector2d theta(7.2e10 * (1.0 + 0.15 * unit(rng)), -4.78e4 * (1.0 + 0.15 * unit(rng)));
     const Eigen::Vector2d mu(10.0 * unit(rng), 10.0 * unit(rng));
-    Eigen::VectorXd fe(2), fc(2), ge(2), gc(2);
-    Eigen::MatrixXd ae(2, 2), ac(2, 2), be(2, 2), bc(2, 2), he(4, 4), hc(4, 4);
-    e.dynamics(x, u, theta, fe);
-    c.dynamics(x, u, theta, fc);
-    e.linearize(x, u, theta, ge, ae, be);
-    c.linearize(x, u, theta, gc, ac, bc);
-    e.weighted_hessian(x, u, theta, mu, he);
-    c.weighted_hessian(x, u, theta, mu, hc);
-    worst_f = std::max({worst_f, relative(fe, fc), relative(ge, gc)});
-    worst_j = std::max({worst_j, relative(ae, ac), relative(be, bc)});
-    worst_h = std::max(worst_h, relative(he, hc));
+    worst.include(derivative_gaps(e, c, x, u, theta, mu));
     worst_us = std::max(worst_us, relative(*e.closed_form_steady_input(theta), *c.closed_form_steady_input(theta)));
   }
-  std::printf("  largest relative differences: F %.1e, Jacobians %.1e, Hessian %.1e, u_s %.1e\n", worst_f, worst_j,
-              worst_h, worst_us);
-  EXPECT_LE(worst_f, 1e-14);
-  EXPECT_LE(worst_j, 1e-12);
-  EXPECT_LE(worst_h, 1e-12);
+  std::printf("  largest relative differences: F %.1e, Jacobians %.1e, Hessian %.1e, u_s %.1e\n", worst.values,
+              worst.jacobians, worst.hessian, worst_us);
+  EXPECT_LE(worst.values, 1e-14);
+  EXPECT_LE(worst.jacobians, 1e-12);
+  EXPECT_LE(worst.hessian, 1e-12);
   EXPECT_LE(worst_us, 1e-14);
-}
-
-// The largest difference over all instants of states and inputs, as a
-// fraction of each quantity's range over time in `reference`.
-double trajectory_gap(const mpc::ClosedLoopResult& a, const mpc::ClosedLoopResult& reference) {
-  double worst = 0.0;
-  const auto compare = [&](const Eigen::MatrixXd& x, const Eigen::MatrixXd& r) {
-    for (Eigen::Index q = 0; q < r.rows(); ++q) {
-      const double range = r.row(q).maxCoeff() - r.row(q).minCoeff();
-      worst = std::max(worst, (x.row(q) - r.row(q)).cwiseAbs().maxCoeff() / range);
-    }
-  };
-  compare(a.states, reference.states);
-  compare(a.inputs, reference.inputs);
-  return worst;
 }
 
 // The same file with the target found by Newton's method from a start near
