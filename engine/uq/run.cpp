@@ -131,7 +131,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   int probes = 0;
   const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, total));
   const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
-  log->info("study: {} of {} samples on {} threads, solver {}, model {}{}", method_name(options.method), total,
+  log->info("study: {}, {} samples on {} threads, solver {}, model {}{}", method_name(options.method), total,
             threads, s.solver, scenario.model->info().name, scenario.source.empty() ? "" : " (" + scenario.source + ")");
 
   // The reducer: runs serially, in index order (behind the sequencer).
