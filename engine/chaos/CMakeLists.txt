@@ -4,6 +4,7 @@ target_sources(hps_engine
     expansion.cpp
     expansion_projector.cpp
     germ.cpp
+    moment_error.cpp
     grid.cpp
     multi_index_set.cpp
     orthonormal_polynomials.cpp
@@ -19,6 +20,7 @@ target_sources(hps_engine
     expansion.hpp
     expansion_projector.hpp
     germ.hpp
+    moment_error.hpp
     grid.hpp
     multi_index_set.hpp
     orthonormal_polynomials.hpp
