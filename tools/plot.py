@@ -217,6 +217,10 @@ def fig_bands(run, out):
         ax.fill_between(t, mean - 3 * std, mean + 3 * std, color="tab:blue", alpha=0.25,
                         lw=0, label="mean ± 3σ")
         ax.plot(t, mean, color="tab:blue", lw=1.6, label="mean")
+        if "mean_error" in per_q[q]:  # gPC folders since the error estimate
+            err = numbers(per_q[q]["mean_error"])
+            ax.fill_between(t, mean - err, mean + err, color="tab:red", alpha=0.35, lw=0,
+                            label="mean ± estimated gPC error")
         lo, hi = np.nanmin(mean - 3 * std), np.nanmax(mean + 3 * std)
         if q in errors:
             smin, smax = numbers(errors[q]["min"]), numbers(errors[q]["max"])
@@ -433,6 +437,8 @@ def fig_gpc_vs_mc(gpc, mc, out):
         tm = numbers(m[q]["time"])
         for moment, se_column, name in (("mean", "mean_se", "mean"), ("var", "var_se", "variance")):
             gv = numbers(g[q][moment])
+            # Older gPC folders have no error columns: no band then.
+            est = numbers(g[q][f"{moment}_error"]) if f"{moment}_error" in g[q] else None
             mv = on_times(t, tm, numbers(m[q][moment]))
             se = on_times(t, tm, numbers(errors[q][se_column])) if q in errors else None
             fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True,
@@ -442,6 +448,11 @@ def fig_gpc_vs_mc(gpc, mc, out):
                                  label="MC ± 2 standard errors")
                 bottom.fill_between(t, -2 * se, 2 * se, color="tab:orange", alpha=0.3, lw=0,
                                     label="± 2 MC standard errors")
+            if est is not None:
+                top.fill_between(t, gv - est, gv + est, color="tab:blue", alpha=0.2, lw=0,
+                                 label="gPC ± its estimated error")
+                bottom.fill_between(t, -est, est, color="tab:blue", alpha=0.2, lw=0,
+                                    label="± estimated gPC error")
             top.plot(t, gv, color="tab:blue", lw=1.6, label=f"gPC ({gpc['meta']['samples']} runs)")
             top.plot(t, mv, color="tab:orange", lw=1.0, ls="--", marker=".", ms=3,
                      label=f"Monte Carlo ({mc['meta']['samples']} runs)")

@@ -6,6 +6,7 @@
 
 #include "engine/io/csv_writer.hpp"
 #include "engine/io/scenario_json.hpp"
+#include "engine/uq/gpc_error_summary.hpp"
 #include "engine/version.hpp"
 
 namespace hps::io {
@@ -14,12 +15,19 @@ namespace {
 // JSON has no NaN: invalid values become null.
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+// A gPC result adds its estimated errors of mean and variance beside them
+// (Monte Carlo's standard errors are in mc_errors.csv with its extremes).
 void write_moments(const std::string& path, const uq::Result& r) {
-  CsvWriter csv(path, {"time", "quantity", "mean", "var", "std", "skewness", "kurtosis"});
+  std::vector<std::string> header{"time", "quantity", "mean", "var", "std", "skewness", "kurtosis"};
+  const bool errors = r.mean_error.rows() == r.quantity_count() && r.mean_error.cols() == r.instant_count();
+  if (errors) header.insert(header.end(), {"mean_error", "var_error"});
+  CsvWriter csv(path, header);
   for (int k = 0; k < r.instant_count(); ++k) {
     for (int q = 0; q < r.quantity_count(); ++q) {
       csv.field(r.times(k)).field(r.quantities[q]).field(r.mean(q, k)).field(r.variance(q, k));
-      csv.field(std::sqrt(r.variance(q, k))).field(r.skewness(q, k)).field(r.kurtosis(q, k)).end_row();
+      csv.field(std::sqrt(r.variance(q, k))).field(r.skewness(q, k)).field(r.kurtosis(q, k));
+      if (errors) csv.field(r.mean_error(q, k)).field(r.variance_error(q, k));
+      csv.end_row();
     }
   }
   csv.close();
@@ -117,6 +125,12 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
                 {"order", options.gpc.order},
                 {"basis", uq::basis_name(options.gpc.basis)},
                 {"terms", result.expansion->basis().size()}};
+    if (const auto e = uq::largest_estimated_errors(result)) {
+      const auto entry = [](const uq::LargestEstimatedError& x) {
+        return nlohmann::json{{"quantity", x.quantity}, {"value", x.value}, {"time", x.time}, {"relative", x.relative}};
+      };
+      j["gpc"]["largest_estimated_error"] = {{"mean", entry(e->mean)}, {"variance", entry(e->variance)}};
+    }
   } else {
     j["mc"] = {{"sampling", uq::sampling_name(options.mc.sampling)}, {"seed", options.mc.seed}};
   }

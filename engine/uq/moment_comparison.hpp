@@ -21,6 +21,15 @@ struct QuantityGap {
   // The largest standard deviation over time of the reference, a natural
   // scale for the gaps.
   double reference_max_std = 0.0;
+  // When one side is gPC with error estimates and the other Monte Carlo: the
+  // gPC's estimated errors at the instant of the largest gap, and whether the
+  // estimate covers the gap everywhere, |gPC − MC| ≤ estimate + 3 s.e.:
+  // the largest (|gap| − 3 s.e.) / estimate over time (≤ 1: covered) and at
+  // how many instants it is not. NaN / 0 otherwise.
+  double estimated_mean_error = 0.0, estimated_variance_error = 0.0;
+  double mean_coverage = 0.0, variance_coverage = 0.0;
+  double mean_coverage_time = 0.0, variance_coverage_time = 0.0;
+  int mean_uncovered_instants = 0, variance_uncovered_instants = 0;
 };
 
 // `reference` and `other` must have the same quantities and instants. The

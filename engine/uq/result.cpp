@@ -35,6 +35,17 @@ void Result::mask_unresolved() {
   }
 }
 
+void Result::include_resolution_in_errors() {
+  if (mean_error.size() == 0 || resolution.size() != quantity_count()) return;
+  for (int q = 0; q < quantity_count(); ++q) {
+    const double r = resolution(q);
+    for (int k = 0; k < instant_count(); ++k) {
+      mean_error(q, k) += r;
+      variance_error(q, k) += 2 * std::sqrt(variance(q, k)) * r + r * r;
+    }
+  }
+}
+
 Eigen::MatrixXd Result::surrogate(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
   if (!expansion) throw std::logic_error("Result::surrogate: only a gPC result has a surrogate");
   const Eigen::VectorXd y = expansion->evaluate(xi);

@@ -54,6 +54,10 @@ struct Result {
   std::optional<chaos::Expansion> expansion;
   std::vector<Eigen::MatrixXd> first_order_sobol, total_sobol;
   int first_invalid_instant = -1;
+  // gPC: the estimated error of mean and variance (engine/chaos/moment_error.hpp),
+  // plus what the closed loops' own accuracy allows (include_resolution_in_errors);
+  // empty for Monte Carlo, whose error is its standard error.
+  Eigen::MatrixXd mean_error, variance_error;
 
   // Per quantity: the spread below which the statistics are solver noise,
   // measured for this run (engine/uq/noise_floor.hpp). Where the standard
@@ -62,6 +66,10 @@ struct Result {
   // instants.
   Eigen::VectorXd resolution;
   void mask_unresolved();
+  // gPC: no moment is more accurate than the closed loops: each node's values
+  // are off by up to the resolution r, which moves the mean by up to r and
+  // the variance by up to 2σr + r². Added to mean_error and variance_error.
+  void include_resolution_in_errors();
 
   std::vector<FailedSample> failures;
   std::vector<SampleRecord> samples;

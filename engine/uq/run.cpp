@@ -115,7 +115,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   std::optional<McReducer> mc;
   std::optional<GpcReducer> gpc;
   if (options.method == Method::Gpc) {
-    gpc.emplace(*plan.basis(), quantities, instants, options.keep_samples);
+    gpc.emplace(*plan.basis(), *plan.resolved_basis(), quantities, instants, options.keep_samples);
   } else {
     mc.emplace(quantities, instants, options.keep_samples);
   }
@@ -235,6 +235,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
   result.resolution = floor.resolution;
   result.mask_unresolved();
+  result.include_resolution_in_errors();
   s.noise_floor_source = floor.source;
   s.quantities = result.quantities;
   s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());

@@ -6,6 +6,7 @@
 
 #include <boost/random/sobol.hpp>
 
+#include "engine/chaos/moment_error.hpp"
 #include "engine/chaos/multi_index_set.hpp"
 #include "engine/chaos/smolyak_grid.hpp"
 
@@ -44,8 +45,10 @@ SamplePlan SamplePlan::gpc(const Scenario& scenario, const GpcOptions& options) 
     std::vector<int> points(dim);
     for (int i = 0; i < dim; ++i) points[i] = options.points.size() == 1 ? options.points[0] : options.points[i];
     plan.grid_ = chaos::tensor_grid(germs, points);
+    plan.resolved_basis_.emplace(germs, chaos::resolved_by_tensor_grid(points));
   } else {
     plan.grid_ = chaos::smolyak_grid(germs, options.level);
+    plan.resolved_basis_.emplace(germs, chaos::resolved_by_smolyak_grid(dim, options.level));
   }
   plan.basis_.emplace(germs, basis_indices(options, dim));
   plan.size_ = plan.grid_.size();

@@ -40,6 +40,9 @@ class SamplePlan {
   // gPC only: the grid, and the expansion basis the options ask for.
   const chaos::Grid& grid() const { return grid_; }
   const std::optional<chaos::PolynomialBasis>& basis() const { return basis_; }
+  // gPC only: the polynomials the grid resolves (its products integrated
+  // exactly), for the error estimate (engine/chaos/moment_error.hpp).
+  const std::optional<chaos::PolynomialBasis>& resolved_basis() const { return resolved_basis_; }
 
  private:
   SamplePlan(const Scenario& scenario, Method method) : scenario_(&scenario), method_(method) {}
@@ -49,7 +52,7 @@ class SamplePlan {
   Method method_;
   std::int64_t size_ = 0;
   chaos::Grid grid_;
-  std::optional<chaos::PolynomialBasis> basis_;
+  std::optional<chaos::PolynomialBasis> basis_, resolved_basis_;
   McOptions mc_;
   // Latin hypercube: per dimension, the stratum of each sample (a seeded
   // permutation; the only part of a plan whose size grows with the samples).

@@ -147,7 +147,8 @@ TEST(Cli, RunGpcMatchesTheLibraryAndWritesEveryFile) {
   const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 4 --order 3 --threads 2 --surrogate-samples 2000 --out " + out.string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find("mean ± 3 std"), std::string::npos) << c.output;
-  EXPECT_EQ(header_of(out / "moments.csv"), "time,quantity,mean,var,std,skewness,kurtosis");
+  EXPECT_NE(c.output.find("largest estimated gPC error: "), std::string::npos) << c.output;
+  EXPECT_EQ(header_of(out / "moments.csv"), "time,quantity,mean,var,std,skewness,kurtosis,mean_error,var_error");
   EXPECT_EQ(header_of(out / "sobol.csv"), "time,quantity,parameter,first_order,total");
   EXPECT_EQ(header_of(out / "quantiles.csv"), "time,quantity,level,value");
   EXPECT_EQ(header_of(out / "risk.csv"), "time,quantity,p_touch_lower,p_touch_upper");
@@ -175,6 +176,8 @@ TEST(Cli, RunGpcMatchesTheLibraryAndWritesEveryFile) {
     EXPECT_EQ(rows[i][1], r.quantities[q]);
     EXPECT_EQ(rows[i][2], hps::io::format_number(r.mean(q, k)));
     EXPECT_EQ(rows[i][3], hps::io::format_number(r.variance(q, k)));
+    EXPECT_EQ(rows[i][7], hps::io::format_number(r.mean_error(q, k)));
+    EXPECT_EQ(rows[i][8], hps::io::format_number(r.variance_error(q, k)));
   }
 }
 
@@ -196,12 +199,16 @@ TEST(Cli, CompareAndConvergeWriteTheirTables) {
   const Command c = hps("compare " + scenario("vdp_paper.toml") + " --points 4 --order 3 --mc-samples 8 --out " + out.string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find("speed-up"), std::string::npos);
+  EXPECT_NE(c.output.find("gPC est."), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("|gPC - MC| <= estimate + 3 s.e."), std::string::npos) << c.output;
   const auto j = read_json(out / "compare.json");
   EXPECT_EQ(j["gpc"]["samples"].get<int>(), 16);
   EXPECT_EQ(j["mc"]["samples"].get<int>(), 8);
   for (const char* q : {"x1", "x2", "u"}) {
     EXPECT_TRUE(j["quantities"][q].contains("max_mean_diff")) << q;
     EXPECT_TRUE(j["quantities"][q].contains("mc_var_standard_error_there")) << q;
+    EXPECT_TRUE(j["quantities"][q].contains("mean_coverage")) << q;
+    EXPECT_TRUE(j["quantities"][q].contains("gpc_estimated_var_error_there")) << q;
   }
   EXPECT_TRUE(fs::exists(out / "gpc" / "moments.csv"));
   EXPECT_TRUE(fs::exists(out / "mc" / "moments.csv"));

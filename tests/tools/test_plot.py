@@ -52,22 +52,25 @@ def mean_std(q, t):
     return scale * math.exp(-5 * t), (0.0 if t == 0 else 0.02 * scale)
 
 
-def write_moments(folder):
+def write_moments(folder, errors=False):
+    """errors: the gPC error columns (folders written before them have none)."""
     rows = []
     for t in TIMES:
         for q in QUANTITIES:
             m, s = mean_std(q, t)
             skew = "nan" if s == 0 else 0.1
-            rows.append([t, q, m, s * s, s, skew, "nan" if s == 0 else 3.0])
+            rows.append([t, q, m, s * s, s, skew, "nan" if s == 0 else 3.0]
+                        + ([0.05 * s, 0.1 * s * s] if errors else []))
     write_csv(os.path.join(folder, "moments.csv"),
-              ["time", "quantity", "mean", "var", "std", "skewness", "kurtosis"], rows)
+              ["time", "quantity", "mean", "var", "std", "skewness", "kurtosis"]
+              + (["mean_error", "var_error"] if errors else []), rows)
 
 
-def make_gpc_run(folder):
+def make_gpc_run(folder, errors=True):
     os.makedirs(folder)
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary("gpc", 2), f)
-    write_moments(folder)
+    write_moments(folder, errors)
     write_csv(os.path.join(folder, "sobol.csv"), ["time", "quantity", "parameter", "first_order", "total"],
               [[t, q, p, "nan" if t == 0 else (0.7 if p == "k0" else 0.25), "nan" if t == 0 else 0.75]
                for t in TIMES for q in QUANTITIES for p in PARAMETERS])
@@ -147,6 +150,15 @@ class PlotTest(unittest.TestCase):
             svg = f.read()
         self.assertIn("lower bound -1", svg)  # the saturated input's bound is drawn
         self.assertIn("Toy reactor for tests", svg)
+        self.assertIn("estimated gPC error", svg)  # the error band
+
+    def test_gpc_run_folder_without_error_columns(self):
+        folder = os.path.join(self.tmp, "old_run")
+        make_gpc_run(folder, errors=False)
+        result = run_plot(folder, "--format", "svg")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(folder, "figures", "u1_band.svg")) as f:
+            self.assertNotIn("estimated gPC error", f.read())
 
     def test_mc_run_folder_skips_gpc_figures(self):
         folder = os.path.join(self.tmp, "mc")
@@ -168,6 +180,8 @@ class PlotTest(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assert_figures(figdir, ["terminal_sets", "sobol"] + [f"{q}_band" for q in QUANTITIES]
                             + [f"{q}_{m}_gpc_vs_mc" for q in QUANTITIES for m in ("mean", "var")])
+        with open(os.path.join(figdir, "u1_mean_gpc_vs_mc.svg")) as f:
+            self.assertIn("estimated gPC error", f.read())
         self.assertFalse(os.path.exists(os.path.join(folder, "figures")))
 
     def test_converge_folder(self):

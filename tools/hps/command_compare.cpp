@@ -62,12 +62,21 @@ int compare(const CompareArguments& args) {
   std::printf("  %-12s %9lld %8lld %12.2f %12.2f %9.1fx\n\n", "Monte Carlo", static_cast<long long>(ms.samples),
               static_cast<long long>(ms.failed_samples), ms.wall_seconds, ms.cpu_seconds, 1.0);
   std::printf("  largest gPC - MC difference over time, beside the MC standard error at that instant:\n");
-  std::printf("  %-8s %12s %8s %12s   %12s %8s %12s\n", "quantity", "|d mean|", "at t", "MC s.e.", "|d var|", "at t",
-              "MC s.e.");
+  std::printf("  %-8s %12s %8s %12s %12s   %12s %8s %12s %12s\n", "quantity", "|d mean|", "at t", "MC s.e.",
+              "gPC est.", "|d var|", "at t", "MC s.e.", "gPC est.");
   for (const auto& gap : gaps) {
-    std::printf("  %-8s %12.3e %8.4g %12.3e   %12.3e %8.4g %12.3e\n", gap.quantity.c_str(), gap.max_mean_gap,
-                gap.mean_gap_time, gap.mean_standard_error, gap.max_variance_gap, gap.variance_gap_time,
-                gap.variance_standard_error);
+    std::printf("  %-8s %12.3e %8.4g %12.3e %12.3e   %12.3e %8.4g %12.3e %12.3e\n", gap.quantity.c_str(),
+                gap.max_mean_gap, gap.mean_gap_time, gap.mean_standard_error, gap.estimated_mean_error,
+                gap.max_variance_gap, gap.variance_gap_time, gap.variance_standard_error, gap.estimated_variance_error);
+  }
+  std::printf("\n  gPC error estimate against the Monte Carlo, |gPC - MC| <= estimate + 3 s.e. at every instant?\n");
+  std::printf("  (worst (|gap| - 3 s.e.) / estimate over time; <= 1 is covered)\n");
+  for (const auto& gap : gaps) {
+    std::printf("  %-8s mean %s (%.2f at t = %g)   variance %s (%.2f at t = %g)\n", gap.quantity.c_str(),
+                gap.mean_uncovered_instants == 0 ? "covered" : ("NOT covered at " + std::to_string(gap.mean_uncovered_instants) + " instants").c_str(),
+                gap.mean_coverage, gap.mean_coverage_time,
+                gap.variance_uncovered_instants == 0 ? "covered" : ("NOT covered at " + std::to_string(gap.variance_uncovered_instants) + " instants").c_str(),
+                gap.variance_coverage, gap.variance_coverage_time);
   }
   std::printf("\n  actuator sizing from the gPC surrogate (%lld samples): P(max_t |u| <= size) = %g\n",
               static_cast<long long>(surrogate.samples), surrogate.sizing_probability);
@@ -102,7 +111,15 @@ int compare(const CompareArguments& args) {
                                      {"mc_var_standard_error_there", number_or_null(gap.variance_standard_error)},
                                      {"max_var_diff_in_standard_errors", number_or_null(gap.max_variance_z)},
                                      {"max_var_diff_in_standard_errors_time", gap.variance_z_time},
-                                     {"reference_max_std", gap.reference_max_std}};
+                                     {"reference_max_std", gap.reference_max_std},
+                                     {"gpc_estimated_mean_error_there", number_or_null(gap.estimated_mean_error)},
+                                     {"gpc_estimated_var_error_there", number_or_null(gap.estimated_variance_error)},
+                                     {"mean_coverage", number_or_null(gap.mean_coverage)},
+                                     {"mean_coverage_time", gap.mean_coverage_time},
+                                     {"mean_uncovered_instants", gap.mean_uncovered_instants},
+                                     {"var_coverage", number_or_null(gap.variance_coverage)},
+                                     {"var_coverage_time", gap.variance_coverage_time},
+                                     {"var_uncovered_instants", gap.variance_uncovered_instants}};
   }
   for (int q = 0; q < g.quantity_count(); ++q) {
     j["sizing"][g.quantities[q]] = {{"probability", surrogate.sizing_probability},

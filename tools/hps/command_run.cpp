@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "engine/io/result_files.hpp"
+#include "engine/uq/gpc_error_summary.hpp"
 #include "engine/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/run_arguments.hpp"
@@ -50,6 +51,7 @@ void print_study_report(const uq::Scenario& scenario, const uq::Result& result, 
     std::printf("    %-6s [%12.6g, %12.6g] %s%s\n", result.quantities[q].c_str(), low, high, unit.c_str(),
                 input ? "  (input)" : "");
   }
+  if (const std::string line = uq::estimated_error_line(result); !line.empty()) std::printf("  %s\n", line.c_str());
   std::printf("  wrote %s/\n", folder.c_str());
 }
 
