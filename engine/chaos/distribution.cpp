@@ -112,6 +112,10 @@ double map_from_germ(const detail::BetaKind& k, const Germ&, double xi) {
   return k.lower + (k.upper - k.lower) * 0.5 * (xi + 1);
 }
 double map_from_germ(const detail::WeibullKind& k, const Germ& germ, double xi) {
+  // Exp(1) to Weibull in closed form: s ξ^{1/k} (exact; for k = 1 affine).
+  if (germ.family == GermFamily::Laguerre && germ.alpha == 0) {
+    return k.shape == 1 ? k.scale * xi : k.scale * std::pow(std::max(xi, 0.0), 1 / k.shape);
+  }
   return inverse_cdf_map(math(k), germ, xi);
 }
 double map_from_germ(const detail::LognormalKind& k, const Germ& germ, double xi) {
@@ -160,6 +164,14 @@ Distribution Distribution::beta(double alpha, double beta, double lower, double 
   require_finite_ordered("Distribution::beta", lower, upper);
   return Distribution(detail::BetaKind{alpha, beta, lower, upper},
                       Germ::jacobi(beta - 1, alpha - 1));
+}
+
+Germ Distribution::default_weibull_germ(double shape) {
+  return shape == 1 ? Germ::laguerre(0) : Germ::hermite();
+}
+
+Distribution Distribution::weibull(double shape, double scale) {
+  return weibull(shape, scale, default_weibull_germ(shape));
 }
 
 Distribution Distribution::weibull(double shape, double scale, Germ germ) {

@@ -13,18 +13,23 @@
 // shape q.) The others go through an inverse-CDF transform of a chosen germ,
 // θ = F_θ⁻¹(F_ξ(ξ)), evaluated in the upper tail as F_θ⁻¹ of the complement so
 // that nodes near the germ's upper end keep their digits:
-//   weibull(k, s)               default germ Legendre
+//   weibull(k, s)               default germ Laguerre(0) for k = 1, Hermite otherwise
 //   lognormal(μ, σ)             default germ Hermite, then θ = exp(μ + σ ξ) exactly
 //   truncated_normal(μ, σ, a, b) default germ Legendre
-// Example 2 of the paper (docs/scenarios.md, "Scenario 2: Van der Pol-type
-// system (paper Example 2)") is weibull(1, 0.1) with the Legendre
-// germ: b = (ξ + 1)/2, θ = -0.1 ln(1 - b).
+// With the Laguerre(0) germ (ξ ~ Exp(1)) the Weibull's map is exact in closed
+// form, θ = s ξ^{1/k}: affine for k = 1 (the exponential distribution). Example 2
+// of the paper (docs/scenarios.md, "Scenario 2: Van der Pol-type system (paper
+// Example 2)") is weibull(1, 0.1) with the Legendre germ: b = (ξ + 1)/2,
+// θ = -0.1 ln(1 - b); its scenario file names that germ.
 //
 // Accuracy: a map from a bounded germ onto an unbounded support is singular
 // at the germ's end, so Gauss rules converge only algebraically on it. For
 // weibull(1, 0.1) with the Legendre germ, n-point Gauss–Legendre gets the
 // mean to ≈ 0.06/n² and the variance to ≈ 0.04/n^1.76 (n = 20: 0.15 % and
-// 2 % relative); with the Hermite germ 60 points reach rounding.
+// 2 % relative); with the Hermite germ 60 points reach rounding, and with the
+// Laguerre germ 2 points are exact. Hence the defaults: the exact Laguerre map
+// for k = 1; for other shapes ξ^{1/k} is singular at ξ = 0 and the Hermite
+// germ's map, smooth on the whole line, is the one that converges fast.
 
 #include <string>
 #include <utility>
@@ -75,7 +80,10 @@ class Distribution {
   static Distribution exponential(double scale);
   // Beta(alpha, beta) stretched to [lower, upper].
   static Distribution beta(double alpha, double beta, double lower = 0, double upper = 1);
-  static Distribution weibull(double shape, double scale, Germ germ = Germ::legendre());
+  // Without a germ: default_weibull_germ(shape).
+  static Distribution weibull(double shape, double scale);
+  static Distribution weibull(double shape, double scale, Germ germ);
+  static Germ default_weibull_germ(double shape);
   // log θ ~ N(mu, sigma²).
   static Distribution lognormal(double mu, double sigma, Germ germ = Germ::hermite());
   // N(mean, sd²) restricted to [lower, upper]; the ends may be infinite.

@@ -15,7 +15,9 @@ chaos::Germ read_germ(TomlSection& s, const chaos::Germ& fallback) {
   if (!name) return fallback;
   if (*name == "uniform" || *name == "legendre") return chaos::Germ::legendre();
   if (*name == "normal" || *name == "hermite") return chaos::Germ::hermite();
-  s.fail("germ", "expected \"uniform\" (Legendre) or \"normal\" (Hermite), got \"" + *name + "\"");
+  if (*name == "exponential" || *name == "laguerre") return chaos::Germ::laguerre(0);
+  s.fail("germ", "expected \"uniform\" (Legendre), \"normal\" (Hermite) or \"exponential\" (Laguerre), got \"" +
+                     *name + "\"");
 }
 
 chaos::Distribution read_distribution(TomlSection& s) {
@@ -31,7 +33,7 @@ chaos::Distribution read_distribution(TomlSection& s) {
     }
     if (kind == "weibull") {
       const double shape = s.number("shape"), scale = s.number("scale");
-      return chaos::Distribution::weibull(shape, scale, read_germ(s, chaos::Germ::legendre()));
+      return chaos::Distribution::weibull(shape, scale, read_germ(s, chaos::Distribution::default_weibull_germ(shape)));
     }
     if (kind == "lognormal") {
       const double mu = s.number("mu"), sigma = s.number("sigma");

@@ -146,7 +146,7 @@ TEST(Distribution, AskeyMapsReproduceMomentsExactly) {
 TEST(Distribution, PaperWeibullThroughUniformGerm) {
   // docs/scenarios.md, "Scenario 2: Van der Pol-type system (paper Example 2)":
   // b = (ξ + 1)/2, B = -0.1 ln(1 - b).
-  const Distribution w = Distribution::weibull(1, 0.1);
+  const Distribution w = Distribution::weibull(1, 0.1, Germ::legendre());
   EXPECT_EQ(w.germ(), Germ::legendre());
   // The reference is written in whichever form keeps its digits: log1p(-b)
   // for small b, log((1 - ξ)/2) near ξ = 1 (computing b first would round
@@ -190,7 +190,7 @@ TEST(Distribution, InverseCdfMapsThroughOtherGerms) {
   };
   const std::vector<Case> cases{
       {"weibull_hermite", Distribution::weibull(1, 0.1, Germ::hermite()), 60, 1e-12},  // [3e-16]
-      {"weibull_2_legendre", Distribution::weibull(2, 1.3), 200, 1e-4},                // [5.5e-5]
+      {"weibull_2_legendre", Distribution::weibull(2, 1.3, Germ::legendre()), 200, 1e-4},              // [5.5e-5]
       {"lognormal_hermite", Distribution::lognormal(0.2, 0.4), 30, 1e-13},             // [1.6e-15]
       {"lognormal_legendre", Distribution::lognormal(0.2, 0.4, Germ::legendre()), 400,
        3e-4},  // [1.2e-4]
@@ -205,6 +205,35 @@ TEST(Distribution, InverseCdfMapsThroughOtherGerms) {
     EXPECT_NEAR(m1, c.d.mean(), c.tolerance * std::abs(c.d.mean())) << c.label;
     EXPECT_NEAR(m2 - m1 * m1, c.d.variance(), c.tolerance * c.d.variance()) << c.label;
   }
+}
+
+TEST(Distribution, WeibullDefaultGermConverges) {
+  // Shape 1 is the exponential distribution: the default Laguerre germ maps
+  // it exactly (θ = s ξ), so 2 Gauss–Laguerre points give mean s and
+  // variance s² to rounding, where the paper's uniform germ is still 0.15 %
+  // and 2 % off at 20 points (PaperWeibullThroughUniformGerm).
+  const Distribution exponential = Distribution::weibull(1, 0.1);
+  EXPECT_EQ(exponential.germ(), Germ::laguerre(0));
+  for (const double xi : {0.0, 0.5, 3.0, 40.0}) EXPECT_DOUBLE_EQ(exponential.from_germ(xi), 0.1 * xi);
+  const double m1 = integrate_with_germ(exponential, 2, 1), m2 = integrate_with_germ(exponential, 2, 2);
+  EXPECT_NEAR(m1, 0.1, 1e-16);
+  EXPECT_NEAR(m2 - m1 * m1, 0.01, 1e-16);
+  const Distribution uniform_germ = Distribution::weibull(1, 0.1, Germ::legendre());
+  const double u1 = integrate_with_germ(uniform_germ, 20, 1), u2 = integrate_with_germ(uniform_germ, 20, 2);
+  EXPECT_GT(std::abs(u1 - 0.1), 1e-3 * 0.1);
+  EXPECT_GT(std::abs(u2 - u1 * u1 - 0.01), 1e-2 * 0.01);
+
+  // Other shapes: ξ^{1/k} is singular at 0, the Hermite germ's inverse-CDF
+  // map is smooth, and it is the default. Weibull(2, 1.3): mean s Γ(1.5),
+  // variance s² (1 − Γ(1.5)²).
+  const Distribution rayleigh = Distribution::weibull(2, 1.3);
+  EXPECT_EQ(rayleigh.germ(), Germ::hermite());
+  const double g = std::tgamma(1.5);
+  const double r1 = integrate_with_germ(rayleigh, 30, 1), r2 = integrate_with_germ(rayleigh, 30, 2);
+  EXPECT_NEAR(r1, 1.3 * g, 1e-6 * 1.3 * g);
+  EXPECT_NEAR(r2 - r1 * r1, 1.69 * (1 - g * g), 1e-5 * 1.69 * (1 - g * g));
+  // The Laguerre germ stays exact as a map for any shape: s ξ^{1/k}.
+  EXPECT_NEAR(Distribution::weibull(2, 1.3, Germ::laguerre(0)).from_germ(4.0), 2.6, 1e-15);
 }
 
 TEST(Distribution, InverseCdfMapKeepsItsDigitsInTheGermsUpperTail) {
