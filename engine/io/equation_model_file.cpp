@@ -46,7 +46,6 @@ bool is_identifier(std::string_view s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 // A table's keys in the order the file gives them (toml++ keeps them
 // sorted), because constants and intermediates may use only earlier ones.

@@ -6,6 +6,9 @@
 #include <system_error>
 
 namespace hps::io {
+
+std::string quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
+
 namespace {
 
 using mpc::ExpressionStep;
@@ -16,7 +19,6 @@ bool is_name_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) 
 bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 class Parser {
  public:

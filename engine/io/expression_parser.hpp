@@ -68,4 +68,7 @@ struct ParsedExpression {
 // constant part that is not finite, and nesting or length beyond the bounds.
 ParsedExpression parse_expression(std::string_view text, const SymbolLookup& lookup);
 
+// A name or token as the error messages show it: 'name'.
+std::string quoted(std::string_view text);
+
 }  // namespace hps::io

@@ -3,3 +3,6 @@ hps_add_test(test_io test_scenario_file.cpp test_fuzz_scenarios.cpp)
 # paper's CSTR and the cart–pole as equations against the compiled models.
 hps_add_test(test_equations test_expression_parser.cpp test_equation_model_file.cpp test_equation_cstr.cpp
   test_equation_cart_pole.cpp)
+# Each file keeps its own helpers (error_of, compiled(), equations()) in an
+# anonymous namespace; a unity batch would put them in one translation unit.
+set_target_properties(test_equations PROPERTIES UNITY_BUILD OFF)
