@@ -24,9 +24,7 @@ NoiseFloor noise_floor(const Scenario& scenario, const Eigen::VectorXd& measured
   Eigen::VectorXd scale(p.state_scale.size() + p.input_scale.size());
   scale << p.state_scale, p.input_scale;
   NoiseFloor floor;
-  floor.probes = probes;
   if (probes > 0 && measured.size() == scale.size()) {
-    floor.measured = measured;
     floor.resolution = (kNoiseSafetyFactor * measured).cwiseMax(kRoundingResolution * scale);
     char text[160];
     std::snprintf(text, sizeof text, "%d sample%s re-solved by the SQP at 100x tighter tolerances (x%g)", probes,

@@ -21,10 +21,6 @@ struct NoiseFloor {
   // Per quantity: the spread below which a moment is reported as solver
   // noise (Result::resolution).
   Eigen::VectorXd resolution;
-  // Per quantity: the largest |configured − reference| over the probes and
-  // instants (empty without a successful probe).
-  Eigen::VectorXd measured;
-  int probes = 0;      // probes whose both closed loops succeeded
   std::string source;  // how the resolution was found, for reports
 };
 

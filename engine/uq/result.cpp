@@ -23,16 +23,19 @@ std::pair<double, double> Result::band_extremes(int q, double k) const {
   return {low, high};
 }
 
-void Result::mask_unresolved() {
+std::vector<int> Result::mask_unresolved() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<int> masked(quantity_count(), 0);
   for (int q = 0; q < quantity_count(); ++q) {
     for (int k = 0; k < instant_count(); ++k) {
       if (!(std::sqrt(variance(q, k)) < resolution(q))) continue;
+      ++masked[q];
       skewness(q, k) = kurtosis(q, k) = nan;
       for (auto& s : first_order_sobol) s(q, k) = nan;
       for (auto& s : total_sobol) s(q, k) = nan;
     }
   }
+  return masked;
 }
 
 void Result::include_resolution_in_errors() {

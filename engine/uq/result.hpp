@@ -65,7 +65,8 @@ struct Result {
   // mean and variance are still reported, and RunSummary counts those
   // instants.
   Eigen::VectorXd resolution;
-  void mask_unresolved();
+  // Applies that mask; returns, per quantity, how many instants it masked.
+  std::vector<int> mask_unresolved();
   // gPC: no moment is more accurate than the closed loops: each node's values
   // are off by up to the resolution r, which moves the mean by up to r and
   // the variance by up to 2σr + r². Added to mean_error and variance_error.

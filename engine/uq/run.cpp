@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
-#include <cmath>
 #include <optional>
 #include <string>
 
@@ -237,18 +236,12 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   if (mc) mc->finish(result);
   const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
   result.resolution = floor.resolution;
-  result.mask_unresolved();
+  s.unresolved_instants = result.mask_unresolved();
   result.include_resolution_in_errors();
   s.noise_floor_source = floor.source;
   s.quantities = result.quantities;
   s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
   s.instants = instants;
-  s.unresolved_instants.assign(quantities, 0);
-  for (int q = 0; q < quantities; ++q) {
-    for (int k = 0; k < instants; ++k) {
-      if (std::sqrt(result.variance(q, k)) < result.resolution(q)) ++s.unresolved_instants[q];
-    }
-  }
   log->info("solver noise floor: {}", floor.source);
   s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
   s.mean_sample_seconds = total > 0 ? sample_seconds / static_cast<double>(total) : 0.0;
