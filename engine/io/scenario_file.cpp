@@ -129,16 +129,11 @@ void read_mpc(TomlSection& root, uq::Scenario& scenario) {
   scenario.problem = p;
 }
 
-// Optional number keys with a sign requirement; an absent key keeps `target`.
-void read_positive(TomlSection& s, const std::string& key, double& target) {
-  if (!s.has(key)) return;
-  target = s.number(key);
-  if (!(target > 0.0)) s.fail(key, "expected a positive number");
-}
-void read_non_negative(TomlSection& s, const std::string& key, double& target) {
-  if (!s.has(key)) return;
-  target = s.number(key);
-  if (target < 0.0) s.fail(key, "expected a non-negative number");
+// An optional number key; an absent key keeps `target`. The ranges of the
+// solver settings are mpc::validate_mpc_options' (through Scenario::validate
+// below), the one place the library and the reader share.
+void read_number(TomlSection& s, const std::string& key, double& target) {
+  target = s.optional_number(key).value_or(target);
 }
 
 // [solver.sqp]: the SQP backend's own settings (mpc::SqpOptions).
@@ -147,10 +142,10 @@ void read_sqp_solver(TomlSection& s, mpc::SqpOptions& o) {
     if (*cap < 1 || *cap > 10000) s.fail("max_iterations", "expected an integer in [1, 10000]");
     o.max_iterations = static_cast<int>(*cap);
   }
-  read_positive(s, "stationarity_tolerance", o.stationarity_tolerance);
-  read_positive(s, "feasibility_tolerance", o.feasibility_tolerance);
-  read_positive(s, "complementarity_tolerance", o.complementarity_tolerance);
-  read_positive(s, "eigenvalue_floor", o.eigenvalue_floor);
+  read_number(s, "stationarity_tolerance", o.stationarity_tolerance);
+  read_number(s, "feasibility_tolerance", o.feasibility_tolerance);
+  read_number(s, "complementarity_tolerance", o.complementarity_tolerance);
+  read_number(s, "eigenvalue_floor", o.eigenvalue_floor);
   o.fall_back_to_slsqp = s.optional_boolean("fall_back_to_slsqp").value_or(o.fall_back_to_slsqp);
   s.finish();
 }
@@ -171,12 +166,12 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   if (!section) return;
   TomlSection& s = *section;
   o.solver = read_choice(s, "name", o.solver, mpc::parse_solver, "\"slsqp\" or \"sqp\"");
-  read_positive(s, "relative_cost_tolerance", o.relative_cost_tolerance);
-  read_non_negative(s, "relative_step_tolerance", o.relative_step_tolerance);
-  read_positive(s, "constraint_tolerance", o.constraint_tolerance);
-  read_non_negative(s, "stall_step_tolerance", o.stall_step_tolerance);
-  read_positive(s, "feasibility_tolerance", o.feasibility_tolerance);
-  read_positive(s, "plant_tolerance", o.plant_tolerance);
+  read_number(s, "relative_cost_tolerance", o.relative_cost_tolerance);
+  read_number(s, "relative_step_tolerance", o.relative_step_tolerance);
+  read_number(s, "constraint_tolerance", o.constraint_tolerance);
+  read_number(s, "stall_step_tolerance", o.stall_step_tolerance);
+  read_number(s, "feasibility_tolerance", o.feasibility_tolerance);
+  read_number(s, "plant_tolerance", o.plant_tolerance);
   if (const auto cap = s.optional_integer("max_iterations")) {
     if (*cap < 1 || *cap > 1000000) s.fail("max_iterations", "expected an integer in [1, 1e6]");
     o.max_iterations = static_cast<int>(*cap);
