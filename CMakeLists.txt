@@ -35,6 +35,21 @@ target_compile_options(hps_warnings INTERFACE -Wall -Wextra -Wpedantic
   # operator+ / insert at -O2 (GCC PR 105651, fixed in 13).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
+# Public headers are included as <hps/...>, the names an installed tree has
+# (include/hps/mpc/model.hpp, include/hps/models/registry.hpp,
+# include/hps/cli.hpp). The build tree gets the same names from a folder of
+# symbolic links to the engine's modules, the models and the CLI's header.
+set(HPS_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(REMOVE_RECURSE ${HPS_BUILD_INCLUDE_DIR})
+file(MAKE_DIRECTORY ${HPS_BUILD_INCLUDE_DIR}/hps)
+file(GLOB hps_engine_entries RELATIVE ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/engine/*)
+list(REMOVE_ITEM hps_engine_entries CMakeLists.txt)
+foreach(entry IN LISTS hps_engine_entries)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/engine/${entry} ${HPS_BUILD_INCLUDE_DIR}/hps/${entry} SYMBOLIC)
+endforeach()
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/models ${HPS_BUILD_INCLUDE_DIR}/hps/models SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tools/hps/cli.hpp ${HPS_BUILD_INCLUDE_DIR}/hps/cli.hpp SYMBOLIC)
+
 add_subdirectory(engine)
 if(EXISTS ${PROJECT_SOURCE_DIR}/models/registry.cpp)
   add_subdirectory(models)

@@ -8,6 +8,7 @@ function(hps_add_bench name)
   if(TARGET hps_models)
     target_link_libraries(${name} PRIVATE hps::models)
   endif()
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE HPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(hps_benchmarks ${name})
 endfunction()
@@ -22,4 +23,3 @@ hps_add_bench(bench_study bench_study.cpp)              # whole studies at 1 and
 hps_add_bench(bench_equation_model bench_equation_model.cpp)
 # The SQP's QP subproblem on its own (CSTR- and Van der Pol-shaped QPs).
 hps_add_bench(bench_qp bench_qp.cpp)
-target_include_directories(bench_qp PRIVATE ${PROJECT_SOURCE_DIR})

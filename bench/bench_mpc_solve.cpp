@@ -23,7 +23,7 @@
 #include <Eigen/Dense>
 
 #include "bench/bench_support.hpp"
-#include "engine/mpc/mpc_controller.hpp"
+#include "hps/mpc/mpc_controller.hpp"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <Eigen/Dense>
 
 #include "bench/bench_support.hpp"
-#include "engine/mpc/lgl_transcription.hpp"
-#include "engine/mpc/mpc_controller.hpp"
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/mpc/mpc_controller.hpp"
+#include "hps/mpc/terminal.hpp"
 
 namespace {
 

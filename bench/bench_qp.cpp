@@ -2,7 +2,7 @@
 // m_e = 20, m_i = 1, 4×4 blocks; Van der Pol: n = 10, m_e = 8), cold and
 // warm-started from the solution of a nearby problem (the SQP's situation).
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 
 #include <benchmark/benchmark.h>

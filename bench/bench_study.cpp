@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bench/bench_support.hpp"
-#include "engine/uq/run.hpp"
+#include "hps/uq/run.hpp"
 
 namespace {
 

@@ -9,11 +9,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/io/scenario_file.hpp"
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/uq/scenario.hpp"
-#include "models/registry.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/uq/scenario.hpp"
+#include "hps/models/registry.hpp"
 
 namespace hps::bench {
 

@@ -6,8 +6,8 @@ add_library(hps::engine ALIAS hps_engine)
 set_target_properties(hps_engine PROPERTIES EXPORT_NAME engine POSITION_INDEPENDENT_CODE ON)
 target_compile_features(hps_engine PUBLIC cxx_std_20)
 target_sources(hps_engine PRIVATE version.cpp log.cpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES version.hpp log.hpp)
-target_include_directories(hps_engine PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hps>)
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES version.hpp log.hpp)
+target_include_directories(hps_engine PUBLIC $<BUILD_INTERFACE:${HPS_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hps_engine
   PUBLIC Eigen3::Eigen NLopt::nlopt_cxx TBB::tbb spdlog::spdlog Boost::headers
          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

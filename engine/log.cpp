@@ -1,4 +1,4 @@
-#include "engine/log.hpp"
+#include "hps/log.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-#include "engine/version.hpp"
+#include "hps/version.hpp"
 
 namespace hps {
 // Anchors the version in the library so every binary reports the same one.

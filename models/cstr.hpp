@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::models {
 

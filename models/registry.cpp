@@ -1,9 +1,9 @@
-#include "models/registry.hpp"
+#include "hps/models/registry.hpp"
 
-#include "engine/mpc/autodiff_model.hpp"
-#include "models/cart_pole.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/models/cart_pole.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 
 namespace hps::models {
 

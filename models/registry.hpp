@@ -1,6 +1,6 @@
 #pragma once
 
-#include "engine/mpc/model_registry.hpp"
+#include "hps/mpc/model_registry.hpp"
 
 namespace hps::models {
 

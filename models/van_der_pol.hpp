@@ -1,6 +1,6 @@
 #pragma once
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::models {
 

@@ -5,7 +5,8 @@ add_library(hps_cli STATIC
   hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
   hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp)
 add_library(hps::cli ALIAS hps_cli)
-target_sources(hps_cli PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES hps/cli.hpp)
+target_sources(hps_cli PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/tools/hps FILES hps/cli.hpp)
+target_include_directories(hps_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hps_cli PRIVATE HPS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
 target_link_libraries(hps_cli PUBLIC hps::engine PRIVATE CLI11::CLI11 hps_warnings)
 

@@ -15,7 +15,7 @@ target_sources(hps_engine
     # Private helpers: included by the .cpp files only.
     detail/boost_policy.hpp
     detail/checks.hpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     distribution.hpp
     expansion.hpp
     expansion_projector.hpp

@@ -1,4 +1,4 @@
-#include "engine/chaos/distribution.hpp"
+#include "hps/chaos/distribution.hpp"
 
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/exponential.hpp>
@@ -11,9 +11,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/chaos/detail/boost_policy.hpp"
-#include "engine/chaos/detail/checks.hpp"
-#include "engine/chaos/truncated_normal.hpp"
+#include "hps/chaos/detail/boost_policy.hpp"
+#include "hps/chaos/detail/checks.hpp"
+#include "hps/chaos/truncated_normal.hpp"
 
 namespace hps::chaos {
 namespace {

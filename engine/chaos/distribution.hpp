@@ -36,7 +36,7 @@
 #include <variant>
 #include <vector>
 
-#include "engine/chaos/germ.hpp"
+#include "hps/chaos/germ.hpp"
 
 namespace hps::chaos {
 

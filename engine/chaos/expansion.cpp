@@ -1,11 +1,11 @@
-#include "engine/chaos/expansion.hpp"
+#include "hps/chaos/expansion.hpp"
 
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "engine/chaos/detail/checks.hpp"
-#include "engine/chaos/smolyak_grid.hpp"
+#include "hps/chaos/detail/checks.hpp"
+#include "hps/chaos/smolyak_grid.hpp"
 
 namespace hps::chaos {
 namespace {

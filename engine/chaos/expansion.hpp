@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/polynomial_basis.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
 
 namespace hps::chaos {
 

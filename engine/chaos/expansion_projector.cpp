@@ -1,8 +1,8 @@
-#include "engine/chaos/expansion_projector.hpp"
+#include "hps/chaos/expansion_projector.hpp"
 
 #include <string>
 
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 

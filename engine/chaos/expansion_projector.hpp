@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 
-#include "engine/chaos/expansion.hpp"
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/polynomial_basis.hpp"
+#include "hps/chaos/expansion.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
 
 namespace hps::chaos {
 

@@ -1,4 +1,4 @@
-#include "engine/chaos/germ.hpp"
+#include "hps/chaos/germ.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/beta.hpp>
@@ -7,8 +7,8 @@
 #include <boost/math/distributions/uniform.hpp>
 #include <cmath>
 
-#include "engine/chaos/detail/boost_policy.hpp"
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/boost_policy.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 namespace {

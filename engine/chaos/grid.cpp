@@ -1,8 +1,8 @@
-#include "engine/chaos/grid.hpp"
+#include "hps/chaos/grid.hpp"
 
 #include <string>
 
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 

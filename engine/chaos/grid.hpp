@@ -6,8 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/chaos/germ.hpp"
-#include "engine/chaos/quadrature.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 namespace hps::chaos {
 

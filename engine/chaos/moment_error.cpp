@@ -1,10 +1,10 @@
-#include "engine/chaos/moment_error.hpp"
+#include "hps/chaos/moment_error.hpp"
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 

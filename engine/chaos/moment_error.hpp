@@ -39,10 +39,10 @@
 
 #include <Eigen/Core>
 
-#include "engine/chaos/expansion.hpp"
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/multi_index_set.hpp"
-#include "engine/chaos/polynomial_basis.hpp"
+#include "hps/chaos/expansion.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/multi_index_set.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
 
 namespace hps::chaos {
 

@@ -1,10 +1,10 @@
-#include "engine/chaos/multi_index_set.hpp"
+#include "hps/chaos/multi_index_set.hpp"
 
 #include <cmath>
 #include <functional>
 #include <numeric>
 
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 namespace {

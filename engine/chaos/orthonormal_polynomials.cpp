@@ -1,9 +1,9 @@
-#include "engine/chaos/orthonormal_polynomials.hpp"
+#include "hps/chaos/orthonormal_polynomials.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 

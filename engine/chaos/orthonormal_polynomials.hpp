@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/chaos/germ.hpp"
+#include "hps/chaos/germ.hpp"
 
 namespace hps::chaos {
 

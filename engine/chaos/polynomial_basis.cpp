@@ -1,10 +1,10 @@
-#include "engine/chaos/polynomial_basis.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
 
 #include <algorithm>
 #include <string>
 
-#include "engine/chaos/detail/checks.hpp"
-#include "engine/chaos/orthonormal_polynomials.hpp"
+#include "hps/chaos/detail/checks.hpp"
+#include "hps/chaos/orthonormal_polynomials.hpp"
 
 namespace hps::chaos {
 

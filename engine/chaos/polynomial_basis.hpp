@@ -6,8 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/chaos/germ.hpp"
-#include "engine/chaos/multi_index_set.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/chaos/multi_index_set.hpp"
 
 namespace hps::chaos {
 

@@ -1,11 +1,11 @@
-#include "engine/chaos/quadrature.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/chaos/detail/checks.hpp"
-#include "engine/chaos/orthonormal_polynomials.hpp"
+#include "hps/chaos/detail/checks.hpp"
+#include "hps/chaos/orthonormal_polynomials.hpp"
 
 namespace hps::chaos {
 namespace {

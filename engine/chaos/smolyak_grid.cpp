@@ -1,10 +1,10 @@
-#include "engine/chaos/smolyak_grid.hpp"
+#include "hps/chaos/smolyak_grid.hpp"
 
 #include <map>
 
-#include "engine/chaos/detail/checks.hpp"
-#include "engine/chaos/multi_index_set.hpp"
-#include "engine/chaos/quadrature.hpp"
+#include "hps/chaos/detail/checks.hpp"
+#include "hps/chaos/multi_index_set.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 namespace hps::chaos {
 namespace {

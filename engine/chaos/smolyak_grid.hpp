@@ -17,8 +17,8 @@
 
 #include <vector>
 
-#include "engine/chaos/germ.hpp"
-#include "engine/chaos/grid.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/chaos/grid.hpp"
 
 namespace hps::chaos {
 

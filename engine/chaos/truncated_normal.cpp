@@ -1,11 +1,11 @@
-#include "engine/chaos/truncated_normal.hpp"
+#include "hps/chaos/truncated_normal.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
 
-#include "engine/chaos/detail/boost_policy.hpp"
-#include "engine/chaos/detail/checks.hpp"
+#include "hps/chaos/detail/boost_policy.hpp"
+#include "hps/chaos/detail/checks.hpp"
 
 namespace hps::chaos {
 namespace {

@@ -1,8 +1,8 @@
-#include "engine/io/csv_writer.hpp"
+#include "hps/io/csv_writer.hpp"
 
 #include <stdexcept>
 
-#include "engine/io/number_format.hpp"
+#include "hps/io/number_format.hpp"
 
 namespace hps::io {
 

@@ -1,4 +1,4 @@
-#include "engine/io/equation_model_file.hpp"
+#include "hps/io/equation_model_file.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "engine/io/expression_parser.hpp"
-#include "engine/io/toml_string_position.hpp"
-#include "engine/mpc/equation_model.hpp"
-#include "engine/mpc/steady_state.hpp"
+#include "hps/io/expression_parser.hpp"
+#include "hps/io/toml_string_position.hpp"
+#include "hps/mpc/equation_model.hpp"
+#include "hps/mpc/steady_state.hpp"
 
 namespace hps::io {
 namespace {

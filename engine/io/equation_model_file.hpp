@@ -5,8 +5,8 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/io/toml_section.hpp"
-#include "engine/mpc/model.hpp"
+#include "hps/io/toml_section.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::io {
 

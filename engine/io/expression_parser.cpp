@@ -1,4 +1,4 @@
-#include "engine/io/expression_parser.hpp"
+#include "hps/io/expression_parser.hpp"
 
 #include <cctype>
 #include <charconv>

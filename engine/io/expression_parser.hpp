@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/mpc/expression.hpp"
+#include "hps/mpc/expression.hpp"
 
 namespace hps::io {
 

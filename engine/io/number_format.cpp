@@ -1,4 +1,4 @@
-#include "engine/io/number_format.hpp"
+#include "hps/io/number_format.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,13 +1,13 @@
-#include "engine/io/result_files.hpp"
+#include "hps/io/result_files.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 
-#include "engine/io/csv_writer.hpp"
-#include "engine/io/scenario_json.hpp"
-#include "engine/uq/gpc_error_summary.hpp"
-#include "engine/version.hpp"
+#include "hps/io/csv_writer.hpp"
+#include "hps/io/scenario_json.hpp"
+#include "hps/uq/gpc_error_summary.hpp"
+#include "hps/version.hpp"
 
 namespace hps::io {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/uq/result.hpp"
-#include "engine/uq/run_options.hpp"
-#include "engine/uq/run_summary.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/run_options.hpp"
+#include "hps/uq/run_summary.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::io {
 

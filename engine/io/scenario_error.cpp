@@ -1,4 +1,4 @@
-#include "engine/io/scenario_error.hpp"
+#include "hps/io/scenario_error.hpp"
 
 #include <utility>
 

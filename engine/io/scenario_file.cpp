@@ -1,12 +1,12 @@
-#include "engine/io/scenario_file.hpp"
+#include "hps/io/scenario_file.hpp"
 
 #include <fstream>
 #include <sstream>
 
-#include "engine/io/equation_model_file.hpp"
-#include "engine/io/toml_section.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/uq/validate_run_options.hpp"
+#include "hps/io/equation_model_file.hpp"
+#include "hps/io/toml_section.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/validate_run_options.hpp"
 
 namespace hps::io {
 namespace {

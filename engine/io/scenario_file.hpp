@@ -3,9 +3,9 @@
 #include <string>
 #include <string_view>
 
-#include "engine/io/scenario_error.hpp"
-#include "engine/mpc/model_registry.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/io/scenario_error.hpp"
+#include "hps/mpc/model_registry.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::io {
 

@@ -1,6 +1,6 @@
-#include "engine/io/scenario_json.hpp"
+#include "hps/io/scenario_json.hpp"
 
-#include "engine/mpc/mpc_options.hpp"
+#include "hps/mpc/mpc_options.hpp"
 
 namespace hps::io {
 

@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/mpc/terminal.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/mpc/terminal.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::io {
 

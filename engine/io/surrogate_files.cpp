@@ -1,6 +1,6 @@
-#include "engine/io/surrogate_files.hpp"
+#include "hps/io/surrogate_files.hpp"
 
-#include "engine/io/csv_writer.hpp"
+#include "hps/io/csv_writer.hpp"
 
 namespace hps::io {
 

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "engine/uq/result.hpp"
-#include "engine/uq/surrogate_analysis.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/surrogate_analysis.hpp"
 
 namespace hps::io {
 

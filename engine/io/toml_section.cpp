@@ -1,4 +1,4 @@
-#include "engine/io/toml_section.hpp"
+#include "hps/io/toml_section.hpp"
 
 #include <cmath>
 #include <utility>

@@ -8,7 +8,7 @@
 #include <toml++/toml.h>
 #include <Eigen/Dense>
 
-#include "engine/io/scenario_error.hpp"
+#include "hps/io/scenario_error.hpp"
 
 namespace hps::io {
 

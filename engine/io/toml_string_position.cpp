@@ -1,4 +1,4 @@
-#include "engine/io/toml_string_position.hpp"
+#include "hps/io/toml_string_position.hpp"
 
 namespace hps::io {
 namespace {

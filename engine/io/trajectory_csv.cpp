@@ -1,6 +1,6 @@
-#include "engine/io/trajectory_csv.hpp"
+#include "hps/io/trajectory_csv.hpp"
 
-#include "engine/io/csv_writer.hpp"
+#include "hps/io/csv_writer.hpp"
 
 namespace hps::io {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/mpc/closed_loop.hpp"
+#include "hps/mpc/closed_loop.hpp"
 
 namespace hps::io {
 

@@ -3,7 +3,7 @@ target_sources(hps_engine PRIVATE
     mpc_options.cpp mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
     validate_mpc_options.cpp
     steady_state.cpp expression.cpp expression_program.cpp equation_model.cpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     model.hpp autodiff_model.hpp invalid_setting.hpp mpc_problem.hpp linear_control.hpp terminal.hpp
     lgl_transcription.hpp mpc_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_multipliers.hpp slsqp_backend.hpp
     sqp_options.hpp sqp_kkt.hpp sqp_convexification.hpp sqp_qp_polish.hpp sqp_backend.hpp plant.hpp

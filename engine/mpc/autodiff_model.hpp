@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 

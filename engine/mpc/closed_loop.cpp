@@ -1,4 +1,4 @@
-#include "engine/mpc/closed_loop.hpp"
+#include "hps/mpc/closed_loop.hpp"
 
 #include <limits>
 #include <stdexcept>

@@ -5,9 +5,9 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/mpc_controller.hpp"
-#include "engine/mpc/plant.hpp"
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/mpc_controller.hpp"
+#include "hps/mpc/plant.hpp"
+#include "hps/mpc/terminal.hpp"
 
 namespace hps::mpc {
 

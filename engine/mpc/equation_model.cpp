@@ -1,4 +1,4 @@
-#include "engine/mpc/equation_model.hpp"
+#include "hps/mpc/equation_model.hpp"
 
 #include <array>
 #include <limits>

@@ -3,9 +3,9 @@
 #include <optional>
 #include <vector>
 
-#include "engine/mpc/expression.hpp"
-#include "engine/mpc/expression_program.hpp"
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/expression.hpp"
+#include "hps/mpc/expression_program.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 

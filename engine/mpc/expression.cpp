@@ -1,4 +1,4 @@
-#include "engine/mpc/expression.hpp"
+#include "hps/mpc/expression.hpp"
 
 #include <array>
 

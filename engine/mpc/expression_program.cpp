@@ -1,4 +1,4 @@
-#include "engine/mpc/expression_program.hpp"
+#include "hps/mpc/expression_program.hpp"
 
 #include <algorithm>
 #include <cmath>

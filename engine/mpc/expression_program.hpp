@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "engine/mpc/expression.hpp"
+#include "hps/mpc/expression.hpp"
 
 namespace hps::mpc {
 

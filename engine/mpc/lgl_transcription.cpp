@@ -1,11 +1,11 @@
-#include "engine/mpc/lgl_transcription.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <utility>
 
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/spectral/lgl.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/spectral/lgl.hpp"
 
 namespace hps::mpc {
 

@@ -5,9 +5,9 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/model.hpp"
-#include "engine/mpc/mpc_problem.hpp"
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/model.hpp"
+#include "hps/mpc/mpc_problem.hpp"
+#include "hps/mpc/terminal.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/linear_control.hpp"
+#include "hps/mpc/linear_control.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 #include <algorithm>
 

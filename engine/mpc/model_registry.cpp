@@ -1,4 +1,4 @@
-#include "engine/mpc/model_registry.hpp"
+#include "hps/mpc/model_registry.hpp"
 
 #include <stdexcept>
 

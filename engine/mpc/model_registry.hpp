@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/mpc_controller.hpp"
+#include "hps/mpc/mpc_controller.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,11 +6,11 @@
 
 #include <boost/numeric/odeint.hpp>
 
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/mpc/slsqp_backend.hpp"
-#include "engine/mpc/sqp_backend.hpp"
-#include "engine/mpc/validate_mpc_options.hpp"
-#include "engine/spectral/barycentric.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/slsqp_backend.hpp"
+#include "hps/mpc/sqp_backend.hpp"
+#include "hps/mpc/validate_mpc_options.hpp"
+#include "hps/spectral/barycentric.hpp"
 
 namespace hps::mpc {
 namespace {

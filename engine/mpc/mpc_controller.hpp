@@ -6,10 +6,10 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <Eigen/Dense>
 
-#include "engine/mpc/lgl_transcription.hpp"
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/mpc/mpc_summary.hpp"
-#include "engine/mpc/nlp_backend.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/mpc/mpc_summary.hpp"
+#include "hps/mpc/nlp_backend.hpp"
 
 namespace hps::mpc {
 

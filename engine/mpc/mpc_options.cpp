@@ -1,4 +1,4 @@
-#include "engine/mpc/mpc_options.hpp"
+#include "hps/mpc/mpc_options.hpp"
 
 namespace hps::mpc {
 

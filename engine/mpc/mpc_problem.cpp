@@ -1,9 +1,9 @@
-#include "engine/mpc/mpc_problem.hpp"
+#include "hps/mpc/mpc_problem.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "engine/mpc/invalid_setting.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 
 namespace hps::mpc {
 namespace {

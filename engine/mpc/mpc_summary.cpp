@@ -1,4 +1,4 @@
-#include "engine/mpc/mpc_summary.hpp"
+#include "hps/mpc/mpc_summary.hpp"
 
 #include <algorithm>
 #include <cstdio>

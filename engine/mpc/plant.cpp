@@ -1,4 +1,4 @@
-#include "engine/mpc/plant.hpp"
+#include "hps/mpc/plant.hpp"
 
 #include <stdexcept>
 #include <utility>

@@ -6,7 +6,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <Eigen/Dense>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/slsqp_backend.hpp"
+#include "hps/mpc/slsqp_backend.hpp"
 
 #include <cmath>
 #include <stdexcept>

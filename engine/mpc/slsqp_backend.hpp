@@ -5,8 +5,8 @@
 
 #include <nlopt.hpp>
 
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/mpc/nlp_backend.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/mpc/nlp_backend.hpp"
 
 namespace hps::mpc {
 

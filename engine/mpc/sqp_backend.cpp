@@ -1,4 +1,4 @@
-#include "engine/mpc/sqp_backend.hpp"
+#include "hps/mpc/sqp_backend.hpp"
 
 #include <algorithm>
 #include <cmath>

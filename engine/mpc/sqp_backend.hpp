@@ -4,14 +4,14 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/mpc/nlp_backend.hpp"
-#include "engine/mpc/qp/qp.hpp"
-#include "engine/mpc/slsqp_backend.hpp"
-#include "engine/mpc/sqp_convexification.hpp"
-#include "engine/mpc/sqp_kkt.hpp"
-#include "engine/mpc/sqp_options.hpp"
-#include "engine/mpc/sqp_qp_polish.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/mpc/nlp_backend.hpp"
+#include "hps/mpc/qp/qp.hpp"
+#include "hps/mpc/slsqp_backend.hpp"
+#include "hps/mpc/sqp_convexification.hpp"
+#include "hps/mpc/sqp_kkt.hpp"
+#include "hps/mpc/sqp_options.hpp"
+#include "hps/mpc/sqp_qp_polish.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/sqp_convexification.hpp"
+#include "hps/mpc/sqp_convexification.hpp"
 
 #include <algorithm>
 #include <stdexcept>

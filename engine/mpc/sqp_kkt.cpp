@@ -1,4 +1,4 @@
-#include "engine/mpc/sqp_kkt.hpp"
+#include "hps/mpc/sqp_kkt.hpp"
 
 #include <algorithm>
 #include <cmath>

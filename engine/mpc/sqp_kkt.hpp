@@ -2,8 +2,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/lgl_transcription.hpp"
-#include "engine/mpc/nlp_multipliers.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/mpc/nlp_multipliers.hpp"
 
 namespace hps::mpc {
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "engine/mpc/qp/qp_options.hpp"
+#include "hps/mpc/qp/qp_options.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/sqp_qp_polish.hpp"
+#include "hps/mpc/sqp_qp_polish.hpp"
 
 #include <algorithm>
 #include <cmath>

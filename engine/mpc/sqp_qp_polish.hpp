@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/steady_state.hpp"
+#include "hps/mpc/steady_state.hpp"
 
 #include <sstream>
 #include <stdexcept>

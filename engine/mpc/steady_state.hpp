@@ -4,7 +4,7 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 

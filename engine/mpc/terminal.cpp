@@ -1,4 +1,4 @@
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/terminal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/mpc/linear_control.hpp"
-#include "engine/mpc/steady_state.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/linear_control.hpp"
+#include "hps/mpc/steady_state.hpp"
 
 namespace hps::mpc {
 

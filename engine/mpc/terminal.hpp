@@ -2,8 +2,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/model.hpp"
-#include "engine/mpc/mpc_problem.hpp"
+#include "hps/mpc/model.hpp"
+#include "hps/mpc/mpc_problem.hpp"
 
 namespace hps::mpc {
 

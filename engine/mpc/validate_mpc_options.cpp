@@ -1,9 +1,9 @@
-#include "engine/mpc/validate_mpc_options.hpp"
+#include "hps/mpc/validate_mpc_options.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "engine/mpc/invalid_setting.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 
 namespace hps::mpc {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "engine/mpc/mpc_options.hpp"
+#include "hps/mpc/mpc_options.hpp"
 
 namespace hps::mpc {
 

@@ -1,4 +1,4 @@
-#include "engine/spectral/barycentric.hpp"
+#include "hps/spectral/barycentric.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "engine/spectral/lgl.hpp"
+#include "hps/spectral/lgl.hpp"
 
 #include <cmath>
 #include <numbers>

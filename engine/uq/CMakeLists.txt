@@ -3,7 +3,7 @@ target_sources(hps_engine PRIVATE
     run_options.cpp scenario.cpp validate_run_options.cpp sample_plan.cpp streaming_moments.cpp result.cpp
     gpc_error_summary.cpp
     run_summary.cpp mc_reducer.cpp gpc_reducer.cpp run.cpp surrogate_analysis.cpp moment_comparison.cpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     noise_floor.hpp
     gpc_error_summary.hpp
     run_options.hpp scenario.hpp validate_run_options.hpp sample_plan.hpp sample_result.hpp streaming_moments.hpp

@@ -1,4 +1,4 @@
-#include "engine/uq/gpc_error_summary.hpp"
+#include "hps/uq/gpc_error_summary.hpp"
 
 #include <cmath>
 #include <cstdio>

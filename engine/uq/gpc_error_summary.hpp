@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/uq/result.hpp"
+#include "hps/uq/result.hpp"
 
 namespace hps::uq {
 

@@ -1,9 +1,9 @@
-#include "engine/uq/gpc_reducer.hpp"
+#include "hps/uq/gpc_reducer.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "engine/chaos/moment_error.hpp"
+#include "hps/chaos/moment_error.hpp"
 
 namespace hps::uq {
 

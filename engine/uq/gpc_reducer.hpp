@@ -2,9 +2,9 @@
 
 #include <vector>
 
-#include "engine/chaos/expansion_projector.hpp"
-#include "engine/uq/result.hpp"
-#include "engine/uq/sample_result.hpp"
+#include "hps/chaos/expansion_projector.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/sample_result.hpp"
 
 namespace hps::uq {
 

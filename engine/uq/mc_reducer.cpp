@@ -1,4 +1,4 @@
-#include "engine/uq/mc_reducer.hpp"
+#include "hps/uq/mc_reducer.hpp"
 
 namespace hps::uq {
 

@@ -1,8 +1,8 @@
 #pragma once
 
-#include "engine/uq/result.hpp"
-#include "engine/uq/sample_result.hpp"
-#include "engine/uq/streaming_moments.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/sample_result.hpp"
+#include "hps/uq/streaming_moments.hpp"
 
 namespace hps::uq {
 

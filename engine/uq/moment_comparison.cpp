@@ -1,4 +1,4 @@
-#include "engine/uq/moment_comparison.hpp"
+#include "hps/uq/moment_comparison.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/uq/result.hpp"
+#include "hps/uq/result.hpp"
 
 namespace hps::uq {
 

@@ -1,4 +1,4 @@
-#include "engine/uq/noise_floor.hpp"
+#include "hps/uq/noise_floor.hpp"
 
 #include <algorithm>
 #include <cstdio>

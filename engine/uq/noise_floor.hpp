@@ -4,8 +4,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::uq {
 

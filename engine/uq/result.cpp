@@ -1,4 +1,4 @@
-#include "engine/uq/result.hpp"
+#include "hps/uq/result.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,8 +8,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/chaos/expansion.hpp"
-#include "engine/uq/run_options.hpp"
+#include "hps/chaos/expansion.hpp"
+#include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
 

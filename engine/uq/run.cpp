@@ -1,4 +1,4 @@
-#include "engine/uq/run.hpp"
+#include "hps/uq/run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -15,13 +15,13 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "engine/log.hpp"
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/uq/gpc_reducer.hpp"
-#include "engine/uq/mc_reducer.hpp"
-#include "engine/uq/noise_floor.hpp"
-#include "engine/uq/sample_plan.hpp"
-#include "engine/uq/validate_run_options.hpp"
+#include "hps/log.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/uq/gpc_reducer.hpp"
+#include "hps/uq/mc_reducer.hpp"
+#include "hps/uq/noise_floor.hpp"
+#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
 namespace {

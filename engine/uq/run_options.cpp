@@ -1,4 +1,4 @@
-#include "engine/uq/run_options.hpp"
+#include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/uq/run_observer.hpp"
+#include "hps/uq/run_observer.hpp"
 
 namespace hps::uq {
 

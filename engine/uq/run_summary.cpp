@@ -1,4 +1,4 @@
-#include "engine/uq/run_summary.hpp"
+#include "hps/uq/run_summary.hpp"
 
 #include <cstdio>
 

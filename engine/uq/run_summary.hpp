@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/uq/run_options.hpp"
+#include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
 

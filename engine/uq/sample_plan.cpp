@@ -1,4 +1,4 @@
-#include "engine/uq/sample_plan.hpp"
+#include "hps/uq/sample_plan.hpp"
 
 #include <numeric>
 #include <random>
@@ -6,9 +6,9 @@
 
 #include <boost/random/sobol.hpp>
 
-#include "engine/chaos/moment_error.hpp"
-#include "engine/chaos/multi_index_set.hpp"
-#include "engine/chaos/smolyak_grid.hpp"
+#include "hps/chaos/moment_error.hpp"
+#include "hps/chaos/multi_index_set.hpp"
+#include "hps/chaos/smolyak_grid.hpp"
 
 namespace hps::uq {
 namespace {

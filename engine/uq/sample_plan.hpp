@@ -7,10 +7,10 @@
 
 #include <Eigen/Dense>
 
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/polynomial_basis.hpp"
-#include "engine/uq/run_options.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
+#include "hps/uq/run_options.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::uq {
 

@@ -1,9 +1,9 @@
-#include "engine/uq/scenario.hpp"
+#include "hps/uq/scenario.hpp"
 
 #include <set>
 
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/mpc/validate_mpc_options.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/validate_mpc_options.hpp"
 
 namespace hps::uq {
 

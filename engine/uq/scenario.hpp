@@ -6,11 +6,11 @@
 
 #include <Eigen/Dense>
 
-#include "engine/chaos/distribution.hpp"
-#include "engine/mpc/model.hpp"
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/mpc/mpc_problem.hpp"
-#include "engine/uq/run_options.hpp"
+#include "hps/chaos/distribution.hpp"
+#include "hps/mpc/model.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/mpc/mpc_problem.hpp"
+#include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
 

@@ -1,4 +1,4 @@
-#include "engine/uq/streaming_moments.hpp"
+#include "hps/uq/streaming_moments.hpp"
 
 #include <cmath>
 #include <limits>

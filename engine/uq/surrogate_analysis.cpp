@@ -1,12 +1,12 @@
-#include "engine/uq/surrogate_analysis.hpp"
+#include "hps/uq/surrogate_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "engine/chaos/germ.hpp"
-#include "engine/uq/sample_plan.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/uq/sample_plan.hpp"
 
 namespace hps::uq {
 namespace {

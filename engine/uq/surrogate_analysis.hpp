@@ -5,8 +5,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/uq/result.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::uq {
 

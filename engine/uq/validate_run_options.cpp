@@ -1,8 +1,8 @@
-#include "engine/uq/validate_run_options.hpp"
+#include "hps/uq/validate_run_options.hpp"
 
 #include <string>
 
-#include "engine/mpc/invalid_setting.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 
 namespace hps::uq {
 

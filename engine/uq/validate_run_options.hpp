@@ -1,6 +1,6 @@
 #pragma once
 
-#include "engine/uq/run_options.hpp"
+#include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/chaos/distribution.hpp"
-#include "engine/chaos/quadrature.hpp"
+#include "hps/chaos/distribution.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 namespace hps::chaos {
 namespace {

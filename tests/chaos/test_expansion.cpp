@@ -9,11 +9,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/chaos/distribution.hpp"
-#include "engine/chaos/expansion.hpp"
-#include "engine/chaos/expansion_projector.hpp"
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/smolyak_grid.hpp"
+#include "hps/chaos/distribution.hpp"
+#include "hps/chaos/expansion.hpp"
+#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/smolyak_grid.hpp"
 
 namespace hps::chaos {
 namespace {

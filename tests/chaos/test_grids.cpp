@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/multi_index_set.hpp"
-#include "engine/chaos/quadrature.hpp"
-#include "engine/chaos/smolyak_grid.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/multi_index_set.hpp"
+#include "hps/chaos/quadrature.hpp"
+#include "hps/chaos/smolyak_grid.hpp"
 
 namespace hps::chaos {
 namespace {

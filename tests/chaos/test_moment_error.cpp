@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/chaos/expansion_projector.hpp"
-#include "engine/chaos/grid.hpp"
-#include "engine/chaos/moment_error.hpp"
-#include "engine/chaos/multi_index_set.hpp"
+#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/grid.hpp"
+#include "hps/chaos/moment_error.hpp"
+#include "hps/chaos/multi_index_set.hpp"
 
 namespace hps::chaos {
 namespace {

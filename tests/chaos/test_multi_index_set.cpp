@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/chaos/multi_index_set.hpp"
+#include "hps/chaos/multi_index_set.hpp"
 
 namespace hps::chaos {
 namespace {

@@ -11,8 +11,8 @@
 #include <atomic>
 #include <cstddef>
 
-#include "engine/chaos/expansion_projector.hpp"
-#include "engine/chaos/polynomial_basis.hpp"
+#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/polynomial_basis.hpp"
 
 namespace {
 std::atomic<long> allocations{0};

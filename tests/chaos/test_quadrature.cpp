@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/chaos/orthonormal_polynomials.hpp"
-#include "engine/chaos/quadrature.hpp"
+#include "hps/chaos/orthonormal_polynomials.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 namespace hps::chaos {
 namespace {

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/equation_model.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/equation_model.hpp"
 #include "tests/support/equation_twin.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 

@@ -14,9 +14,9 @@
 #include <random>
 #include <sstream>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/equation_model.hpp"
-#include "engine/uq/run.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/equation_model.hpp"
+#include "hps/uq/run.hpp"
 #include "tests/support/equation_twin.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <string>
 
-#include "engine/io/scenario_file.hpp"
-#include "engine/mpc/expression_program.hpp"
-#include "engine/mpc/terminal.hpp"
-#include "models/registry.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/mpc/expression_program.hpp"
+#include "hps/mpc/terminal.hpp"
+#include "hps/models/registry.hpp"
 
 namespace hps::io {
 namespace {

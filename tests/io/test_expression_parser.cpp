@@ -9,8 +9,8 @@
 #include <random>
 #include <string>
 
-#include "engine/io/expression_parser.hpp"
-#include "engine/mpc/equation_model.hpp"
+#include "hps/io/expression_parser.hpp"
+#include "hps/mpc/equation_model.hpp"
 
 namespace hps::io {
 namespace {

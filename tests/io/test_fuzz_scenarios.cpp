@@ -4,8 +4,8 @@
 #include <random>
 #include <sstream>
 
-#include "engine/io/scenario_file.hpp"
-#include "models/registry.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/models/registry.hpp"
 
 namespace hps::io {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "engine/io/scenario_file.hpp"
-#include "models/registry.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/models/registry.hpp"
 #include "tests/support/paper_problems.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 

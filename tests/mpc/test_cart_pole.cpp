@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/terminal.hpp"
-#include "engine/uq/run.hpp"
-#include "models/cart_pole.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/terminal.hpp"
+#include "hps/uq/run.hpp"
+#include "hps/models/cart_pole.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::mpc {

@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "engine/mpc/autodiff_model.hpp"
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"
 #include "tests/support/test_models.hpp"
 

@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "engine/mpc/lgl_transcription.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"
 
 namespace hps::mpc {

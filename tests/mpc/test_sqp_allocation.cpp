@@ -3,12 +3,12 @@
 // and with a model read from equations (models/cstr_equations.toml). Every
 // heap allocation of the process is counted (tests/support/allocation_counter.hpp).
 
-#include "engine/mpc/mpc_controller.hpp"
-#include "engine/mpc/plant.hpp"
-#include "engine/mpc/sqp_backend.hpp"
-#include "engine/mpc/sqp_qp_polish.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/mpc_controller.hpp"
+#include "hps/mpc/plant.hpp"
+#include "hps/mpc/sqp_backend.hpp"
+#include "hps/mpc/sqp_qp_polish.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/mpc/degenerate_qp.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/support/paper_problems.hpp"

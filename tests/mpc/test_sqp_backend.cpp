@@ -5,13 +5,13 @@
 
 #include <cstdio>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/mpc_controller.hpp"
-#include "engine/mpc/plant.hpp"
-#include "engine/mpc/slsqp_backend.hpp"
-#include "engine/mpc/sqp_backend.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/mpc_controller.hpp"
+#include "hps/mpc/plant.hpp"
+#include "hps/mpc/slsqp_backend.hpp"
+#include "hps/mpc/sqp_backend.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"
 
 namespace hps::mpc {

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "engine/uq/run.hpp"
+#include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::mpc {

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "engine/mpc/qp/qp.hpp"
-#include "engine/mpc/sqp_convexification.hpp"
-#include "engine/mpc/sqp_qp_polish.hpp"
+#include "hps/mpc/qp/qp.hpp"
+#include "hps/mpc/sqp_convexification.hpp"
+#include "hps/mpc/sqp_qp_polish.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/degenerate_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"

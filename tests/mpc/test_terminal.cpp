@@ -5,11 +5,11 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "engine/mpc/autodiff_model.hpp"
-#include "engine/mpc/linear_control.hpp"
-#include "engine/mpc/terminal.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/linear_control.hpp"
+#include "hps/mpc/terminal.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"
 #include "tests/support/test_models.hpp"
 

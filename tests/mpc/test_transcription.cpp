@@ -5,11 +5,11 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "engine/mpc/autodiff_model.hpp"
-#include "engine/mpc/lgl_transcription.hpp"
-#include "engine/mpc/plant.hpp"
-#include "models/cstr.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/mpc/plant.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"
 #include "tests/support/test_models.hpp"
 

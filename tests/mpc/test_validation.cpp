@@ -4,11 +4,11 @@
 #include <limits>
 #include <string>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/mpc/lgl_transcription.hpp"
-#include "engine/mpc/mpc_controller.hpp"
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/lgl_transcription.hpp"
+#include "hps/mpc/mpc_controller.hpp"
+#include "hps/mpc/terminal.hpp"
 #include "tests/support/paper_problems.hpp"
 
 // Every invalid MpcProblem or MpcOptions given to the library is refused with

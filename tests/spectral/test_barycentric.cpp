@@ -1,5 +1,5 @@
-#include "engine/spectral/barycentric.hpp"
-#include "engine/spectral/lgl.hpp"
+#include "hps/spectral/barycentric.hpp"
+#include "hps/spectral/lgl.hpp"
 
 #include <gtest/gtest.h>
 

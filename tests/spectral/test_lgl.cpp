@@ -1,5 +1,5 @@
-#include "engine/spectral/lgl.hpp"
-#include "engine/spectral/time_map.hpp"
+#include "hps/spectral/lgl.hpp"
+#include "hps/spectral/time_map.hpp"
 
 #include <gtest/gtest.h>
 

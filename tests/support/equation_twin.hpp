@@ -10,8 +10,8 @@
 
 #include <Eigen/Dense>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::testing {
 

@@ -8,11 +8,11 @@
 
 #include <memory>
 
-#include "engine/mpc/model.hpp"
-#include "engine/mpc/mpc_problem.hpp"
-#include "models/cstr.hpp"
-#include "models/registry.hpp"
-#include "models/van_der_pol.hpp"
+#include "hps/mpc/model.hpp"
+#include "hps/mpc/mpc_problem.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/registry.hpp"
+#include "hps/models/van_der_pol.hpp"
 
 namespace hps::testing {
 

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "engine/io/scenario_file.hpp"
-#include "engine/uq/scenario.hpp"
-#include "models/registry.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/uq/scenario.hpp"
+#include "hps/models/registry.hpp"
 
 namespace hps::testing {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/mpc/model.hpp"
+#include "hps/mpc/model.hpp"
 
 namespace hps::testing {
 

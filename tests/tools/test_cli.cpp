@@ -12,10 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/io/number_format.hpp"
-#include "engine/io/scenario_file.hpp"
-#include "engine/uq/run.hpp"
-#include "models/registry.hpp"
+#include "hps/io/number_format.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/uq/run.hpp"
+#include "hps/models/registry.hpp"
 #include "tests/support/test_folder.hpp"
 
 // End-to-end runs of every hps command on both paper scenarios with small

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/mpc/autodiff_model.hpp"
-#include "engine/mpc/model_registry.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/model_registry.hpp"
 #include "tests/support/test_folder.hpp"
 #include "tests/support/test_models.hpp"
-#include "tools/hps/cli.hpp"
+#include "hps/cli.hpp"
 
 // hps::cli::main as a user program calls it: with a registry of its own
 // models, which every command must use instead of the built-in ones.

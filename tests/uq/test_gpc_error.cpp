@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "engine/uq/gpc_error_summary.hpp"
-#include "engine/uq/moment_comparison.hpp"
-#include "engine/uq/result.hpp"
+#include "hps/uq/gpc_error_summary.hpp"
+#include "hps/uq/moment_comparison.hpp"
+#include "hps/uq/result.hpp"
 
 namespace hps::uq {
 namespace {

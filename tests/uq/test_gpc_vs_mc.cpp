@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/uq/run.hpp"
+#include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {

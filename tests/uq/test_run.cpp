@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/result_files.hpp"
-#include "engine/io/scenario_file.hpp"
-#include "engine/mpc/autodiff_model.hpp"
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/uq/run.hpp"
-#include "models/cstr.hpp"
-#include "models/registry.hpp"
+#include "hps/io/result_files.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/uq/run.hpp"
+#include "hps/models/cstr.hpp"
+#include "hps/models/registry.hpp"
 #include "tests/support/test_models.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 #include "tests/support/test_folder.hpp"

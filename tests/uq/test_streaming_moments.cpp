@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "engine/uq/streaming_moments.hpp"
+#include "hps/uq/streaming_moments.hpp"
 
 namespace hps::uq {
 namespace {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/uq/run.hpp"
-#include "engine/uq/surrogate_analysis.hpp"
+#include "hps/uq/run.hpp"
+#include "hps/uq/surrogate_analysis.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {

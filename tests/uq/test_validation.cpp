@@ -4,8 +4,8 @@
 #include <limits>
 #include <string>
 
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/uq/run.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 // uq::run validates the scenario and the study settings before it computes

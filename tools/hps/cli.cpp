@@ -1,7 +1,7 @@
 // The hps program. A thin layer over the library: every command is a few
 // calls a C++ user could make themselves.
 
-#include "tools/hps/cli.hpp"
+#include "hps/cli.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -11,10 +11,10 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "engine/io/scenario_error.hpp"
-#include "engine/log.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/version.hpp"
+#include "hps/io/scenario_error.hpp"
+#include "hps/log.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/version.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {

@@ -10,7 +10,7 @@
 //     return hps::cli::main(argc, argv, models);
 //   }
 
-#include "engine/mpc/model_registry.hpp"
+#include "hps/mpc/model_registry.hpp"
 
 namespace hps::cli {
 

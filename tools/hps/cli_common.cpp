@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "engine/io/scenario_file.hpp"
-#include "engine/io/surrogate_files.hpp"
-#include "engine/mpc/invalid_setting.hpp"
-#include "engine/uq/validate_run_options.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/io/surrogate_files.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/validate_run_options.hpp"
 #include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {

@@ -6,12 +6,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "engine/mpc/model_registry.hpp"
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/uq/result.hpp"
-#include "engine/uq/run_summary.hpp"
-#include "engine/uq/scenario.hpp"
-#include "engine/uq/surrogate_analysis.hpp"
+#include "hps/mpc/model_registry.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/run_summary.hpp"
+#include "hps/uq/scenario.hpp"
+#include "hps/uq/surrogate_analysis.hpp"
 
 namespace hps::cli {
 

@@ -1,7 +1,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/mpc/terminal.hpp"
+#include "hps/mpc/terminal.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {

@@ -5,12 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/io/result_files.hpp"
-#include "engine/io/scenario_json.hpp"
-#include "engine/io/surrogate_files.hpp"
-#include "engine/uq/moment_comparison.hpp"
-#include "engine/uq/run.hpp"
-#include "engine/uq/surrogate_analysis.hpp"
+#include "hps/io/result_files.hpp"
+#include "hps/io/scenario_json.hpp"
+#include "hps/io/surrogate_files.hpp"
+#include "hps/uq/moment_comparison.hpp"
+#include "hps/uq/run.hpp"
+#include "hps/uq/surrogate_analysis.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/progress_bar.hpp"

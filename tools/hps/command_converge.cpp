@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/io/csv_writer.hpp"
-#include "engine/io/scenario_json.hpp"
-#include "engine/uq/moment_comparison.hpp"
-#include "engine/uq/run.hpp"
+#include "hps/io/csv_writer.hpp"
+#include "hps/io/scenario_json.hpp"
+#include "hps/uq/moment_comparison.hpp"
+#include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/progress_bar.hpp"

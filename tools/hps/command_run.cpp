@@ -1,9 +1,9 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/io/result_files.hpp"
-#include "engine/uq/gpc_error_summary.hpp"
-#include "engine/uq/run.hpp"
+#include "hps/io/result_files.hpp"
+#include "hps/uq/gpc_error_summary.hpp"
+#include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/progress_bar.hpp"

@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/io/scenario_json.hpp"
-#include "engine/io/trajectory_csv.hpp"
-#include "engine/mpc/closed_loop.hpp"
+#include "hps/io/scenario_json.hpp"
+#include "hps/io/trajectory_csv.hpp"
+#include "hps/mpc/closed_loop.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {

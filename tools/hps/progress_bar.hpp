@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "engine/uq/run_observer.hpp"
+#include "hps/uq/run_observer.hpp"
 
 namespace hps::cli {
 

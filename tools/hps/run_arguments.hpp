@@ -6,9 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "engine/mpc/mpc_options.hpp"
-#include "engine/uq/run_options.hpp"
-#include "engine/uq/scenario.hpp"
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/uq/run_options.hpp"
+#include "hps/uq/scenario.hpp"
 
 namespace hps::cli {
 

@@ -5,7 +5,7 @@ target_sources(hps_engine PRIVATE
     qp_kkt_residuals.cpp
     qp_problem.cpp
     qp_summary.cpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     inequality_rows.hpp
     interior_point_solver.hpp
     kkt_system.hpp

@@ -1,4 +1,4 @@
-#include "engine/mpc/qp/inequality_rows.hpp"
+#include "hps/mpc/qp/inequality_rows.hpp"
 
 namespace hps::mpc::qp::detail {
 

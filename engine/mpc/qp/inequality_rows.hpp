@@ -1,7 +1,7 @@
 #pragma once
 // All one-sided constraints of a QP stacked as G z ≤ h (internal to the solver).
 
-#include "engine/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
 
 #include <Eigen/Core>
 

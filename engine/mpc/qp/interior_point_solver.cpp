@@ -1,6 +1,6 @@
-#include "engine/mpc/qp/interior_point_solver.hpp"
+#include "hps/mpc/qp/interior_point_solver.hpp"
 
-#include "engine/log.hpp"
+#include "hps/log.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -2,12 +2,12 @@
 // Primal-dual interior-point QP solver (homogeneous self-dual embedding,
 // Mehrotra predictor-corrector) for the SQP subproblems of the MPC.
 
-#include "engine/mpc/qp/inequality_rows.hpp"
-#include "engine/mpc/qp/kkt_system.hpp"
-#include "engine/mpc/qp/qp_options.hpp"
-#include "engine/mpc/qp/qp_problem.hpp"
-#include "engine/mpc/qp/qp_solution.hpp"
-#include "engine/mpc/qp/qp_summary.hpp"
+#include "hps/mpc/qp/inequality_rows.hpp"
+#include "hps/mpc/qp/kkt_system.hpp"
+#include "hps/mpc/qp/qp_options.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_solution.hpp"
+#include "hps/mpc/qp/qp_summary.hpp"
 
 #include <Eigen/Core>
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/qp/kkt_system.hpp"
+#include "hps/mpc/qp/kkt_system.hpp"
 
 #include <algorithm>
 #include <cmath>

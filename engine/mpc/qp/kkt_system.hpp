@@ -2,8 +2,8 @@
 // The Newton (KKT) system of the interior-point method, factored either by
 // exploiting the block-diagonal H (Schur complement) or densely (internal).
 
-#include "engine/mpc/qp/inequality_rows.hpp"
-#include "engine/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/inequality_rows.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-#include "engine/mpc/qp/qp_kkt_residuals.hpp"
+#include "hps/mpc/qp/qp_kkt_residuals.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 #pragma once
 // First-order optimality of a QP at a given primal-dual point, unscaled.
 
-#include "engine/mpc/qp/qp_problem.hpp"
-#include "engine/mpc/qp/qp_solution.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_solution.hpp"
 
 namespace hps::mpc::qp {
 

@@ -1,4 +1,4 @@
-#include "engine/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // Primal-dual solution of a QP, also used to pass a warm start.
 
-#include "engine/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
 
 #include <Eigen/Core>
 

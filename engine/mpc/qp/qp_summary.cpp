@@ -1,4 +1,4 @@
-#include "engine/mpc/qp/qp_summary.hpp"
+#include "hps/mpc/qp/qp_summary.hpp"
 
 #include <cstdio>
 

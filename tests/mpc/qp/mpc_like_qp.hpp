@@ -3,7 +3,7 @@
 // linearized model), for tests and benchmarks. Header-only so that the
 // benchmark in bench/ can use it too.
 
-#include "engine/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
 
 #include <Eigen/Dense>
 

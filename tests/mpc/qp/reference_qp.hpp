@@ -3,8 +3,8 @@
 // active set, solve its equality-constrained KKT system, keep the one that
 // is primal and dual feasible.
 
-#include "engine/mpc/qp/qp_problem.hpp"
-#include "engine/mpc/qp/qp_solution.hpp"
+#include "hps/mpc/qp/qp_problem.hpp"
+#include "hps/mpc/qp/qp_solution.hpp"
 
 #include <random>
 

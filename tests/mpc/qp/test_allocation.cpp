@@ -1,7 +1,7 @@
 // solve() must not allocate once the solver is constructed (every heap
 // allocation of the process is counted: tests/support/allocation_counter.hpp).
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 #include "tests/support/allocation_counter.hpp"

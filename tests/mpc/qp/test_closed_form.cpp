@@ -1,6 +1,6 @@
 // Problems whose solution and multipliers are known in closed form.
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Random strictly convex QPs against active-set enumeration.
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Infeasible, unbounded, degenerate and badly posed problems: the right
 // status within the iteration cap, or the right answer.
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 

@@ -1,6 +1,6 @@
 // The block-diagonal Schur path against the dense KKT path.
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 

@@ -1,7 +1,7 @@
 // Warm starts: same answer as a cold start, and fewer iterations where the
 // guess is good.
 
-#include "engine/mpc/qp/qp.hpp"
+#include "hps/mpc/qp/qp.hpp"
 #include "tests/mpc/qp/mpc_like_qp.hpp"
 #include "tests/mpc/qp/reference_qp.hpp"
 

@@ -1,9 +1,9 @@
 #include <cstdio>
 
-#include "engine/mpc/closed_loop.hpp"
-#include "engine/spectral/lgl.hpp"
-#include "engine/version.hpp"
-#include "models/registry.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/spectral/lgl.hpp"
+#include "hps/version.hpp"
+#include "hps/models/registry.hpp"
 
 int main() {
   const auto rule = hps::spectral::lgl_rule(4);
