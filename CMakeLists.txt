@@ -66,13 +66,15 @@ if(HPS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Installation: headers, libraries and a CMake package (find_package(hps)).
+# Installation: headers, libraries, the hps program and a CMake package
+# (find_package(hps) gives hps::engine, hps::models and hps::cli).
 include(CMakePackageConfigHelpers)
-set(hps_installed_targets hps_engine hps_warnings)
+set(hps_installed_targets hps_engine hps_cli)
 if(TARGET hps_models)
   list(APPEND hps_installed_targets hps_models)
 endif()
 install(TARGETS ${hps_installed_targets} EXPORT hpsTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hps)
 install(EXPORT hpsTargets NAMESPACE hps:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hps)
 configure_package_config_file(cmake/hpsConfig.cmake.in

@@ -4,7 +4,8 @@ add_custom_target(hps_benchmarks)
 # hps_add_bench(NAME source...): one Google Benchmark executable.
 function(hps_add_bench name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hps::engine benchmark::benchmark hps_warnings)
+  target_link_libraries(${name} PRIVATE hps::engine NLopt::nlopt_cxx TBB::tbb tomlplusplus::tomlplusplus
+                                        benchmark::benchmark hps_warnings)
   if(TARGET hps_models)
     target_link_libraries(${name} PRIVATE hps::models)
   endif()

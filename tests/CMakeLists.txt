@@ -3,7 +3,10 @@ include(GoogleTest)
 # hps_add_test(NAME source...): one GoogleTest executable, each TEST a ctest.
 function(hps_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hps::engine GTest::gtest_main GTest::gmock hps_warnings)
+  # Tests read the engine's internal headers too (the SQP, SLSQP and TOML
+  # parts), so they link what those use.
+  target_link_libraries(${name} PRIVATE hps::engine NLopt::nlopt_cxx TBB::tbb tomlplusplus::tomlplusplus
+                                        GTest::gtest_main GTest::gmock hps_warnings)
   if(TARGET hps_models)
     target_link_libraries(${name} PRIVATE hps::models)
   endif()

@@ -1,15 +1,22 @@
 # The hps command-line program: a thin layer over the library. Its body is
-# the hps_cli library (hps::cli::main in hps/cli.hpp), so that a program of
-# its own can run every command on models it registers.
-add_library(hps_cli STATIC
+# the hps_cli library (hps::cli::main in <hps/cli.hpp>), so that a program of
+# its own can run every command on models it registers (examples/).
+add_library(hps_cli SHARED
   hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
   hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp)
 add_library(hps::cli ALIAS hps_cli)
+set_target_properties(hps_cli PROPERTIES EXPORT_NAME cli
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} INSTALL_RPATH "$ORIGIN")
 target_sources(hps_cli PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/tools/hps FILES hps/cli.hpp)
 target_include_directories(hps_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(hps_cli PRIVATE HPS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
-target_link_libraries(hps_cli PUBLIC hps::engine PRIVATE CLI11::CLI11 hps_warnings)
+# The plotting script: the source tree's while it exists (a build tree), else
+# the installed copy.
+target_compile_definitions(hps_cli PRIVATE HPS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py"
+  HPS_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/hps/plot.py")
+target_link_libraries(hps_cli PUBLIC hps::engine PRIVATE CLI11::CLI11 $<BUILD_INTERFACE:hps_warnings>)
 
 add_executable(hps hps/main.cpp)
 target_link_libraries(hps PRIVATE hps_cli hps::models hps_warnings)
+set_target_properties(hps PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS hps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hps)

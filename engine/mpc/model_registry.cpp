@@ -4,6 +4,13 @@
 
 namespace hps::mpc {
 
+void ModelRegistry::add(std::shared_ptr<const Model> model) {
+  if (!model) throw std::invalid_argument("ModelRegistry::add: the model is null");
+  const std::string name = model->info().name;
+  if (name.empty()) throw std::invalid_argument("ModelRegistry::add: the model's info().name is empty");
+  add(name, [model] { return model; });
+}
+
 std::vector<std::string> ModelRegistry::names() const {
   std::vector<std::string> out;
   for (const auto& entry : factories_) out.push_back(entry.first);

@@ -17,6 +17,10 @@ class ModelRegistry {
   using Factory = std::function<std::shared_ptr<const Model>()>;
 
   void add(const std::string& name, Factory factory) { factories_[name] = std::move(factory); }
+  // Registers a model under its info().name; every scenario naming it shares
+  // this instance (a Model is immutable, so threads may share it).
+  // Throws std::invalid_argument for a null model or an empty name.
+  void add(std::shared_ptr<const Model> model);
   bool contains(const std::string& name) const { return factories_.count(name) != 0; }
   std::vector<std::string> names() const;
 

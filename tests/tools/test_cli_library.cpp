@@ -36,8 +36,16 @@ Output call(const mpc::ModelRegistry& registry, std::vector<std::string> argumen
 
 mpc::ModelRegistry shifted_linear_only() {
   mpc::ModelRegistry registry;
-  registry.add("shifted_linear", [] { return mpc::make_model(testing::ShiftedLinear{}); });
+  registry.add(mpc::make_model(testing::ShiftedLinear{}));  // named by its info()
   return registry;
+}
+
+TEST(CliLibrary, RegistryNamesAModelByItsInfoAndRefusesNull) {
+  const mpc::ModelRegistry registry = shifted_linear_only();
+  EXPECT_EQ(registry.names(), std::vector<std::string>{"shifted_linear"});
+  EXPECT_EQ(registry.make("shifted_linear"), registry.make("shifted_linear"));  // one shared instance
+  mpc::ModelRegistry empty;
+  EXPECT_THROW(empty.add(std::shared_ptr<const mpc::Model>{}), std::invalid_argument);
 }
 
 TEST(CliLibrary, CommandsUseTheGivenRegistry) {

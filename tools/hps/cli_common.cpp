@@ -90,7 +90,9 @@ void run_plot_script(const std::string& folder) {
   // matplotlib comes from Debian's python3-matplotlib, which only the system
   // interpreter sees (a pyenv python3 earlier on PATH would not).
   const char* override_script = std::getenv("HPS_PLOT_SCRIPT");
-  const std::string script = override_script ? override_script : HPS_PLOT_SCRIPT;
+  const std::string script = override_script                                ? override_script
+                             : std::filesystem::exists(HPS_PLOT_SCRIPT) ? HPS_PLOT_SCRIPT
+                                                                           : HPS_INSTALLED_PLOT_SCRIPT;
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string command = python + " '" + script + "' '" + folder + "'";
   if (std::system(command.c_str()) != 0) {
