@@ -23,3 +23,5 @@ hps_add_bench(bench_study bench_study.cpp)              # whole studies at 1 and
 hps_add_bench(bench_equation_model bench_equation_model.cpp)
 # The SQP's QP subproblem on its own (CSTR- and Van der Pol-shaped QPs).
 hps_add_bench(bench_qp bench_qp.cpp)
+# The gPC surrogate's quantiles, bound risk and sizing (100,000 samples).
+hps_add_bench(bench_surrogate bench_surrogate.cpp)

@@ -1,5 +1,6 @@
 target_sources(hps_engine
   PRIVATE
+    basis_samples.cpp
     distribution.cpp
     expansion.cpp
     expansion_projector.cpp
@@ -16,6 +17,7 @@ target_sources(hps_engine
     detail/boost_policy.hpp
     detail/checks.hpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
+    basis_samples.hpp
     distribution.hpp
     expansion.hpp
     expansion_projector.hpp
@@ -28,3 +30,9 @@ target_sources(hps_engine
     quadrature.hpp
     smolyak_grid.hpp
     truncated_normal.hpp)
+
+# The surrogate's product sums with a separate multiply and add on every CPU
+# (basis_samples.hpp): no contraction into fused multiply-adds. Its own
+# translation unit, outside the unity batches, so the flag reaches nothing else.
+set_source_files_properties(basis_samples.cpp TARGET_DIRECTORY hps_engine PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)

@@ -26,6 +26,8 @@ struct SurrogateOptions {
   // Inputs are clipped to their box: a closed-loop input never leaves it, but
   // the smooth surrogate overshoots where the true response saturates.
   bool clip_inputs = true;
+  // Worker threads (0: all cores). The result does not depend on it.
+  int threads = 0;
 };
 
 struct SurrogateAnalysis {
@@ -41,7 +43,10 @@ struct SurrogateAnalysis {
 
 // Samples the germs `samples` times (a seeded generator: reproducible), evaluates
 // the surrogate trajectory for each and reduces. Instants where the
-// expansion is invalid give NaN. Memory: about 8 · samples · (terms + quantities) bytes.
+// expansion is invalid give NaN. Memory: about 8 · samples · (dim · (order +
+// 1) + threads · 10 · quantities) bytes (the univariate polynomials at the
+// samples, and per thread the values of 8 instants, the peaks and the touch
+// flags).
 SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& result, const SurrogateOptions& options);
 
 }  // namespace hps::uq

@@ -10,3 +10,4 @@ hps_add_test(test_chaos_no_allocation test_no_allocation.cpp)
 target_link_options(test_chaos_no_allocation PRIVATE
   -Wl,--wrap=malloc,--wrap=realloc,--wrap=_Znwm,--wrap=_Znam)
 hps_add_test(test_chaos_moment_error test_moment_error.cpp)
+hps_add_test(test_chaos_basis_samples test_basis_samples.cpp)

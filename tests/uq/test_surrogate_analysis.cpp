@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "hps/uq/run.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/uq/sample_plan.hpp"
 #include "hps/uq/surrogate_analysis.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -83,6 +87,74 @@ TEST(SurrogateAnalysis, BoundRiskCountsSaturation) {
   EXPECT_NEAR(a.peak_size(u1), 1.0, 1e-12);  // clipped to the box, and saturated
   // States never come near their bounds (|CA| ≤ 1 with x0 = 0.27).
   EXPECT_EQ(a.p_touch_any(g.quantity_index("CA")), 0.0);
+}
+
+// The analysis written the plain way — Φ row by row from
+// PolynomialBasis::evaluate, each value summed term by term, a full sort per
+// quantity and instant — gives the same bits as the batched, bucketed,
+// threaded one, on 1 and on 2 threads.
+TEST(SurrogateAnalysis, EqualsThePlainComputationOnAnyThreadCount) {
+  const Scenario s = testing::shipped_scenario("cstr_paper.toml");
+  RunOptions o = s.study;
+  o.gpc.points = {3};
+  o.gpc.order = 2;
+  const Result g = run(s, o);
+  SurrogateOptions options;
+  options.samples = 3001;
+  options.threads = 1;
+  const SurrogateAnalysis one = analyze_surrogate(s, g, options);
+  options.threads = 2;
+  const SurrogateAnalysis two = analyze_surrogate(s, g, options);
+
+  const chaos::PolynomialBasis& basis = g.expansion->basis();
+  const Eigen::MatrixXd& c = g.expansion->coefficients();
+  const int nq = g.quantity_count(), nt = g.instant_count(), nx = s.model->nx();
+  const auto n = static_cast<std::size_t>(options.samples);
+  std::mt19937_64 rng = seeded_generator(options.seed, 0x5A5A5A5A5A5A5A5AULL);
+  Eigen::MatrixXd phi(options.samples, basis.size());
+  Eigen::VectorXd xi(basis.dim()), row(basis.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < basis.dim(); ++d) xi(d) = chaos::germ_from_unit(basis.germs()[d], to_unit_interval(rng()));
+    basis.evaluate(xi, row);
+    phi.row(static_cast<Eigen::Index>(i)) = row.transpose();
+  }
+  std::vector<double> peak(n * nq, 0.0);
+  for (int k = 0; k < nt; ++k) {
+    for (int q = 0; q < nq; ++q) {
+      std::vector<double> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        double sum = 0;
+        for (int t = 0; t < basis.size(); ++t) {
+          volatile double product = phi(static_cast<Eigen::Index>(i), t) * c(t, k * nq + q);
+          sum += product;
+        }
+        if (q >= nx) sum = std::clamp(sum, one.lower_bound(q), one.upper_bound(q));
+        v[i] = sum;
+        peak[i * nq + q] = std::max(peak[i * nq + q], std::abs(sum));
+      }
+      std::sort(v.begin(), v.end());
+      for (std::size_t l = 0; l < options.levels.size(); ++l) {
+        const double position = options.levels[l] * static_cast<double>(n - 1);
+        const auto lo = static_cast<std::size_t>(std::floor(position));
+        const std::size_t hi = std::min(lo + 1, n - 1);
+        const double expected = v[lo] + (position - static_cast<double>(lo)) * (v[hi] - v[lo]);
+        ASSERT_EQ(one.quantiles[l](q, k), expected) << g.quantities[q] << " k=" << k << " level " << options.levels[l];
+        ASSERT_EQ(two.quantiles[l](q, k), expected);
+      }
+    }
+  }
+  EXPECT_EQ(one.p_touch_lower, two.p_touch_lower);
+  EXPECT_EQ(one.p_touch_upper, two.p_touch_upper);
+  EXPECT_EQ(one.p_touch_any, two.p_touch_any);
+  for (int q = 0; q < nq; ++q) {
+    std::vector<double> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = peak[i * nq + q];
+    std::sort(p.begin(), p.end());
+    const double position = options.sizing_probability * static_cast<double>(n - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(position));
+    EXPECT_EQ(one.peak_size(q), p[lo] + (position - static_cast<double>(lo)) * (p[lo + 1] - p[lo])) << g.quantities[q];
+    EXPECT_EQ(two.peak_size(q), one.peak_size(q));
+  }
 }
 
 }  // namespace

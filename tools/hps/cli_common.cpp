@@ -78,9 +78,10 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 uq::SurrogateAnalysis write_surrogate_analysis(const std::string& folder, const uq::Scenario& scenario,
-                                               const uq::Result& result, std::int64_t samples) {
+                                               const uq::Result& result, std::int64_t samples, int threads) {
   uq::SurrogateOptions options;
   options.samples = samples;
+  options.threads = threads;
   const uq::SurrogateAnalysis analysis = uq::analyze_surrogate(scenario, result, options);
   io::write_surrogate_files(folder, result, analysis);
   return analysis;

@@ -59,9 +59,10 @@ void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int&
 void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 
 // Samples the gPC surrogate (quantiles, bound risk, actuator sizing) and
-// writes quantiles.csv, risk.csv and sizing.csv into `folder`.
+// writes quantiles.csv, risk.csv and sizing.csv into `folder`, on the
+// study's thread count.
 uq::SurrogateAnalysis write_surrogate_analysis(const std::string& folder, const uq::Scenario& scenario,
-                                               const uq::Result& result, std::int64_t samples);
+                                               const uq::Result& result, std::int64_t samples, int threads);
 
 // Runs tools/plot.py on an output folder (prints why when it cannot).
 void run_plot_script(const std::string& folder);

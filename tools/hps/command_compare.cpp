@@ -49,7 +49,7 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   std::fprintf(stderr, "hps compare: gPC (%s grid, order %d)\n", uq::grid_name(gpc.gpc.grid), gpc.gpc.order);
   const uq::Result g = uq::run(scenario, gpc, &gs);
   io::write_result_files(gpc_folder, scenario, gpc, g, gs);
-  const uq::SurrogateAnalysis surrogate = write_surrogate_analysis(gpc_folder, scenario, g, 100000);
+  const uq::SurrogateAnalysis surrogate = write_surrogate_analysis(gpc_folder, scenario, g, 100000, gpc.threads);
   std::fprintf(stderr, "hps compare: Monte Carlo (%lld samples)\n", static_cast<long long>(mc.mc.samples));
   const uq::Result m = uq::run(scenario, mc, &ms);
   io::write_result_files(mc_folder, scenario, mc, m, ms);

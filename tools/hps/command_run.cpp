@@ -32,7 +32,7 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
   const uq::Result result = uq::run(scenario, options, &summary);
   io::write_result_files(folder, scenario, options, result, summary);
   if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, result, args.surrogate_samples);
+    write_surrogate_analysis(folder, scenario, result, args.surrogate_samples, options.threads);
   }
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
