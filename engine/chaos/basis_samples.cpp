@@ -79,19 +79,19 @@ void product(const double* __restrict phi, Index phi_stride, const double* __res
   }
 }
 
-// tile[k · 16 + s] = Φ_k at sample s0 + s: 1 · u_0 · u_1 · …, in
-// PolynomialBasis::evaluate's order, so the same bits. u_d is dimension d's
-// table, samples × (degree + 1), column-major with `stride` rows.
+// tile[k · 16 + s] = Φ_k at the block's sample s: 1 · u_0 · u_1 · …, in
+// PolynomialBasis::evaluate's order, so the same bits. row[k · dim + d] is
+// the block row of dimension d at term k's degree; n ≤ 16 samples are valid.
 HPS_PRODUCT_CLONES
-void build_tile(const double* const* __restrict univariate, Index stride, const int* __restrict alpha, int dim,
-                Index terms, Index s0, Index n, double* __restrict tile) {
+void build_tile(const double* __restrict block, const int* __restrict row, int dim, Index terms, Index n,
+                double* __restrict tile) {
   if (n == kTileSamples) {
     for (Index k = 0; k < terms; ++k) {
       Lanes r0 = {}, r1 = {};
       r0 += 1.0;
       r1 += 1.0;
       for (int d = 0; d < dim; ++d) {
-        const double* u = univariate[d] + alpha[k * dim + d] * stride + s0;
+        const double* u = block + row[k * dim + d] * kTileSamples;
         Lanes u0, u1;
         HPS_LOAD(u0, u);
         HPS_LOAD(u1, u + kLanes);
@@ -106,7 +106,7 @@ void build_tile(const double* const* __restrict univariate, Index stride, const 
   for (Index k = 0; k < terms; ++k) {
     for (Index s = 0; s < n; ++s) {
       double value = 1.0;
-      for (int d = 0; d < dim; ++d) value *= univariate[d][alpha[k * dim + d] * stride + s0 + s];
+      for (int d = 0; d < dim; ++d) value *= block[row[k * dim + d] * kTileSamples + s];
       tile[k * kTileSamples + s] = value;
     }
   }
@@ -126,7 +126,14 @@ void check_product_shapes(const char* where, Index phi_rows, Index terms, const 
 BasisSamples::BasisSamples(const PolynomialBasis& basis, Eigen::Index samples) : basis_(basis), samples_(samples) {
   for (int d = 0; d < basis.dim(); ++d) {
     max_degree_.push_back(basis.indices().max_degree(d));
-    univariate_.emplace_back(samples, max_degree_.back() + 1);
+    first_row_.push_back(rows_);
+    rows_ += max_degree_.back() + 1;
+  }
+  const Index tiles = (samples + kTileSamples - 1) / kTileSamples;
+  blocks_.assign(static_cast<std::size_t>(tiles * rows_ * kTileSamples), 0.0);
+  const MultiIndexSet::IndexMatrix& alpha = basis.indices().indices();
+  for (Index k = 0; k < alpha.rows(); ++k) {
+    for (int d = 0; d < basis.dim(); ++d) term_rows_.push_back(first_row_[static_cast<std::size_t>(d)] + alpha(k, d));
   }
 }
 
@@ -141,9 +148,11 @@ void BasisSamples::set_samples(Eigen::Index first, const Eigen::Ref<const Eigen:
   for (int d = 0; d < basis_.dim(); ++d) {
     const auto du = static_cast<std::size_t>(d);
     values.resize(max_degree_[du] + 1);
-    for (Index s = 0; s < xi.cols(); ++s) {
-      orthonormal_values(basis_.germs()[du], xi(d, s), max_degree_[du], values);
-      univariate_[du].row(first + s) = values.transpose();
+    for (Index i = 0; i < xi.cols(); ++i) {
+      const Index s = first + i;
+      orthonormal_values(basis_.germs()[du], xi(d, i), max_degree_[du], values);
+      double* block = blocks_.data() + (s / kTileSamples) * rows_ * kTileSamples + s % kTileSamples;
+      for (int j = 0; j <= max_degree_[du]; ++j) block[(first_row_[du] + j) * kTileSamples] = values(j);
     }
   }
 }
@@ -152,14 +161,12 @@ void BasisSamples::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::R
                             Workspace& workspace) const {
   const Index terms = basis_.size();
   check_product_shapes("BasisSamples::evaluate", samples_, terms, c, values);
-  const MultiIndexSet::IndexMatrix& alpha = basis_.indices().indices();  // row-major: terms × dim
   std::vector<double>& tile = workspace.tile;
   tile.resize(static_cast<std::size_t>(terms * kTileSamples));
-  workspace.columns.resize(univariate_.size());
-  for (std::size_t d = 0; d < univariate_.size(); ++d) workspace.columns[d] = univariate_[d].data();
   for (Index s0 = 0; s0 < samples_; s0 += kTileSamples) {
     const Index n = std::min<Index>(kTileSamples, samples_ - s0);
-    build_tile(workspace.columns.data(), samples_, alpha.data(), basis_.dim(), terms, s0, n, tile.data());
+    build_tile(blocks_.data() + (s0 / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(), terms, n,
+               tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, terms,
             c.cols());
   }

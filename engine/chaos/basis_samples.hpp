@@ -23,7 +23,6 @@ class BasisSamples {
   // Scratch space for evaluate(): one tile of Φ. One per thread, reused.
   struct Workspace {
     std::vector<double> tile;
-    std::vector<const double*> columns;  // each dimension's table
   };
 
   // Room for `samples` germ samples of this basis (the basis must outlive it).
@@ -48,8 +47,15 @@ class BasisSamples {
  private:
   const PolynomialBasis& basis_;
   Eigen::Index samples_;
-  std::vector<int> max_degree_;               // per dimension
-  std::vector<Eigen::MatrixXd> univariate_;   // per dimension: samples × (degree + 1)
+  std::vector<int> max_degree_;  // per dimension
+  std::vector<int> first_row_;   // per dimension: its degree-0 row in a tile's block
+  int rows_ = 0;                 // Σ (degree + 1)
+  std::vector<int> term_rows_;   // terms × dim: the row of each term's degree in each dimension
+  // The univariate polynomials at the samples, in blocks of 16 samples: block
+  // t holds, for every dimension d and degree j, row first_row_[d] + j of 16
+  // values (samples 16 t … 16 t + 15). A tile of Φ reads one block,
+  // contiguous, rather than one cache line from each of rows_ columns.
+  std::vector<double> blocks_;
 };
 
 // values(s, j) = Σ_k phi(s, k) · c(k, j) with the summation rule above: the
