@@ -68,7 +68,7 @@ void MpcController::reset(const Eigen::VectorXd& theta, const TerminalIngredient
   solution_multipliers_.set_zero();
 }
 
-Eigen::VectorXd MpcController::first_input() const { return inputs_.col(0); }
+Eigen::Ref<const Eigen::VectorXd> MpcController::first_input() const { return inputs_.col(0); }
 
 void MpcController::cold_start(const Eigen::VectorXd& x) {
   // States held at the measured state, inputs at the steady input (clipped to

@@ -37,7 +37,7 @@ class MpcController {
   MpcStepStats solve(int step, double time, const Eigen::VectorXd& x);
 
   // U_0 of the last accepted solution (absolute input).
-  Eigen::VectorXd first_input() const;
+  Eigen::Ref<const Eigen::VectorXd> first_input() const;  // a view: no copy per step
   // Node values of the last accepted solution: states nx × N (deviation,
   // column 0 = the measured state) and inputs nu × N.
   const Eigen::MatrixXd& predicted_states() const { return states_; }

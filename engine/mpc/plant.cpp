@@ -1,6 +1,8 @@
 #include "hps/mpc/plant.hpp"
 
 #include <stdexcept>
+
+#include <boost/ref.hpp>
 #include <utility>
 
 namespace hps::mpc {
@@ -14,8 +16,8 @@ Plant::Plant(std::shared_ptr<const Model> model, double tolerance)
       absolute_(model_->nx()),
       rate_(model_->nx()) {}
 
-void Plant::advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::VectorXd& u, const Eigen::VectorXd& theta,
-                    double dt) {
+void Plant::advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::Ref<const Eigen::VectorXd>& u,
+                    const Eigen::Ref<const Eigen::VectorXd>& theta, double dt) {
   const Eigen::VectorXd& target = model_->info().target_state;
   const auto rhs = [&](const State& s, State& dsdt, double /*t*/) {
     absolute_ = target + Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
@@ -26,7 +28,9 @@ void Plant::advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::VectorXd& u, con
   // The FSAL stepper keeps the last derivative; the input has just changed,
   // so it must be recomputed (and results must not depend on history).
   stepper_.reset();
-  odeint::integrate_adaptive(stepper_, rhs, state_, 0.0, dt, dt / 20.0);
+  // By reference: odeint's integrate functions take the stepper by value, and
+  // a copy per interval would copy (allocate) its five state buffers.
+  odeint::integrate_adaptive(boost::ref(stepper_), rhs, state_, 0.0, dt, dt / 20.0);
   x = Eigen::Map<const Eigen::VectorXd>(state_.data(), x.size());
   if (!x.allFinite()) throw std::runtime_error("the plant state is no longer finite");
 }

@@ -19,7 +19,9 @@ class Plant {
 
   // Advances the deviation state x from t to t + dt under the input u.
   // Throws std::runtime_error when the state stops being finite.
-  void advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::VectorXd& u, const Eigen::VectorXd& theta, double dt);
+  // u and θ are views (a column of the loop's input history needs no copy).
+  void advance(Eigen::Ref<Eigen::VectorXd> x, const Eigen::Ref<const Eigen::VectorXd>& u,
+               const Eigen::Ref<const Eigen::VectorXd>& theta, double dt);
 
  private:
   using State = std::vector<double>;

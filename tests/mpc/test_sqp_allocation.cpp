@@ -3,6 +3,7 @@
 // and with a model read from equations (models/cstr_equations.toml). Every
 // heap allocation of the process is counted (tests/support/allocation_counter.hpp).
 
+#include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/mpc_controller.hpp"
 #include "hps/mpc/plant.hpp"
 #include "hps/mpc/sqp_backend.hpp"
@@ -22,6 +23,9 @@ namespace hps::mpc {
 namespace {
 
 using testing::CountAllocations;
+
+// The terminal design and the result's buffers: about 70, whatever the step count.
+constexpr long kClosedLoopAllocationBound = 100;
 
 MpcOptions sqp_options() {
   MpcOptions o;
@@ -106,6 +110,43 @@ TEST(SqpAllocation, QpPolishAllocatesNothing) {
     EXPECT_EQ(counter.count(), 0);
   }
   EXPECT_TRUE(polished);
+}
+
+// The plant's integration of one sample interval (Boost.Odeint's dopri5 on
+// the worker's own buffers) once it has run.
+TEST_P(SqpAllocation, PlantIntervalsAllocateNothing) {
+  const auto model = model_of(GetParam());
+  const MpcProblem problem = problem_of(GetParam());
+  const Eigen::VectorXd theta = model->info().nominal_parameters;
+  Plant plant(model, 1e-12);
+  Eigen::VectorXd x = problem.initial_state;
+  const Eigen::MatrixXd inputs = Eigen::MatrixXd::Zero(model->nu(), 3);
+  plant.advance(x, inputs.col(0), theta, problem.sample_time);
+  CountAllocations counter;
+  plant.advance(x, inputs.col(1), theta, problem.sample_time);
+  plant.advance(x, inputs.col(2), theta, problem.sample_time);
+  EXPECT_EQ(counter.count(), 0);
+}
+
+// What one whole sample (ClosedLoop::run: the terminal design for θ, the
+// result's buffers, every step) allocates once the worker's loop exists.
+// Printed, so that BENCHMARKS.md can quote it, and bounded, so that it does
+// not grow unnoticed.
+TEST_P(SqpAllocation, ClosedLoopRunAllocatesLittle) {
+  const auto model = model_of(GetParam());
+  const MpcProblem problem = problem_of(GetParam());
+  ClosedLoop loop(model, problem, sqp_options());
+  const Eigen::VectorXd theta = model->info().nominal_parameters;
+  ASSERT_FALSE(loop.run(theta).failed);
+  long allocations = 0;
+  {
+    CountAllocations counter;
+    const ClosedLoopResult r = loop.run(theta);
+    allocations = counter.count();
+    ASSERT_FALSE(r.failed);
+  }
+  std::printf("allocations of one closed loop (%d steps): %ld\n", problem.steps() + 1, allocations);
+  EXPECT_LE(allocations, kClosedLoopAllocationBound);
 }
 
 INSTANTIATE_TEST_SUITE_P(Plants, SqpAllocation,
