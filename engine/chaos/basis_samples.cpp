@@ -22,7 +22,10 @@ using Index = Eigen::Index;
 using Lanes = double __attribute__((vector_size(64)));  // 8 samples
 constexpr int kLanes = 8, kTileSamples = 2 * kLanes, kTileOutputs = 4;
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+// The clones are chosen by an ifunc resolver while the program is loaded,
+// before a sanitizer's runtime is set up: sanitized builds use one version.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
 #define HPS_PRODUCT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define HPS_PRODUCT_CLONES
