@@ -1,6 +1,9 @@
 target_sources(hps_engine
   PRIVATE
+    adaptive_sparse_grid.cpp
     distribution.cpp
+    leja.cpp
+    leja_interpolation.cpp
     expansion.cpp
     expansion_projector.cpp
     germ.cpp
@@ -16,7 +19,10 @@ target_sources(hps_engine
     detail/boost_policy.hpp
     detail/checks.hpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
+    adaptive_sparse_grid.hpp
     distribution.hpp
+    leja.hpp
+    leja_interpolation.hpp
     expansion.hpp
     expansion_projector.hpp
     germ.hpp

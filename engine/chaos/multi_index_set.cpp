@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <functional>
+#include <algorithm>
 #include <numeric>
+#include <set>
+#include <string>
 
 #include "hps/chaos/detail/checks.hpp"
 
@@ -74,6 +77,46 @@ MultiIndexSet MultiIndexSet::hyperbolic(int dim, int p, double q) {
     for (const int a : alpha) s += a > 0 ? std::pow(static_cast<double>(a), q) : 0.0;
     return s <= limit;
   }));
+}
+
+MultiIndexSet MultiIndexSet::from_indices(const std::vector<std::vector<int>>& indices) {
+  detail::require(!indices.empty(), "MultiIndexSet::from_indices", "indices.size()", ">= 1", indices.size());
+  const std::size_t dim = indices.front().size();
+  detail::require(dim >= 1, "MultiIndexSet::from_indices", "indices[0].size()", ">= 1", dim);
+  std::vector<std::vector<int>> sorted = indices;
+  for (const std::vector<int>& alpha : sorted) {
+    detail::require(alpha.size() == dim, "MultiIndexSet::from_indices", "indices[k].size()",
+                    "the same for every k (" + std::to_string(dim) + ")", alpha.size());
+    for (const int a : alpha) detail::require(a >= 0, "MultiIndexSet::from_indices", "indices[k][i]", ">= 0", a);
+  }
+  // Graded, then reverse lexicographic: the order graded() enumerates in.
+  const auto before = [](const std::vector<int>& a, const std::vector<int>& b) {
+    const int ta = std::accumulate(a.begin(), a.end(), 0), tb = std::accumulate(b.begin(), b.end(), 0);
+    if (ta != tb) return ta < tb;
+    return std::lexicographical_compare(b.begin(), b.end(), a.begin(), a.end());
+  };
+  std::sort(sorted.begin(), sorted.end(), before);
+  detail::require(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(), "MultiIndexSet::from_indices",
+                  "indices", "distinct", "a repeated multi-index");
+  IndexMatrix matrix(static_cast<Eigen::Index>(sorted.size()), static_cast<Eigen::Index>(dim));
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    for (std::size_t i = 0; i < dim; ++i)
+      matrix(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = sorted[k][i];
+  return MultiIndexSet(std::move(matrix));
+}
+
+bool MultiIndexSet::downward_closed() const {
+  std::set<std::vector<int>> members;
+  for (int k = 0; k < size(); ++k) members.insert(std::vector<int>(indices_.row(k).begin(), indices_.row(k).end()));
+  for (std::vector<int> alpha : members) {
+    for (std::size_t i = 0; i < alpha.size(); ++i) {
+      if (alpha[i] == 0) continue;
+      --alpha[i];
+      if (members.count(alpha) == 0) return false;
+      ++alpha[i];
+    }
+  }
+  return true;
 }
 
 int MultiIndexSet::max_degree(int i) const {

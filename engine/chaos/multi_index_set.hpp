@@ -23,6 +23,11 @@ class MultiIndexSet {
   // Hyperbolic cross: (Σ_i α_i^q)^{1/q} ≤ p with 0 < q ≤ 1 (q = 1 is the
   // total-degree set; smaller q drops high-order interactions first).
   static MultiIndexSet hyperbolic(int dim, int p, double q);
+  // Any set of distinct non-negative multi-indices (one per row), put into
+  // the graded order above (the adaptive sparse grid builds its own sets).
+  static MultiIndexSet from_indices(const std::vector<std::vector<int>>& indices);
+  // Whether every α − e_i (α_i > 0) of every α is in the set too.
+  bool downward_closed() const;
 
   int size() const { return static_cast<int>(indices_.rows()); }
   int dim() const { return static_cast<int>(indices_.cols()); }

@@ -10,3 +10,5 @@ hps_add_test(test_chaos_no_allocation test_no_allocation.cpp)
 target_link_options(test_chaos_no_allocation PRIVATE
   -Wl,--wrap=malloc,--wrap=realloc,--wrap=_Znwm,--wrap=_Znam)
 hps_add_test(test_chaos_moment_error test_moment_error.cpp)
+hps_add_test(test_chaos_leja test_leja.cpp)
+hps_add_test(test_chaos_adaptive_sparse_grid test_adaptive_sparse_grid.cpp)
