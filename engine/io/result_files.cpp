@@ -148,6 +148,19 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     if (q < s.unresolved_instants.size()) floor["instants_below_resolution"][s.quantities[q]] = s.unresolved_instants[q];
   }
   j["noise_floor"] = floor;
+  if (!s.refinement_stop.empty()) {
+    nlohmann::json history = nlohmann::json::array();
+    for (const uq::RunSummary::RefinementStep& step : s.refinement) {
+      history.push_back({{"refined", step.refined}, {"runs", step.runs}, {"mean_estimate", step.mean_estimate},
+                         {"variance_estimate", step.variance_estimate}});
+    }
+    j["refinement"] = {{"rule", "leja"},
+                       {"tolerance", s.tolerance},
+                       {"max_runs", options.gpc.max_runs},
+                       {"stop", s.refinement_stop},
+                       {"tolerance_met", s.refinement_stop == "tolerance"},
+                       {"history", history}};
+  }
   nlohmann::json failures = nlohmann::json::array();
   const mpc::ModelInfo& info = scenario.model->info();
   const auto theta_json = [&](const Eigen::VectorXd& theta) {

@@ -195,6 +195,9 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     if (const auto order = g->optional_integer("order")) r.gpc.order = static_cast<int>(*order);
     r.gpc.basis = read_choice(*g, "basis", r.gpc.basis, uq::parse_basis, "\"total\", \"tensor\" or \"hyperbolic\"");
     r.gpc.q = g->optional_number("q").value_or(r.gpc.q);
+    // Ranged by validate_run_options (study.gpc.tolerance, study.gpc.max_runs).
+    r.gpc.tolerance = g->optional_number("tolerance").value_or(r.gpc.tolerance);
+    if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;
     g->finish();
   }
   if (auto m = s.optional_section("mc")) {

@@ -2,10 +2,12 @@ target_sources(hps_engine PRIVATE
     noise_floor.cpp
     run_options.cpp scenario.cpp validate_run_options.cpp sample_plan.cpp streaming_moments.cpp result.cpp
     gpc_error_summary.cpp
+    adaptive_gpc.cpp run_sample.cpp
     run_summary.cpp mc_reducer.cpp gpc_reducer.cpp run.cpp surrogate_analysis.cpp moment_comparison.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     noise_floor.hpp
     gpc_error_summary.hpp
+    adaptive_gpc.hpp run_sample.hpp
     run_options.hpp scenario.hpp validate_run_options.hpp sample_plan.hpp sample_result.hpp streaming_moments.hpp
     result.hpp run_summary.hpp mc_reducer.hpp gpc_reducer.hpp run_observer.hpp run.hpp surrogate_analysis.hpp moment_comparison.hpp)
 
@@ -14,3 +16,4 @@ target_sources(hps_engine PRIVATE
 # oneapi/tbb/detail/_flow_graph_impl.h): UBSan's vptr check stops there, inside
 # TBB's own header. The flow graph is instantiated in run.cpp only.
 set_source_files_properties(run.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+set_source_files_properties(adaptive_gpc.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)

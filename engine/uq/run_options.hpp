@@ -23,6 +23,13 @@ struct GpcOptions {
   int order = 5;               // expansion degree p
   BasisKind basis = BasisKind::TotalDegree;
   double q = 1.0;              // hyperbolic-cross exponent, 0 < q ≤ 1
+  // > 0: ignore grid/points/level/order and run the dimension-adaptive
+  // sparse grid on Leja points (engine/uq/adaptive_gpc.hpp) until every
+  // quantity's estimated mean error is below tolerance × its largest std
+  // over time and its variance error below tolerance × its largest variance,
+  // or max_runs closed loops are spent. 0: the fixed grid above.
+  double tolerance = 0.0;
+  std::int64_t max_runs = 200;
 };
 
 // Monte Carlo: draw i of θ comes from a generator seeded by (seed, i), so

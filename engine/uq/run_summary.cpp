@@ -43,6 +43,19 @@ std::string RunSummary::full_report() const {
     report += "\n  spread below the noise floor (variance there is solver noise; skewness, kurtosis, Sobol nan):" +
               unresolved;
   }
+  if (!refinement_stop.empty() && !refinement.empty()) {
+    const RefinementStep& last = refinement.back();
+    char entry[320];
+    std::snprintf(entry, sizeof entry,
+                  "\n  adaptive sparse grid: stopped by %s after %zu steps, %lld closed loops; estimated error %.2g of the "
+                  "largest std (mean), %.2g of the largest variance (variance); tolerance %.2g",
+                  refinement_stop == "tolerance" ? "the tolerance (met)"
+                  : refinement_stop == "budget"  ? "the run budget (tolerance NOT met)"
+                                                 : (refinement_stop + " (tolerance NOT met)").c_str(),
+                  refinement.size(), static_cast<long long>(last.runs), last.mean_estimate, last.variance_estimate,
+                  tolerance);
+    report += entry;
+  }
   return report;
 }
 

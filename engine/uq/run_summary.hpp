@@ -38,6 +38,19 @@ struct RunSummary {
   std::vector<double> noise_floor;
   std::vector<int> unresolved_instants;
   int instants = 0;
+  // gPC with a tolerance (engine/uq/adaptive_gpc.hpp): why the refinement
+  // stopped ("tolerance", "budget", "non-finite", "exhausted"; empty for a
+  // fixed grid), and after each step the level index refined, the closed
+  // loops run so far and the largest relative estimated error of a mean and
+  // of a variance.
+  struct RefinementStep {
+    std::vector<int> refined;
+    std::int64_t runs = 0;
+    double mean_estimate = 0.0, variance_estimate = 0.0;
+  };
+  std::string refinement_stop;
+  double tolerance = 0.0;
+  std::vector<RefinementStep> refinement;
 
   double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
   std::string brief_report() const;

@@ -21,6 +21,13 @@ void validate_run_options(const RunOptions& options, int dimension) {
     return;  // the gPC grid has nothing to be checked against
   }
   const GpcOptions& g = options.gpc;
+  if (!(g.tolerance >= 0.0 && g.tolerance < 1.0)) {
+    throw InvalidSetting("study.gpc.tolerance", "expected a relative tolerance in (0, 1), or 0 for the fixed grid");
+  }
+  if (g.max_runs < 1 || g.max_runs > 100000) {
+    throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
+  }
+  if (g.tolerance > 0.0) return;  // the adaptive grid has no fixed grid to check
   if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
   if (g.basis == BasisKind::Hyperbolic && !(g.q > 0.0 && g.q <= 1.0)) {
     throw InvalidSetting("study.gpc.q", "expected a hyperbolic-cross exponent in (0, 1]");

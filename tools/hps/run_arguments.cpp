@@ -15,6 +15,12 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
   command.add_option("--points", points, "gPC tensor grid points per parameter (one value, or one per parameter)")
       ->check(integer_in(1));
   command.add_option("--level", level, "gPC Smolyak level")->check(integer_in(0, 20));
+  command.add_option("--tolerance", tolerance,
+                     "gPC: refine a dimension-adaptive sparse grid (Leja points) until every estimated mean and "
+                     "variance error is below TOL x the quantity's largest std / variance (replaces the grid)")
+      ->check(CLI::Range(0.0, 1.0));
+  command.add_option("--max-runs", max_runs, "gPC with --tolerance: at most this many closed loops (default 200)")
+      ->check(integer_in(1LL, 100000LL));
   if (with_method_options) {
     command.add_option("--method", method, "gpc or mc (default: the scenario's)")
         ->transform(named(uq::parse_method, uq::method_name, {Method::Gpc, Method::MonteCarlo}));
@@ -36,6 +42,8 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (grid) o.gpc.grid = *grid;
   if (!points.empty()) o.gpc.points = points;
   if (level) o.gpc.level = *level;
+  if (tolerance) o.gpc.tolerance = *tolerance;
+  if (max_runs) o.gpc.max_runs = *max_runs;
   if (samples) o.mc.samples = *samples;
   if (seed) o.mc.seed = *seed;
   if (sampling) o.mc.sampling = *sampling;

@@ -19,7 +19,8 @@ struct StudyArguments {
   std::optional<int> order, level, threads;
   std::optional<uq::GridKind> grid;
   std::vector<int> points;
-  std::optional<long long> samples;
+  std::optional<long long> samples, max_runs;
+  std::optional<double> tolerance;
   std::optional<std::uint64_t> seed;
   std::optional<uq::Sampling> sampling;
   std::optional<mpc::SolverKind> solver;

@@ -1,0 +1,219 @@
+#include "hps/uq/adaptive_gpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <sys/resource.h>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "hps/chaos/adaptive_sparse_grid.hpp"
+#include "hps/chaos/leja_interpolation.hpp"
+#include "hps/log.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/uq/noise_floor.hpp"
+#include "hps/uq/run_sample.hpp"
+
+namespace hps::uq {
+namespace {
+
+// A closed loop that threw (e.g. out of memory) is still only this node's failure.
+SampleResult run_node_safely(mpc::ClosedLoop& loop, const Sample& sample, int quantities, int instants) {
+  try {
+    return run_sample(loop, sample);
+  } catch (const std::exception& e) {
+    SampleResult failed;
+    failed.index = sample.index;
+    failed.xi = sample.xi;
+    failed.theta = sample.theta;
+    failed.values = Eigen::MatrixXd::Constant(quantities, instants, std::numeric_limits<double>::quiet_NaN());
+    failed.failed = true;
+    failed.failed_step = 0;
+    failed.failure = e.what();
+    return failed;
+  }
+}
+
+double adaptive_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+}  // namespace
+
+Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  const auto log = engine_log();
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int quantities = static_cast<int>(scenario.quantity_names().size());
+  const int instants = scenario.problem.steps() + 1;
+  std::vector<chaos::Germ> germs;
+  for (const auto& u : scenario.uncertain) germs.push_back(u.distribution.germ());
+  const chaos::LejaInterpolation leja(germs);
+
+  RunSummary s;
+  s.method = Method::Gpc;
+  s.solver = mpc::solver_name(scenario.mpc.solver);
+  s.threads = threads;
+  s.tolerance = options.gpc.tolerance;
+  s.min_max_level = std::numeric_limits<double>::infinity();
+  s.max_max_level = -std::numeric_limits<double>::infinity();
+  log->info("study: adaptive gpc to tolerance {}, at most {} closed loops on {} threads, solver {}, model {}",
+            options.gpc.tolerance, options.gpc.max_runs, threads, s.solver, scenario.model->info().name);
+
+  std::vector<SampleResult> runs;  // every closed loop, in the order run
+  tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+  const auto evaluate = [&](const Eigen::MatrixXd& x) {
+    const auto first = static_cast<std::int64_t>(runs.size());
+    std::vector<SampleResult> batch(static_cast<std::size_t>(x.cols()));
+    arena.execute([&] {
+      tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index b) {
+        std::unique_ptr<mpc::ClosedLoop>& loop = loops.local();
+        if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
+        Sample sample;
+        sample.index = first + b;
+        sample.xi = x.col(b);
+        sample.theta = scenario.theta_from_germ(sample.xi);
+        batch[static_cast<std::size_t>(b)] = run_node_safely(*loop, sample, quantities, instants);
+      });
+    });
+    Eigen::MatrixXd y(quantities * instants, x.cols());
+    for (Eigen::Index b = 0; b < x.cols(); ++b) {
+      const Eigen::MatrixXd& v = batch[static_cast<std::size_t>(b)].values;
+      y.col(b) = Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+      runs.push_back(std::move(batch[static_cast<std::size_t>(b)]));
+      if (options.observer) {
+        options.observer->on_sample({static_cast<std::int64_t>(runs.size()), options.gpc.max_runs, s.failed_samples, elapsed()});
+      }
+    }
+    return y;
+  };
+  chaos::AdaptiveSparseGridOptions adaptive;
+  adaptive.tolerance = options.gpc.tolerance;
+  adaptive.max_nodes = static_cast<int>(options.gpc.max_runs);
+  // Output q + quantities·k is quantity q at instant k; a quantity is a group.
+  for (int o = 0; o < quantities * instants; ++o) adaptive.output_group.push_back(o % quantities);
+  const double cpu_start = adaptive_cpu_seconds();
+  const chaos::AdaptiveSparseGridResult grid = chaos::adapt_sparse_grid(leja, evaluate, adaptive);
+
+  // The noise probes: the first closed loops again, by the tight reference solver.
+  const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, static_cast<std::int64_t>(runs.size())));
+  std::vector<Eigen::VectorXd> probe(static_cast<std::size_t>(probe_count));
+  const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
+  arena.execute([&] {
+    tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> reference_loops;
+    tbb::parallel_for(0, probe_count, [&](int i) {
+      const SampleResult& r = runs[static_cast<std::size_t>(i)];
+      if (r.failed) return;
+      std::unique_ptr<mpc::ClosedLoop>& reference = reference_loops.local();
+      if (!reference) reference = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, reference_options);
+      Sample sample;
+      sample.index = r.index;
+      sample.xi = r.xi;
+      sample.theta = r.theta;
+      const SampleResult tight = run_node_safely(*reference, sample, quantities, instants);
+      if (!tight.failed) probe[static_cast<std::size_t>(i)] = largest_difference(r.values, tight.values);
+    });
+  });
+  s.wall_seconds = elapsed();
+  s.cpu_seconds = adaptive_cpu_seconds() - cpu_start;
+
+  Result result;
+  result.method = Method::Gpc;
+  result.quantities = scenario.quantity_names();
+  for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
+  result.times.resize(instants);
+  for (int k = 0; k < instants; ++k) result.times(k) = scenario.problem.time_of_step(k);
+  const auto reshape = [&](const Eigen::VectorXd& v) {
+    return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(v.data(), quantities, instants));
+  };
+  result.mean = reshape(grid.mean);
+  result.variance = reshape(grid.variance);
+  result.mean_error = reshape(grid.mean_error);
+  result.variance_error = reshape(grid.variance_error);
+  const chaos::HigherMoments higher = grid.expansion.higher_moments();
+  result.skewness = reshape(higher.skewness);
+  result.kurtosis = reshape(higher.kurtosis);
+  const Eigen::MatrixXd first = grid.expansion.first_order_sobol(), total = grid.expansion.total_sobol();
+  for (Eigen::Index d = 0; d < first.rows(); ++d) {
+    result.first_order_sobol.push_back(reshape(first.row(d).transpose()));
+    result.total_sobol.push_back(reshape(total.row(d).transpose()));
+  }
+  result.expansion = grid.expansion;
+  result.used_samples = grid.set.size();
+
+  // Every closed loop's record, with its weight in the reported quadrature
+  // (0 for the runs of a failed last step, which are not in the grid).
+  const Eigen::VectorXd weights = leja.quadrature_weights(grid.set);
+  std::map<std::vector<double>, double> weight_of;
+  for (Eigen::Index k = 0; k < grid.nodes.cols(); ++k) {
+    weight_of[std::vector<double>(grid.nodes.col(k).data(), grid.nodes.col(k).data() + grid.nodes.rows())] = weights(k);
+  }
+  Eigen::VectorXd probe_difference = Eigen::VectorXd::Zero(quantities);
+  int probes = 0;
+  std::int64_t iterations = 0;
+  double sample_seconds = 0.0;
+  for (SampleResult& r : runs) {
+    const auto w = weight_of.find(std::vector<double>(r.xi.data(), r.xi.data() + r.xi.size()));
+    r.weight = w == weight_of.end() ? 0.0 : w->second;
+    if (r.failed) {
+      ++s.failed_samples;
+      const double time = result.times(std::clamp(r.failed_step, 0, instants - 1));
+      result.failures.push_back({r.index, r.theta, r.failed_step, time, r.failure});
+      log->warn("sample {} failed at t = {}: {}", r.index, time, r.failure);
+    }
+    result.samples.push_back({r.index, r.xi, r.theta, r.weight, options.keep_samples ? r.values : Eigen::MatrixXd(),
+                              r.terminal_p, r.terminal_level, r.terminal_max_level, r.failed});
+    s.solves += r.solves;
+    s.retries += r.retries;
+    s.fallbacks += r.fallbacks;
+    iterations += r.total_iterations;
+    s.max_sqp_iterations = std::max(s.max_sqp_iterations, r.max_iterations);
+    sample_seconds += r.seconds;
+    if (r.terminal_p.size() > 0) {
+      s.min_max_level = std::min(s.min_max_level, r.terminal_max_level);
+      s.max_max_level = std::max(s.max_max_level, r.terminal_max_level);
+      if (r.terminal_level > r.terminal_max_level) ++s.samples_level_exceeds_max;
+    }
+  }
+  for (const Eigen::VectorXd& d : probe) {
+    if (d.size() != quantities) continue;
+    probe_difference = probe_difference.cwiseMax(d);
+    ++probes;
+  }
+  s.samples = static_cast<std::int64_t>(runs.size());
+  if (options.observer) options.observer->on_finish({s.samples, s.samples, s.failed_samples, elapsed()});
+
+  const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
+  result.resolution = floor.resolution;
+  s.unresolved_instants = result.mask_unresolved();
+  result.include_resolution_in_errors();
+  s.noise_floor_source = floor.source;
+  s.quantities = result.quantities;
+  s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
+  s.instants = instants;
+  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
+  s.mean_sample_seconds = s.samples > 0 ? sample_seconds / static_cast<double>(s.samples) : 0.0;
+  s.moments_valid = result.mean.allFinite();
+  s.refinement_stop = chaos::adaptive_stop_name(grid.stop);
+  for (const chaos::AdaptiveStep& step : grid.history) {
+    s.refinement.push_back({step.refined, step.nodes, step.mean_estimate, step.variance_estimate});
+  }
+  log->info("adaptive gpc stopped by {} after {} closed loops ({} in the grid)", s.refinement_stop, s.samples,
+            grid.set.size());
+  if (summary) *summary = s;
+  return result;
+}
+
+}  // namespace hps::uq

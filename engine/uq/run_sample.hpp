@@ -1,0 +1,18 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/sample_result.hpp"
+
+namespace hps::uq {
+
+// One sample's closed loop on a worker's own loop, with its statistics; a
+// failed loop is data (failed, failed_step, failure), never thrown.
+SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample);
+
+// Per quantity, max over time of |a − b|; empty if either has a NaN.
+Eigen::VectorXd largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+}  // namespace hps::uq

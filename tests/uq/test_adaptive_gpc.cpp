@@ -1,0 +1,124 @@
+// `--tolerance`: the adaptive sparse-grid study end to end on a closed loop
+// whose moments are known in closed form, its budget, its summary, its
+// determinism across thread counts and its option checks.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "hps/io/result_files.hpp"
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/run.hpp"
+#include "tests/support/test_folder.hpp"
+#include "tests/support/test_models.hpp"
+
+namespace hps::uq {
+namespace {
+
+// The shifted linear plant (as in test_run.cpp): x(t) does not depend on θ
+// and u(t) is affine in θ, so mean and variance are known exactly.
+Scenario adaptive_linear_scenario() {
+  Scenario s;
+  s.model = mpc::make_model(testing::ShiftedLinear{});
+  s.problem = mpc::MpcProblem::with_model_defaults(s.model->info());
+  s.problem.nodes = 6;
+  s.problem.horizon = 1.0;
+  s.problem.sample_time = 0.1;
+  s.problem.final_time = 1.0;
+  s.problem.state_weight = Eigen::Matrix2d::Identity();
+  s.problem.input_weight = Eigen::Matrix2d::Identity();
+  s.problem.initial_state = Eigen::Vector2d(1.0, 0.0);
+  s.problem.terminal.poles = Eigen::Vector2d(-1.0, -2.0);
+  s.problem.terminal.level = 10.0;
+  s.mpc.relative_cost_tolerance = 1e-14;
+  s.nominal_theta = Eigen::VectorXd::Constant(1, 0.3);
+  s.uncertain.push_back({"offset", 0, chaos::Distribution::normal(0.3, 0.1)});
+  return s;
+}
+
+RunOptions adaptive_options(double tolerance, int threads) {
+  RunOptions o;
+  o.gpc.tolerance = tolerance;
+  o.threads = threads;
+  return o;
+}
+
+TEST(AdaptiveGpc, StopsByItselfWithTheClosedFormMoments) {
+  const Scenario s = adaptive_linear_scenario();
+  RunSummary summary;
+  const Result r = run(s, adaptive_options(1e-3, 2), &summary);
+  ASSERT_EQ(summary.failed_samples, 0);
+  EXPECT_EQ(summary.refinement_stop, "tolerance");
+  ASSERT_FALSE(summary.refinement.empty());
+  EXPECT_EQ(summary.refinement.back().runs, summary.samples);
+  EXPECT_LE(summary.refinement.back().mean_estimate, 1e-3);
+  EXPECT_LE(summary.refinement.back().variance_estimate, 1e-3);
+  EXPECT_LE(summary.samples, 10);  // an affine response needs the first levels only
+  mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
+  const mpc::ClosedLoopResult nominal = loop.run(s.nominal_theta);
+  const Eigen::Vector2d e = testing::ShiftedLinear::disturbance();
+  for (int k = 0; k < r.instant_count(); ++k) {
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(r.mean(i, k), nominal.states(i, k), 1e-9);
+      EXPECT_NEAR(r.mean(2 + i, k), nominal.inputs(i, k), 1e-9);
+      EXPECT_NEAR(r.variance(2 + i, k), e(i) * e(i) * 0.01, 1e-9);
+      // What it reports covers what it got.
+      EXPECT_LE(std::abs(r.mean(2 + i, k) - nominal.inputs(i, k)), r.mean_error(2 + i, k) + 1e-12);
+    }
+  }
+  // Every closed loop ran once, at its own node.
+  std::set<double> nodes;
+  for (const SampleRecord& rec : r.samples) nodes.insert(rec.xi(0));
+  EXPECT_EQ(static_cast<std::int64_t>(nodes.size()), summary.samples);
+}
+
+TEST(AdaptiveGpc, HonoursTheBudgetAndSaysSo) {
+  const Scenario s = adaptive_linear_scenario();
+  RunOptions o = adaptive_options(1e-9, 1);
+  o.gpc.max_runs = 3;
+  RunSummary summary;
+  const Result r = run(s, o, &summary);
+  EXPECT_EQ(summary.refinement_stop, "budget");
+  EXPECT_LE(summary.samples, 3);
+  EXPECT_NE(summary.full_report().find("tolerance NOT met"), std::string::npos);
+  // The history goes into summary.json.
+  const testing::TestFolder folder;
+  io::write_result_files(folder.path().string(), s, o, r, summary);
+  std::ifstream in(folder / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("\"refinement\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"stop\": \"budget\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"history\""), std::string::npos);
+}
+
+TEST(AdaptiveGpc, OneAndTwoThreadsGiveTheSameBits) {
+  const Scenario s = adaptive_linear_scenario();
+  RunSummary one, two;
+  const Result a = run(s, adaptive_options(1e-4, 1), &one);
+  const Result b = run(s, adaptive_options(1e-4, 2), &two);
+  EXPECT_EQ(one.samples, two.samples);
+  EXPECT_TRUE(a.mean == b.mean);
+  EXPECT_TRUE(a.variance == b.variance);
+  EXPECT_TRUE(a.mean_error == b.mean_error);
+}
+
+TEST(AdaptiveGpc, RejectsBadTolerancesAndBudgets) {
+  const Scenario s = adaptive_linear_scenario();
+  RunOptions o = adaptive_options(1.5, 1);
+  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+  o = adaptive_options(-1e-3, 1);
+  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+  o = adaptive_options(1e-3, 1);
+  o.gpc.max_runs = 0;
+  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+}
+
+}  // namespace
+}  // namespace hps::uq
