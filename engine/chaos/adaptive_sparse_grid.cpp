@@ -1,6 +1,7 @@
 #include "hps/chaos/adaptive_sparse_grid.hpp"
 
 #include <algorithm>
+#include <string>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -138,6 +139,7 @@ const char* adaptive_stop_name(AdaptiveStop stop) {
     case AdaptiveStop::Budget: return "budget";
     case AdaptiveStop::NonFinite: return "non-finite";
     case AdaptiveStop::Exhausted: return "exhausted";
+    case AdaptiveStop::Fixed: return "fixed";
     default: return "tolerance";
   }
 }
@@ -147,6 +149,8 @@ AdaptiveSparseGridResult adapt_sparse_grid(const LejaInterpolation& leja, const 
   detail::require(std::isfinite(options.tolerance) && options.tolerance > 0, "adapt_sparse_grid", "tolerance",
                   "finite and > 0", options.tolerance);
   detail::require(options.max_nodes >= 1, "adapt_sparse_grid", "max_nodes", ">= 1", options.max_nodes);
+  detail::require(options.max_level >= 1 && 2 * options.max_level + 1 <= leja_max_points, "adapt_sparse_grid",
+                  "max_level", "in [1, " + std::to_string((leja_max_points - 1) / 2) + "]", options.max_level);
   const int dim = leja.dim();
   GridState grid(leja, evaluate);
   const MultiIndexSet origin = MultiIndexSet::total_degree(dim, 0);
@@ -179,7 +183,7 @@ AdaptiveSparseGridResult adapt_sparse_grid(const LejaInterpolation& leja, const 
     std::vector<Index> fresh;
     for (int i = 0; i < dim; ++i) {
       Index beta = ell;
-      if (points_of_level(++beta[static_cast<std::size_t>(i)]) > leja_max_points) continue;
+      if (++beta[static_cast<std::size_t>(i)] > options.max_level) continue;
       bool ok = true;
       for (int j = 0; j < dim && ok; ++j) {
         if (beta[static_cast<std::size_t>(j)] == 0) continue;
@@ -247,9 +251,16 @@ AdaptiveSparseGridResult adapt_sparse_grid(const LejaInterpolation& leja, const 
     auto best = active.begin();
     double best_value = -1;
     for (auto it = active.begin(); it != active.end(); ++it) {
+      // An index with every coordinate at the cap cannot grow: it stays
+      // active, its surplus in the estimate.
+      if (*std::min_element(it->first.begin(), it->first.end()) >= options.max_level) continue;
       const auto [m, v] = relative(it->second.mean, it->second.variance, scale);
       const double value = std::isnan(std::max(m, v)) ? 0.0 : std::max(m, v);
       if (value > best_value) best_value = value, best = it;
+    }
+    if (best_value < 0) {
+      result.stop = AdaptiveStop::Exhausted;
+      break;
     }
     const Index ell = best->first;
     const Surplus kept = best->second;
@@ -270,6 +281,43 @@ AdaptiveSparseGridResult adapt_sparse_grid(const LejaInterpolation& leja, const 
       result.stop = AdaptiveStop::NonFinite;
       finite = false;
     }
+  }
+  return result;
+}
+
+AdaptiveSparseGridResult leja_grid(const LejaInterpolation& leja, const MultiIndexSet& points,
+                                   const std::vector<std::vector<int>>& lower, const BatchEvaluator& evaluate) {
+  detail::require(points.downward_closed(), "leja_grid", "points", "downward closed", "a set with a gap");
+  const Eigen::MatrixXd x = leja.nodes(points);
+  const Eigen::MatrixXd y = evaluate(x);
+  detail::require(y.cols() == x.cols() && y.rows() >= 1, "leja_grid", "the evaluator's result", "outputs × nodes",
+                  y.rows());
+  // The sparse quadrature's mean and (shifted) variance, as in GridState::moments.
+  const auto moments = [&](const MultiIndexSet& set, const Eigen::MatrixXd& values) {
+    const Eigen::VectorXd w = leja.quadrature_weights(set);
+    const Eigen::VectorXd c = values.col(0);
+    const Eigen::MatrixXd shifted = values.colwise() - c;
+    const Eigen::VectorXd mean = shifted * w;
+    const Eigen::VectorXd second = shifted.array().square().matrix() * w;
+    return std::pair<Eigen::VectorXd, Eigen::VectorXd>{mean + c, second - mean.cwiseAbs2()};
+  };
+  const auto [mean, variance] = moments(points, y);
+  AdaptiveSparseGridResult result{points, points, x, y, leja.interpolate(points, y), mean, variance.cwiseMax(0.0),
+                                  Eigen::VectorXd::Zero(y.rows()), Eigen::VectorXd::Zero(y.rows()), {},
+                                  AdaptiveStop::Fixed};
+  if (!lower.empty()) {
+    const MultiIndexSet low = MultiIndexSet::from_indices(lower);
+    std::map<Index, Eigen::Index> column;
+    for (int k = 0; k < points.size(); ++k) column[Index(points.indices().row(k).begin(), points.indices().row(k).end())] = k;
+    Eigen::MatrixXd low_values(y.rows(), low.size());
+    for (int k = 0; k < low.size(); ++k) {
+      const auto it = column.find(Index(low.indices().row(k).begin(), low.indices().row(k).end()));
+      detail::require(it != column.end(), "leja_grid", "lower", "a subset of points", "an index outside it");
+      low_values.col(k) = y.col(it->second);
+    }
+    const auto [low_mean, low_variance] = moments(low, low_values);
+    result.mean_error = (mean - low_mean).cwiseAbs();
+    result.variance_error = (variance - low_variance).cwiseAbs();
   }
   return result;
 }

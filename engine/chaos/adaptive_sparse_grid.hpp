@@ -20,7 +20,7 @@
 // an estimate, not a bound: it forgets an index the moment it is refined,
 // and on 1 / (1 + 0.5 ξ_1 + 0.2 ξ_2) over U[−1, 1]² it is 5–9× below the
 // true error at tolerance 1e-5 (the mean still meets it, the variance is
-// 2.5× over). Counting
+// 5.4× over). Counting
 // the refined indices whose forward neighbours are missing too covered that
 // case but tripled the nodes on the Hermite one. Each step moves the active index with the
 // largest relative surplus to O and activates those of its forward
@@ -60,6 +60,12 @@ struct AdaptiveSparseGridOptions {
   double tolerance = 1e-3;
   // Stop before a step would evaluate more nodes than this; ≥ 1.
   int max_nodes = 1000;
+  // The highest 1-D level (2 max_level + 1 Leja points per germ). Why a cap:
+  // at a kink the surpluses along one germ stop decaying and the refinement
+  // would run out that axis to points of no probability (the 50th Hermite
+  // Leja point is at 14σ, where a closed loop is as likely to fail as to
+  // tell anything); capped indices stay in the estimate but are not refined.
+  int max_level = 12;
   // output_group[o]: the group of output o (outputs of a group share the
   // scale s_g). Empty: every output is its own group.
   std::vector<int> output_group;
@@ -69,9 +75,10 @@ enum class AdaptiveStop {
   Tolerance,    // the estimate met the tolerance
   Budget,       // the next step would exceed max_nodes
   NonFinite,    // an evaluation returned NaN or ±∞ (a failed closed loop)
-  Exhausted,    // every active index is at the Leja sequences' end
+  Exhausted,    // no active index can grow (all at max_level)
+  Fixed,        // a fixed Leja grid (leja_grid), no refinement
 };
-const char* adaptive_stop_name(AdaptiveStop stop);  // "tolerance", "budget", "non-finite", "exhausted"
+const char* adaptive_stop_name(AdaptiveStop stop);  // "tolerance", "budget", "non-finite", "exhausted", "fixed"
 
 // The state after one step (the first step is the initial O = {0}, A = {e_i}).
 struct AdaptiveStep {
@@ -103,5 +110,14 @@ using BatchEvaluator = std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>;
 // finite, max_nodes < 1, output_group of the wrong length).
 AdaptiveSparseGridResult adapt_sparse_grid(const LejaInterpolation& leja, const BatchEvaluator& evaluate,
                                            const AdaptiveSparseGridOptions& options);
+
+// A fixed grid on the same nested rules: the Leja points of a downward-
+// closed point set (a tensor box, or a total-degree set for Smolyak), all
+// evaluated in one batch. Its error estimate is the difference to the grid
+// one level lower, which is nested in it and so costs no run:
+// |m(points) − m(lower)| per output (lower must be a downward-closed subset;
+// empty: the estimate is zero). history and levels stay empty, stop is Fixed.
+AdaptiveSparseGridResult leja_grid(const LejaInterpolation& leja, const MultiIndexSet& points,
+                                   const std::vector<std::vector<int>>& lower, const BatchEvaluator& evaluate);
 
 }  // namespace hps::chaos

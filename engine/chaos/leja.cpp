@@ -5,19 +5,18 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/LU>
 #include <boost/math/tools/minima.hpp>
 
 #include "hps/chaos/detail/checks.hpp"
-#include "hps/chaos/orthonormal_polynomials.hpp"
 
 namespace hps::chaos {
 namespace {
 
-// log √ρ(ξ) up to a constant (the argmax does not see constants); −∞ off the
-// support. Written out rather than taken from germ_pdf() because the density
-// of the far Leja points of a Hermite germ underflows a double.
-double log_sqrt_density(const Germ& germ, double xi) {
+// log of the Leja weight up to a constant (the argmax does not see
+// constants); −∞ off the support. Written out rather than taken from
+// germ_pdf() because the density of the far Leja points of a Hermite germ
+// underflows a double.
+double log_leja_weight(const Germ& germ, double xi) {
   constexpr double minus_infinity = -std::numeric_limits<double>::infinity();
   switch (germ.family) {
     case GermFamily::Hermite: return -0.25 * xi * xi;
@@ -26,8 +25,10 @@ double log_sqrt_density(const Germ& germ, double xi) {
       return 0.5 * (germ.alpha * std::log(xi) - xi);
     case GermFamily::Jacobi:
       if (xi <= -1 || xi >= 1) return minus_infinity;
-      return 0.5 * (germ.alpha * std::log1p(-xi) + germ.beta * std::log1p(xi));
-    default: return xi < -1 || xi > 1 ? minus_infinity : 0.0;
+      return 0.5 * (germ.alpha * std::log1p(-xi) + germ.beta * std::log1p(xi)) + 0.25 * std::log1p(-xi * xi);
+    default:
+      if (xi <= -1 || xi >= 1) return minus_infinity;
+      return 0.25 * std::log1p(-xi * xi);
   }
 }
 
@@ -44,7 +45,7 @@ std::pair<double, double> search_interval(const Germ& germ) {
 }
 
 double log_objective(const Germ& germ, const std::vector<double>& x, double candidate) {
-  double value = log_sqrt_density(germ, candidate);
+  double value = log_leja_weight(germ, candidate);
   for (const double xj : x) value += std::log(std::abs(candidate - xj));
   return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
 }
@@ -68,8 +69,8 @@ std::vector<double> leja_points(const Germ& germ, int points) {
     for (int i = 0; i <= lattice; ++i) {
       if (lattice_value[i] > best_value) best_value = lattice_value[i], best = i;
     }
-    // The maximum lies within one lattice step of the best lattice point;
-    // an end of a bounded support is kept as it is (the product peaks there).
+    // The maximum lies within one lattice step of the best lattice point
+    // (the lattice's ends carry a zero weight: never the best).
     double next = lo + step * best;
     if (best > 0 && best < lattice) {
       const auto negative = [&](double c) { return -log_objective(germ, x, c); };
@@ -85,19 +86,32 @@ std::vector<double> leja_points(const Germ& germ, int points) {
   return x;
 }
 
+Eigen::VectorXd interpolatory_weights(const Germ& germ, const std::vector<double>& x) {
+  // w_i = E[ℓ_i(ξ)], ℓ_i the Lagrange polynomial of node i (degree n − 1),
+  // by a Gauss rule exact to that degree, ℓ_i in product form. Not by
+  // solving the orthonormal Vandermonde system: at 50 Hermite Leja points
+  // that system is singular to double precision (its weights came out
+  // summing to 1e-10), while the product form stays accurate.
+  const int n = static_cast<int>(x.size());
+  const QuadratureRule gauss = gauss_rule(germ, n / 2 + 1);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    for (Eigen::Index g = 0; g < gauss.nodes.size(); ++g) {
+      double l = gauss.weights(g);
+      for (int j = 0; j < n; ++j) {
+        if (j != i) l *= (gauss.nodes(g) - x[static_cast<std::size_t>(j)]) / (x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)]);
+      }
+      w(i) += l;
+    }
+  }
+  return w;
+}
+
 QuadratureRule leja_rule(const Germ& germ, int points) {
   const std::vector<double> x = leja_points(germ, points);
-  // V(k, j) = Φ_k(x_j); the weights solve V w = e_0, i.e. Σ_j w_j Φ_k(x_j) =
-  // E[Φ_k] = δ_k0 for k < n: exact on every polynomial of degree < n.
-  Eigen::MatrixXd vandermonde(points, points);
-  Eigen::VectorXd phi(points);
-  for (int j = 0; j < points; ++j) {
-    orthonormal_values(germ, x[static_cast<std::size_t>(j)], points - 1, phi);
-    vandermonde.col(j) = phi;
-  }
   QuadratureRule rule;
   rule.nodes = Eigen::Map<const Eigen::VectorXd>(x.data(), points);
-  rule.weights = vandermonde.fullPivLu().solve(Eigen::VectorXd::Unit(points, 0));
+  rule.weights = interpolatory_weights(germ, x);
   return rule;
 }
 

@@ -7,7 +7,13 @@
 // over the germ's support, ρ its density (Narayan & Jakeman 2014, "Adaptive
 // Leja sparse grid constructions for stochastic collocation"). The √ρ weight
 // keeps the points of unbounded germs (Hermite, Laguerre) where the measure
-// lives, and the greedy construction makes the rule of n points the first n
+// lives. Bounded germs (Legendre, Jacobi) get the extra factor (1 − x²)^{1/4}
+// (the √ of the Chebyshev weight of the second kind): it keeps the points
+// off the ends ±1, where plain Leja puts its second and third points, and
+// where a distribution of unbounded support mapped through a bounded germ
+// (the paper's Weibull through U[−1, 1]) has an infinite parameter — no
+// closed loop can run there. The rule's weights are those of the germ's own
+// measure whatever the points. The greedy construction makes the rule of n points the first n
 // points of the rule of n + 1: every closed loop already run stays a node.
 // One point per level is what a dimension-adaptive sparse grid wants: each
 // new multi-index adds exactly one node.
@@ -35,5 +41,9 @@ std::vector<double> leja_points(const Germ& germ, int points);
 // Gauss rules, so that node i is the same point for every n > i), weights
 // the interpolatory ones E[ℓ_i(ξ)] (sum 1; exact to degree n − 1).
 QuadratureRule leja_rule(const Germ& germ, int points);
+
+// E[ℓ_i(ξ)] for the Lagrange polynomials of distinct nodes x (any nodes):
+// the interpolatory weights, in the nodes' order.
+Eigen::VectorXd interpolatory_weights(const Germ& germ, const std::vector<double>& x);
 
 }  // namespace hps::chaos

@@ -1,6 +1,7 @@
 #include "hps/chaos/leja_interpolation.hpp"
 
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include <Eigen/QR>
@@ -8,10 +9,11 @@
 #include "hps/chaos/detail/checks.hpp"
 #include "hps/chaos/leja.hpp"
 #include "hps/chaos/polynomial_basis.hpp"
+#include "hps/chaos/quadrature.hpp"
 
 namespace hps::chaos {
 
-LejaInterpolation::LejaInterpolation(std::vector<Germ> germs) : germs_(std::move(germs)), points_(germs_.size()) {
+LejaInterpolation::LejaInterpolation(std::vector<Germ> germs) : germs_(std::move(germs)), points_(germs_.size()), weights_(germs_.size()) {
   detail::require(!germs_.empty(), "LejaInterpolation", "germs.size()", ">= 1", germs_.size());
   for (const Germ& g : germs_) validate(g);
 }
@@ -69,9 +71,53 @@ Expansion LejaInterpolation::interpolate(const MultiIndexSet& set, const Eigen::
 }
 
 Eigen::VectorXd LejaInterpolation::quadrature_weights(const MultiIndexSet& set) const {
-  // mean = e_0ᵀ V⁻¹ y, so w = V⁻ᵀ e_0.
-  const Eigen::MatrixXd v = vandermonde(set);
-  return v.transpose().colPivHouseholderQr().solve(Eigen::VectorXd::Unit(set.size(), 0));
+  // The combination technique over the point set, one point per 1-D level:
+  // Q = Σ_{α ∈ I} c_α ⊗_i Q^{(i)}_{α_i + 1}, c_α = Σ_{z ∈ {0,1}^d, α + z ∈ I} (−1)^{|z|},
+  // which is the interpolant's integral on a downward-closed I of nested
+  // nodes, computed from 1-D weights alone (no d-dimensional solve, whose
+  // conditioning is that of the Vandermonde matrix: lost at high degree).
+  detail::require(set.downward_closed(), "LejaInterpolation", "the multi-index set", "downward closed",
+                  "a set with a gap");
+  std::map<std::vector<int>, int> row;
+  for (int k = 0; k < set.size(); ++k) row[std::vector<int>(set.indices().row(k).begin(), set.indices().row(k).end())] = k;
+  const auto one_d = [&](int i, int n) -> const Eigen::VectorXd& {
+    auto& cache = weights_[static_cast<std::size_t>(i)];
+    auto it = cache.find(n);
+    if (it == cache.end()) {
+      std::vector<double> x(static_cast<std::size_t>(n));
+      for (int l = 0; l < n; ++l) x[static_cast<std::size_t>(l)] = point(i, l);
+      it = cache.emplace(n, interpolatory_weights(germs_[static_cast<std::size_t>(i)], x)).first;
+    }
+    return it->second;
+  };
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(set.size());
+  const int d = dim();
+  for (const auto& [alpha, k] : row) {
+    int c = 0;
+    for (int z = 0; z < (1 << d); ++z) {
+      std::vector<int> beta = alpha;
+      int sign = 1;
+      for (int i = 0; i < d; ++i) {
+        if (z & (1 << i)) ++beta[static_cast<std::size_t>(i)], sign = -sign;
+      }
+      if (row.count(beta)) c += sign;
+    }
+    if (c == 0) continue;
+    // Every node of the box ≤ α, weight c Π_i w^{(α_i + 1)}_{β_i}.
+    std::vector<int> beta(static_cast<std::size_t>(d), 0);
+    while (true) {
+      double product = c;
+      for (int i = 0; i < d; ++i) product *= one_d(i, alpha[static_cast<std::size_t>(i)] + 1)(beta[static_cast<std::size_t>(i)]);
+      w(row.at(beta)) += product;
+      int i = 0;
+      for (; i < d; ++i) {
+        if (++beta[static_cast<std::size_t>(i)] <= alpha[static_cast<std::size_t>(i)]) break;
+        beta[static_cast<std::size_t>(i)] = 0;
+      }
+      if (i == d) break;
+    }
+  }
+  return w;
 }
 
 }  // namespace hps::chaos

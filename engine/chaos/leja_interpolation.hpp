@@ -14,6 +14,7 @@
 // quadrature and whose variance is that of the interpolant.
 
 #include <Eigen/Core>
+#include <map>
 #include <vector>
 
 #include "hps/chaos/expansion.hpp"
@@ -37,7 +38,8 @@ class LejaInterpolation {
   // the orthonormal basis over the set, which must be downward closed.
   Expansion interpolate(const MultiIndexSet& set, const Eigen::MatrixXd& values) const;
   // Σ_k w_k y_k is the interpolant's mean: the sparse quadrature's weights
-  // (sum 1; negative ones occur).
+  // (sum 1; negative ones occur), by the combination technique of the 1-D
+  // rules (stable where the interpolation's linear system is not).
   Eigen::VectorXd quadrature_weights(const MultiIndexSet& set) const;
 
  private:
@@ -48,6 +50,8 @@ class LejaInterpolation {
   // Per dimension, the Leja points computed so far (extended on demand;
   // the sequence does not depend on its length, so extending keeps them).
   mutable std::vector<std::vector<double>> points_;
+  // Per dimension, the 1-D interpolatory weights of the first n points, by n.
+  mutable std::vector<std::map<int, Eigen::VectorXd>> weights_;
 };
 
 }  // namespace hps::chaos

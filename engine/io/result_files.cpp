@@ -120,7 +120,9 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
                              {"max", number_or_null(s.max_max_level)},
                              {"samples_with_level_above_max", s.samples_level_exceeds_max}};
   if (result.method == uq::Method::Gpc && result.expansion) {
-    j["gpc"] = {{"grid", uq::grid_name(options.gpc.grid)},
+    const bool leja = options.gpc.rule == uq::RuleKind::Leja || options.gpc.tolerance > 0;
+    j["gpc"] = {{"grid", options.gpc.tolerance > 0 ? "adaptive" : uq::grid_name(options.gpc.grid)},
+                {"rule", leja ? "leja" : "gauss"},
                 {"nodes", result.used_samples},
                 {"order", options.gpc.order},
                 {"basis", uq::basis_name(options.gpc.basis)},

@@ -195,6 +195,7 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     if (const auto order = g->optional_integer("order")) r.gpc.order = static_cast<int>(*order);
     r.gpc.basis = read_choice(*g, "basis", r.gpc.basis, uq::parse_basis, "\"total\", \"tensor\" or \"hyperbolic\"");
     r.gpc.q = g->optional_number("q").value_or(r.gpc.q);
+    r.gpc.rule = read_choice(*g, "rule", r.gpc.rule, uq::parse_rule, "\"gauss\" or \"leja\"");
     // Ranged by validate_run_options (study.gpc.tolerance, study.gpc.max_runs).
     r.gpc.tolerance = g->optional_number("tolerance").value_or(r.gpc.tolerance);
     if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;

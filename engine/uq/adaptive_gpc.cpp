@@ -48,6 +48,30 @@ double adaptive_cpu_seconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
+// The point set of a fixed Leja grid and the one a level lower.
+chaos::AdaptiveSparseGridResult fixed_leja_grid(const chaos::LejaInterpolation& leja, const GpcOptions& g,
+                                                const chaos::BatchEvaluator& evaluate) {
+  const int dim = leja.dim();
+  std::vector<std::vector<int>> lower;
+  if (g.grid == GridKind::Tensor) {
+    std::vector<int> top(static_cast<std::size_t>(dim));
+    for (int i = 0; i < dim; ++i) top[static_cast<std::size_t>(i)] = (g.points.size() == 1 ? g.points[0] : g.points[static_cast<std::size_t>(i)]) - 1;
+    const chaos::MultiIndexSet points = chaos::MultiIndexSet::tensor(top);
+    for (int k = 0; k < points.size(); ++k) {
+      bool inside = true;
+      for (int i = 0; i < dim; ++i) inside = inside && (points(k, i) < top[static_cast<std::size_t>(i)] || top[static_cast<std::size_t>(i)] == 0);
+      if (inside) lower.emplace_back(points.indices().row(k).begin(), points.indices().row(k).end());
+    }
+    if (static_cast<int>(lower.size()) == points.size()) lower.clear();
+    return chaos::leja_grid(leja, points, lower, evaluate);
+  }
+  const chaos::MultiIndexSet points = chaos::MultiIndexSet::total_degree(dim, g.level);
+  for (int k = 0; k < points.size(); ++k) {
+    if (points.total_degree_of(k) < g.level) lower.emplace_back(points.indices().row(k).begin(), points.indices().row(k).end());
+  }
+  return chaos::leja_grid(leja, points, lower, evaluate);
+}
+
 }  // namespace
 
 Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
@@ -66,8 +90,13 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   s.tolerance = options.gpc.tolerance;
   s.min_max_level = std::numeric_limits<double>::infinity();
   s.max_max_level = -std::numeric_limits<double>::infinity();
-  log->info("study: adaptive gpc to tolerance {}, at most {} closed loops on {} threads, solver {}, model {}",
-            options.gpc.tolerance, options.gpc.max_runs, threads, s.solver, scenario.model->info().name);
+  if (options.gpc.tolerance > 0) {
+    log->info("study: adaptive gpc to tolerance {}, at most {} closed loops on {} threads, solver {}, model {}",
+              options.gpc.tolerance, options.gpc.max_runs, threads, s.solver, scenario.model->info().name);
+  } else {
+    log->info("study: gpc on a {} Leja grid on {} threads, solver {}, model {}", grid_name(options.gpc.grid), threads,
+              s.solver, scenario.model->info().name);
+  }
 
   std::vector<SampleResult> runs;  // every closed loop, in the order run
   tbb::task_arena arena(threads);
@@ -105,7 +134,9 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   // Output q + quantities·k is quantity q at instant k; a quantity is a group.
   for (int o = 0; o < quantities * instants; ++o) adaptive.output_group.push_back(o % quantities);
   const double cpu_start = adaptive_cpu_seconds();
-  const chaos::AdaptiveSparseGridResult grid = chaos::adapt_sparse_grid(leja, evaluate, adaptive);
+  const chaos::AdaptiveSparseGridResult grid = options.gpc.tolerance > 0
+                                                   ? chaos::adapt_sparse_grid(leja, evaluate, adaptive)
+                                                   : fixed_leja_grid(leja, options.gpc, evaluate);
 
   // The noise probes: the first closed loops again, by the tight reference solver.
   const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, static_cast<std::int64_t>(runs.size())));
@@ -206,7 +237,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
   s.mean_sample_seconds = s.samples > 0 ? sample_seconds / static_cast<double>(s.samples) : 0.0;
   s.moments_valid = result.mean.allFinite();
-  s.refinement_stop = chaos::adaptive_stop_name(grid.stop);
+  if (grid.stop != chaos::AdaptiveStop::Fixed) s.refinement_stop = chaos::adaptive_stop_name(grid.stop);
   for (const chaos::AdaptiveStep& step : grid.history) {
     s.refinement.push_back({step.refined, step.nodes, step.mean_estimate, step.variance_estimate});
   }

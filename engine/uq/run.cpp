@@ -49,7 +49,9 @@ std::string theta_text(const Scenario& scenario, const Eigen::VectorXd& theta) {
 Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   scenario.validate();
   validate_run_options(options, scenario.dimension());
-  if (options.method == Method::Gpc && options.gpc.tolerance > 0) return run_adaptive_gpc(scenario, options, summary);
+  if (options.method == Method::Gpc && (options.gpc.tolerance > 0 || options.gpc.rule == RuleKind::Leja)) {
+    return run_adaptive_gpc(scenario, options, summary);
+  }
   const std::shared_ptr<spdlog::logger> log = engine_log();
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;

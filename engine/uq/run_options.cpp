@@ -11,6 +11,7 @@ const char* basis_name(BasisKind basis) {
     default: return "total";
   }
 }
+const char* rule_name(RuleKind rule) { return rule == RuleKind::Leja ? "leja" : "gauss"; }
 const char* sampling_name(Sampling sampling) {
   switch (sampling) {
     case Sampling::LatinHypercube: return "lhs";
@@ -43,6 +44,10 @@ std::optional<GridKind> parse_grid(std::string_view name) {
 std::optional<BasisKind> parse_basis(std::string_view name) {
   static constexpr BasisKind all[] = {BasisKind::TotalDegree, BasisKind::Tensor, BasisKind::Hyperbolic};
   return by_name(name, all, basis_name);
+}
+std::optional<RuleKind> parse_rule(std::string_view name) {
+  static constexpr RuleKind all[] = {RuleKind::Gauss, RuleKind::Leja};
+  return by_name(name, all, rule_name);
 }
 std::optional<Sampling> parse_sampling(std::string_view name) {
   static constexpr Sampling all[] = {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol};

@@ -13,6 +13,7 @@ namespace hps::uq {
 enum class Method { Gpc, MonteCarlo };
 enum class GridKind { Tensor, Smolyak };
 enum class BasisKind { TotalDegree, Tensor, Hyperbolic };
+enum class RuleKind { Gauss, Leja };
 enum class Sampling { Random, LatinHypercube, Sobol };
 
 // Collocation gPC: a quadrature grid of the germs, and the expansion basis.
@@ -23,6 +24,14 @@ struct GpcOptions {
   int order = 5;               // expansion degree p
   BasisKind basis = BasisKind::TotalDegree;
   double q = 1.0;              // hyperbolic-cross exponent, 0 < q ≤ 1
+  // The 1-D rules of the grid: Gauss (most exact per node, not nested) or
+  // weighted Leja sequences (nested: a finer grid keeps every closed loop of
+  // a coarser one; engine/chaos/leja.hpp). With Leja the tensor grid is the
+  // box of `points` Leja points per germ, the Smolyak grid of level L the
+  // total-degree-L set of them; the expansion is their interpolant (order
+  // and basis are not used) and the error estimate the difference to the
+  // grid one level lower (engine/uq/adaptive_gpc.hpp).
+  RuleKind rule = RuleKind::Gauss;
   // > 0: ignore grid/points/level/order and run the dimension-adaptive
   // sparse grid on Leja points (engine/uq/adaptive_gpc.hpp) until every
   // quantity's estimated mean error is below tolerance × its largest std
@@ -61,10 +70,12 @@ struct RunOptions {
 const char* method_name(Method method);
 const char* grid_name(GridKind grid);
 const char* basis_name(BasisKind basis);
+const char* rule_name(RuleKind rule);
 const char* sampling_name(Sampling sampling);
 std::optional<Method> parse_method(std::string_view name);      // "gpc", "mc"
 std::optional<GridKind> parse_grid(std::string_view name);      // "tensor", "smolyak"
 std::optional<BasisKind> parse_basis(std::string_view name);    // "total", "tensor", "hyperbolic"
+std::optional<RuleKind> parse_rule(std::string_view name);      // "gauss", "leja"
 std::optional<Sampling> parse_sampling(std::string_view name);  // "random", "lhs", "sobol"
 
 }  // namespace hps::uq

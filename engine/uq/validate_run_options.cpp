@@ -28,6 +28,21 @@ void validate_run_options(const RunOptions& options, int dimension) {
     throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
   }
   if (g.tolerance > 0.0) return;  // the adaptive grid has no fixed grid to check
+  if (g.rule == RuleKind::Leja) {
+    // The expansion is the interpolant of the grid: no order to fit.
+    if (g.grid == GridKind::Tensor) {
+      if (g.points.size() != 1 && static_cast<int>(g.points.size()) != dimension) {
+        throw InvalidSetting("study.gpc.points", "expected one point count, or one per uncertain parameter (" +
+                                                     std::to_string(dimension) + ")");
+      }
+      for (const int p : g.points) {
+        if (p < 1 || p > 100) throw InvalidSetting("study.gpc.points", "expected 1 to 100 Leja points per parameter");
+      }
+    } else if (g.level < 0 || g.level > 99) {
+      throw InvalidSetting("study.gpc.level", "expected a Leja Smolyak level in [0, 99]");
+    }
+    return;
+  }
   if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
   if (g.basis == BasisKind::Hyperbolic && !(g.q > 0.0 && g.q <= 1.0)) {
     throw InvalidSetting("study.gpc.q", "expected a hyperbolic-cross exponent in (0, 1]");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hps/chaos/leja.hpp"
+#include "hps/chaos/adaptive_sparse_grid.hpp"
 #include "hps/chaos/leja_interpolation.hpp"
 
 namespace hps::chaos {
@@ -54,13 +55,13 @@ TEST(Leja, SequencesAreNestedAndStartAtTheMean) {
   }
 }
 
-TEST(Leja, KnownUniformSequence) {
-  // Unweighted Leja on [-1, 1] from 0: ±1 next (|x| is largest at an end),
-  // then the maximizer of |x (x − 1)(x + 1)|, ±1/√3.
-  const std::vector<double> x = leja_points(Germ::legendre(), 4);
-  EXPECT_EQ(std::abs(x[1]), 1.0);
-  EXPECT_EQ(x[2], -x[1]);
-  EXPECT_NEAR(std::abs(x[3]), 1.0 / std::sqrt(3.0), 1e-7);
+TEST(Leja, KnownUniformSequenceStaysOffTheEnds) {
+  // From 0, the second point maximizes (1 − x²)^{1/4} |x|: x² = 2/3. No
+  // point is an end of [−1, 1] (mapped to ±∞ by unbounded distributions).
+  const std::vector<double> x = leja_points(Germ::legendre(), 30);
+  EXPECT_NEAR(std::abs(x[1]), std::sqrt(2.0 / 3.0), 1e-7);
+  EXPECT_LT(x[2] * x[1], 0.0);
+  for (const double v : x) EXPECT_LT(std::abs(v), 1.0 - 1e-4);
 }
 
 TEST(Leja, RulesAreExactToDegreeNMinusOne) {
@@ -105,6 +106,50 @@ TEST(LejaInterpolation, ReproducesPolynomialsOfItsSet) {
   EXPECT_NEAR(e.evaluate(probe)(0), f(probe), 1e-12);
   EXPECT_NEAR(leja.quadrature_weights(set).dot(values.row(0).transpose()), 1.5, 1e-12);
   EXPECT_NEAR(leja.quadrature_weights(set).sum(), 1.0, 1e-12);
+}
+
+TEST(LejaGrid, TensorBoxIsExactPerDimensionAndNested) {
+  // A box of 4 × 3 Leja points integrates ξ_1^a ξ_2^b exactly for a ≤ 3,
+  // b ≤ 2; its nodes contain those of the 3 × 2 box (nested).
+  const std::vector<Germ> germs{Germ::legendre(), Germ::hermite()};
+  const LejaInterpolation leja(germs);
+  const MultiIndexSet box = MultiIndexSet::tensor({3, 2}), smaller = MultiIndexSet::tensor({2, 1});
+  const Eigen::MatrixXd x = leja.nodes(box), xs = leja.nodes(smaller);
+  for (int k = 0; k < smaller.size(); ++k) {
+    bool found = false;
+    for (int j = 0; j < box.size(); ++j) found = found || x.col(j) == xs.col(k);
+    EXPECT_TRUE(found) << k;
+  }
+  const Eigen::VectorXd w = leja.quadrature_weights(box);
+  for (int a = 0; a <= 3; ++a) {
+    for (int b = 0; b <= 2; ++b) {
+      const double exact = leja_test_moment(germs[0], a) * leja_test_moment(germs[1], b);
+      const double q = (w.array() * x.row(0).transpose().array().pow(a) * x.row(1).transpose().array().pow(b)).sum();
+      EXPECT_NEAR(q, exact, 1e-12) << a << " " << b;
+    }
+  }
+}
+
+TEST(LejaGrid, FixedGridEstimatesByTheGridOneLevelLower) {
+  // exp(ξ_1 + 0.5 ξ_2) on U[-1, 1]²: E = sinh(1) · 2 sinh(0.5) / 1 per axis.
+  const LejaInterpolation leja({Germ::legendre(), Germ::legendre()});
+  const auto f = [](const Eigen::MatrixXd& x) {
+    Eigen::MatrixXd y(1, x.cols());
+    for (Eigen::Index k = 0; k < x.cols(); ++k) y(0, k) = std::exp(x(0, k) + 0.5 * x(1, k));
+    return y;
+  };
+  const double mean = std::sinh(1.0) * (2 * std::sinh(0.5));
+  for (int level : {4, 6, 8}) {
+    const MultiIndexSet points = MultiIndexSet::total_degree(2, level);
+    std::vector<std::vector<int>> lower;
+    for (int k = 0; k < points.size(); ++k)
+      if (points.total_degree_of(k) < level) lower.emplace_back(points.indices().row(k).begin(), points.indices().row(k).end());
+    const AdaptiveSparseGridResult r = leja_grid(leja, points, lower, f);
+    EXPECT_EQ(r.stop, AdaptiveStop::Fixed);
+    EXPECT_EQ(r.set.size(), points.size());
+    EXPECT_LE(std::abs(r.mean(0) - mean), r.mean_error(0)) << level;
+    EXPECT_LT(r.mean_error(0), 1e-2 * std::pow(0.1, level - 4)) << level;
+  }
 }
 
 TEST(LejaInterpolation, RejectsSetsWithGaps) {
