@@ -123,7 +123,9 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
       y.col(b) = Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
       runs.push_back(std::move(batch[static_cast<std::size_t>(b)]));
       if (options.observer) {
-        options.observer->on_sample({static_cast<std::int64_t>(runs.size()), options.gpc.max_runs, s.failed_samples, elapsed()});
+        // The total is the budget while refining (the end is not known), the grid's size otherwise.
+        const std::int64_t total = options.gpc.tolerance > 0 ? options.gpc.max_runs : first + x.cols();
+        options.observer->on_sample({static_cast<std::int64_t>(runs.size()), total, s.failed_samples, elapsed()});
       }
     }
     return y;

@@ -241,6 +241,8 @@ TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
       {"run " + vdp + " --method both", "--method: expected gpc or mc, got 'both'"},
       {"run " + vdp + " --grid sparse", "--grid: expected tensor or smolyak, got 'sparse'"},
       {"run " + vdp + " --sampling halton", "--sampling: expected random, lhs or sobol, got 'halton'"},
+      {"run " + vdp + " --tolerance 2", "--tolerance: expected a relative tolerance in (0, 1), e.g. 1e-3, got '2'"},
+      {"run " + vdp + " --tolerance 1e-3 --max-runs 0", "--max-runs: expected an integer in [1, 100000], got '0'"},
       {"run " + vdp + " --solver ipopt", "--solver: expected slsqp or sqp, got 'ipopt'"},
       {"simulate " + vdp + " --solver SQP", "--solver: expected slsqp or sqp, got 'SQP'"},
       {"run " + vdp + " --order x", "--order: expected an integer in [0, 60], got 'x'"},

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdlib>
+
 // Validators for the typed command-line options. CLI11 2.1.2's own report
 // the option but not in words what it takes (PositiveNumber says "Value 0 not
 // in range 0.000000 to 1797693...", CheckedTransformer lists the enumerators'
@@ -40,6 +42,18 @@ CLI::Validator integer_in(T lo, T hi = std::numeric_limits<T>::max()) {
         return "expected " + expected + ", got '" + input + "'";
       },
       unbounded ? ">= " + std::to_string(lo) : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+// A relative tolerance: a finite number in the open interval (0, 1).
+inline CLI::Validator tolerance_in_unit_interval() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(input.c_str(), &end);
+        if (end == input.c_str() + input.size() && !input.empty() && value > 0.0 && value < 1.0) return {};
+        return "expected a relative tolerance in (0, 1), e.g. 1e-3, got '" + input + "'";
+      },
+      "in (0, 1)");
 }
 
 // One of an enumeration's names: read by the engine's parser (`parse`),

@@ -18,7 +18,7 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
   command.add_option("--tolerance", tolerance,
                      "gPC: refine a dimension-adaptive sparse grid (Leja points) until every estimated mean and "
                      "variance error is below TOL x the quantity's largest std / variance (replaces the grid)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(tolerance_in_unit_interval());
   command.add_option("--max-runs", max_runs, "gPC with --tolerance: at most this many closed loops (default 200)")
       ->check(integer_in(1LL, 100000LL));
   if (with_method_options) {
