@@ -109,6 +109,30 @@ TEST(AdaptiveGpc, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_TRUE(a.mean_error == b.mean_error);
 }
 
+TEST(AdaptiveGpc, FixedLejaGridsFromTheOptions) {
+  // rule = leja: the tensor box of 3 Leja points and the Smolyak set of
+  // level 2 (3 points in 1-D); an affine response is interpolated exactly,
+  // so the moments are the closed form's and the one-level-lower estimate
+  // (which sees the affine part already) is ~0.
+  const Scenario s = adaptive_linear_scenario();
+  const Eigen::Vector2d e = testing::ShiftedLinear::disturbance();
+  for (const GridKind grid : {GridKind::Tensor, GridKind::Smolyak}) {
+    RunOptions o;
+    o.gpc.rule = RuleKind::Leja;
+    o.gpc.grid = grid;
+    o.gpc.points = {3};
+    o.gpc.level = 2;
+    o.threads = 1;
+    RunSummary summary;
+    const Result r = run(s, o, &summary);
+    EXPECT_EQ(summary.samples, 3) << grid_name(grid);
+    EXPECT_TRUE(summary.refinement_stop.empty());
+    const int last = r.instant_count() - 1;
+    EXPECT_NEAR(r.variance(2, last), e(0) * e(0) * 0.01, 1e-9) << grid_name(grid);
+    EXPECT_LT(r.mean_error(2, last), 1e-6) << grid_name(grid);
+  }
+}
+
 TEST(AdaptiveGpc, RejectsBadTolerancesAndBudgets) {
   const Scenario s = adaptive_linear_scenario();
   RunOptions o = adaptive_options(1.5, 1);

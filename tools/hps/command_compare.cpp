@@ -46,7 +46,12 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   std::filesystem::create_directories(mc_folder);
 
   uq::RunSummary gs, ms;
-  std::fprintf(stderr, "hps compare: gPC (%s grid, order %d)\n", uq::grid_name(gpc.gpc.grid), gpc.gpc.order);
+  if (gpc.gpc.tolerance > 0) {
+    std::fprintf(stderr, "hps compare: gPC (adaptive Leja sparse grid, tolerance %g, at most %lld closed loops)\n",
+                 gpc.gpc.tolerance, static_cast<long long>(gpc.gpc.max_runs));
+  } else {
+    std::fprintf(stderr, "hps compare: gPC (%s grid, order %d)\n", uq::grid_name(gpc.gpc.grid), gpc.gpc.order);
+  }
   const uq::Result g = uq::run(scenario, gpc, &gs);
   io::write_result_files(gpc_folder, scenario, gpc, g, gs);
   const uq::SurrogateAnalysis surrogate = write_surrogate_analysis(gpc_folder, scenario, g, 100000);
