@@ -1,7 +1,10 @@
 target_sources(hps_engine
   PRIVATE
     basis_samples.cpp
+    adaptive_sparse_grid.cpp
     distribution.cpp
+    leja.cpp
+    leja_interpolation.cpp
     expansion.cpp
     expansion_projector.cpp
     germ.cpp
@@ -18,7 +21,10 @@ target_sources(hps_engine
     detail/checks.hpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     basis_samples.hpp
+    adaptive_sparse_grid.hpp
     distribution.hpp
+    leja.hpp
+    leja_interpolation.hpp
     expansion.hpp
     expansion_projector.hpp
     germ.hpp
