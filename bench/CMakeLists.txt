@@ -23,3 +23,5 @@ hps_add_bench(bench_study bench_study.cpp)              # whole studies at 1 and
 hps_add_bench(bench_equation_model bench_equation_model.cpp)
 # The SQP's QP subproblem on its own (CSTR- and Van der Pol-shaped QPs).
 hps_add_bench(bench_qp bench_qp.cpp)
+# The block reduction's merge tree and its checkpoints (issue 14).
+hps_add_bench(bench_block_reduction bench_block_reduction.cpp)

@@ -3,7 +3,8 @@
 # its own can run every command on models it registers.
 add_library(hps_cli STATIC
   hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
-  hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp)
+  hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp
+  hps/command_merge.cpp hps/study_files.cpp)
 add_library(hps::cli ALIAS hps_cli)
 target_sources(hps_cli PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/tools/hps FILES hps/cli.hpp)
 target_include_directories(hps_cli PRIVATE ${PROJECT_SOURCE_DIR})

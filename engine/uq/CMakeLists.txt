@@ -2,11 +2,13 @@ target_sources(hps_engine PRIVATE
     noise_floor.cpp
     run_options.cpp scenario.cpp validate_run_options.cpp sample_plan.cpp streaming_moments.cpp result.cpp
     gpc_error_summary.cpp
+    binary_codec.cpp block_state.cpp block_tree.cpp study_state.cpp
     run_summary.cpp mc_reducer.cpp gpc_reducer.cpp run.cpp surrogate_analysis.cpp moment_comparison.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     noise_floor.hpp
     gpc_error_summary.hpp
     run_options.hpp scenario.hpp validate_run_options.hpp sample_plan.hpp sample_result.hpp streaming_moments.hpp
+    binary_codec.hpp block_state.hpp block_tree.hpp study_state.hpp
     result.hpp run_summary.hpp mc_reducer.hpp gpc_reducer.hpp run_observer.hpp run.hpp surrogate_analysis.hpp moment_comparison.hpp)
 
 # oneTBB's flow graph destroys a finished task and then casts `this` to its

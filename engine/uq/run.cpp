@@ -1,6 +1,9 @@
 #include "hps/uq/run.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <numeric>
+#include <stdexcept>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -17,6 +20,7 @@
 
 #include "hps/log.hpp"
 #include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/gpc_reducer.hpp"
 #include "hps/uq/mc_reducer.hpp"
 #include "hps/uq/noise_floor.hpp"
@@ -89,9 +93,48 @@ std::string theta_text(const Scenario& scenario, const Eigen::VectorXd& theta) {
   return text;
 }
 
-}  // namespace
 
-Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+std::string block_range_text(std::int64_t first, std::int64_t end) {
+  return end - first == 1 ? "block " + std::to_string(first)
+                          : "blocks " + std::to_string(first) + ".." + std::to_string(end - 1);
+}
+
+// The state to start from: the checkpoint when resuming (checked to be of
+// this study and this share), else nothing done.
+StudyState start_state(const RunOptions& options, const SamplePlan& plan, int quantities, int instants) {
+  StudyState fresh;
+  fresh.identity = study_identity(options);
+  fresh.options = options;
+  fresh.quantities = quantities;
+  fresh.instants = instants;
+  fresh.total_samples = plan.size();
+  fresh.block_count = block_count(plan.size(), options.block_samples);
+  std::tie(fresh.first_block, fresh.end_block) =
+      shard_blocks(fresh.block_count, options.shard.index, options.shard.count);
+  fresh.tree = BlockTree(fresh.first_block);
+  const std::string& path = options.checkpoint.path;
+  if (!options.checkpoint.resume || path.empty() || !std::filesystem::exists(path)) return fresh;
+  StudyState saved = read_state_file(path);
+  if (const std::string diff = identity_difference(saved.identity, fresh.identity); !diff.empty()) {
+    throw std::invalid_argument(path + ": the checkpoint is of another study; changed: " + diff);
+  }
+  if (saved.first_block != fresh.first_block || saved.end_block != fresh.end_block ||
+      saved.block_count != fresh.block_count || saved.quantities != quantities || saved.instants != instants) {
+    throw std::invalid_argument(path + ": the checkpoint covers " + block_range_text(saved.first_block, saved.end_block) +
+                                " of " + std::to_string(saved.block_count) + ", this run " +
+                                block_range_text(fresh.first_block, fresh.end_block) + " of " +
+                                std::to_string(fresh.block_count) + " (another --shard?)");
+  }
+  return saved;
+}
+
+std::int64_t samples_before(std::int64_t block, const StudyState& state) {
+  return std::min(block * state.options.block_samples, state.total_samples);
+}
+
+// Runs the blocks of `state` not yet done, on the flow graph, into its tree;
+// writes checkpoints on the way.
+StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSummary& s) {
   scenario.validate();
   validate_run_options(options, scenario.dimension());
   const std::shared_ptr<spdlog::logger> log = engine_log();
@@ -99,77 +142,76 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;
   const SamplePlan plan = options.method == Method::Gpc ? SamplePlan::gpc(scenario, options.gpc)
                                                          : SamplePlan::monte_carlo(scenario, options.mc);
-  const std::int64_t total = plan.size();
   const int quantities = static_cast<int>(scenario.quantity_names().size());
   const int instants = scenario.problem.steps() + 1;
+  Eigen::VectorXd times(instants);
+  for (int k = 0; k < instants; ++k) times(k) = scenario.problem.time_of_step(k);
 
-  Result result;
-  result.method = options.method;
-  result.quantities = scenario.quantity_names();
-  for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
-  result.times.resize(instants);
-  for (int k = 0; k < instants; ++k) result.times(k) = scenario.problem.time_of_step(k);
+  StudyState state = start_state(options, plan, quantities, instants);
+  const std::int64_t block_samples = options.block_samples;
+  const std::int64_t shard_first = samples_before(state.first_block, state);
+  const std::int64_t shard_end = samples_before(state.end_block, state);
+  const std::int64_t resume_at = samples_before(state.tree.next_block(), state);
+  std::int64_t failed_before = 0;
+  for (const BlockNode& node : state.tree.nodes()) failed_before += node.state.failed;
+  const std::int64_t total = shard_end - shard_first;
 
-  std::optional<McReducer> mc;
-  std::optional<GpcReducer> gpc;
-  if (options.method == Method::Gpc) {
-    gpc.emplace(*plan.basis(), *plan.resolved_basis(), quantities, instants, options.keep_samples);
-  } else {
-    mc.emplace(quantities, instants, options.keep_samples);
-  }
-  RunSummary s;
   s.method = options.method;
   s.solver = mpc::solver_name(scenario.mpc.solver);
   s.samples = total;
   s.threads = threads;
-  s.min_max_level = std::numeric_limits<double>::infinity();
-  s.max_max_level = -std::numeric_limits<double>::infinity();
-  std::int64_t iterations = 0;
-  double sample_seconds = 0.0;
-  Eigen::VectorXd probe_difference = Eigen::VectorXd::Zero(quantities);
-  int probes = 0;
-  const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, total));
+  const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, plan.size()));
   const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
-  log->info("study: {}, {} samples on {} threads, solver {}, model {}{}", method_name(options.method), total,
+  log->info("study: {}, {} samples{} on {} threads, solver {}, model {}{}", method_name(options.method), total,
+            options.shard.count > 1 ? fmt::format(" (shard {} of {})", options.shard.index, options.shard.count) : "",
             threads, s.solver, scenario.model->info().name, scenario.source.empty() ? "" : " (" + scenario.source + ")");
+  if (resume_at > shard_first) {
+    log->info("resuming from {}: {} of {} samples done", options.checkpoint.path, resume_at - shard_first, total);
+  }
 
-  // The reducer: runs serially, in index order (behind the sequencer).
+  BlockState block(options.method, quantities, instants);
+  std::int64_t failed_so_far = failed_before;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const auto checkpoint = [&](bool force) {
+    if (options.checkpoint.path.empty()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && std::chrono::duration<double>(now - last_checkpoint).count() < options.checkpoint.seconds) return;
+    write_state_file(options.checkpoint.path, state);
+    last_checkpoint = std::chrono::steady_clock::now();
+    log->debug("checkpoint: {} of {} blocks in {}", state.tree.next_block() - state.first_block,
+               state.end_block - state.first_block, options.checkpoint.path);
+    if (options.observer) {
+      options.observer->on_checkpoint(state.tree.next_block() - state.first_block, state.end_block - state.first_block);
+    }
+  };
+
+  // The reducer: runs serially, in index order (behind the sequencer), one
+  // block at a time.
   const auto reduce = [&](const SampleResult& r) {
-    if (gpc) gpc->consume(r, result);
-    if (mc) mc->consume(r, result);
+    block.add(r, times, options.keep_samples);
     if (r.failed) {
-      ++s.failed_samples;
-      const double time = r.failed_step >= 0 ? result.times(std::min<Eigen::Index>(r.failed_step, instants - 1)) : 0.0;
-      result.failures.push_back({r.index, r.theta, r.failed_step, time, r.failure});
-      log->warn("sample {} failed at t = {} ({}): {}", r.index, time, theta_text(scenario, r.theta), r.failure);
+      ++failed_so_far;
+      const FailedSample& f = block.failures.back();
+      log->warn("sample {} failed at t = {} ({}): {}", r.index, f.time, theta_text(scenario, r.theta), r.failure);
     }
     if (r.retries > 0 || r.fallbacks > 0) {
       log->info("sample {} ({}): {} step(s) retried cold, {} fell back to SLSQP; first: {}", r.index,
                 theta_text(scenario, r.theta), r.retries, r.fallbacks, r.first_trouble);
     }
-    if (r.probe_difference.size() == quantities) {
-      probe_difference = probe_difference.cwiseMax(r.probe_difference);
-      ++probes;
-    }
     log->debug("sample {}: {:.2f} ms, {} solves, {} iterations{}", r.index, 1e3 * r.seconds, r.solves,
                r.total_iterations, r.index < probe_count ? " (noise probe)" : "");
-    s.solves += r.solves;
-    s.retries += r.retries;
-    s.fallbacks += r.fallbacks;
-    iterations += r.total_iterations;
-    s.max_sqp_iterations = std::max(s.max_sqp_iterations, r.max_iterations);
-    sample_seconds += r.seconds;
-    if (r.terminal_p.size() > 0) {
-      s.min_max_level = std::min(s.min_max_level, r.terminal_max_level);
-      s.max_max_level = std::max(s.max_max_level, r.terminal_max_level);
-      if (r.terminal_level > r.terminal_max_level) ++s.samples_level_exceeds_max;
+    const std::int64_t b = r.index / block_samples;
+    if (r.index + 1 == std::min((b + 1) * block_samples, plan.size())) {
+      state.tree.push({0, b, std::move(block)});
+      block = BlockState(options.method, quantities, instants);
+      checkpoint(options.checkpoint.seconds == 0.0);
     }
   };
 
   const double cpu_start = process_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();
   const auto progress = [&](std::int64_t done) {
-    return RunProgress{done, total, s.failed_samples,
+    return RunProgress{done, total, failed_so_far,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()};
   };
   tbb::task_arena arena(threads);
@@ -177,9 +219,9 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     namespace flow = tbb::flow;
     tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops, reference_loops;
     flow::graph g;
-    std::int64_t next = 0;
+    std::int64_t next = resume_at;
     flow::input_node<std::int64_t> source(g, [&](tbb::flow_control& control) -> std::int64_t {
-      if (next >= total) {
+      if (next >= shard_end) {
         control.stop();
         return 0;
       }
@@ -212,8 +254,10 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
         return failed;
       }
     });
-    flow::sequencer_node<SampleResult> in_order(g, [](const SampleResult& r) { return static_cast<std::size_t>(r.index); });
-    std::int64_t done = 0;
+    // The sequencer numbers from 0: this run's first sample is its number 0.
+    flow::sequencer_node<SampleResult> in_order(
+        g, [resume_at](const SampleResult& r) { return static_cast<std::size_t>(r.index - resume_at); });
+    std::int64_t done = resume_at - shard_first;
     flow::function_node<SampleResult, flow::continue_msg> reducer(g, flow::serial, [&](const SampleResult& r) {
       reduce(r);
       ++done;
@@ -231,9 +275,130 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   });
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   s.cpu_seconds = process_cpu_seconds() - cpu_start;
+  s.failed_samples = failed_so_far;
+  return state;
+}
 
-  if (gpc) gpc->finish(result);
-  if (mc) mc->finish(result);
+}  // namespace
+
+Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  if (options.shard.count != 1) {
+    throw mpc::InvalidSetting("shard", "run() runs a whole study; run_shard runs a share of one");
+  }
+  RunSummary s;
+  StudyState state = run_blocks(scenario, options, s);
+  Result result = finish_study(scenario, options, std::move(state), &s);
+  if (summary) *summary = s;
+  return result;
+}
+
+StudyState run_shard(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  RunSummary s;
+  StudyState state = run_blocks(scenario, options, s);
+  if (summary) *summary = s;
+  return state;
+}
+
+StudyState merge_shards(std::vector<StudyState> shards, const std::vector<std::string>& names) {
+  if (shards.empty()) throw std::invalid_argument("no shards to merge");
+  const auto name = [&](std::size_t i) { return i < names.size() ? names[i] : "shard " + std::to_string(i); };
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    if (const std::string diff = identity_difference(shards[0].identity, shards[i].identity); !diff.empty()) {
+      throw std::invalid_argument(name(i) + " is of another study than " + name(0) + "; differs: " + diff);
+    }
+    if (shards[i].block_count != shards[0].block_count || shards[i].quantities != shards[0].quantities ||
+        shards[i].instants != shards[0].instants) {
+      throw std::invalid_argument(name(i) + " is of another study than " + name(0) + " (its dimensions differ)");
+    }
+    if (!shards[i].complete()) {
+      throw std::invalid_argument(name(i) + " is unfinished: " +
+                                  block_range_text(shards[i].first_block, shards[i].tree.next_block()) + " of " +
+                                  block_range_text(shards[i].first_block, shards[i].end_block) +
+                                  " done (resume it with --resume)");
+    }
+  }
+  std::vector<std::size_t> order(shards.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return shards[a].first_block < shards[b].first_block; });
+  const std::int64_t blocks = shards[0].block_count;
+  std::int64_t covered = 0;
+  std::size_t last = order[0];
+  for (const std::size_t i : order) {
+    const StudyState& sh = shards[i];
+    if (sh.first_block == sh.end_block) continue;  // more shards than blocks: an empty share
+    if (sh.first_block > covered) {
+      throw std::invalid_argument("missing shard: none of the shards given holds " +
+                                  block_range_text(covered, sh.first_block) + " (of " + std::to_string(blocks) +
+                                  " blocks)");
+    }
+    if (sh.first_block < covered) {
+      throw std::invalid_argument("duplicated shard: " + name(last) + " and " + name(i) + " both hold " +
+                                  block_range_text(sh.first_block, std::min(covered, sh.end_block)));
+    }
+    covered = sh.end_block;
+    last = i;
+  }
+  if (covered < blocks) {
+    throw std::invalid_argument("missing shard: none of the shards given holds " + block_range_text(covered, blocks) +
+                                " (of " + std::to_string(blocks) + " blocks)");
+  }
+  StudyState whole;
+  whole.identity = shards[0].identity;
+  whole.options = shards[0].options;
+  whole.quantities = shards[0].quantities;
+  whole.instants = shards[0].instants;
+  whole.total_samples = shards[0].total_samples;
+  whole.block_count = blocks;
+  whole.first_block = 0;
+  whole.end_block = blocks;
+  for (const std::size_t i : order) {
+    for (BlockNode& node : std::move(shards[i].tree).take_nodes()) whole.tree.push(std::move(node));
+  }
+  return whole;
+}
+
+Result finish_study(const Scenario& scenario, const RunOptions& options, StudyState&& state, RunSummary* summary) {
+  if (const std::string diff = identity_difference(state.identity, study_identity(options)); !diff.empty()) {
+    throw std::invalid_argument("finish_study: the state is of another study; changed: " + diff);
+  }
+  if (state.first_block != 0 || state.end_block != state.block_count || !state.complete()) {
+    throw std::invalid_argument("finish_study: the state does not hold every block of the study");
+  }
+  const std::shared_ptr<spdlog::logger> log = engine_log();
+  const int instants = scenario.problem.steps() + 1;
+  const std::int64_t total = state.total_samples;
+  Result result;
+  result.method = options.method;
+  result.quantities = scenario.quantity_names();
+  for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
+  result.times.resize(instants);
+  for (int k = 0; k < instants; ++k) result.times(k) = scenario.problem.time_of_step(k);
+
+  BlockState root = std::move(state.tree).fold();
+  RunSummary s = summary ? *summary : RunSummary{};
+  s.method = options.method;
+  s.solver = mpc::solver_name(scenario.mpc.solver);
+  s.samples = total;
+  s.failed_samples = root.failed;
+  s.solves = root.solves;
+  s.retries = root.retries;
+  s.fallbacks = root.fallbacks;
+  s.max_sqp_iterations = root.max_iterations;
+  s.min_max_level = root.min_max_level;
+  s.max_max_level = root.max_max_level;
+  s.samples_level_exceeds_max = root.level_exceeds_max;
+  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(root.iterations) / static_cast<double>(s.solves) : 0.0;
+  s.mean_sample_seconds = total > 0 ? root.sample_seconds / static_cast<double>(total) : 0.0;
+  result.failures = std::move(root.failures);
+  const Eigen::VectorXd probe_difference = root.probe_difference;
+  const int probes = root.probes;
+  if (options.method == Method::Gpc) {
+    const SamplePlan plan = SamplePlan::gpc(scenario, options.gpc);
+    finish_gpc(*plan.basis(), *plan.resolved_basis(), std::move(root), options.keep_samples, result);
+  } else {
+    finish_mc(std::move(root), result);
+  }
   const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
   result.resolution = floor.resolution;
   s.unresolved_instants = result.mask_unresolved();
@@ -243,8 +408,6 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
   s.instants = instants;
   log->info("solver noise floor: {}", floor.source);
-  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
-  s.mean_sample_seconds = total > 0 ? sample_seconds / static_cast<double>(total) : 0.0;
   s.moments_valid = result.first_invalid_instant < 0 && (options.method == Method::Gpc || result.used_samples > 1);
   log->info("study finished: {} samples, {} failed, {:.2f} s wall, {:.2f} s CPU, {} retries, {} fallbacks", total,
             s.failed_samples, s.wall_seconds, s.cpu_seconds, s.retries, s.fallbacks);

@@ -22,6 +22,9 @@ class RunObserver {
   virtual ~RunObserver() = default;
   virtual void on_sample(const RunProgress&) {}
   virtual void on_finish(const RunProgress&) {}
+  // After a checkpoint has been written (and synced): `blocks_done` of the
+  // study's blocks are in it.
+  virtual void on_checkpoint(std::int64_t /*blocks_done*/, std::int64_t /*blocks*/) {}
 };
 
 }  // namespace hps::uq

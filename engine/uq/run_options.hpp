@@ -4,6 +4,7 @@
 #include <optional>
 #include <string_view>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hps/uq/run_observer.hpp"
@@ -33,6 +34,22 @@ struct McOptions {
   Sampling sampling = Sampling::Random;
 };
 
+// Which share of a study's blocks this process runs (`hps run --shard i/K`):
+// shard `index` of `count` runs blocks [B·index/K, B·(index+1)/K).
+struct ShardOptions {
+  int index = 0;
+  int count = 1;
+};
+
+// Checkpoints: the reduced state written to `path` at most every `seconds`
+// (0: after every block), atomically; with `resume`, a study whose
+// checkpoint exists continues from it. An empty path writes none.
+struct CheckpointOptions {
+  std::string path;
+  double seconds = 5.0;
+  bool resume = false;
+};
+
 // One uncertainty study: options in (Ceres style), a RunSummary out.
 struct RunOptions {
   Method method = Method::Gpc;
@@ -48,6 +65,16 @@ struct RunOptions {
   // Told of every reduced sample and of the end (progress reports); not
   // owned, must outlive the run; may be null.
   RunObserver* observer = nullptr;
+  // Samples are reduced in blocks of this many consecutive indices, merged
+  // in a fixed tree (engine/uq/block_tree.hpp). It changes the last bits of
+  // the Monte Carlo moments, so it is part of the study, never derived from
+  // the thread count.
+  std::int64_t block_samples = 16;
+  ShardOptions shard;
+  CheckpointOptions checkpoint;
+  // Entries the caller adds to the study's identity (study_state.hpp), which
+  // a resume and a merge check: the program adds the scenario's settings.
+  std::vector<std::pair<std::string, std::string>> identity;
 };
 
 // The names used in scenario files and on the command line, both ways.

@@ -1,7 +1,9 @@
 #include "hps/uq/streaming_moments.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace hps::uq {
 
@@ -31,6 +33,42 @@ void StreamingMoments::add(const Eigen::MatrixXd& x) {
       max_(i, j) = std::max(max_(i, j), x(i, j));
     }
   }
+}
+
+void StreamingMoments::merge(const StreamingMoments& right) {
+  if (right.n_ == 0) return;
+  if (n_ == 0) {
+    *this = right;
+    return;
+  }
+  const double na = static_cast<double>(n_), nb = static_cast<double>(right.n_), n = na + nb;
+  for (Eigen::Index j = 0; j < mean_.cols(); ++j) {
+    for (Eigen::Index i = 0; i < mean_.rows(); ++i) {
+      const double delta = right.mean_(i, j) - mean_(i, j);
+      const double delta2 = delta * delta;
+      const double m2a = m2_(i, j), m2b = right.m2_(i, j), m3a = m3_(i, j), m3b = right.m3_(i, j);
+      mean_(i, j) += delta * nb / n;
+      m4_(i, j) += right.m4_(i, j) + delta2 * delta2 * na * nb * (na * na - na * nb + nb * nb) / (n * n * n) +
+                   6.0 * delta2 * (na * na * m2b + nb * nb * m2a) / (n * n) + 4.0 * delta * (na * m3b - nb * m3a) / n;
+      m3_(i, j) += m3b + delta2 * delta * na * nb * (na - nb) / (n * n) + 3.0 * delta * (na * m2b - nb * m2a) / n;
+      m2_(i, j) += m2b + delta2 * na * nb / n;
+      min_(i, j) = std::min(min_(i, j), right.min_(i, j));
+      max_(i, j) = std::max(max_(i, j), right.max_(i, j));
+    }
+  }
+  n_ += right.n_;
+}
+
+StreamingMoments StreamingMoments::from_raw(Raw raw) {
+  StreamingMoments m(raw.mean.rows(), raw.mean.cols());
+  m.n_ = raw.n;
+  m.mean_ = std::move(raw.mean);
+  m.m2_ = std::move(raw.m2);
+  m.m3_ = std::move(raw.m3);
+  m.m4_ = std::move(raw.m4);
+  m.min_ = std::move(raw.min);
+  m.max_ = std::move(raw.max);
+  return m;
 }
 
 Eigen::MatrixXd StreamingMoments::variance() const {

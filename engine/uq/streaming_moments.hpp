@@ -7,7 +7,9 @@
 namespace hps::uq {
 
 // Monte Carlo statistics of many cells at once (quantity × instant), updated
-// one sample at a time with the one-pass Welford / Terriberry recurrences:
+// one sample at a time with the one-pass Welford / Terriberry recurrences,
+// and two of them merged with the pairwise update of Chan, Golub & LeVeque
+// (1979) extended to the third and fourth central moments by Pébay (2008):
 // memory is a few numbers per cell, whatever the sample count.
 class StreamingMoments {
  public:
@@ -15,6 +17,18 @@ class StreamingMoments {
 
   // Adds one sample (rows × cols). Callers skip failed samples.
   void add(const Eigen::MatrixXd& x);
+  // Makes this the statistics of this sample set followed by `right`'s.
+  // Floating point is not associative: the result depends on how a set is
+  // split, so callers merge in a fixed tree (engine/uq/block_tree.hpp).
+  void merge(const StreamingMoments& right);
+
+  // The raw state (central sums M2..M4), for checkpoints and shard files.
+  struct Raw {
+    std::int64_t n = 0;
+    Eigen::MatrixXd mean, m2, m3, m4, min, max;
+  };
+  Raw raw() const { return {n_, mean_, m2_, m3_, m4_, min_, max_}; }
+  static StreamingMoments from_raw(Raw raw);
 
   std::int64_t count() const { return n_; }
   const Eigen::MatrixXd& mean() const { return mean_; }

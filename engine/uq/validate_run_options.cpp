@@ -10,6 +10,13 @@ void validate_run_options(const RunOptions& options, int dimension) {
   using mpc::InvalidSetting;
   if (options.threads < 0) throw InvalidSetting("threads", "expected a non-negative thread count (0: all cores)");
   if (options.max_in_flight < 0) throw InvalidSetting("max_in_flight", "expected a non-negative count");
+  if (options.block_samples < 1) throw InvalidSetting("block_samples", "expected at least 1 sample per block");
+  if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
+    throw InvalidSetting("shard", "expected shard i of K with 0 <= i < K");
+  }
+  if (!(options.checkpoint.seconds >= 0.0)) {
+    throw InvalidSetting("checkpoint.seconds", "expected a non-negative interval in seconds");
+  }
   if (options.noise_probes < 0 || options.noise_probes > 100) {
     throw InvalidSetting("noise_probes", "expected a number of probe samples in [0, 100]");
   }

@@ -289,4 +289,176 @@ TEST(Cli, InvalidInputCreatesNoOutputFolder) {
   }
 }
 
+// --- checkpoints, resume, shards and merge --------------------------------
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What one uncertainty study wrote, timings aside: every CSV, and
+// summary.json without the fields that are times or the process's threads.
+std::map<std::string, std::string> study_files(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".csv") files[name] = file_text(entry.path());
+  }
+  nlohmann::json summary = read_json(folder / "summary.json");
+  for (const char* key : {"wall_seconds", "cpu_seconds", "samples_per_second", "mean_closed_loop_seconds", "threads",
+                          "run_options"}) {
+    summary.erase(key);
+  }
+  files["summary.json"] = summary.dump(1);
+  return files;
+}
+
+// Killed by a signal: popen's shell either execs the program (a signalled
+// status) or reports 128 + SIGKILL.
+bool killed(const Command& c) { return c.exit_code == -1 || c.exit_code == 137; }
+
+struct StudyCase {
+  const char* scenario;
+  std::string options;
+};
+
+std::vector<StudyCase> resumable_studies() {
+  const std::string mc = " --method mc --samples 20 --block-samples 3";
+  const std::string gpc = " --method gpc --points 3 --order 2 --block-samples 2 --surrogate-samples 300";
+  return {{"vdp_paper.toml", mc}, {"vdp_paper.toml", gpc}, {"cstr_paper.toml", mc}, {"cstr_paper.toml", gpc}};
+}
+
+// SIGKILL after the 1st, then the 2nd, then the 1st checkpoint of each
+// resumed run (a checkpoint after every block: the kill points depend on no
+// timing), then a resume to the end: the files of an uninterrupted run.
+TEST(Cli, KilledAndResumedStudiesEndByteIdentical) {
+  const TestFolder dir;
+  for (const StudyCase& study : resumable_studies()) {
+    SCOPED_TRACE(std::string(study.scenario) + study.options);
+    const std::string base = "run " + scenario(study.scenario) + study.options;
+    const fs::path whole = dir / "whole", resumed = dir / "resumed";
+    fs::remove_all(whole);
+    fs::remove_all(resumed);
+    ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+    const std::string interrupted = base + " --checkpoint-seconds 0 --out " + resumed.string();
+    const Command first = hps(interrupted + " --threads 2 --kill-after-checkpoint 1");
+    EXPECT_TRUE(killed(first)) << first.output;
+    EXPECT_TRUE(fs::exists(resumed / "checkpoint.hpsstate"));
+    EXPECT_FALSE(fs::exists(resumed / "moments.csv"));
+    EXPECT_TRUE(killed(hps(interrupted + " --threads 1 --resume --kill-after-checkpoint 2")));
+    EXPECT_TRUE(killed(hps(interrupted + " --threads 2 --resume --kill-after-checkpoint 1")));
+    const Command last = hps(interrupted + " --threads 2 --resume");
+    ASSERT_EQ(last.exit_code, 0) << last.output;
+    EXPECT_FALSE(fs::exists(resumed / "checkpoint.hpsstate"));  // served, removed
+    EXPECT_EQ(study_files(resumed), study_files(whole));
+  }
+}
+
+TEST(Cli, ResumeRefusesAnotherStudyAndADamagedCheckpoint) {
+  const TestFolder dir;
+  const fs::path out = dir / "out";
+  const fs::path edited = dir / "vdp_edited.toml";
+  {
+    std::string text = file_text(scenario("vdp_paper.toml"));
+    const std::string from = "horizon = 0.6", to = "horizon = 0.5";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), to);
+    std::ofstream(edited) << text;
+  }
+  const std::string options = " --method mc --samples 20 --block-samples 3 --checkpoint-seconds 0 --out " + out.string();
+  const std::string run = "run " + scenario("vdp_paper.toml") + options;
+  ASSERT_TRUE(killed(hps(run + " --kill-after-checkpoint 2")));
+  const fs::path checkpoint = out / "checkpoint.hpsstate";
+  const std::string saved = file_text(checkpoint);
+  ASSERT_FALSE(saved.empty());
+  const std::vector<std::pair<std::string, std::string>> refusals = {
+      {run, "holds an unfinished study: pass --resume to continue it"},
+      {run + " --resume --seed 99", "the checkpoint is of another study; changed: study.mc.seed (was 2019, now 99)"},
+      {run + " --resume --sampling sobol", "study.mc.sampling (was "},
+      {"run " + edited.string() + options + " --resume", "scenario.mpc.horizon (was 0.6, now 0.5)"},
+      {run + " --resume --shard 1/2", "another --shard?"},
+  };
+  for (const auto& [command, message] : refusals) {
+    const Command c = hps(command);
+    EXPECT_EQ(c.exit_code, 2) << command << "\n" << c.output;
+    EXPECT_NE(c.output.find(message), std::string::npos) << command << "\n" << c.output;
+    EXPECT_EQ(file_text(checkpoint), saved) << command;  // nothing overwritten
+    EXPECT_FALSE(fs::exists(out / "moments.csv"));
+  }
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << saved.substr(0, saved.size() / 2);
+  Command c = hps(run + " --resume");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.output.find("checkpoint.hpsstate: truncated"), std::string::npos) << c.output;
+  std::string flipped = saved;
+  flipped[saved.size() / 2] = static_cast<char>(flipped[saved.size() / 2] ^ 1);
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << flipped;
+  c = hps(run + " --resume");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.output.find("corrupted (checksum mismatch)"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(out / "moments.csv"));
+}
+
+TEST(Cli, ShardsMergeToTheFilesOfOneRun) {
+  const TestFolder dir;
+  for (const StudyCase& study : resumable_studies()) {
+    SCOPED_TRACE(std::string(study.scenario) + study.options);
+    const std::string base = "run " + scenario(study.scenario) + study.options;
+    const fs::path whole = dir / "whole", merged = dir / "merged";
+    fs::remove_all(whole);
+    fs::remove_all(merged);
+    ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+    std::string shards;
+    for (int i = 0; i < 3; ++i) {
+      const fs::path shard = dir / ("shard" + std::to_string(i));
+      fs::remove_all(shard);
+      const Command c = hps(base + " --threads " + std::to_string(1 + i % 2) + " --shard " + std::to_string(i) +
+                            "/3 --out " + shard.string());
+      ASSERT_EQ(c.exit_code, 0) << c.output;
+      EXPECT_TRUE(fs::exists(shard / "shard.hpsstate"));
+      EXPECT_FALSE(fs::exists(shard / "checkpoint.hpsstate"));
+      shards = shard.string() + " " + shards;  // given in any order
+    }
+    const Command c = hps_plain("merge " + merged.string() + " " + shards);
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    EXPECT_EQ(study_files(merged), study_files(whole));
+  }
+}
+
+TEST(Cli, MergeRefusesMissingDuplicatedAndForeignShardsAndOverwritesNothing) {
+  const TestFolder dir;
+  const std::string base = "run " + scenario("vdp_paper.toml") + " --method mc --samples 12 --block-samples 2";
+  std::vector<std::string> shard(3);
+  for (int i = 0; i < 3; ++i) {
+    shard[i] = (dir / ("s" + std::to_string(i))).string();
+    ASSERT_EQ(hps(base + " --shard " + std::to_string(i) + "/3 --out " + shard[i]).exit_code, 0);
+  }
+  const std::string foreign = (dir / "foreign").string();
+  ASSERT_EQ(hps(base + " --seed 5 --shard 1/3 --out " + foreign).exit_code, 0);
+  const Command again = hps(base + " --shard 1/3 --out " + shard[1]);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("this shard is done"), std::string::npos) << again.output;
+  const std::string out = (dir / "merged").string();
+  const std::vector<std::pair<std::string, std::string>> refusals = {
+      {shard[0] + " " + shard[2], "missing shard: none of the shards given holds blocks 2..3 (of 6 blocks)"},
+      {shard[0] + " " + shard[1], "missing shard: none of the shards given holds blocks 4..5"},
+      {shard[0] + " " + shard[1] + " " + shard[1] + " " + shard[2], "duplicated shard: " + shard[1] + " and " + shard[1]},
+      {shard[0] + " " + foreign + " " + shard[2], foreign + " is of another study than " + shard[0] +
+                                                      "; differs: study.mc.seed (was 2019, now 5)"},
+      {shard[0] + " " + (dir / "nothing").string(), "no shard.hpsstate"},
+  };
+  for (const auto& [shards, message] : refusals) {
+    const Command c = hps_plain("merge " + out + " " + shards);
+    EXPECT_EQ(c.exit_code, 2) << shards << "\n" << c.output;
+    EXPECT_NE(c.output.find(message), std::string::npos) << shards << "\n" << c.output;
+    EXPECT_FALSE(fs::exists(out)) << shards;
+  }
+  const Command into_shard = hps_plain("merge " + shard[0] + " " + shard[0] + " " + shard[1] + " " + shard[2]);
+  EXPECT_EQ(into_shard.exit_code, 2);
+  EXPECT_NE(into_shard.output.find("is not an empty folder"), std::string::npos) << into_shard.output;
+  EXPECT_FALSE(fs::exists(fs::path(shard[0]) / "moments.csv"));
+}
+
 }  // namespace

@@ -88,6 +88,7 @@ TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
         o.gpc.points = {3};
         o.gpc.order = 2;
         o.mc.samples = 12;
+        o.block_samples = 4;  // three blocks of each: the merge tree is exercised
         o.threads = threads;
         o.max_in_flight = threads == 2 ? 3 : 1;  // let results arrive out of order
         RunSummary summary;
@@ -103,6 +104,81 @@ TEST(Run, OneAndTwoThreadsGiveIdenticalFiles) {
       EXPECT_EQ(files[0], files[1]) << method_name(method) << " " << mpc::solver_name(solver);
     }
   }
+}
+
+// Shards reduced on their own and merged give the files of one run, for any
+// number of shards (more shards than blocks, too).
+TEST(Run, ShardsMergedGiveTheFilesOfOneRun) {
+  Scenario s = testing::shipped_scenario("vdp_paper.toml");
+  const testing::TestFolder scratch;
+  for (const Method method : {Method::Gpc, Method::MonteCarlo}) {
+    RunOptions o = s.study;
+    o.method = method;
+    o.gpc.points = {3};
+    o.gpc.order = 2;
+    o.mc.samples = 14;
+    o.block_samples = 2;
+    o.threads = 2;
+    const auto files_of = [&](const Result& r, const RunSummary& summary, const std::string& name) {
+      const auto folder = scratch / (std::string(method_name(method)) + "_" + name);
+      std::filesystem::create_directories(folder);
+      io::write_result_files(folder.string(), s, o, r, summary);
+      std::string text = read_file((folder / "moments.csv").string());
+      text += read_file((folder / (method == Method::Gpc ? "sobol.csv" : "mc_errors.csv")).string());
+      return text;
+    };
+    RunSummary one_summary;
+    const Result one = run(s, o, &one_summary);
+    const std::string expected = files_of(one, one_summary, "one");
+    for (const int count : {2, 3, 9}) {
+      std::vector<StudyState> shards;
+      std::vector<std::string> names;
+      for (int i = count - 1; i >= 0; --i) {  // in any order
+        RunOptions shard = o;
+        shard.shard = {i, count};
+        shard.threads = 1 + i % 2;
+        shards.push_back(run_shard(s, shard));
+        names.push_back("shard " + std::to_string(i));
+      }
+      RunSummary summary;
+      const Result merged = finish_study(s, o, merge_shards(std::move(shards), names), &summary);
+      EXPECT_EQ(files_of(merged, summary, std::to_string(count)), expected) << method_name(method) << " " << count;
+      EXPECT_EQ(summary.solves, one_summary.solves);
+      EXPECT_EQ(summary.failed_samples, one_summary.failed_samples);
+      EXPECT_EQ(summary.noise_floor, one_summary.noise_floor);
+    }
+  }
+}
+
+TEST(Run, MergeRefusesMissingDuplicatedAndForeignShards) {
+  Scenario s = testing::shipped_scenario("vdp_paper.toml");
+  RunOptions o = s.study;
+  o.method = Method::MonteCarlo;
+  o.mc.samples = 6;
+  o.block_samples = 2;
+  o.noise_probes = 0;
+  const auto shard = [&](int i, RunOptions options) {
+    options.shard = {i, 3};
+    return run_shard(s, options);
+  };
+  const auto message = [](std::vector<StudyState> shards) {
+    try {
+      merge_shards(std::move(shards), {"a", "b", "c", "d"});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const StudyState s0 = shard(0, o), s1 = shard(1, o), s2 = shard(2, o);
+  EXPECT_NE(message({s0, s2}).find("missing shard: none of the shards given holds block 1 (of 3 blocks)"), std::string::npos) << message({s0, s2});
+  EXPECT_NE(message({s0, s1}).find("holds block 2 (of 3 blocks)"), std::string::npos);
+  EXPECT_NE(message({s0, s1, s1, s2}).find("duplicated shard: b and c both hold block 1"), std::string::npos)
+      << message({s0, s1, s1, s2});
+  RunOptions other = o;
+  other.mc.seed = 77;
+  EXPECT_NE(message({s0, shard(1, other), s2}).find("b is of another study than a; differs: study.mc.seed"),
+            std::string::npos);
+  EXPECT_EQ(message({s2, s0, s1}), "accepted");
 }
 
 TEST(Run, FailedSamplesAreReportedAndTheOthersKept) {

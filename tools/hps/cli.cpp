@@ -14,6 +14,7 @@
 #include "hps/io/scenario_error.hpp"
 #include "hps/log.hpp"
 #include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/binary_codec.hpp"
 #include "hps/version.hpp"
 #include "tools/hps/cli_common.hpp"
 
@@ -34,6 +35,7 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry) {
   add_run_command(app, registry, exit_code);
   add_compare_command(app, registry, exit_code);
   add_converge_command(app, registry, exit_code);
+  add_merge_command(app, registry, exit_code);
   app.parse_complete_callback([&] {
     // The engine logs to the logger registered under its name (engine/log.hpp);
     // the program shows it on stderr, beside its own messages.
@@ -53,6 +55,9 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry) {
     std::fprintf(stderr, "hps: %s\n", e.what());
     return kBadInput;
   } catch (const mpc::InvalidSetting& e) {
+    std::fprintf(stderr, "hps: %s\n", e.what());
+    return kBadInput;
+  } catch (const uq::StateFileError& e) {  // a checkpoint or shard file that cannot be used
     std::fprintf(stderr, "hps: %s\n", e.what());
     return kBadInput;
   } catch (const std::invalid_argument& e) {

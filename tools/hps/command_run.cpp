@@ -1,5 +1,8 @@
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include "hps/io/result_files.hpp"
 #include "hps/uq/gpc_error_summary.hpp"
@@ -8,6 +11,7 @@
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
+#include "tools/hps/study_files.hpp"
 
 namespace hps::cli {
 namespace {
@@ -17,6 +21,32 @@ struct RunArguments {
   bool dump_samples = false;
   long long surrogate_samples = 100000;
   StudyArguments study;
+  std::string shard;
+  bool resume = false;
+  double checkpoint_seconds = 5.0;
+  long long block_samples = 16;
+  long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
+};
+
+// Forwards progress to the bar; for the kill-and-resume tests, kills the
+// process after the n-th checkpoint, a point that depends on no timing.
+class StudyObserver : public uq::RunObserver {
+ public:
+  StudyObserver(uq::RunObserver* progress, long long kill_after) : progress_(progress), kill_after_(kill_after) {}
+  void on_sample(const uq::RunProgress& p) override {
+    if (progress_) progress_->on_sample(p);
+  }
+  void on_finish(const uq::RunProgress& p) override {
+    if (progress_) progress_->on_finish(p);
+  }
+  void on_checkpoint(std::int64_t, std::int64_t) override {
+    if (kill_after_ > 0 && ++checkpoints_ == kill_after_) std::raise(SIGKILL);
+  }
+
+ private:
+  uq::RunObserver* progress_;
+  long long kill_after_;
+  long long checkpoints_ = 0;
 };
 
 int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
@@ -25,15 +55,46 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
   ProgressBar bar;
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
-  if (args.study.progress) options.observer = &bar;
+  options.block_samples = args.block_samples;
+  if (!args.shard.empty()) options.shard = parse_shard(args.shard);
+  StudyObserver observer(args.study.progress ? &bar : nullptr, args.kill_after_checkpoint);
+  options.observer = &observer;
   validate_study(scenario, options);
   const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
+  namespace fs = std::filesystem;
+  const std::string checkpoint = (fs::path(folder) / kCheckpointFile).string();
+  const std::string shard_file = (fs::path(folder) / kShardFile).string();
+  const bool sharded = !args.shard.empty();
+  if (!args.resume && fs::exists(checkpoint)) {
+    throw std::invalid_argument(checkpoint + " holds an unfinished study: pass --resume to continue it, or remove it "
+                                "to start again");
+  }
+  if (sharded && fs::exists(shard_file)) {
+    throw std::invalid_argument(shard_file + " exists: this shard is done (remove it to run the shard again)");
+  }
+  options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
+  options.identity = scenario_identity(scenario);
   uq::RunSummary summary;
+  if (sharded) {
+    uq::StudyState state = uq::run_shard(scenario, options, &summary);
+    state.context = {{"scenario_file", fs::absolute(args.scenario).string()},
+                     {"solver", mpc::solver_name(scenario.mpc.solver)},
+                     {"surrogate_samples", std::to_string(args.surrogate_samples)}};
+    uq::write_state_file(shard_file, state);
+    fs::remove(checkpoint);
+    std::printf("hps: shard %d of %d: blocks %lld..%lld of %lld (%lld samples) in %.2f s\n  wrote %s\n",
+                options.shard.index, options.shard.count, static_cast<long long>(state.first_block),
+                static_cast<long long>(state.end_block) - 1, static_cast<long long>(state.block_count),
+                static_cast<long long>(summary.samples), summary.wall_seconds, shard_file.c_str());
+    return kSuccess;
+  }
   const uq::Result result = uq::run(scenario, options, &summary);
   io::write_result_files(folder, scenario, options, result, summary);
   if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
     write_surrogate_analysis(folder, scenario, result, args.surrogate_samples);
   }
+  // The results are on disk: the checkpoint has served.
+  fs::remove(checkpoint);
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
 }
@@ -70,6 +131,18 @@ void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exi
                   "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
       ->check(integer_in(0LL))
       ->capture_default_str();
+  cmd->add_option("--shard", args->shard,
+                  "Run share i of K of the study's blocks (0 <= i < K) and write shard.hpsstate for `hps merge`");
+  cmd->add_flag("--resume", args->resume, "Continue the study from the checkpoint in the output folder");
+  cmd->add_option("--checkpoint-seconds", args->checkpoint_seconds,
+                  "Write the reduced state to the output folder at most this often (0: after every block)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--block-samples", args->block_samples,
+                  "Samples per reduction block (part of the study: changes the last bits of MC moments)")
+      ->check(integer_in(1LL))
+      ->capture_default_str();
+  cmd->add_option("--kill-after-checkpoint", args->kill_after_checkpoint)->group("");  // tests only
   args->study.add_to(*cmd, true);
   cmd->callback([args, &registry, &exit_code] { exit_code = run_study(*args, registry); });
 }
