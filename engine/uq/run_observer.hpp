@@ -13,10 +13,11 @@ struct RunProgress {
 };
 
 // Told how a study advances, so that a caller can report progress: the
-// library itself prints nothing. Both calls come from one thread at a time
+// library itself prints nothing. The calls come from one thread at a time
 // (the serial reducer), on_sample in sample-index order with done = 1, 2, ...,
-// total, then on_finish once; they should return quickly (the reducer waits)
-// and not throw.
+// total (a resumed run starts after the samples its checkpoint holds; a shard
+// counts its own samples), then on_finish once; they should return quickly
+// (the reducer waits) and not throw.
 class RunObserver {
  public:
   virtual ~RunObserver() = default;

@@ -249,7 +249,9 @@ std::string encode_state(const StudyState& state) {
     w.i64(node.first);
     write_block(w, node.state);
   }
-  std::string out(kMagic, sizeof kMagic);
+  std::string out;
+  out.reserve(kHeaderBytes + w.bytes().size() + 4);
+  out.append(kMagic, sizeof kMagic);
   const std::string& payload = w.bytes();
   BinaryWriter sizes;
   sizes.u32(kStateFormatVersion);
