@@ -1,13 +1,13 @@
 #include "hps/uq/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
-#include <chrono>
-#include <memory>
-#include <optional>
 #include <string>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 
