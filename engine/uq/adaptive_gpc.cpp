@@ -18,8 +18,10 @@
 #include "hps/chaos/leja_interpolation.hpp"
 #include "hps/log.hpp"
 #include "hps/mpc/closed_loop.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/noise_floor.hpp"
 #include "hps/uq/run_sample.hpp"
+#include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
 namespace {
@@ -75,6 +77,11 @@ chaos::AdaptiveSparseGridResult fixed_leja_grid(const chaos::LejaInterpolation& 
 }  // namespace
 
 Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  scenario.validate();
+  validate_run_options(options, scenario.dimension());
+  if (!runs_on_leja_points(options)) {
+    throw mpc::InvalidSetting("study.gpc.tolerance", "expected a gPC study on Leja points (a tolerance or rule = \"leja\")");
+  }
   const auto log = engine_log();
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   const int quantities = static_cast<int>(scenario.quantity_names().size());

@@ -2,6 +2,10 @@
 
 namespace hps::uq {
 
+bool runs_on_leja_points(const RunOptions& options) {
+  return options.method == Method::Gpc && (options.gpc.tolerance > 0.0 || options.gpc.rule == RuleKind::Leja);
+}
+
 const char* method_name(Method method) { return method == Method::Gpc ? "gpc" : "mc"; }
 const char* grid_name(GridKind grid) { return grid == GridKind::Tensor ? "tensor" : "smolyak"; }
 const char* basis_name(BasisKind basis) {

@@ -77,6 +77,16 @@ INSTANTIATE_TEST_SUITE_P(
                   [](Scenario& s, RunOptions&) { s.uncertain.back().index = 9; }},
         StudyCase{"WrongSizedQ", "mpc.Q",
                   [](Scenario& s, RunOptions&) { s.problem.state_weight = Eigen::MatrixXd::Identity(3, 3); }},
+        StudyCase{"AdaptiveGpcWithACheckpoint", "checkpoint",
+                  [](Scenario&, RunOptions& o) {
+                    o.gpc.tolerance = 1e-3;
+                    o.checkpoint.path = "unused.hpsstate";
+                  }},
+        StudyCase{"LejaGridInAShard", "shard",
+                  [](Scenario&, RunOptions& o) {
+                    o.gpc.rule = RuleKind::Leja;
+                    o.shard = {0, 2};
+                  }},
         StudyCase{"NanPlantTolerance", "solver.plant_tolerance",
                   [](Scenario& s, RunOptions&) { s.mpc.plant_tolerance = kNan; }}),
     [](const ::testing::TestParamInfo<StudyCase>& info) { return std::string(info.param.name); });
