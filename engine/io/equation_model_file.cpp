@@ -177,11 +177,11 @@ class EquationReader {
   template <class Fail>
   void enter(const std::string& name, Kind kind, int index, std::optional<double> constant, int line, Fail fail) {
     if (!is_identifier(name)) {
-      fail("expected a name of letters, digits and '_' that starts with a letter or '_', got " + quoted(name));
+      fail("expected a name of letters, digits and '_' that starts with a letter or '_', got " + io::quoted(name));
     }
-    if (mpc::find_function(name)) fail(quoted(name) + " is the name of a function");
+    if (mpc::find_function(name)) fail(io::quoted(name) + " is the name of a function");
     if (const auto it = symbols_.find(name); it != symbols_.end()) {
-      fail(quoted(name) + " is defined twice: it is already the " + kind_name(it->second.kind) + " on line " +
+      fail(io::quoted(name) + " is defined twice: it is already the " + kind_name(it->second.kind) + " on line " +
            std::to_string(it->second.line));
     }
     Symbol s{kind, line, constant, index, kind == Kind::Input};
@@ -205,7 +205,7 @@ class EquationReader {
     const auto it = later_.find(std::string(name));
     if (it == later_.end()) return std::nullopt;
     return SymbolMeaning{std::nullopt, -1,
-                         quoted(name) + " is not defined before this point (it is defined on line " +
+                         io::quoted(name) + " is not defined before this point (it is defined on line " +
                              std::to_string(it->second) + "): constants and intermediates may use only those above them"};
   }
 
@@ -224,7 +224,7 @@ class EquationReader {
       if (it->second.kind != Kind::Constant) {
         return SymbolMeaning{std::nullopt, -1,
                              "a constant cannot use the " + std::string(kind_name(it->second.kind)) + " " +
-                                 quoted(name) + " (an expression of states, inputs or parameters belongs under "
+                                 io::quoted(name) + " (an expression of states, inputs or parameters belongs under "
                                                 "[model.intermediates])"};
       }
       return SymbolMeaning{it->second.constant, -1, {}};
@@ -239,8 +239,8 @@ class EquationReader {
       if (it == symbols_.end()) return std::nullopt;
       if (it->second.involves_input) {
         const std::string why =
-            it->second.kind == Kind::Input ? "the input " + quoted(name)
-                                           : "the intermediate " + quoted(name) + ", which involves an input";
+            it->second.kind == Kind::Input ? "the input " + io::quoted(name)
+                                           : "the intermediate " + io::quoted(name) + ", which involves an input";
         return SymbolMeaning{std::nullopt, -1, "the steady input u_s(theta) cannot depend on " + why};
       }
       return SymbolMeaning{it->second.constant, it->second.index, {}};
@@ -325,13 +325,13 @@ class EquationReader {
       const auto it = symbols_.find(k);
       std::string known;
       for (const auto& n : names) known += " " + n;
-      section.fail(k, "no " + std::string(kind_name(kind)) + " is named " + quoted(k) +
-                          (it != symbols_.end() ? " (" + quoted(k) + " is " + with_article(it->second.kind) + ")" : "") +
+      section.fail(k, "no " + std::string(kind_name(kind)) + " is named " + io::quoted(k) +
+                          (it != symbols_.end() ? " (" + io::quoted(k) + " is " + with_article(it->second.kind) + ")" : "") +
                           "; the " + kind_name(kind) + "s are:" + known);
     }
     std::vector<mpc::Expression> out;
     for (const std::string& n : names) {
-      if (!section.has(n)) section.fail("", "the " + std::string(kind_name(kind)) + " " + quoted(n) + " has no " + what);
+      if (!section.has(n)) section.fail("", "the " + std::string(kind_name(kind)) + " " + io::quoted(n) + " has no " + what);
       out.push_back(expression(section, n, lookup));
     }
     section.finish();

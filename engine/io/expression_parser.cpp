@@ -79,9 +79,9 @@ class Parser {
     if (is_name_start(peek())) {
       std::size_t end = position_;
       while (end < text_.size() && is_name_char(text_[end])) ++end;
-      return quoted(text_.substr(position_, end - position_));
+      return io::quoted(text_.substr(position_, end - position_));
     }
-    return quoted(text_.substr(position_, 1));
+    return io::quoted(text_.substr(position_, 1));
   }
 
   Item combine(Operation op, Item a, Item b, std::size_t offset) {
@@ -193,7 +193,7 @@ class Parser {
     const char* first = text_.data() + start;
     const auto [end, error] = std::from_chars(first, text_.data() + position_, value);
     if (error != std::errc() || end != text_.data() + position_ || !std::isfinite(value)) {
-      fail(start, "malformed or out-of-range number " + quoted(text_.substr(start, position_ - start)));
+      fail(start, "malformed or out-of-range number " + io::quoted(text_.substr(start, position_ - start)));
     }
     return {true, value};
   }
@@ -212,15 +212,15 @@ class Parser {
       emit({Operation::Push, Operands::Both, meaning->symbol, 0.0});
       return {};
     }
-    if (mpc::find_function(id)) fail(start, "function " + quoted(id) + " needs its arguments in parentheses");
-    fail(start, "unknown symbol " + quoted(id));
+    if (mpc::find_function(id)) fail(start, "function " + io::quoted(id) + " needs its arguments in parentheses");
+    fail(start, "unknown symbol " + io::quoted(id));
   }
 
   Item call(std::string_view id, std::size_t start) {
     const auto function = mpc::find_function(id);
     if (!function) {
-      if (lookup_(id)) fail(start, quoted(id) + " is not a function");
-      fail(start, "unknown function " + quoted(id));
+      if (lookup_(id)) fail(start, io::quoted(id) + " is not a function");
+      fail(start, "unknown function " + io::quoted(id));
     }
     const std::size_t open = position_++;
     std::vector<Item> arguments;
@@ -235,17 +235,17 @@ class Parser {
         }
         if (peek() == ')') break;
         if (at_end()) fail(open, "unbalanced parentheses: this '(' is never closed");
-        fail(position_, "expected ',' or ')' in the arguments of " + quoted(id) + ", got " + describe_here());
+        fail(position_, "expected ',' or ')' in the arguments of " + io::quoted(id) + ", got " + describe_here());
       }
     }
     ++position_;
     const int count = static_cast<int>(arguments.size());
     if (count != function->arguments) {
-      fail(start, "function " + quoted(id) + " takes " + std::to_string(function->arguments) +
+      fail(start, "function " + io::quoted(id) + " takes " + std::to_string(function->arguments) +
                       (function->arguments == 1 ? " argument" : " arguments") + ", got " + std::to_string(count));
     }
     if (!mpc::is_smooth(function->operation)) {
-      out_.warnings.push_back({start, quoted(id) + " is not differentiable everywhere; the SQP assumes smooth dynamics "
+      out_.warnings.push_back({start, io::quoted(id) + " is not differentiable everywhere; the SQP assumes smooth dynamics "
                                                    "(its derivatives jump where the kink is)"});
     }
     if (count == 1) return unary(function->operation, arguments[0], start);
