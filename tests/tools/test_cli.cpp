@@ -91,6 +91,11 @@ TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {
     EXPECT_EQ(c.exit_code, 0) << c.output;
     EXPECT_NE(c.output.find("valid"), std::string::npos);
   }
+  // The germs by the names the files give them: the paper's VdP keeps B on a
+  // uniform germ; the CSTR's normal parameters are on Hermite ones.
+  const Command vdp = hps_plain("check " + scenario("vdp_paper.toml"));
+  EXPECT_NE(vdp.output.find("weibull(shape=1, scale=0.1), germ uniform (Legendre)"), std::string::npos) << vdp.output;
+  EXPECT_NE(hps_plain("check " + scenario("cstr_paper.toml")).output.find("germ normal (Hermite)"), std::string::npos);
   const TestFolder folder;
   const fs::path bad = folder / "bad.toml";
   std::ofstream(bad) << "[model]\nname = \"cstr\"\n[mpc]\nnodes = \"ten\"\n";
@@ -231,6 +236,15 @@ TEST(Cli, BadCommandLinesExitWithTwo) {
   const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 2 --order 3");
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.output.find("study.gpc.points: too few nodes"), std::string::npos) << c.output;
+  // The adaptive gPC chooses each step's nodes from the runs before: it has
+  // no blocks to resume or to share out.
+  const TestFolder folder;
+  for (const char* option : {"--resume", "--shard 0/2"}) {
+    const Command a = hps("run " + scenario("vdp_paper.toml") + " --tolerance 1e-3 " + option + " --out " +
+                          (folder / "adaptive").string());
+    EXPECT_EQ(a.exit_code, 2) << option;
+    EXPECT_NE(a.output.find("not available for gPC on Leja points"), std::string::npos) << a.output;
+  }
 }
 
 // Every typed option rejects a value outside its domain by name, before the

@@ -1,11 +1,27 @@
 #include <cstdio>
 #include <memory>
+#include <string>
 
+#include <fmt/format.h>
+
+#include "hps/chaos/germ.hpp"
 #include "hps/mpc/terminal.hpp"
 #include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {
 namespace {
+
+// The germ by the name a scenario file gives it, with its polynomials.
+std::string germ_text(const chaos::Germ& g) {
+  switch (g.family) {
+    case chaos::GermFamily::Hermite: return "normal (Hermite)";
+    case chaos::GermFamily::Legendre: return "uniform (Legendre)";
+    case chaos::GermFamily::Laguerre:
+      return g.alpha == 0.0 ? "exponential (Laguerre)" : fmt::format("gamma (Laguerre, alpha = {:g})", g.alpha);
+    case chaos::GermFamily::Jacobi: return fmt::format("beta (Jacobi, alpha = {:g}, beta = {:g})", g.alpha, g.beta);
+  }
+  return g.name();
+}
 
 int check(const std::string& path, const mpc::ModelRegistry& registry) {
   const uq::Scenario s = load(path, registry);
@@ -20,7 +36,7 @@ int check(const std::string& path, const mpc::ModelRegistry& registry) {
       std::printf("%s%s=%g", first ? "" : ", ", name.c_str(), value);
       first = false;
     }
-    std::printf("), germ %s: mean %g, std %g\n", u.distribution.germ().name().c_str(), u.distribution.mean(),
+    std::printf("), germ %s: mean %g, std %g\n", germ_text(u.distribution.germ()).c_str(), u.distribution.mean(),
                 u.distribution.std());
   }
   std::printf("  MPC: N = %d LGL nodes, Tp = %g, dt = %g, T = %g (%d solves), solver %s\n", p.nodes, p.horizon,
