@@ -7,8 +7,6 @@
 #include <memory>
 #include <vector>
 
-#include <sys/resource.h>
-
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -19,36 +17,13 @@
 #include "hps/log.hpp"
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/block_state.hpp"
 #include "hps/uq/noise_floor.hpp"
 #include "hps/uq/run_sample.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
 namespace {
-
-// A closed loop that threw (e.g. out of memory) is still only this node's failure.
-SampleResult run_node_safely(mpc::ClosedLoop& loop, const Sample& sample, int quantities, int instants) {
-  try {
-    return run_sample(loop, sample);
-  } catch (const std::exception& e) {
-    SampleResult failed;
-    failed.index = sample.index;
-    failed.xi = sample.xi;
-    failed.theta = sample.theta;
-    failed.values = Eigen::MatrixXd::Constant(quantities, instants, std::numeric_limits<double>::quiet_NaN());
-    failed.failed = true;
-    failed.failed_step = 0;
-    failed.failure = e.what();
-    return failed;
-  }
-}
-
-double adaptive_cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
 
 // The point set of a fixed Leja grid and the one a level lower.
 chaos::AdaptiveSparseGridResult fixed_leja_grid(const chaos::LejaInterpolation& leja, const GpcOptions& g,
@@ -121,7 +96,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
         sample.index = first + b;
         sample.xi = x.col(b);
         sample.theta = scenario.theta_from_germ(sample.xi);
-        batch[static_cast<std::size_t>(b)] = run_node_safely(*loop, sample, quantities, instants);
+        batch[static_cast<std::size_t>(b)] = run_sample_safely(*loop, sample, quantities, instants);
       });
     });
     Eigen::MatrixXd y(quantities * instants, x.cols());
@@ -142,7 +117,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   adaptive.max_nodes = static_cast<int>(options.gpc.max_runs);
   // Output q + quantities·k is quantity q at instant k; a quantity is a group.
   for (int o = 0; o < quantities * instants; ++o) adaptive.output_group.push_back(o % quantities);
-  const double cpu_start = adaptive_cpu_seconds();
+  const double cpu_start = process_cpu_seconds();
   const chaos::AdaptiveSparseGridResult grid = options.gpc.tolerance > 0
                                                    ? chaos::adapt_sparse_grid(leja, evaluate, adaptive)
                                                    : fixed_leja_grid(leja, options.gpc, evaluate);
@@ -162,12 +137,12 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
       sample.index = r.index;
       sample.xi = r.xi;
       sample.theta = r.theta;
-      const SampleResult tight = run_node_safely(*reference, sample, quantities, instants);
+      const SampleResult tight = run_sample_safely(*reference, sample, quantities, instants);
       if (!tight.failed) probe[static_cast<std::size_t>(i)] = largest_difference(r.values, tight.values);
     });
   });
   s.wall_seconds = elapsed();
-  s.cpu_seconds = adaptive_cpu_seconds() - cpu_start;
+  s.cpu_seconds = process_cpu_seconds() - cpu_start;
 
   Result result;
   result.method = Method::Gpc;
@@ -200,51 +175,26 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   for (Eigen::Index k = 0; k < grid.nodes.cols(); ++k) {
     weight_of[std::vector<double>(grid.nodes.col(k).data(), grid.nodes.col(k).data() + grid.nodes.rows())] = weights(k);
   }
-  Eigen::VectorXd probe_difference = Eigen::VectorXd::Zero(quantities);
-  int probes = 0;
-  std::int64_t iterations = 0;
-  double sample_seconds = 0.0;
-  for (SampleResult& r : runs) {
+  // The runs in index order, reduced as one block of a blocked study is.
+  BlockState totals(Method::Gpc, quantities, instants);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SampleResult& r = runs[i];
     const auto w = weight_of.find(std::vector<double>(r.xi.data(), r.xi.data() + r.xi.size()));
     r.weight = w == weight_of.end() ? 0.0 : w->second;
-    if (r.failed) {
-      ++s.failed_samples;
-      const double time = result.times(std::clamp(r.failed_step, 0, instants - 1));
-      result.failures.push_back({r.index, r.theta, r.failed_step, time, r.failure});
-      log->warn("sample {} failed at t = {}: {}", r.index, time, r.failure);
-    }
-    result.samples.push_back({r.index, r.xi, r.theta, r.weight, options.keep_samples ? r.values : Eigen::MatrixXd(),
-                              r.terminal_p, r.terminal_level, r.terminal_max_level, r.failed});
-    s.solves += r.solves;
-    s.retries += r.retries;
-    s.fallbacks += r.fallbacks;
-    iterations += r.total_iterations;
-    s.max_sqp_iterations = std::max(s.max_sqp_iterations, r.max_iterations);
-    sample_seconds += r.seconds;
-    if (r.terminal_p.size() > 0) {
-      s.min_max_level = std::min(s.min_max_level, r.terminal_max_level);
-      s.max_max_level = std::max(s.max_max_level, r.terminal_max_level);
-      if (r.terminal_level > r.terminal_max_level) ++s.samples_level_exceeds_max;
-    }
+    if (i < probe.size()) r.probe_difference = std::move(probe[i]);
+    totals.add(r, result.times, options.keep_samples);
+    if (r.failed) log->warn("sample {} failed at t = {}: {}", r.index, totals.failures.back().time, r.failure);
   }
-  for (const Eigen::VectorXd& d : probe) {
-    if (d.size() != quantities) continue;
-    probe_difference = probe_difference.cwiseMax(d);
-    ++probes;
+  totals.write_totals(s);
+  result.failures = totals.failures;
+  for (SampleRecord& record : totals.records) {
+    if (!options.keep_samples) record.values = Eigen::MatrixXd();
+    result.samples.push_back(std::move(record));
   }
-  s.samples = static_cast<std::int64_t>(runs.size());
+  s.samples = totals.samples;
   if (options.observer) options.observer->on_finish({s.samples, s.samples, s.failed_samples, elapsed()});
 
-  const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
-  result.resolution = floor.resolution;
-  s.unresolved_instants = result.mask_unresolved();
-  result.include_resolution_in_errors();
-  s.noise_floor_source = floor.source;
-  s.quantities = result.quantities;
-  s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
-  s.instants = instants;
-  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(iterations) / static_cast<double>(s.solves) : 0.0;
-  s.mean_sample_seconds = s.samples > 0 ? sample_seconds / static_cast<double>(s.samples) : 0.0;
+  apply_noise_floor(noise_floor(scenario, totals.probe_difference, totals.probes), result, s);
   s.moments_valid = result.mean.allFinite();
   if (grid.stop != chaos::AdaptiveStop::Fixed) s.refinement_stop = chaos::adaptive_stop_name(grid.stop);
   for (const chaos::AdaptiveStep& step : grid.history) {

@@ -74,4 +74,17 @@ void BlockState::merge(BlockState&& right) {
                  std::make_move_iterator(right.records.end()));
 }
 
+void BlockState::write_totals(RunSummary& s) const {
+  s.failed_samples = failed;
+  s.solves = solves;
+  s.retries = retries;
+  s.fallbacks = fallbacks;
+  s.max_sqp_iterations = max_iterations;
+  s.min_max_level = min_max_level;
+  s.max_max_level = max_max_level;
+  s.samples_level_exceeds_max = level_exceeds_max;
+  s.mean_sqp_iterations = solves > 0 ? static_cast<double>(iterations) / static_cast<double>(solves) : 0.0;
+  s.mean_sample_seconds = samples > 0 ? sample_seconds / static_cast<double>(samples) : 0.0;
+}
+
 }  // namespace hps::uq

@@ -8,6 +8,7 @@
 
 #include "hps/uq/result.hpp"
 #include "hps/uq/run_options.hpp"
+#include "hps/uq/run_summary.hpp"
 #include "hps/uq/sample_result.hpp"
 #include "hps/uq/streaming_moments.hpp"
 
@@ -57,6 +58,8 @@ struct BlockState {
   void add(const SampleResult& sample, const Eigen::VectorXd& times, bool keep_samples);
   // Makes this the reduction of this run of samples followed by `right`'s.
   void merge(BlockState&& right);
+  // The failure count and the solver totals into a study's summary.
+  void write_totals(RunSummary& summary) const;
 };
 
 }  // namespace hps::uq

@@ -39,4 +39,14 @@ NoiseFloor noise_floor(const Scenario& scenario, const Eigen::VectorXd& measured
   return floor;
 }
 
+void apply_noise_floor(const NoiseFloor& floor, Result& result, RunSummary& s) {
+  result.resolution = floor.resolution;
+  s.unresolved_instants = result.mask_unresolved();
+  result.include_resolution_in_errors();
+  s.noise_floor_source = floor.source;
+  s.quantities = result.quantities;
+  s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
+  s.instants = static_cast<int>(result.times.size());
+}
+
 }  // namespace hps::uq

@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 
 #include "hps/mpc/mpc_options.hpp"
+#include "hps/uq/result.hpp"
+#include "hps/uq/run_summary.hpp"
 #include "hps/uq/scenario.hpp"
 
 namespace hps::uq {
@@ -34,6 +36,11 @@ mpc::MpcOptions noise_reference_options(const mpc::MpcOptions& configured);
 // probe, a floor from the configured solver's accuracy (1e-6 of the scale
 // for the SQP, 1e-4 for SLSQP, as measured on the paper's scenarios).
 NoiseFloor noise_floor(const Scenario& scenario, const Eigen::VectorXd& measured, int probes);
+
+// Gives a finished study's result its resolution (masking the shape
+// statistics below it, adding it to the gPC error estimates) and records
+// the floor and the masked instants in its summary.
+void apply_noise_floor(const NoiseFloor& floor, Result& result, RunSummary& summary);
 
 // The factor between the measured error and the resolution: the probes are a
 // few samples, and other θ may converge less tightly. With 10, a variance at

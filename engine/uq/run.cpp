@@ -11,8 +11,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <sys/resource.h>
-
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
@@ -31,13 +29,6 @@
 
 namespace hps::uq {
 namespace {
-
-double process_cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
 
 std::string theta_text(const Scenario& scenario, const Eigen::VectorXd& theta) {
   const mpc::ModelInfo& info = scenario.model->info();
@@ -187,27 +178,14 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
       std::unique_ptr<mpc::ClosedLoop>& loop = loops.local();
       if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
       const Sample sample = plan.sample(i);
-      try {
-        SampleResult out = run_sample(*loop, sample);
-        if (i < probe_count && !out.failed) {
-          std::unique_ptr<mpc::ClosedLoop>& reference = reference_loops.local();
-          if (!reference) reference = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, reference_options);
-          const SampleResult tight = run_sample(*reference, sample);
-          if (!tight.failed) out.probe_difference = largest_difference(out.values, tight.values);
-        }
-        return out;
-      } catch (const std::exception& e) {  // e.g. out of memory: still only this sample's failure
-        SampleResult failed;
-        failed.index = i;
-        failed.xi = sample.xi;
-        failed.theta = sample.theta;
-        failed.weight = sample.weight;
-        failed.values = Eigen::MatrixXd::Constant(quantities, instants, std::numeric_limits<double>::quiet_NaN());
-        failed.failed = true;
-        failed.failed_step = 0;
-        failed.failure = e.what();
-        return failed;
+      SampleResult out = run_sample_safely(*loop, sample, quantities, instants);
+      if (i < probe_count && !out.failed) {
+        std::unique_ptr<mpc::ClosedLoop>& reference = reference_loops.local();
+        if (!reference) reference = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, reference_options);
+        const SampleResult tight = run_sample_safely(*reference, sample, quantities, instants);
+        if (!tight.failed) out.probe_difference = largest_difference(out.values, tight.values);
       }
+      return out;
     });
     // The sequencer numbers from 0: this run's first sample is its number 0.
     flow::sequencer_node<SampleResult> in_order(
@@ -336,16 +314,7 @@ Result finish_study(const Scenario& scenario, const RunOptions& options, StudySt
   s.method = options.method;
   s.solver = mpc::solver_name(scenario.mpc.solver);
   s.samples = total;
-  s.failed_samples = root.failed;
-  s.solves = root.solves;
-  s.retries = root.retries;
-  s.fallbacks = root.fallbacks;
-  s.max_sqp_iterations = root.max_iterations;
-  s.min_max_level = root.min_max_level;
-  s.max_max_level = root.max_max_level;
-  s.samples_level_exceeds_max = root.level_exceeds_max;
-  s.mean_sqp_iterations = s.solves > 0 ? static_cast<double>(root.iterations) / static_cast<double>(s.solves) : 0.0;
-  s.mean_sample_seconds = total > 0 ? root.sample_seconds / static_cast<double>(total) : 0.0;
+  root.write_totals(s);
   result.failures = std::move(root.failures);
   const Eigen::VectorXd probe_difference = root.probe_difference;
   const int probes = root.probes;
@@ -356,13 +325,7 @@ Result finish_study(const Scenario& scenario, const RunOptions& options, StudySt
     finish_mc(std::move(root), result);
   }
   const NoiseFloor floor = noise_floor(scenario, probe_difference, probes);
-  result.resolution = floor.resolution;
-  s.unresolved_instants = result.mask_unresolved();
-  result.include_resolution_in_errors();
-  s.noise_floor_source = floor.source;
-  s.quantities = result.quantities;
-  s.noise_floor.assign(floor.resolution.data(), floor.resolution.data() + floor.resolution.size());
-  s.instants = instants;
+  apply_noise_floor(floor, result, s);
   log->info("solver noise floor: {}", floor.source);
   s.moments_valid = result.first_invalid_instant < 0 && (options.method == Method::Gpc || result.used_samples > 1);
   log->info("study finished: {} samples, {} failed, {:.2f} s wall, {:.2f} s CPU, {} retries, {} fallbacks", total,

@@ -1,7 +1,10 @@
 #include "hps/uq/run_sample.hpp"
 
 #include <chrono>
+#include <limits>
 #include <string>
+
+#include <sys/resource.h>
 
 namespace hps::uq {
 
@@ -50,6 +53,30 @@ SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample) {
 Eigen::VectorXd largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   if (!a.allFinite() || !b.allFinite() || a.rows() != b.rows() || a.cols() != b.cols()) return {};
   return (a - b).cwiseAbs().rowwise().maxCoeff();
+}
+
+SampleResult run_sample_safely(mpc::ClosedLoop& loop, const Sample& sample, int quantities, int instants) {
+  try {
+    return run_sample(loop, sample);
+  } catch (const std::exception& e) {
+    SampleResult failed;
+    failed.index = sample.index;
+    failed.xi = sample.xi;
+    failed.theta = sample.theta;
+    failed.weight = sample.weight;
+    failed.values = Eigen::MatrixXd::Constant(quantities, instants, std::numeric_limits<double>::quiet_NaN());
+    failed.failed = true;
+    failed.failed_step = 0;
+    failed.failure = e.what();
+    return failed;
+  }
+}
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 }  // namespace hps::uq
