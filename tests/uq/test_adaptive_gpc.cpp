@@ -15,32 +15,12 @@
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
+#include "tests/support/linear_study.hpp"
 #include "tests/support/test_folder.hpp"
 #include "tests/support/test_models.hpp"
 
 namespace hps::uq {
 namespace {
-
-// The shifted linear plant (as in test_run.cpp): x(t) does not depend on θ
-// and u(t) is affine in θ, so mean and variance are known exactly.
-Scenario adaptive_linear_scenario() {
-  Scenario s;
-  s.model = mpc::make_model(testing::ShiftedLinear{});
-  s.problem = mpc::MpcProblem::with_model_defaults(s.model->info());
-  s.problem.nodes = 6;
-  s.problem.horizon = 1.0;
-  s.problem.sample_time = 0.1;
-  s.problem.final_time = 1.0;
-  s.problem.state_weight = Eigen::Matrix2d::Identity();
-  s.problem.input_weight = Eigen::Matrix2d::Identity();
-  s.problem.initial_state = Eigen::Vector2d(1.0, 0.0);
-  s.problem.terminal.poles = Eigen::Vector2d(-1.0, -2.0);
-  s.problem.terminal.level = 10.0;
-  s.mpc.relative_cost_tolerance = 1e-14;
-  s.nominal_theta = Eigen::VectorXd::Constant(1, 0.3);
-  s.uncertain.push_back({"offset", 0, chaos::Distribution::normal(0.3, 0.1)});
-  return s;
-}
 
 RunOptions adaptive_options(double tolerance, int threads) {
   RunOptions o;
@@ -50,7 +30,7 @@ RunOptions adaptive_options(double tolerance, int threads) {
 }
 
 TEST(AdaptiveGpc, StopsByItselfWithTheClosedFormMoments) {
-  const Scenario s = adaptive_linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   RunSummary summary;
   const Result r = run(s, adaptive_options(1e-3, 2), &summary);
   ASSERT_EQ(summary.failed_samples, 0);
@@ -79,7 +59,7 @@ TEST(AdaptiveGpc, StopsByItselfWithTheClosedFormMoments) {
 }
 
 TEST(AdaptiveGpc, HonoursTheBudgetAndSaysSo) {
-  const Scenario s = adaptive_linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   RunOptions o = adaptive_options(1e-9, 1);
   o.gpc.max_runs = 3;
   RunSummary summary;
@@ -99,7 +79,7 @@ TEST(AdaptiveGpc, HonoursTheBudgetAndSaysSo) {
 }
 
 TEST(AdaptiveGpc, OneAndTwoThreadsGiveTheSameBits) {
-  const Scenario s = adaptive_linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   RunSummary one, two;
   const Result a = run(s, adaptive_options(1e-4, 1), &one);
   const Result b = run(s, adaptive_options(1e-4, 2), &two);
@@ -114,7 +94,7 @@ TEST(AdaptiveGpc, FixedLejaGridsFromTheOptions) {
   // level 2 (3 points in 1-D); an affine response is interpolated exactly,
   // so the moments are the closed form's and the one-level-lower estimate
   // (which sees the affine part already) is ~0.
-  const Scenario s = adaptive_linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   const Eigen::Vector2d e = testing::ShiftedLinear::disturbance();
   for (const GridKind grid : {GridKind::Tensor, GridKind::Smolyak}) {
     RunOptions o;
@@ -134,7 +114,7 @@ TEST(AdaptiveGpc, FixedLejaGridsFromTheOptions) {
 }
 
 TEST(AdaptiveGpc, RejectsBadTolerancesAndBudgets) {
-  const Scenario s = adaptive_linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   RunOptions o = adaptive_options(1.5, 1);
   EXPECT_THROW(run(s, o), mpc::InvalidSetting);
   o = adaptive_options(-1e-3, 1);

@@ -19,33 +19,14 @@
 #include "hps/models/registry.hpp"
 #include "tests/support/test_models.hpp"
 #include "tests/support/shipped_scenarios.hpp"
+#include "tests/support/linear_study.hpp"
 #include "tests/support/test_folder.hpp"
 
 namespace hps::uq {
 namespace {
 
-// The shifted linear plant: x(t) does not depend on θ and u(t) is affine in θ.
-Scenario linear_scenario() {
-  Scenario s;
-  s.model = mpc::make_model(testing::ShiftedLinear{});
-  s.problem = mpc::MpcProblem::with_model_defaults(s.model->info());
-  s.problem.nodes = 6;
-  s.problem.horizon = 1.0;
-  s.problem.sample_time = 0.1;
-  s.problem.final_time = 1.0;
-  s.problem.state_weight = Eigen::Matrix2d::Identity();
-  s.problem.input_weight = Eigen::Matrix2d::Identity();
-  s.problem.initial_state = Eigen::Vector2d(1.0, 0.0);
-  s.problem.terminal.poles = Eigen::Vector2d(-1.0, -2.0);
-  s.problem.terminal.level = 10.0;
-  s.mpc.relative_cost_tolerance = 1e-14;
-  s.nominal_theta = Eigen::VectorXd::Constant(1, 0.3);
-  s.uncertain.push_back({"offset", 0, chaos::Distribution::normal(0.3, 0.1)});
-  return s;
-}
-
 TEST(Run, GpcReproducesClosedFormMomentsOfALinearClosedLoop) {
-  const Scenario s = linear_scenario();
+  const Scenario s = testing::shifted_linear_study();
   RunOptions o;
   o.gpc.points = {4};
   o.gpc.order = 3;
@@ -222,7 +203,7 @@ struct RecordingObserver : RunObserver {
 };
 
 TEST(Run, TellsTheObserverOfEverySampleInOrderAndPrintsNothing) {
-  Scenario s = linear_scenario();
+  Scenario s = testing::shifted_linear_study();
   s.problem.final_time = 0.3;
   testing::FailingAbove<testing::ShiftedLinear> failing;
   failing.threshold = 0.35;  // about 30 % of the offsets fail
@@ -276,7 +257,7 @@ long peak_rss_kb() {
 
 TEST(Run, MonteCarloMemoryDoesNotGrowWithSamples) {
   // A cheap study: one tiny MPC solve per sample.
-  Scenario s = linear_scenario();
+  Scenario s = testing::shifted_linear_study();
   s.problem.nodes = 2;
   s.problem.final_time = 0.0;
   RunOptions o;
