@@ -2,8 +2,8 @@
 // m_e = 20, m_i = 1, 4×4 blocks; Van der Pol: n = 10, m_e = 8), cold and
 // warm-started from the solution of a nearby problem (the SQP's situation).
 
-#include "hps/mpc/qp/qp.hpp"
-#include "tests/mpc/qp/mpc_like_qp.hpp"
+#include "hps/qp/qp.hpp"
+#include "tests/qp/mpc_like_qp.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -13,7 +13,7 @@
 
 namespace {
 
-using namespace hps::mpc::qp;
+using namespace hps::qp;
 
 // The SQP's situation: a QP, then nearby ones (the next linearizations:
 // gradient, defects and curvature changed by ~1 %), each warm-started

@@ -19,7 +19,7 @@ target_compile_definitions(hps_engine PUBLIC HPS_VERSION="${PROJECT_VERSION}")
 # stops GCC from inlining them; nobody interposes them.
 target_compile_options(hps_engine PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 
-foreach(module IN ITEMS spectral chaos mpc uq io)
+foreach(module IN ITEMS spectral chaos qp mpc uq io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,17 +1,13 @@
 target_sources(hps_engine PRIVATE
     model.cpp mpc_problem.cpp linear_control.cpp terminal.cpp lgl_transcription.cpp
-    mpc_options.cpp mpc_summary.cpp slsqp_backend.cpp sqp_kkt.cpp sqp_convexification.cpp sqp_qp_polish.cpp sqp_backend.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
+    mpc_options.cpp mpc_summary.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
     validate_mpc_options.cpp
     steady_state.cpp expression.cpp expression_program.cpp equation_model.cpp
-    # The solver backends are internal (MpcController picks one); SLSQP's
-    # header includes NLopt's, which an installed program must not need.
-    slsqp_backend.hpp sqp_backend.hpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     model.hpp autodiff_model.hpp invalid_setting.hpp mpc_problem.hpp linear_control.hpp terminal.hpp
     lgl_transcription.hpp mpc_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_multipliers.hpp
-    sqp_options.hpp sqp_kkt.hpp sqp_convexification.hpp sqp_qp_polish.hpp plant.hpp
+    plant.hpp
     mpc_controller.hpp closed_loop.hpp model_registry.hpp validate_mpc_options.hpp steady_state.hpp expression.hpp expression_program.hpp
     equation_model.hpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
-  add_subdirectory(qp)
-endif()
+add_subdirectory(sqp)
+add_subdirectory(slsqp)

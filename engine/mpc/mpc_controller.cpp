@@ -7,8 +7,8 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/mpc/slsqp_backend.hpp"
-#include "hps/mpc/sqp_backend.hpp"
+#include "hps/mpc/slsqp/slsqp_backend.hpp"
+#include "hps/mpc/sqp/sqp_backend.hpp"
 #include "hps/mpc/validate_mpc_options.hpp"
 #include "hps/spectral/barycentric.hpp"
 

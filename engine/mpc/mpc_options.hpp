@@ -3,7 +3,7 @@
 #include <optional>
 #include <string_view>
 
-#include "hps/mpc/sqp_options.hpp"
+#include "hps/mpc/sqp/sqp_options.hpp"
 
 namespace hps::mpc {
 

@@ -7,7 +7,7 @@
 namespace hps::mpc {
 
 // Lagrange multipliers of the LGL NLP, in the transcription's layout, with
-// the sign convention of the QP solver (engine/mpc/qp/qp_solution.hpp):
+// the sign convention of the QP solver (engine/qp/qp_solution.hpp):
 //
 //   ∇J + ∇cᵀ·defects + terminal·∇t − bound_lower + bound_upper = 0,
 //

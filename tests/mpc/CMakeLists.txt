@@ -5,8 +5,5 @@ target_link_libraries(test_mpc PRIVATE hps_test_reference_qp)
 hps_add_test(test_sqp_moments test_sqp_moments.cpp)
 # Separate executable: it replaces malloc for the whole process.
 hps_add_test(test_sqp_allocation test_sqp_allocation.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qp/CMakeLists.txt)
-  add_subdirectory(qp)
-endif()
 # The cart–pole model against closed forms, and its shipped MPC design.
 hps_add_test(test_cart_pole test_cart_pole.cpp)

@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 
-#include "hps/mpc/qp/qp.hpp"
+#include "hps/qp/qp.hpp"
 
 namespace hps::testing {
 
@@ -10,8 +10,8 @@ namespace hps::testing {
 // with a zero multiplier and the row z1 ≤ 3/4 is active with a zero
 // multiplier. min ½‖z − c‖², c = (−1, ½, 2, 0), −1 ≤ z ≤ 1, z1 + z3 = 1:
 // z = (−1, ¾, 1, ¼), y = −¼, ν_u(z2) = 1, everything else 0.
-inline mpc::qp::QpProblem degenerate_qp() {
-  mpc::qp::QpProblem p(mpc::qp::QpDimensions{4, 1, 1, {}});
+inline qp::QpProblem degenerate_qp() {
+  qp::QpProblem p(qp::QpDimensions{4, 1, 1, {}});
   p.H.setIdentity();
   p.g = -Eigen::Vector4d(-1.0, 0.5, 2.0, 0.0);
   p.A << 0.0, 1.0, 0.0, 1.0;

@@ -5,12 +5,12 @@
 
 #include <random>
 
-#include "hps/mpc/qp/qp.hpp"
-#include "hps/mpc/sqp_convexification.hpp"
-#include "hps/mpc/sqp_qp_polish.hpp"
-#include "tests/mpc/qp/mpc_like_qp.hpp"
+#include "hps/qp/qp.hpp"
+#include "hps/mpc/sqp/sqp_convexification.hpp"
+#include "hps/mpc/sqp/sqp_qp_polish.hpp"
+#include "tests/qp/mpc_like_qp.hpp"
 #include "tests/mpc/degenerate_qp.hpp"
-#include "tests/mpc/qp/reference_qp.hpp"
+#include "tests/qp/reference_qp.hpp"
 
 namespace hps::mpc {
 namespace {

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Dense>
+
+#include "hps/mpc/mpc_options.hpp"
+#include "hps/mpc/nlp_backend.hpp"
+#include "hps/qp/qp.hpp"
+#include "hps/mpc/slsqp/slsqp_backend.hpp"
+#include "hps/mpc/sqp/sqp_convexification.hpp"
+#include "hps/mpc/sqp/sqp_kkt.hpp"
+#include "hps/mpc/sqp/sqp_options.hpp"
+#include "hps/mpc/sqp/sqp_qp_polish.hpp"
+
+namespace hps::mpc {
+
+// A structure-aware SQP for the LGL transcription (MpcOptions::sqp):
+// - the exact Hessian of the Lagrangian (LglTranscription::
+//   lagrangian_hessian: nested AutoDiff of the model), block diagonal by node,
+//   each block projected onto the positive definite cone where it is not
+//   (BlockConvexification);
+// - the QP subproblem (linearized defects as equalities, the linearized
+//   terminal row, bounds as bounds) solved by the interior-point solver of
+//   engine/qp on its block Schur-complement path, warm-started from a
+//   zero step and the current multipliers, and polished on its guessed
+//   active set when it stops short of its tolerances (QpPolish);
+// - globalization by a backtracking line search on the ℓ1 merit function;
+// - termination on the scaled KKT residuals (SqpOptions tolerances);
+// - a failed solve falls back to SLSQP from the same start.
+// The multipliers passed in are the warm start of the duals (the controller
+// shifts them in time like z); they come back as the solution's.
+// One per worker; solve() allocates nothing unless it falls back.
+class SqpBackend final : public NlpBackend {
+ public:
+  SqpBackend(const LglTranscription& nlp, const MpcOptions& options);
+  BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) override;
+
+  // Of the last solve: blocks changed by the convexification (summed over
+  // iterations), line-search step halvings, and QP solutions replaced by
+  // their active-set polish. For tests and tuning.
+  int convexified_blocks() const { return convexified_blocks_; }
+  int backtracks() const { return backtracks_; }
+  int polished_qps() const { return polished_qps_; }
+  // Why the last solve's SQP failed ("" if it did not): with a fallback, the
+  // step's message is SLSQP's.
+  const char* failure() const { return failure_; }
+
+ private:
+  // The SQP proper; false when it failed (result.message says why).
+  bool iterate(LglTranscription& nlp, NlpMultipliers& multipliers, BackendResult& result);
+  void build_qp(LglTranscription& nlp, const NlpMultipliers& multipliers);
+
+  SqpOptions options_;
+  qp::QpOptions qp_options_;
+  qp::QpProblem qp_;
+  qp::QpSolution qp_solution_;
+  qp::InteriorPointSolver qp_solver_;
+  BlockConvexification convexification_;
+  QpPolish polish_;
+  NlpPoint current_, trial_;
+  Eigen::VectorXd start_, step_, work_;
+  std::unique_ptr<SlsqpBackend> fallback_;
+  int convexified_blocks_ = 0;
+  int backtracks_ = 0;
+  int polished_qps_ = 0;
+  const char* failure_ = "";
+};
+
+}  // namespace hps::mpc

@@ -1,0 +1,50 @@
+#include "hps/mpc/sqp/sqp_kkt.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hps::mpc {
+
+NlpPoint::NlpPoint(const LglTranscription& nlp)
+    : z(Eigen::VectorXd::Zero(nlp.variable_count())),
+      gradient(Eigen::VectorXd::Zero(nlp.variable_count())),
+      defects(Eigen::VectorXd::Zero(nlp.defect_count())),
+      jacobian(Eigen::MatrixXd::Zero(nlp.defect_count(), nlp.variable_count())),
+      terminal_gradient(Eigen::VectorXd::Zero(nlp.variable_count())) {}
+
+void NlpPoint::evaluate(LglTranscription& nlp, const Eigen::Ref<const Eigen::VectorXd>& at) {
+  z = at;
+  cost = nlp.cost(z, &gradient);
+  nlp.defects(z, defects, &jacobian);
+  terminal = nlp.terminal_constraint(z, &terminal_gradient);
+}
+
+bool NlpPoint::all_finite() const {
+  return std::isfinite(cost) && std::isfinite(terminal) && gradient.allFinite() && defects.allFinite() &&
+         jacobian.allFinite() && terminal_gradient.allFinite();
+}
+
+double NlpPoint::l1_violation() const { return defects.lpNorm<1>() + std::max(terminal, 0.0); }
+
+KktResiduals kkt_residuals(const NlpPoint& point, const NlpMultipliers& m, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, Eigen::VectorXd& work) {
+  KktResiduals r;
+  work = point.gradient - m.bound_lower + m.bound_upper + m.terminal * point.terminal_gradient;
+  work.noalias() += point.jacobian.transpose() * m.defects;
+  r.stationarity = work.lpNorm<Eigen::Infinity>() / std::max(1.0, point.gradient.lpNorm<Eigen::Infinity>());
+
+  const double bound_violation = std::max({0.0, (lower - point.z).maxCoeff(), (point.z - upper).maxCoeff()});
+  r.feasibility = std::max({point.defects.lpNorm<Eigen::Infinity>(), std::max(point.terminal, 0.0), bound_violation});
+
+  double c = std::abs(m.terminal * point.terminal);
+  c = std::max(c, -std::min(m.terminal, 0.0));
+  for (int i = 0; i < point.z.size(); ++i) {
+    c = std::max(c, std::abs(m.bound_lower(i) * (point.z(i) - lower(i))));
+    c = std::max(c, std::abs(m.bound_upper(i) * (upper(i) - point.z(i))));
+    c = std::max({c, -m.bound_lower(i), -m.bound_upper(i)});
+  }
+  r.complementarity = c;
+  return r;
+}
+
+}  // namespace hps::mpc

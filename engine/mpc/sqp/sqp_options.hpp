@@ -1,0 +1,66 @@
+#pragma once
+
+#include "hps/qp/qp_options.hpp"
+
+namespace hps::mpc {
+
+// Settings of the SQP backend (MpcOptions::sqp), with documented defaults.
+// All measures are in the NLP's scaled units (LglTranscription).
+struct SqpOptions {
+  // Cap on SQP iterations (QP subproblems) per solve. From a warm start the
+  // CSTR and Van der Pol steps take 1–4; a cold start ~6–10.
+  int max_iterations = 40;
+
+  // Termination, on the KKT conditions at the iterate with its multipliers
+  // (see KktResiduals): stationarity ‖∇L‖∞ / max(1, ‖∇J‖∞), feasibility (max
+  // scaled defect, terminal row, bound violation) and complementarity (max
+  // |multiplier × slack|). Tight, so that z is accurate to ~1e-8 even along
+  // the weakly curved directions of the CSTR (curvature ~1e-3 in scaled z);
+  // the quadratic convergence makes the last digits nearly free.
+  double stationarity_tolerance = 1e-10;
+  double feasibility_tolerance = 1e-10;
+  double complementarity_tolerance = 1e-10;
+
+  // Convexification: each node block of the Lagrangian Hessian is projected
+  // onto {eigenvalues ≥ eigenvalue_floor × its largest |eigenvalue|} (a block
+  // that already satisfies this, checked by a Cholesky factorization, is
+  // left exactly as it is). Keeps every QP strictly convex; at a solution
+  // where the exact blocks are convex it changes nothing.
+  double eigenvalue_floor = 1e-8;
+
+  // Globalization: backtracking line search on the ℓ1 merit function
+  // φ = J + ρ(‖c‖₁ + max(0, t)), Armijo condition with this constant;
+  // the step is halved until accepted or shorter than min_step (then the
+  // solve has failed). ρ ≥ penalty_margin × the largest QP multiplier.
+  double armijo = 1e-4;
+  double min_step = 1e-6;
+  double penalty_margin = 2.0;
+
+  // A solve that fails (iteration cap, QP failure, line search failure,
+  // non-finite values) is solved again by SLSQP from the same start, and
+  // the step counts as a fallback (MpcStepStats::fell_back).
+  bool fall_back_to_slsqp = true;
+
+  // A QP solution the interior-point method could not finish (degenerate
+  // bounds) is replaced by the exact solution on its guessed active set when
+  // that is feasible and has multipliers of the right signs to this
+  // (relative) tolerance (QpPolish).
+  double polish_tolerance = 1e-9;
+
+  // The QP subproblem (engine/qp). warm_start is set by the backend:
+  // every QP starts from zero step and the current multipliers.
+  qp::QpOptions qp = default_qp_options();
+
+  // The QP solver's defaults, with the primal tolerance tightened from 1e-10
+  // to 1e-13: near convergence the SQP's violation is ~1e-11, and a step that
+  // meets its linearized constraints only to 1e-10 makes it larger, so the
+  // ℓ1 line search rejects it and the SQP stalls (seen on the CSTR; ~0.1 QP
+  // iterations more per solve).
+  static qp::QpOptions default_qp_options() {
+    qp::QpOptions o;
+    o.tol_primal = 1e-13;
+    return o;
+  }
+};
+
+}  // namespace hps::mpc
