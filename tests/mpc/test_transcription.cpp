@@ -141,9 +141,14 @@ TEST(AutoDiffModel, JacobianAndHessianMatchFiniteDifferences) {
   model->linearize(x, u, theta, f, fx, fu);
   Eigen::VectorXd xu(4);
   xu << x, u;
+  // The finite differences call the concrete model, not the Model interface:
+  // GCC 12 otherwise devirtualizes the call speculatively to this file's
+  // other model (the oscillator, one input) and warns about that never-taken
+  // path (-Wstringop-overflow, a false positive).
+  const mpc::AutoDiffModel<models::Cstr> cstr;
   const auto rhs = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd out(2);
-    model->dynamics(v.head(2), v.tail(2), theta, out);
+    cstr.dynamics(v.head(2), v.tail(2), theta, out);
     return out;
   };
   Eigen::MatrixXd jac(2, 4);
