@@ -32,11 +32,12 @@ std::vector<QpProblem> nearby(const QpProblem& base, int count, double change) {
   return out;
 }
 
+template <class Solver = InteriorPointSolver>
 void run(benchmark::State& state, const testing::MpcCase& mpc, bool block, WarmStart warm) {
   std::mt19937_64 rng(7);
   const QpProblem base = testing::mpc_qp(mpc, rng, 0.05);
   const std::vector<QpProblem> problems = nearby(base, 16, 0.01);
-  InteriorPointSolver solver(base.dimensions());
+  Solver solver(base.dimensions());
   QpOptions options;
   options.use_block_structure = block;
   QpSolution base_solution(base.dimensions()), solution(base.dimensions());
@@ -66,6 +67,15 @@ void BM_CstrDenseCold(benchmark::State& s) { run(s, testing::cstr_case(), false,
 void BM_VdpBlockCold(benchmark::State& s) { run(s, testing::vdp_case(), true, WarmStart::None); }
 void BM_VdpBlockWarm(benchmark::State& s) { run(s, testing::vdp_case(), true, WarmStart::PrimalDual); }
 void BM_VdpDenseCold(benchmark::State& s) { run(s, testing::vdp_case(), false, WarmStart::None); }
+// The dual active-set method (ActiveSetSolver; iterations = working-set changes).
+void BM_CstrActiveSetCold(benchmark::State& s) { run<ActiveSetSolver>(s, testing::cstr_case(), true, WarmStart::None); }
+void BM_CstrActiveSetWarm(benchmark::State& s) {
+  run<ActiveSetSolver>(s, testing::cstr_case(), true, WarmStart::PrimalDual);
+}
+void BM_VdpActiveSetCold(benchmark::State& s) { run<ActiveSetSolver>(s, testing::vdp_case(), true, WarmStart::None); }
+void BM_VdpActiveSetWarm(benchmark::State& s) {
+  run<ActiveSetSolver>(s, testing::vdp_case(), true, WarmStart::PrimalDual);
+}
 
 BENCHMARK(BM_CstrBlockCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_CstrBlockWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
@@ -74,6 +84,10 @@ BENCHMARK(BM_CstrDenseCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Repo
 BENCHMARK(BM_VdpBlockCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_VdpBlockWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_VdpDenseCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CstrActiveSetCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CstrActiveSetWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_VdpActiveSetCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_VdpActiveSetWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

@@ -4,6 +4,7 @@ target_link_libraries(hps_test_reference_qp PUBLIC hps::engine PRIVATE hps_warni
 target_include_directories(hps_test_reference_qp PUBLIC ${PROJECT_SOURCE_DIR})
 
 hps_add_test(test_qp
+  test_active_set.cpp
   test_closed_form.cpp
   test_random.cpp
   test_status.cpp

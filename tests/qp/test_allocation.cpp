@@ -79,5 +79,28 @@ TEST(QpAllocation, InfeasibleAndUnboundedSolvesAllocateNothing) {
   EXPECT_EQ(counter.count(), 0);
 }
 
+TEST(QpAllocation, ActiveSetSolvesAllocateNothing) {
+  std::mt19937_64 rng(13);
+  for (const auto& mpc : {testing::cstr_case(), testing::vdp_case()}) {
+    const QpProblem base = testing::mpc_qp(mpc, rng, 0.05);
+    std::vector<QpProblem> others;
+    for (int i = 0; i < 4; ++i) others.push_back(testing::mpc_qp(mpc, rng, 0.05));
+    ActiveSetSolver solver(base.dimensions());
+    QpSolution solution(base.dimensions());
+    QpOptions options;
+    options.validate_input = false;
+    ASSERT_TRUE(solver.solve(options, base, &solution).solved());
+    for (const WarmStart warm : {WarmStart::None, WarmStart::PrimalDual}) {
+      options.warm_start = warm;
+      int solved = 0;
+      CountAllocations counter;
+      for (int repeat = 0; repeat < 3; ++repeat)
+        for (const QpProblem& other : others) solved += solver.solve(options, other, &solution).solved() ? 1 : 0;
+      EXPECT_EQ(counter.count(), 0) << "warm " << static_cast<int>(warm);
+      EXPECT_EQ(solved, 12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hps::qp

@@ -1,0 +1,94 @@
+#pragma once
+// Kernels for the small diagonal blocks of H (sizes ~2-8), shared by the
+// interior-point KKT system and the active-set working-set system (internal).
+
+#include <Eigen/Core>
+
+#include <cmath>
+
+namespace hps::qp::detail::kernels {
+
+// Kernels for the small diagonal blocks (sizes ~2-8): plain loops on
+// column-major storage beat Eigen's dynamic-size dispatch by a wide margin
+// at these sizes, and the block path calls them hundreds of times a solve.
+
+// Each kernel takes the block size as a template parameter when it is small
+// (so the compiler unrolls it) and falls back to the run-time size.
+template <int Fixed>
+struct Size {
+  int value;
+  constexpr int operator()() const { return Fixed > 0 ? Fixed : value; }
+};
+
+template <class Kernel>
+inline void dispatch(int size, Kernel&& kernel) {
+  switch (size) {
+    case 1: kernel(Size<1>{1}); break;
+    case 2: kernel(Size<2>{2}); break;
+    case 3: kernel(Size<3>{3}); break;
+    case 4: kernel(Size<4>{4}); break;
+    case 5: kernel(Size<5>{5}); break;
+    case 6: kernel(Size<6>{6}); break;
+    default: kernel(Size<0>{size}); break;
+  }
+}
+
+// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
+inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
+  bool ok = true;
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int j = 0; j < n && ok; ++j) {
+      double diagonal = a[j + j * lda];
+      for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
+      if (!(diagonal > 0.0)) {
+        ok = false;
+        break;
+      }
+      diagonal = std::sqrt(diagonal);
+      a[j + j * lda] = diagonal;
+      for (int i = j + 1; i < n; ++i) {
+        double v = a[i + j * lda];
+        for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
+        a[i + j * lda] = v / diagonal;
+      }
+    }
+  });
+  return ok;
+}
+
+// x ← L⁻¹ x.
+inline void forward_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = 0; i < n; ++i) {
+      double v = x[i];
+      for (int k = 0; k < i; ++k) v -= L[i + k * lda] * x[k];
+      x[i] = v / L[i + i * lda];
+    }
+  });
+}
+
+// x ← L⁻ᵀ x.
+inline void back_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = n - 1; i >= 0; --i) {
+      double v = x[i];
+      for (int k = i + 1; k < n; ++k) v -= L[k + i * lda] * x[k];
+      x[i] = v / L[i + i * lda];
+    }
+  });
+}
+
+// y = B x for a square block B.
+inline void block_multiply(const double* B, Eigen::Index ldb, int size, const double* x, double* y) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = 0; i < n; ++i) y[i] = 0.0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) y[i] += B[i + j * ldb] * x[j];
+  });
+}
+
+}  // namespace hps::qp::detail::kernels

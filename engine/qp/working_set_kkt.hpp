@@ -1,0 +1,62 @@
+#pragma once
+// The equality-constrained QP of one working set, factored exactly
+// (internal to the active-set solver).
+
+#include "hps/qp/qp_problem.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace hps::qp::detail {
+
+/// For a working set — some variables fixed (at a bound), some general rows
+/// active — factors
+///
+///   [ K̃   M̃ᵀ ] [x]   [rx]      K̃ = H with the rows and columns of the fixed
+///   [ M̃   0  ] [v] = [rv]      variables replaced by the identity,
+///                               M̃ = [A; C] with the fixed columns zeroed
+///                               and the inactive C rows replaced by 0 (their
+///                               v is then −rv, i.e. 0 for rv = 0).
+///
+/// without regularization: K̃ = L Lᵀ per diagonal block of H (the problem's
+/// block hint; without one, H is one dense block), W = M̃ L⁻ᵀ and the Schur
+/// complement S = W Wᵀ (+1 on the inactive rows) by a dense Cholesky. A
+/// fixed variable's x is rx there, so the caller solves for the free part
+/// of a step with rx = 0 on the fixed variables. The factorization fails —
+/// it never regularizes — when H is not positive definite on the free
+/// variables or the active rows are (numerically) dependent on them: the
+/// active-set method then has to choose another working set.
+///
+/// Sizes are fixed by the constructor (the inactive rows keep S's size);
+/// factor() and solve() allocate nothing.
+class WorkingSetKkt {
+ public:
+  WorkingSetKkt() = default;
+  explicit WorkingSetKkt(const QpDimensions& dims);
+
+  /// fixed(i) != 0: variable i is fixed; row_active(j) != 0: C row j active.
+  /// False when the system is singular (see above).
+  bool factor(const QpProblem& problem, const Eigen::VectorXi& fixed, const Eigen::VectorXi& row_active);
+
+  /// Solves for rx (n) and rv (m_e + m_i: equalities, then C rows) into x
+  /// and v. Returns ‖L⁻¹ rx‖², i.e. rxᵀ K̃⁻¹ rx (the active-set method's
+  /// yardstick for a direction that vanishes).
+  double solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rv, Eigen::VectorXd& x, Eigen::VectorXd& v);
+
+  /// out = H x on the diagonal blocks only (H is block diagonal by hint).
+  void multiply_hessian(const QpProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
+
+ private:
+  int n_ = 0, me_ = 0, mi_ = 0;
+  std::vector<int> block_offsets_, block_sizes_;
+  Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in the rows of block k
+  Eigen::MatrixXd W_;       // (m_e + m_i) × n
+  Eigen::MatrixXd S_;
+  Eigen::LLT<Eigen::MatrixXd> schur_;
+  Eigen::VectorXd t_;
+  Eigen::VectorXd diagonal_;  // S's diagonal before factoring
+};
+
+}  // namespace hps::qp::detail
