@@ -46,6 +46,13 @@ void register_benchmarks() {
                                                                benchmark::State& state) { closed_loop(state, s); });
       hps::bench::report_medians(b, 5)->Unit(benchmark::kMillisecond);
     }
+    // The SQP with its QPs on the interior-point method only (the default is
+    // the active-set method): what the QP solver is worth in a closed loop.
+    hps::uq::Scenario ipm = hps::bench::with_backend(loaded, hps::mpc::SolverKind::Sqp);
+    ipm.mpc.sqp.qp_solver = hps::mpc::SqpQpSolver::InteriorPoint;
+    const std::string name = std::string("ClosedLoop/") + file.name + "/sqp-interior-point";
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), [s = ipm](benchmark::State& state) { closed_loop(state, s); });
+    hps::bench::report_medians(b, 5)->Unit(benchmark::kMillisecond);
   }
 }
 

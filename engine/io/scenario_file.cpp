@@ -147,6 +147,11 @@ void read_sqp_solver(TomlSection& s, mpc::SqpOptions& o) {
   read_number(s, "complementarity_tolerance", o.complementarity_tolerance);
   read_number(s, "eigenvalue_floor", o.eigenvalue_floor);
   o.fall_back_to_slsqp = s.optional_boolean("fall_back_to_slsqp").value_or(o.fall_back_to_slsqp);
+  if (const auto name = s.optional_string("qp_solver")) {
+    const auto kind = mpc::parse_sqp_qp_solver(*name);
+    if (!kind) s.fail("qp_solver", "expected \"active_set\" or \"interior_point\", got \"" + *name + "\"");
+    o.qp_solver = *kind;
+  }
   s.finish();
 }
 

@@ -86,7 +86,8 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                    {"feasibility_tolerance", o.sqp.feasibility_tolerance},
                    {"complementarity_tolerance", o.sqp.complementarity_tolerance},
                    {"eigenvalue_floor", o.sqp.eigenvalue_floor},
-                   {"fall_back_to_slsqp", o.sqp.fall_back_to_slsqp}}}};
+                   {"fall_back_to_slsqp", o.sqp.fall_back_to_slsqp},
+                   {"qp_solver", mpc::sqp_qp_solver_name(o.sqp.qp_solver)}}}};
   const uq::RunOptions& r = scenario.study;
   j["study"] = {{"method", uq::method_name(r.method)},
                 {"gpc",

@@ -24,6 +24,7 @@ SqpBackend::SqpBackend(const LglTranscription& nlp, const MpcOptions& options)
       qp_(qp_dimensions(nlp)),
       qp_solution_(qp_dimensions(nlp)),
       qp_solver_(qp_dimensions(nlp)),
+      active_set_(qp_dimensions(nlp)),
       convexification_(nlp.block_sizes()),
       polish_(qp_dimensions(nlp)),
       current_(nlp),
@@ -38,6 +39,7 @@ BackendResult SqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMu
   convexified_blocks_ = 0;
   backtracks_ = 0;
   polished_qps_ = 0;
+  active_set_qps_ = 0;
   failure_ = "";
   start_ = z;
   if (!multipliers.all_finite()) multipliers.set_zero();
@@ -79,6 +81,10 @@ void SqpBackend::build_qp(LglTranscription& nlp, const NlpMultipliers& m) {
   qp_.d(0) = -current_.terminal;
   qp_.lower = nlp.lower_bounds() - current_.z;
   qp_.upper = nlp.upper_bounds() - current_.z;
+  set_guess(m);
+}
+
+void SqpBackend::set_guess(const NlpMultipliers& m) {
   // The guess: no step, the current multipliers (the QP's multipliers are
   // the next iterate's, so near convergence they barely change).
   qp_solution_.z.setZero();
@@ -114,10 +120,24 @@ bool SqpBackend::iterate(LglTranscription& nlp, NlpMultipliers& m, BackendResult
     }
 
     build_qp(nlp, m);
-    qp_options_.warm_start = warm_duals ? qp::WarmStart::PrimalDual : qp::WarmStart::Primal;
-    const qp::QpSummary qp_summary = qp_solver_.solve(qp_options_, qp_, &qp_solution_);
+    qp::QpSummary qp_summary;
+    bool active_set_solved = false;
+    if (options_.qp_solver == SqpQpSolver::ActiveSet) {
+      // The guess's active set is the last QP's (or, in a new MPC step, the
+      // shifted solution's): usually right, then this is one factorization.
+      qp_options_.warm_start = warm_duals ? qp::WarmStart::PrimalDual : qp::WarmStart::None;
+      qp_summary = active_set_.solve(qp_options_, qp_, &qp_solution_);
+      active_set_solved = qp_summary.solved();
+      result.qp_iterations += qp_summary.iterations;
+      if (!active_set_solved) set_guess(m);  // the interior point starts from the same guess
+    }
+    if (!active_set_solved) {
+      qp_options_.warm_start = warm_duals ? qp::WarmStart::PrimalDual : qp::WarmStart::Primal;
+      qp_summary = qp_solver_.solve(qp_options_, qp_, &qp_solution_);
+      result.qp_iterations += qp_summary.iterations;
+    }
+    active_set_qps_ += active_set_solved;
     ++result.iterations;
-    result.qp_iterations += qp_summary.iterations;
     // An interior point stalls on degenerate QPs (QpPolish): an exact
     // solution on the guessed active set replaces it when it checks out.
     const bool polished = !qp_summary.solved() && polish_.polish(qp_, &qp_solution_, options_.polish_tolerance);

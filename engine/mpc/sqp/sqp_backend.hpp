@@ -21,10 +21,13 @@ namespace hps::mpc {
 //   each block projected onto the positive definite cone where it is not
 //   (BlockConvexification);
 // - the QP subproblem (linearized defects as equalities, the linearized
-//   terminal row, bounds as bounds) solved by the interior-point solver of
-//   engine/qp on its block Schur-complement path, warm-started from a
-//   zero step and the current multipliers, and polished on its guessed
-//   active set when it stops short of its tolerances (QpPolish);
+//   terminal row, bounds as bounds) solved by engine/qp's dual active-set
+//   method warm-started from the current multipliers' active set
+//   (SqpOptions::qp_solver), or — when that does not solve it, or by
+//   choice — by its interior-point method on the block Schur-complement
+//   path, warm-started from a zero step and the current multipliers, and
+//   polished on its guessed active set when it stops short of its
+//   tolerances (QpPolish);
 // - globalization by a backtracking line search on the ℓ1 merit function;
 // - termination on the scaled KKT residuals (SqpOptions tolerances);
 // - a failed solve falls back to SLSQP from the same start.
@@ -42,6 +45,9 @@ class SqpBackend final : public NlpBackend {
   int convexified_blocks() const { return convexified_blocks_; }
   int backtracks() const { return backtracks_; }
   int polished_qps() const { return polished_qps_; }
+  // QPs of the last solve that the active-set method solved (the others
+  // went to the interior-point method).
+  int active_set_qps() const { return active_set_qps_; }
   // Why the last solve's SQP failed ("" if it did not): with a fallback, the
   // step's message is SLSQP's.
   const char* failure() const { return failure_; }
@@ -50,12 +56,15 @@ class SqpBackend final : public NlpBackend {
   // The SQP proper; false when it failed (result.message says why).
   bool iterate(LglTranscription& nlp, NlpMultipliers& multipliers, BackendResult& result);
   void build_qp(LglTranscription& nlp, const NlpMultipliers& multipliers);
+  // The QP guess: zero step, the current multipliers.
+  void set_guess(const NlpMultipliers& multipliers);
 
   SqpOptions options_;
   qp::QpOptions qp_options_;
   qp::QpProblem qp_;
   qp::QpSolution qp_solution_;
   qp::InteriorPointSolver qp_solver_;
+  qp::ActiveSetSolver active_set_;
   BlockConvexification convexification_;
   QpPolish polish_;
   NlpPoint current_, trial_;
@@ -64,6 +73,7 @@ class SqpBackend final : public NlpBackend {
   int convexified_blocks_ = 0;
   int backtracks_ = 0;
   int polished_qps_ = 0;
+  int active_set_qps_ = 0;
   const char* failure_ = "";
 };
 

@@ -2,7 +2,29 @@
 
 #include "hps/qp/qp_options.hpp"
 
+#include <optional>
+#include <string_view>
+
 namespace hps::mpc {
+
+// Which engine/qp solver takes the SQP's QP subproblems.
+enum class SqpQpSolver {
+  // The dual active-set method (qp::ActiveSetSolver), warm-started from the
+  // current multipliers' active set; a QP it does not solve to the
+  // tolerances goes to the interior-point method from the same guess.
+  ActiveSet,
+  // The interior-point method only (qp::InteriorPointSolver).
+  InteriorPoint,
+};
+
+inline const char* sqp_qp_solver_name(SqpQpSolver s) {
+  return s == SqpQpSolver::ActiveSet ? "active_set" : "interior_point";
+}
+inline std::optional<SqpQpSolver> parse_sqp_qp_solver(std::string_view text) {
+  if (text == "active_set") return SqpQpSolver::ActiveSet;
+  if (text == "interior_point") return SqpQpSolver::InteriorPoint;
+  return std::nullopt;
+}
 
 // Settings of the SQP backend (MpcOptions::sqp), with documented defaults.
 // All measures are in the NLP's scaled units (LglTranscription).
@@ -46,6 +68,11 @@ struct SqpOptions {
   // that is feasible and has multipliers of the right signs to this
   // (relative) tolerance (QpPolish).
   double polish_tolerance = 1e-9;
+
+  // The QP solver. The active-set method is the default: between MPC steps
+  // and SQP iterations the active set rarely changes, so most of its solves
+  // are one factorization (BENCHMARKS.md, "The QP subproblem").
+  SqpQpSolver qp_solver = SqpQpSolver::ActiveSet;
 
   // The QP subproblem (engine/qp). warm_start is set by the backend:
   // every QP starts from zero step and the current multipliers.
