@@ -14,6 +14,9 @@ namespace {
 // of the working set's normals: the step can only be a dual one.
 constexpr double kDependent = 1e-10;
 
+// Iterative refinement steps at the end, at most.
+constexpr int kMaxRefinement = 4;
+
 double max_abs(const Eigen::VectorXd& v) { return v.size() > 0 ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
 }  // namespace
@@ -269,10 +272,17 @@ QpSummary ActiveSetSolver::solve(const QpOptions& options, const QpProblem& prob
       if (summary.iterations >= options.max_iterations) break;
     }
   }
+  // The range-space solve loses digits when H is ill-conditioned on the free
+  // variables (the SQP's eigenvalue floor allows 1e8): a few Newton
+  // corrections on the working set recover them while they pay.
   measure(problem, summary);
-  if (summary.primal_residual > options.tol_primal || summary.dual_residual > options.tol_dual) {
+  for (int step = 0; step < kMaxRefinement; ++step) {
+    if (summary.primal_residual <= options.tol_primal && summary.dual_residual <= options.tol_dual) break;
+    const double before = std::max(summary.primal_residual, summary.dual_residual);
     refine(problem);
+    ++summary.refinement_steps;
     measure(problem, summary);
+    if (!(std::max(summary.primal_residual, summary.dual_residual) < 0.5 * before)) break;
   }
   write_solution(s);
   if (summary.primal_residual <= options.tol_primal && summary.dual_residual <= options.tol_dual &&

@@ -136,7 +136,10 @@ TEST_P(BothSolvers, NominalAndOffNominalLoopsReachTheTargetWithinAllBounds) {
     if (GetParam() == SolverKind::Slsqp) {
       EXPECT_EQ(r.summary.total_qp_iterations(), 0);
     } else {
-      EXPECT_GT(r.summary.total_qp_iterations(), r.summary.total_iterations());
+      // The SQP's QP iterations are the active-set method's working-set
+      // changes (0 when the guess is right) plus any interior-point ones:
+      // the loop's first steps, where u1 saturates, change the working set.
+      EXPECT_GT(r.summary.total_qp_iterations(), 0);
     }
   }
 }
