@@ -96,12 +96,15 @@ name = "sqp"
 max_iterations = 12
 stationarity_tolerance = 1e-9
 fall_back_to_slsqp = false
+qp_solver = "interior_point"
 )",
                                         "sqp.toml", models::builtin_models());
   EXPECT_EQ(s.mpc.solver, mpc::SolverKind::Sqp);
   EXPECT_EQ(s.mpc.sqp.max_iterations, 12);
   EXPECT_EQ(s.mpc.sqp.stationarity_tolerance, 1e-9);
   EXPECT_FALSE(s.mpc.sqp.fall_back_to_slsqp);
+  EXPECT_EQ(s.mpc.sqp.qp_solver, mpc::SqpQpSolver::InteriorPoint);
+  EXPECT_EQ(mpc::SqpOptions{}.qp_solver, mpc::SqpQpSolver::ActiveSet);  // the default
   EXPECT_EQ(s.mpc.sqp.feasibility_tolerance, mpc::SqpOptions{}.feasibility_tolerance);  // unset keeps the default
 }
 
@@ -175,7 +178,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "expected \"slsqp\" or \"sqp\", got \"ipopt\"", 0},
         BadInput{"sqp_tolerance", valid + "[solver.sqp]\nstationarity_tolerance = 0.0\n",
                  "solver.sqp.stationarity_tolerance", "positive", 0},
-        BadInput{"sqp_unknown_key", valid + "[solver.sqp]\nhessian = \"bfgs\"\n", "solver.sqp.hessian", "unknown key", 0}),
+        BadInput{"sqp_unknown_key", valid + "[solver.sqp]\nhessian = \"bfgs\"\n", "solver.sqp.hessian", "unknown key", 0},
+        BadInput{"sqp_qp_solver", valid + "[solver.sqp]\nqp_solver = \"osqp\"\n", "solver.sqp.qp_solver",
+                 "expected \"active_set\" or \"interior_point\", got \"osqp\"", 0}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ScenarioFile, MissingFileIsAClearError) {
