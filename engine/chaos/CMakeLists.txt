@@ -16,6 +16,8 @@ target_sources(hps_engine
     quadrature.cpp
     smolyak_grid.cpp
     truncated_normal.cpp
+    truncated_normal_rule.cpp
+    element_grid.cpp
     # Private helpers: included by the .cpp files only.
     detail/boost_policy.hpp
     detail/checks.hpp
@@ -35,7 +37,9 @@ target_sources(hps_engine
     polynomial_basis.hpp
     quadrature.hpp
     smolyak_grid.hpp
-    truncated_normal.hpp)
+    truncated_normal.hpp
+    truncated_normal_rule.hpp
+    element_grid.hpp)
 
 # The surrogate's product sums with a separate multiply and add on every CPU
 # (basis_samples.hpp): no contraction into fused multiply-adds. Its own

@@ -150,6 +150,18 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     if (q < s.unresolved_instants.size()) floor["instants_below_resolution"][s.quantities[q]] = s.unresolved_instants[q];
   }
   j["noise_floor"] = floor;
+  if (s.kinks.used) {
+    j["gpc"]["grid"] = "kinks";
+    j["kinks"] = {{"found", s.kinks.found},
+                  {"input", s.kinks.input},
+                  {"bound", s.kinks.bound},
+                  {"switch_step", s.kinks.switch_step},
+                  {"direction", s.kinks.direction},
+                  {"cuts", s.kinks.cuts},
+                  {"points_along", s.kinks.points_along},
+                  {"points_across", s.kinks.points_across},
+                  {"pilot_runs", s.kinks.pilot_runs}};
+  }
   if (!s.refinement_stop.empty()) {
     nlohmann::json history = nlohmann::json::array();
     for (const uq::RunSummary::RefinementStep& step : s.refinement) {

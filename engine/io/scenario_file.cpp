@@ -199,6 +199,12 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     // Ranged by validate_run_options (study.gpc.tolerance, study.gpc.max_runs).
     r.gpc.tolerance = g->optional_number("tolerance").value_or(r.gpc.tolerance);
     if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;
+    // Ranged by validate_run_options (study.gpc.pilot_points ...).
+    if (const auto kinks = g->optional_boolean("kinks")) r.gpc.kinks = *kinks;
+    if (const auto v = g->optional_integer("pilot_points")) r.gpc.pilot_points = static_cast<int>(*v);
+    if (const auto v = g->optional_integer("points_along")) r.gpc.points_along = static_cast<int>(*v);
+    if (const auto v = g->optional_integer("points_across")) r.gpc.points_across = static_cast<int>(*v);
+    r.gpc.kink_reach = g->optional_number("kink_reach").value_or(r.gpc.kink_reach);
     g->finish();
   }
   if (auto m = s.optional_section("mc")) {

@@ -95,7 +95,12 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                   {"level", r.gpc.level},
                   {"order", r.gpc.order},
                   {"basis", uq::basis_name(r.gpc.basis)},
-                  {"q", r.gpc.q}}},
+                  {"q", r.gpc.q},
+                  {"kinks", r.gpc.kinks},
+                  {"pilot_points", r.gpc.pilot_points},
+                  {"points_along", r.gpc.points_along},
+                  {"points_across", r.gpc.points_across},
+                  {"kink_reach", r.gpc.kink_reach}}},
                 {"mc",
                  {{"samples", r.mc.samples}, {"seed", r.mc.seed}, {"sampling", uq::sampling_name(r.mc.sampling)}}}};
   return j;

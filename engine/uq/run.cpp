@@ -22,6 +22,7 @@
 #include "hps/uq/gpc_reducer.hpp"
 #include "hps/uq/mc_reducer.hpp"
 #include "hps/uq/adaptive_gpc.hpp"
+#include "hps/uq/kink_gpc.hpp"
 #include "hps/uq/noise_floor.hpp"
 #include "hps/uq/run_sample.hpp"
 #include "hps/uq/sample_plan.hpp"
@@ -219,6 +220,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     throw mpc::InvalidSetting("shard", "run() runs a whole study; run_shard runs a share of one");
   }
   if (runs_on_leja_points(options)) return run_adaptive_gpc(scenario, options, summary);
+  if (runs_split_at_kinks(options)) return run_kink_gpc(scenario, options, summary);
   RunSummary s;
   StudyState state = run_blocks(scenario, options, s);
   Result result = finish_study(scenario, options, std::move(state), &s);

@@ -3,8 +3,11 @@
 namespace hps::uq {
 
 bool runs_on_leja_points(const RunOptions& options) {
-  return options.method == Method::Gpc && (options.gpc.tolerance > 0.0 || options.gpc.rule == RuleKind::Leja);
+  return options.method == Method::Gpc && !options.gpc.kinks &&
+         (options.gpc.tolerance > 0.0 || options.gpc.rule == RuleKind::Leja);
 }
+
+bool runs_split_at_kinks(const RunOptions& options) { return options.method == Method::Gpc && options.gpc.kinks; }
 
 const char* method_name(Method method) { return method == Method::Gpc ? "gpc" : "mc"; }
 const char* grid_name(GridKind grid) { return grid == GridKind::Tensor ? "tensor" : "smolyak"; }

@@ -40,6 +40,18 @@ struct GpcOptions {
   // or max_runs closed loops are spent. 0: the fixed grid above.
   double tolerance = 0.0;
   std::int64_t max_runs = 200;
+  // true: ignore grid/points/level/rule and split the germ where the closed
+  // loop has kinks (engine/uq/kink_gpc.hpp; normal germs only): a pilot
+  // tensor grid of pilot_points per parameter finds the input bound whose
+  // switch step depends on θ, then a multi-element grid cut at every step
+  // the switch passes within |n·ξ| < kink_reach, with points_along Gauss
+  // points over the slabs and points_across in each other direction. `order`
+  // is that of the expansion projected on it (surrogate, Sobol indices).
+  bool kinks = false;
+  int pilot_points = 3;
+  int points_along = 12;
+  int points_across = 4;
+  double kink_reach = 3.0;
 };
 
 // Monte Carlo: draw i of θ comes from a generator seeded by (seed, i), so
@@ -96,6 +108,9 @@ struct RunOptions {
 // A gPC study on Leja points (a tolerance, or rule = "leja") runs by
 // run_adaptive_gpc: in one process, without blocks, checkpoints or shards.
 bool runs_on_leja_points(const RunOptions& options);
+// A gPC study split at kinks (options.gpc.kinks) runs by run_kink_gpc, also
+// in one process.
+bool runs_split_at_kinks(const RunOptions& options);
 
 // The names used in scenario files and on the command line, both ways.
 const char* method_name(Method method);

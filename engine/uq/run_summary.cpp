@@ -43,6 +43,25 @@ std::string RunSummary::full_report() const {
     report += "\n  spread below the noise floor (variance there is solver noise; skewness, kurtosis, Sobol nan):" +
               unresolved;
   }
+  if (kinks.used) {
+    std::string cuts_text, points_text;
+    for (const double c : kinks.cuts) cuts_text += (cuts_text.empty() ? "" : " ") + std::to_string(c).substr(0, 6);
+    for (const int p : kinks.points_along) points_text += (points_text.empty() ? "" : "+") + std::to_string(p);
+    char entry[400];
+    if (kinks.found) {
+      std::snprintf(entry, sizeof entry,
+                    "\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
+                    "%s x %d Gauss points, after %lld pilot runs",
+                    kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(), cuts_text.c_str(),
+                    points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
+    } else {
+      std::snprintf(entry, sizeof entry,
+                    "\n  split at kinks: no input bound switches in every pilot run; a plain %s x %d Gauss grid "
+                    "after %lld pilot runs",
+                    points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
+    }
+    report += entry;
+  }
   if (!refinement_stop.empty() && !refinement.empty()) {
     const RefinementStep& last = refinement.back();
     char entry[320];

@@ -51,6 +51,19 @@ struct RunSummary {
   std::string refinement_stop;
   double tolerance = 0.0;
   std::vector<RefinementStep> refinement;
+  // gPC split at kinks (engine/uq/kink_gpc.hpp): the switch the pilot found
+  // (input, bound, the fitted switch step at ξ = 0, the direction n), the
+  // cuts of n·ξ, the Gauss points per slab and across, the pilot's runs.
+  struct KinkReport {
+    bool used = false, found = false;
+    std::string input, bound;
+    double switch_step = 0.0;
+    std::vector<double> direction, cuts;
+    std::vector<int> points_along;
+    int points_across = 0;
+    std::int64_t pilot_runs = 0;
+  };
+  KinkReport kinks;
 
   double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
   std::string brief_report() const;

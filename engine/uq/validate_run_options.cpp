@@ -24,6 +24,10 @@ void validate_run_options(const RunOptions& options, int dimension) {
                          "not available for gPC on Leja points (a tolerance or rule = \"leja\"), which runs in one "
                          "process");
   }
+  if (runs_split_at_kinks(options) && (options.shard.count != 1 || !options.checkpoint.path.empty())) {
+    throw InvalidSetting(options.shard.count != 1 ? "shard" : "checkpoint",
+                         "not available for gPC split at kinks (study.gpc.kinks), which runs in one process");
+  }
   if (options.noise_probes < 0 || options.noise_probes > 100) {
     throw InvalidSetting("noise_probes", "expected a number of probe samples in [0, 100]");
   }
@@ -40,6 +44,22 @@ void validate_run_options(const RunOptions& options, int dimension) {
   }
   if (g.max_runs < 1 || g.max_runs > 100000) {
     throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
+  }
+  if (g.kinks) {
+    if (g.pilot_points < 2 || g.pilot_points > 10) {
+      throw InvalidSetting("study.gpc.pilot_points", "expected 2 to 10 pilot points per parameter");
+    }
+    if (g.points_along < 1 || g.points_along > 200) {
+      throw InvalidSetting("study.gpc.points_along", "expected 1 to 200 points along the kinks");
+    }
+    if (g.points_across < 1 || g.points_across > 30) {
+      throw InvalidSetting("study.gpc.points_across", "expected 1 to 30 points across the kinks");
+    }
+    if (!(g.kink_reach > 0.0 && g.kink_reach <= 8.0)) {
+      throw InvalidSetting("study.gpc.kink_reach", "expected a reach in standard deviations in (0, 8]");
+    }
+    if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
+    return;
   }
   if (g.tolerance > 0.0) return;  // the adaptive grid has no fixed grid to check
   if (g.rule == RuleKind::Leja) {

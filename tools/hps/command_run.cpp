@@ -78,6 +78,11 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
                                   ": not available for gPC on Leja points (--tolerance or rule = \"leja\"), which "
                                   "runs in one process");
     }
+  } else if (uq::runs_split_at_kinks(options)) {
+    if (sharded || args.resume) {
+      throw std::invalid_argument(std::string(sharded ? "--shard" : "--resume") +
+                                  ": not available for gPC split at kinks (--kinks), which runs in one process");
+    }
   } else {
     options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
   }

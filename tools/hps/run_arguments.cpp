@@ -21,6 +21,13 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
       ->check(tolerance_in_unit_interval());
   command.add_option("--max-runs", max_runs, "gPC with --tolerance: at most this many closed loops (default 200)")
       ->check(integer_in(1LL, 100000LL));
+  command.add_flag("--kinks", kinks,
+                   "gPC: split the (normal) germ where an input bound switches at a theta-dependent step, found by a "
+                   "pilot grid (replaces the grid; README, \"Kinks\")");
+  command.add_option("--points-along", points_along, "gPC with --kinks: Gauss points along the kinks, over all slabs")
+      ->check(integer_in(1, 200));
+  command.add_option("--points-across", points_across, "gPC with --kinks: Gauss-Hermite points across, per direction")
+      ->check(integer_in(1, 30));
   if (with_method_options) {
     command.add_option("--method", method, "gpc or mc (default: the scenario's)")
         ->transform(named(uq::parse_method, uq::method_name, {Method::Gpc, Method::MonteCarlo}));
@@ -44,6 +51,9 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (level) o.gpc.level = *level;
   if (tolerance) o.gpc.tolerance = *tolerance;
   if (max_runs) o.gpc.max_runs = *max_runs;
+  if (kinks) o.gpc.kinks = true;
+  if (points_along) o.gpc.points_along = *points_along;
+  if (points_across) o.gpc.points_across = *points_across;
   if (samples) o.mc.samples = *samples;
   if (seed) o.mc.seed = *seed;
   if (sampling) o.mc.sampling = *sampling;

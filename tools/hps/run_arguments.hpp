@@ -16,7 +16,8 @@ namespace hps::cli {
 // as given on the command line; unset ones keep the scenario's values.
 struct StudyArguments {
   std::optional<uq::Method> method;
-  std::optional<int> order, level, threads;
+  std::optional<int> order, level, threads, points_along, points_across;
+  bool kinks = false;  // --kinks sets it; unset keeps the scenario's
   std::optional<uq::GridKind> grid;
   std::vector<int> points;
   std::optional<long long> samples, max_runs;

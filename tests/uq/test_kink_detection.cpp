@@ -1,0 +1,81 @@
+// Finding the kinks from what the solver did (engine/uq/kink_detection.hpp)
+// and sharing the points over the slabs (engine/uq/kink_gpc.hpp), on
+// synthetic closed loops whose input is max(bound, v_k(ξ)) with a known
+// switch time τ(ξ): the fit must return τ's gradient direction and cut at
+// every step τ passes.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "hps/chaos/grid.hpp"
+#include "hps/uq/kink_detection.hpp"
+#include "hps/uq/kink_gpc.hpp"
+
+namespace hps::uq {
+namespace {
+
+TEST(KinkDetection, SwitchTimeExtrapolatesTheDistanceToZero) {
+  // Leaves at τ = 3.25: d_k = 2 (k − 3.25) for k > 3.25.
+  Eigen::VectorXd d(8);
+  for (int k = 0; k < 8; ++k) d(k) = std::max(0.0, 2.0 * (k - 3.25));
+  EXPECT_NEAR(switch_time(d, 1e-9), 3.25, 1e-12);
+  // Reaches the bound at τ = 4.6: d_k = 1.5 (4.6 − k) before.
+  for (int k = 0; k < 8; ++k) d(k) = std::max(0.0, 1.5 * (4.6 - k));
+  EXPECT_NEAR(switch_time(d, 1e-9), 4.6, 1e-12);
+  EXPECT_TRUE(std::isnan(switch_time(Eigen::VectorXd::Zero(8), 1e-9)));
+  EXPECT_TRUE(std::isnan(switch_time(Eigen::VectorXd::Ones(8), 1e-9)));
+}
+
+TEST(KinkDetection, FindsTheDirectionAndTheCutsOfALinearSwitchTime) {
+  // One state, two inputs; input 1 sits on its lower bound −1 until
+  // τ(ξ) = 10 + 1.5 ξ_1 − 0.5 ξ_2 and rises at 0.05 per step; input 0
+  // never touches its bounds.
+  const chaos::Grid pilot = chaos::tensor_grid({chaos::Germ::hermite(), chaos::Germ::hermite()}, {3, 3});
+  std::vector<SampleResult> runs;
+  for (int j = 0; j < pilot.size(); ++j) {
+    SampleResult r;
+    r.xi = pilot.nodes.col(j);
+    const double tau = 10.0 + 1.5 * r.xi(0) - 0.5 * r.xi(1);
+    r.values.resize(3, 30);
+    for (int k = 0; k < 30; ++k) {
+      r.values(0, k) = 0.1 * k;
+      r.values(1, k) = 0.3 * std::sin(k);
+      r.values(2, k) = -1.0 + std::max(0.0, 0.05 * (k - tau));
+    }
+    runs.push_back(r);
+  }
+  const KinkSplit split = detect_kinks(runs, 1, Eigen::Vector2d(-2, -1), Eigen::Vector2d(2, 1), 3.0);
+  ASSERT_TRUE(split.found);
+  EXPECT_EQ(split.input, 1);
+  EXPECT_FALSE(split.upper);
+  const Eigen::Vector2d expected = Eigen::Vector2d(1.5, -0.5).normalized();
+  EXPECT_NEAR((split.direction - expected).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(split.offset_and_gradient(0), 10.0, 1e-12);
+  // |g| = 1.58: within |n·ξ| < 3, τ passes 10 ± 4.74, steps 6..14.
+  ASSERT_EQ(split.cuts.size(), 9u);
+  const double slope = std::sqrt(1.5 * 1.5 + 0.25);
+  for (std::size_t i = 0; i < split.cuts.size(); ++i) {
+    EXPECT_NEAR(split.cuts[i], (6.0 + static_cast<double>(i) - 10.0) / slope, 1e-12);
+  }
+  // No run switches in the other input, and a failed run hides nothing.
+  runs[0].failed = true;
+  EXPECT_FALSE(detect_kinks(runs, 1, Eigen::Vector2d(-2, -1), Eigen::Vector2d(2, 1), 3.0).found);
+}
+
+TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {
+  const std::vector<double> masses{0.05, 0.2, 0.5, 0.2, 0.05};
+  const std::vector<int> p = points_per_slab(masses, 20);
+  EXPECT_EQ(std::accumulate(p.begin(), p.end(), 0), 20);
+  for (const int n : p) EXPECT_GE(n, 2);
+  EXPECT_GT(p[2], p[1]);
+  EXPECT_GE(p[1], p[0]);
+  EXPECT_EQ(p[0], p[4]);
+  const std::vector<int> few = points_per_slab(masses, 3);
+  for (const int n : few) EXPECT_EQ(n, 2);
+}
+
+}  // namespace
+}  // namespace hps::uq
