@@ -22,7 +22,7 @@ def main():
     mc_folder, out, families = sys.argv[1], sys.argv[2], sys.argv[3:]
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for family in families:
-        label, folders = family.split("=", 1)
+        label, folders = family.rsplit("=", 1)
         points = []
         for folder in folders.split(","):
             r = gap(mc_folder, folder)

@@ -39,7 +39,8 @@ TruncatedNormalRule truncated_normal_rule(double lower, double upper, int points
                   "an interval carrying probability mass", detail::format_pair(lower, upper));
 
   // The discretized measure: Gauss–Legendre nodes of [lo, hi], weights times the density.
-  const QuadratureRule legendre = gauss_rule(Germ::legendre(), discrete_points);
+  // Built once: a 200-point Golub–Welsch is most of the cost of a small rule.
+  static const QuadratureRule legendre = gauss_rule(Germ::legendre(), discrete_points);
   const Eigen::ArrayXd x = lo + (hi - lo) * 0.5 * (legendre.nodes.array() + 1.0);
   Eigen::ArrayXd w = legendre.weights.array() * (-0.5 * x.square()).exp();
   w /= w.sum();

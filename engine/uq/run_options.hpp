@@ -49,8 +49,8 @@ struct GpcOptions {
   // is that of the expansion projected on it (surrogate, Sobol indices).
   bool kinks = false;
   int pilot_points = 3;
-  int points_along = 12;
-  int points_across = 4;
+  int points_along = 14;
+  int points_across = 3;
   double kink_reach = 3.0;
 };
 

@@ -13,6 +13,8 @@
 #include "hps/chaos/grid.hpp"
 #include "hps/uq/kink_detection.hpp"
 #include "hps/uq/kink_gpc.hpp"
+#include "hps/uq/run.hpp"
+#include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
 namespace {
@@ -75,6 +77,46 @@ TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {
   EXPECT_EQ(p[0], p[4]);
   const std::vector<int> few = points_per_slab(masses, 3);
   for (const int n : few) EXPECT_EQ(n, 2);
+}
+
+}  // namespace
+}  // namespace hps::uq
+
+namespace hps::uq {
+namespace {
+
+// The paper's CSTR: u1 leaves its lower bound near step 11 at a θ-dependent
+// step. The split grid must find that switch, and its moments must agree
+// with a much finer Gauss tensor grid (16 × 16, 256 closed loops) within
+// the two estimates — the independent check that the estimate covers.
+TEST(KinkGpc, CstrFindsTheSwitchOfU1AndAgreesWithAFineTensorGrid) {
+  const Scenario scenario = testing::shipped_scenario("cstr_paper.toml");
+  RunOptions split = scenario.study;
+  split.gpc.kinks = true;
+  split.threads = 2;
+  RunSummary summary;
+  const Result kinks = run(scenario, split, &summary);
+  ASSERT_TRUE(summary.kinks.found);
+  EXPECT_EQ(summary.kinks.input, "u1");
+  EXPECT_EQ(summary.kinks.bound, "lower");
+  EXPECT_NEAR(summary.kinks.switch_step, 10.7, 0.5);
+  EXPECT_FALSE(summary.kinks.cuts.empty());
+  EXPECT_EQ(summary.samples, 9 + 14 * 3);
+
+  RunOptions fine = scenario.study;
+  fine.gpc.points = {16};
+  fine.gpc.order = 15;
+  fine.threads = 2;
+  const Result tensor = run(scenario, fine);
+  for (int q = 0; q < kinks.quantity_count(); ++q) {
+    for (int k = 0; k < kinks.instant_count(); ++k) {
+      EXPECT_LE(std::abs(kinks.mean(q, k) - tensor.mean(q, k)), kinks.mean_error(q, k) + tensor.mean_error(q, k))
+          << kinks.quantities[q] << " at " << kinks.times(k);
+      EXPECT_LE(std::abs(kinks.variance(q, k) - tensor.variance(q, k)),
+                kinks.variance_error(q, k) + tensor.variance_error(q, k))
+          << kinks.quantities[q] << " at " << kinks.times(k);
+    }
+  }
 }
 
 }  // namespace
