@@ -1,5 +1,6 @@
 #include "hps/chaos/element_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -88,15 +89,21 @@ MomentErrors element_moment_errors(const ElementGrid& g, const Eigen::MatrixXd& 
     std::vector<int> degrees{along - 1};
     for (int i = 1; i < dim; ++i) degrees.push_back(g.across - 1);
     const MultiIndexSet resolved = MultiIndexSet::tensor(degrees);
-    // The same shells as estimate_moment_errors: the upper half of the
-    // resolved degrees and the top two, in any direction that has more than one.
+    // The shells of estimate_moment_errors (the upper half of the resolved
+    // degrees and the top two, in any direction with more than one), except
+    // that with 3 or more points the linear term is never charged: every
+    // Gauss rule of 2 or more points integrates it exactly, and with the few
+    // points per direction of a split grid the upper half would start at
+    // degree 1 and charge the whole spread of a smooth output as its error
+    // (on the CSTR: 0.7 of the largest std of T where the gap is ~1e-4 of it).
     std::vector<int> half_shell, top_shell;
     for (int k = 0; k < resolved.size(); ++k) {
       bool half = false, top = false;
       for (int i = 0; i < dim; ++i) {
         const int m = degrees[static_cast<std::size_t>(i)];
-        half = half || (m > 0 && resolved(k, i) >= (m + 1) / 2);
-        top = top || (m > 0 && resolved(k, i) >= m - 1);
+        const int floor = m >= 2 ? 2 : 1;
+        half = half || (m > 0 && resolved(k, i) >= std::max((m + 1) / 2, floor));
+        top = top || (m > 0 && resolved(k, i) >= std::max(m - 1, floor));
       }
       if (half) half_shell.push_back(k);
       if (top) top_shell.push_back(k);

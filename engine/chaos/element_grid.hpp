@@ -45,7 +45,8 @@ ElementGrid element_grid(const Eigen::VectorXd& direction, const std::vector<dou
 // The error estimate of the grid's mean and variance, slab by slab: the rule
 // of estimate_moment_errors (the energy of the upper half of the resolved
 // discrete spectrum, capped at K times the top two degrees) on each slab's
-// tensor rule, with the slab's own orthonormal polynomials in η_1, summed
+// tensor rule, with the slab's own orthonormal polynomials in η_1 (and the
+// linear term of a direction with 3 or more points never charged), summed
 // with the slabs' masses as weights (the errors of the slabs' quadratures
 // add up to at most that). values: outputs × nodes; mean: the grid's
 // quadrature of them.
