@@ -12,6 +12,10 @@ endif()
 option(HPS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HPS_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(HPS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# MPI ranks for `hps run` (Open MPI, Debian's libopenmpi-dev): AUTO builds
+# them where MPI is found, ON requires it, OFF never looks.
+set(HPS_WITH_MPI AUTO CACHE STRING "Build MPI ranks into the hps program: AUTO, ON or OFF")
+set_property(CACHE HPS_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 
 # Every dependency is a Debian package (tools/setup.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -24,6 +28,23 @@ find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# The MPI C API, called from C++: FindMPI's CXX component (its C component
+# needs the C language, which this project does not enable) without the
+# long-removed C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+if(HPS_WITH_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS CXX)
+elseif(HPS_WITH_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+elseif(NOT HPS_WITH_MPI STREQUAL "OFF")
+  message(FATAL_ERROR "HPS_WITH_MPI: expected AUTO, ON or OFF, got '${HPS_WITH_MPI}'")
+endif()
+set(HPS_MPI_FOUND ${MPI_CXX_FOUND})
+if(HPS_MPI_FOUND)
+  message(STATUS "hps: MPI ranks built (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "hps: MPI ranks not built (HPS_WITH_MPI=${HPS_WITH_MPI}; no MPI found or not asked for)")
+endif()
 
 include(GNUInstallDirs)
 

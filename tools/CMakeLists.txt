@@ -18,6 +18,12 @@ target_link_libraries(hps_cli PUBLIC hps::engine PRIVATE CLI11::CLI11 $<BUILD_IN
 
 add_executable(hps hps/main.cpp)
 target_link_libraries(hps PRIVATE hps_cli hps::models hps_warnings)
+if(HPS_MPI_FOUND)
+  add_subdirectory(hps_mpi)
+  target_link_libraries(hps PRIVATE hps_mpi)
+  target_include_directories(hps PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(hps PRIVATE HPS_WITH_MPI)
+endif()
 set_target_properties(hps PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS hps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hps)

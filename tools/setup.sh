@@ -10,6 +10,7 @@ packages=(
   libboost-dev libboost-math-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib
 )
 

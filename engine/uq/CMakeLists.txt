@@ -3,14 +3,14 @@ target_sources(hps_engine PRIVATE
     run_options.cpp scenario.cpp validate_run_options.cpp sample_plan.cpp streaming_moments.cpp result.cpp
     gpc_error_summary.cpp
     adaptive_gpc.cpp run_sample.cpp
-    binary_codec.cpp block_state.cpp block_tree.cpp study_state.cpp
+    binary_codec.cpp block_state.cpp block_tree.cpp block_order.cpp study_state.cpp
     run_summary.cpp mc_reducer.cpp gpc_reducer.cpp run.cpp surrogate_analysis.cpp order_statistics.cpp moment_comparison.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     noise_floor.hpp
     gpc_error_summary.hpp
     adaptive_gpc.hpp run_sample.hpp
     run_options.hpp scenario.hpp validate_run_options.hpp sample_plan.hpp sample_result.hpp streaming_moments.hpp
-    binary_codec.hpp block_state.hpp block_tree.hpp study_state.hpp
+    binary_codec.hpp block_state.hpp block_tree.hpp block_order.hpp block_exchange.hpp study_state.hpp
     result.hpp run_summary.hpp mc_reducer.hpp gpc_reducer.hpp run_observer.hpp run.hpp surrogate_analysis.hpp order_statistics.hpp moment_comparison.hpp)
 
 # oneTBB destroys a finished task and then casts `this` to its derived type

@@ -5,9 +5,11 @@
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -78,9 +80,20 @@ std::int64_t samples_before(std::int64_t block, const StudyState& state) {
   return std::min(block * state.options.block_samples, state.total_samples);
 }
 
+// A sample on its way through the flow graph, numbered in the order the
+// source gave it out (the sequencer's key): sample-index order within a
+// block, blocks in the order this process got them.
+struct Numbered {
+  std::size_t ordinal = 0;
+  SampleResult result;
+};
+
 // Runs the blocks of `state` not yet done, on the flow graph, into its tree;
-// writes checkpoints on the way.
-StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSummary& s) {
+// writes checkpoints on the way. With an exchange, runs the blocks it hands
+// out and gives them back to it instead; then returns the whole study's state
+// where the exchange finishes the study and nothing elsewhere.
+std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions& options, RunSummary& s,
+                                     BlockExchange* exchange) {
   scenario.validate();
   validate_run_options(options, scenario.dimension());
   const std::shared_ptr<spdlog::logger> log = engine_log();
@@ -94,6 +107,7 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
   for (int k = 0; k < instants; ++k) times(k) = scenario.problem.time_of_step(k);
 
   StudyState state = start_state(options, plan, quantities, instants);
+  if (exchange) exchange->start(state);
   const std::int64_t block_samples = options.block_samples;
   const std::int64_t shard_first = samples_before(state.first_block, state);
   const std::int64_t shard_end = samples_before(state.end_block, state);
@@ -148,15 +162,20 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
                r.total_iterations, r.index < probe_count ? " (noise probe)" : "");
     const std::int64_t b = r.index / block_samples;
     if (r.index + 1 == std::min((b + 1) * block_samples, plan.size())) {
-      state.tree.push({0, b, std::move(block)});
+      if (exchange) {
+        exchange->block_done(b, std::move(block));
+      } else {
+        state.tree.push({0, b, std::move(block)});
+        checkpoint(options.checkpoint.seconds == 0.0);
+      }
       block = BlockState(options.method, quantities, instants);
-      checkpoint(options.checkpoint.seconds == 0.0);
     }
   };
 
   const double cpu_start = process_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();
   const auto progress = [&](std::int64_t done) {
+    if (exchange) done += exchange->samples_elsewhere();
     return RunProgress{done, total, failed_so_far,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()};
   };
@@ -165,16 +184,28 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
     namespace flow = tbb::flow;
     tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops, reference_loops;
     flow::graph g;
-    std::int64_t next = resume_at;
-    flow::input_node<std::int64_t> source(g, [&](tbb::flow_control& control) -> std::int64_t {
-      if (next >= shard_end) {
-        control.stop();
-        return 0;
+    // Without an exchange, one range of samples; with one, block after block
+    // as it hands them out.
+    std::int64_t next = resume_at, range_end = exchange ? resume_at : shard_end;
+    std::size_t ordinal = 0;
+    using Job = std::pair<std::size_t, std::int64_t>;  // (ordinal, sample index)
+    flow::input_node<Job> source(g, [&](tbb::flow_control& control) -> Job {
+      if (next >= range_end && exchange) {
+        const std::int64_t b = exchange->next_block();
+        if (b >= 0) {
+          next = b * block_samples;
+          range_end = std::min((b + 1) * block_samples, plan.size());
+        }
       }
-      return next++;
+      if (next >= range_end) {
+        control.stop();
+        return {};
+      }
+      return {ordinal++, next++};
     });
-    flow::limiter_node<std::int64_t> limiter(g, static_cast<std::size_t>(in_flight));
-    flow::function_node<std::int64_t, SampleResult> worker(g, static_cast<std::size_t>(threads), [&](std::int64_t i) {
+    flow::limiter_node<Job> limiter(g, static_cast<std::size_t>(in_flight));
+    flow::function_node<Job, Numbered> worker(g, static_cast<std::size_t>(threads), [&](const Job& job) {
+      const std::int64_t i = job.second;
       std::unique_ptr<mpc::ClosedLoop>& loop = loops.local();
       if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
       const Sample sample = plan.sample(i);
@@ -185,14 +216,12 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
         const SampleResult tight = run_sample_safely(*reference, sample, quantities, instants);
         if (!tight.failed) out.probe_difference = largest_difference(out.values, tight.values);
       }
-      return out;
+      return Numbered{job.first, std::move(out)};
     });
-    // The sequencer numbers from 0: this run's first sample is its number 0.
-    flow::sequencer_node<SampleResult> in_order(
-        g, [resume_at](const SampleResult& r) { return static_cast<std::size_t>(r.index - resume_at); });
+    flow::sequencer_node<Numbered> in_order(g, [](const Numbered& n) { return n.ordinal; });
     std::int64_t done = resume_at - shard_first;
-    flow::function_node<SampleResult, flow::continue_msg> reducer(g, flow::serial, [&](const SampleResult& r) {
-      reduce(r);
+    flow::function_node<Numbered, flow::continue_msg> reducer(g, flow::serial, [&](const Numbered& n) {
+      reduce(n.result);
       ++done;
       if (options.observer) options.observer->on_sample(progress(done));
       return flow::continue_msg();
@@ -206,9 +235,16 @@ StudyState run_blocks(const Scenario& scenario, const RunOptions& options, RunSu
     g.wait_for_all();
     if (options.observer) options.observer->on_finish(progress(done));
   });
+  // The process that finishes the study waits here for the others' blocks:
+  // its wall time is the study's.
+  std::optional<BlockTree> whole = exchange ? exchange->finish() : std::nullopt;
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   s.cpu_seconds = process_cpu_seconds() - cpu_start;
   s.failed_samples = failed_so_far;
+  if (exchange) {
+    if (!whole) return std::nullopt;
+    state.tree = std::move(*whole);
+  }
   return state;
 }
 
@@ -220,7 +256,7 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   }
   if (runs_on_leja_points(options)) return run_adaptive_gpc(scenario, options, summary);
   RunSummary s;
-  StudyState state = run_blocks(scenario, options, s);
+  StudyState state = *run_blocks(scenario, options, s, nullptr);
   Result result = finish_study(scenario, options, std::move(state), &s);
   if (summary) *summary = s;
   return result;
@@ -228,9 +264,28 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
 
 StudyState run_shard(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   RunSummary s;
-  StudyState state = run_blocks(scenario, options, s);
+  StudyState state = *run_blocks(scenario, options, s, nullptr);
   if (summary) *summary = s;
   return state;
+}
+
+std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions& options, BlockExchange& exchange,
+                                      RunSummary* summary) {
+  if (options.shard.count != 1) {
+    throw mpc::InvalidSetting("shard", "a distributed run spreads the whole study over its processes (no shards)");
+  }
+  if (!options.checkpoint.path.empty()) {
+    throw mpc::InvalidSetting("checkpoint", "a distributed run writes no checkpoints and resumes none");
+  }
+  if (runs_on_leja_points(options)) {
+    throw mpc::InvalidSetting("gpc", "gPC on Leja points (a tolerance, or rule = \"leja\") runs in one process");
+  }
+  RunSummary s;
+  std::optional<StudyState> state = run_blocks(scenario, options, s, &exchange);
+  std::optional<Result> result;
+  if (state) result = finish_study(scenario, options, std::move(*state), &s);
+  if (summary) *summary = s;
+  return result;
 }
 
 StudyState merge_shards(std::vector<StudyState> shards, const std::vector<std::string>& names) {

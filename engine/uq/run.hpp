@@ -1,8 +1,10 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hps/uq/block_exchange.hpp"
 #include "hps/uq/result.hpp"
 #include "hps/uq/run_options.hpp"
 #include "hps/uq/run_summary.hpp"
@@ -28,6 +30,15 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
 // state (complete), to be written to a file and merged with the others.
 // The summary holds this process's timings and threads only.
 StudyState run_shard(const Scenario& scenario, const RunOptions& options, RunSummary* summary = nullptr);
+
+// Runs the study as one of several processes that share its blocks through
+// `exchange` (dynamically: whoever is free takes the next block): returns
+// the Result, the same bits as run()'s, on the process where the exchange
+// finishes the study, nothing on the others. The summary's timings and
+// threads are this process's. Shards, checkpoints and gPC on Leja points
+// are refused (mpc::InvalidSetting).
+std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions& options, BlockExchange& exchange,
+                                      RunSummary* summary = nullptr);
 
 // The shards of one study into the state of the whole: throws
 // std::invalid_argument, naming shards by `names`, when they are of

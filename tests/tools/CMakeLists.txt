@@ -13,3 +13,10 @@ add_dependencies(test_cli hps)
 # the program's parts (progress report).
 hps_add_test(test_cli_library test_cli_library.cpp test_progress_bar.cpp)
 target_link_libraries(test_cli_library PRIVATE hps_cli)
+
+# `mpirun -np 2|3 hps run ...` against one run (skipped, saying so, where CMake
+# found no MPI).
+hps_add_test(test_mpi test_mpi.cpp)
+target_compile_definitions(test_mpi PRIVATE HPS_BINARY="$<TARGET_FILE:hps>" HPS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  $<$<BOOL:${HPS_MPI_FOUND}>:HPS_MPI_FOUND>)
+add_dependencies(test_mpi hps)

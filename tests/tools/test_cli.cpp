@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +14,7 @@
 #include "hps/io/scenario_file.hpp"
 #include "hps/uq/run.hpp"
 #include "hps/models/registry.hpp"
+#include "tests/support/study_output.hpp"
 #include "tests/support/test_folder.hpp"
 
 // End-to-end runs of every hps command on both paper scenarios with small
@@ -28,22 +27,14 @@ namespace {
 namespace fs = std::filesystem;
 using hps::testing::TestFolder;
 
-struct Command {
-  int exit_code;
-  std::string output;
-};
+using hps::testing::Command;
+using hps::testing::file_text;
+using hps::testing::study_files;
 
 // Runs the program and reads what it prints (stdout and stderr) through a
 // pipe; `hps_plain` for commands without a progress report.
 Command hps_plain(const std::string& arguments) {
-  const std::string command = std::string(HPS_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, "popen failed: " + command};
-  std::string text;
-  char buffer[4096];
-  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+  return hps::testing::run_command(std::string(HPS_BINARY) + " " + arguments);
 }
 
 Command hps(const std::string& arguments) { return hps_plain(arguments + " --no-progress"); }
@@ -306,30 +297,6 @@ TEST(Cli, InvalidInputCreatesNoOutputFolder) {
 }
 
 // --- checkpoints, resume, shards and merge --------------------------------
-
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// What one uncertainty study wrote, timings aside: every CSV, and
-// summary.json without the fields that are times or the process's threads.
-std::map<std::string, std::string> study_files(const fs::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.path().extension() == ".csv") files[name] = file_text(entry.path());
-  }
-  nlohmann::json summary = read_json(folder / "summary.json");
-  for (const char* key : {"wall_seconds", "cpu_seconds", "samples_per_second", "mean_closed_loop_seconds", "threads",
-                          "run_options"}) {
-    summary.erase(key);
-  }
-  files["summary.json"] = summary.dump(1);
-  return files;
-}
 
 // Killed by a signal: popen's shell either execs the program (a signalled
 // status) or reports 128 + SIGKILL.

@@ -20,7 +20,25 @@
 
 namespace hps::cli {
 
-int main(int argc, char** argv, const mpc::ModelRegistry& registry) {
+int main(int argc, char** argv, const mpc::ModelRegistry& registry) { return main(argc, argv, registry, nullptr); }
+
+namespace {
+
+// An error's message (with its rank's number on the other ranks than 0),
+// then, with several ranks, ends the others if they may wait for this one.
+int report(Distribution* distribution, int code, const char* prefix, const char* what) {
+  if (distribution && distribution->rank() > 0) {
+    std::fprintf(stderr, "hps (rank %d): %s%s\n", distribution->rank(), prefix, what);
+  } else {
+    std::fprintf(stderr, "hps: %s%s\n", prefix, what);
+  }
+  if (distribution) distribution->failed(code);
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution* distribution) {
   CLI::App app{"hps: how parametric uncertainty propagates through a nonlinear MPC (hybrid pseudo-spectral method)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(hps::version()));
@@ -32,7 +50,7 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry) {
   add_simulate_command(app, registry, exit_code);
   add_check_command(app, registry, exit_code);
   add_models_command(app, registry, exit_code);
-  add_run_command(app, registry, exit_code);
+  add_run_command(app, registry, distribution, exit_code);
   add_compare_command(app, registry, exit_code);
   add_converge_command(app, registry, exit_code);
   add_merge_command(app, registry, exit_code);
@@ -46,26 +64,28 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry) {
     }
     logger->set_level(spdlog::level::from_str(log_level));
     spdlog::set_level(spdlog::level::from_str(log_level));
+    if (distribution && distribution->ranks() > 1 && !app.got_subcommand("run")) {
+      if (distribution->rank() > 0) throw QuietExit{kBadInput};  // rank 0 says why
+      throw std::invalid_argument("only `hps run` spreads over MPI ranks; run other commands without mpirun");
+    }
   });
   try {
     app.parse(argc, argv);
+  } catch (const QuietExit& e) {
+    return e.code;
   } catch (const CLI::ParseError& e) {
+    if (distribution && distribution->rank() > 0) return e.get_exit_code() == 0 ? kSuccess : kBadInput;  // rank 0 prints
     return app.exit(e) == 0 ? kSuccess : kBadInput;
   } catch (const io::ScenarioError& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return kBadInput;
+    return report(distribution, kBadInput, "", e.what());
   } catch (const mpc::InvalidSetting& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return kBadInput;
+    return report(distribution, kBadInput, "", e.what());
   } catch (const uq::StateFileError& e) {  // a checkpoint or shard file that cannot be used
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return kBadInput;
+    return report(distribution, kBadInput, "", e.what());
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "hps: %s\n", e.what());
-    return kBadInput;
+    return report(distribution, kBadInput, "", e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hps: error: %s\n", e.what());
-    return kInternalError;
+    return report(distribution, kInternalError, "error: ", e.what());
   }
   return exit_code;
 }

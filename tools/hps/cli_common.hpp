@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hps/cli.hpp"
 #include "hps/mpc/model_registry.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/result.hpp"
@@ -21,6 +22,12 @@ enum ExitCode : int {
   kStudyIncomplete = 1,  // samples failed (gPC moments invalid from some instant on)
   kBadInput = 2,         // scenario or command-line error
   kInternalError = 3,
+};
+
+// Thrown on the ranks other than 0 where rank 0 reports the same error:
+// the program exits with `code` and prints nothing.
+struct QuietExit {
+  int code;
 };
 
 // Loads a scenario whose model is one of `registry`'s; ScenarioError propagates.
@@ -54,7 +61,8 @@ void write_text(const std::string& path, const std::string& text);
 void add_simulate_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_check_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_models_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
-void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+// `distribution`: null, or the ranks `hps run` spreads over (cli.hpp).
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribution* distribution, int& exit_code);
 void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_merge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);

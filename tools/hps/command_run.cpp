@@ -1,8 +1,11 @@
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "hps/io/result_files.hpp"
 #include "hps/uq/gpc_error_summary.hpp"
@@ -25,6 +28,7 @@ struct RunArguments {
   bool resume = false;
   double checkpoint_seconds = 5.0;
   long long block_samples = 16;
+  bool checkpoint_seconds_given = false;
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
 };
 
@@ -49,26 +53,83 @@ class StudyObserver : public uq::RunObserver {
   long long checkpoints_ = 0;
 };
 
-int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
-  uq::Scenario scenario = load(args.scenario, registry);
-  apply_solver(scenario, args.study.solver);
+// What is refused under mpirun with several ranks, and why.
+void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
+  const char* why = nullptr;
+  if (!args.shard.empty()) why = "--shard: not with mpirun (the ranks already share the blocks)";
+  if (args.resume) why = "--resume: not with mpirun (ranks write no checkpoints; resume without mpirun)";
+  if (args.checkpoint_seconds_given) why = "--checkpoint-seconds: not with mpirun (ranks write no checkpoints)";
+  if (uq::runs_on_leja_points(options)) {
+    why = "gPC on Leja points (--tolerance or rule = \"leja\") runs in one process: run it without mpirun";
+  }
+  if (why) throw std::invalid_argument(why);
+}
+
+// The study spread over the ranks of `distribution`: every rank runs
+// blocks, rank 0 writes the files one run writes and prints the report.
+int run_on_ranks(const RunArguments& args, const uq::Scenario& scenario, uq::RunOptions options,
+                 const std::string& folder, Distribution& distribution) {
+  std::unique_ptr<uq::BlockExchange> exchange = distribution.exchange();
+  uq::RunSummary summary;
+  const std::optional<uq::Result> result = uq::run_distributed(scenario, options, *exchange, &summary);
+  if (!result) return kSuccess;  // rank 0 writes and reports
+  io::write_result_files(folder, scenario, options, *result, summary);
+  if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
+    write_surrogate_analysis(folder, scenario, *result, args.surrogate_samples, options.threads);
+  }
+  std::printf("hps: %d MPI ranks\n", distribution.ranks());
+  print_study_report(scenario, *result, summary, folder);
+  return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
+}
+
+int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Distribution* distribution) {
+  const bool ranked = distribution && distribution->ranks() > 1;
+  const bool writer = !ranked || distribution->rank() == 0;
   ProgressBar bar;
-  uq::RunOptions options = args.study.apply(scenario);
-  options.keep_samples = args.dump_samples;
-  options.block_samples = args.block_samples;
-  if (!args.shard.empty()) options.shard = parse_shard(args.shard);
-  StudyObserver observer(args.study.progress ? &bar : nullptr, args.kill_after_checkpoint);
-  options.observer = &observer;
-  validate_study(scenario, options);
-  const std::string folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
+  StudyObserver observer(args.study.progress && writer ? &bar : nullptr, args.kill_after_checkpoint);
+  uq::Scenario scenario;
+  uq::RunOptions options;
+  std::string folder;
+  // Everything that reads input and checks it, before any rank starts: with
+  // several ranks they agree first that every one of them can.
+  std::exception_ptr error;
+  try {
+    scenario = load(args.scenario, registry);
+    apply_solver(scenario, args.study.solver);
+    options = args.study.apply(scenario);
+    options.keep_samples = args.dump_samples;
+    options.block_samples = args.block_samples;
+    if (!args.shard.empty()) options.shard = parse_shard(args.shard);
+    options.observer = &observer;
+    validate_study(scenario, options);
+    if (ranked) check_ranks(args, options);
+    options.identity = scenario_identity(scenario);
+    if (writer) folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
+  } catch (...) {
+    if (!ranked) throw;
+    error = std::current_exception();
+  }
+  if (ranked) {
+    const Distribution::Agreement agreed = distribution->agree(!error);
+    if (error && distribution->rank() > 0 && !agreed.rank0_ok) throw QuietExit{kBadInput};  // rank 0 says why
+    if (error) std::rethrow_exception(error);
+    if (!agreed.all_ok) {
+      if (distribution->rank() > 0) throw QuietExit{kBadInput};
+      throw std::invalid_argument("another MPI rank cannot run the study (its message above says why)");
+    }
+  }
   namespace fs = std::filesystem;
   const std::string checkpoint = (fs::path(folder) / kCheckpointFile).string();
-  const std::string shard_file = (fs::path(folder) / kShardFile).string();
-  const bool sharded = !args.shard.empty();
-  if (!args.resume && fs::exists(checkpoint)) {
+  if (writer && !args.resume && fs::exists(checkpoint)) {
+    if (ranked) throw std::invalid_argument(checkpoint + " holds an unfinished study: continue it without mpirun "
+                                            "(--resume), or remove it to start again");
     throw std::invalid_argument(checkpoint + " holds an unfinished study: pass --resume to continue it, or remove it "
                                 "to start again");
   }
+  if (ranked) return run_on_ranks(args, scenario, options, folder, *distribution);
+
+  const std::string shard_file = (fs::path(folder) / kShardFile).string();
+  const bool sharded = !args.shard.empty();
   if (sharded && fs::exists(shard_file)) {
     throw std::invalid_argument(shard_file + " exists: this shard is done (remove it to run the shard again)");
   }
@@ -81,7 +142,6 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry) {
   } else {
     options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
   }
-  options.identity = scenario_identity(scenario);
   uq::RunSummary summary;
   if (sharded) {
     uq::StudyState state = uq::run_shard(scenario, options, &summary);
@@ -129,7 +189,7 @@ void print_study_report(const uq::Scenario& scenario, const uq::Result& result, 
   std::printf("  wrote %s/\n", folder.c_str());
 }
 
-void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
+void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribution* distribution, int& exit_code) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* cmd = app.add_subcommand("run", "Run a gPC or Monte Carlo study and write its moments");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
@@ -152,7 +212,10 @@ void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exi
       ->capture_default_str();
   cmd->add_option("--kill-after-checkpoint", args->kill_after_checkpoint)->group("");  // tests only
   args->study.add_to(*cmd, true);
-  cmd->callback([args, &registry, &exit_code] { exit_code = run_study(*args, registry); });
+  cmd->callback([args, cmd, &registry, distribution, &exit_code] {
+    args->checkpoint_seconds_given = cmd->count("--checkpoint-seconds") > 0;
+    exit_code = run_study(*args, registry, distribution);
+  });
 }
 
 }  // namespace hps::cli
