@@ -15,18 +15,18 @@ repeat=${REPEAT:-3}
 out=$(mktemp -d "${TMPDIR:-/tmp}/hps_mpi_ranks.XXXXXX")
 mpirun=(env OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --allow-run-as-root --oversubscribe)
 echo "commit $(git rev-parse --short HEAD), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $samples samples"
-run() {  # name, command...
-  local name=$1; shift
+run() {  # name, threads, launcher...
+  local name=$1 threads=$2; shift 2
   local dir="$out/$name.$i"
-  "$@" run models/cstr_paper.toml --method mc --samples "$samples" --no-progress --log-level info \
-    --out "$dir" >"$dir.log" 2>&1
-  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(f"{sys.argv[2]:>6} {s[\"wall_seconds\"]:8.2f} s wall {s[\"cpu_seconds\"]:8.2f} s CPU (rank 0)")' \
+  "$@" "$hps" --log-level info run models/cstr_paper.toml --method mc --samples "$samples" --threads "$threads" \
+    --no-progress --out "$dir" >"$dir.log" 2>&1
+  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print("%6s %8.2f s wall %8.2f s CPU (rank 0)" % (sys.argv[2], s["wall_seconds"], s["cpu_seconds"]))' \
     "$dir/summary.json" "$name"
 }
 for i in $(seq 1 "$repeat"); do
-  run 1x1 "$hps" --threads 1
-  run 1x2 "$hps" --threads 2
-  run 2x1 "${mpirun[@]}" -np 2 "$hps" --threads 1
+  run 1x1 1
+  run 1x2 2
+  run 2x1 1 "${mpirun[@]}" -np 2
 done | tee "$out/times.txt"
 echo "medians of wall seconds:"
 for name in 1x1 1x2 2x1; do
