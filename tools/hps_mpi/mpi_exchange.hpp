@@ -27,7 +27,9 @@ namespace hps::mpi {
 //   worker → 0  kBlock (state file bytes)
 // Rank 0 serves them on a thread of its own that polls (MPI_Iprobe, then a
 // short sleep), so that waiting costs no core: Open MPI's blocking calls
-// spin. Needs MPI_THREAD_SERIALIZED: every call is under a lock.
+// spin. Needs MPI_THREAD_SERIALIZED: on rank 0 that thread alone calls MPI
+// while a study runs; on a worker the flow graph's threads call it one at a
+// time (under mpi_).
 class MpiExchange : public uq::BlockExchange {
  public:
   // `open` is set from here until finish() has done its part, so that an
@@ -48,7 +50,7 @@ class MpiExchange : public uq::BlockExchange {
   void serve();                                    // rank 0's thread
   void receive_block(int source, int bytes);       // rank 0, under mutex_
   std::int64_t take_block();                       // rank 0, under mutex_
-  void wait(MPI_Request& request);                 // polls, under mpi_
+  void wait(MPI_Request& request);                 // workers: polls, under mpi_
   int rank_ = 0, ranks_ = 1;
   MPI_Comm comm_;
   bool& open_;
