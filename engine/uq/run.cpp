@@ -282,6 +282,9 @@ std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions
   if (runs_on_leja_points(options)) {
     throw mpc::InvalidSetting("gpc", "gPC on Leja points (a tolerance, or rule = \"leja\") runs in one process");
   }
+  if (runs_split_at_kinks(options)) {
+    throw mpc::InvalidSetting("gpc", "gPC split at kinks (kinks = true) runs in one process");
+  }
   RunSummary s;
   std::optional<StudyState> state = run_blocks(scenario, options, s, &exchange);
   std::optional<Result> result;

@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(Studies, MpiRanks, ::testing::ValuesIn(rank_cases()),
                                   std::to_string(info.param.ranks) + "ranks";
                          });
 
-TEST(Mpi, RanksRefuseShardsResumeLejaAndOtherCommandsOnce) {
+TEST(Mpi, RanksRefuseShardsResumeLejaKinksAndOtherCommandsOnce) {
 #ifndef HPS_MPI_FOUND
   GTEST_SKIP() << "skipped: MPI not found (install libopenmpi-dev and openmpi-bin, configure again)";
 #endif
@@ -98,6 +98,8 @@ TEST(Mpi, RanksRefuseShardsResumeLejaAndOtherCommandsOnce) {
       {run + " --checkpoint-seconds 1", "--checkpoint-seconds: not with mpirun"},
       {"run " + scenario("vdp_paper.toml") + " --method gpc --tolerance 0.01 --out " + out.string(),
        "runs in one process: run it without mpirun"},
+      {"run " + scenario("cstr_paper.toml") + " --method gpc --kinks --out " + out.string(),
+       "gPC split at kinks (--kinks) runs in one process"},
       {"run " + scenario("vdp_paper.toml") + " --method mc --samples 0 --out " + out.string(), "--samples"},
       {"check " + scenario("vdp_paper.toml"), "only `hps run` spreads over MPI ranks"},
   };

@@ -62,6 +62,9 @@ void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
   if (uq::runs_on_leja_points(options)) {
     why = "gPC on Leja points (--tolerance or rule = \"leja\") runs in one process: run it without mpirun";
   }
+  if (uq::runs_split_at_kinks(options)) {
+    why = "gPC split at kinks (--kinks) runs in one process: run it without mpirun";
+  }
   if (why) throw std::invalid_argument(why);
 }
 
