@@ -3,6 +3,8 @@ target_sources(hps_engine PRIVATE
     run_options.cpp scenario.cpp validate_run_options.cpp sample_plan.cpp streaming_moments.cpp result.cpp
     gpc_error_summary.cpp
     adaptive_gpc.cpp run_sample.cpp kink_detection.cpp kink_gpc.cpp
+    # The closed loops of the one-process gPC studies (internal).
+    batch_study.cpp batch_study.hpp
     binary_codec.cpp block_state.cpp block_tree.cpp block_order.cpp study_state.cpp
     run_summary.cpp mc_reducer.cpp gpc_reducer.cpp run.cpp surrogate_analysis.cpp order_statistics.cpp moment_comparison.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
@@ -16,8 +18,7 @@ target_sources(hps_engine PRIVATE
 # oneTBB destroys a finished task and then casts `this` to its derived type
 # to deallocate it (e.g. graph_task::destruct_and_deallocate in
 # oneapi/tbb/detail/_flow_graph_impl.h): UBSan's vptr check stops there,
-# inside TBB's own headers. run.cpp (the flow graph) and adaptive_gpc.cpp
+# inside TBB's own headers. run.cpp (the flow graph) and batch_study.cpp
 # (parallel_for) instantiate them.
 set_source_files_properties(run.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
-set_source_files_properties(adaptive_gpc.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
-set_source_files_properties(kink_gpc.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+set_source_files_properties(batch_study.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)

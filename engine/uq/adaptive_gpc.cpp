@@ -1,25 +1,17 @@
 #include "hps/uq/adaptive_gpc.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <limits>
 #include <map>
-#include <memory>
 #include <vector>
 
-#include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/info.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 
 #include "hps/chaos/adaptive_sparse_grid.hpp"
 #include "hps/chaos/leja_interpolation.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/uq/block_state.hpp"
-#include "hps/uq/noise_floor.hpp"
-#include "hps/uq/run_sample.hpp"
+#include "hps/uq/batch_study.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
@@ -80,92 +72,32 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
               s.solver, scenario.model->info().name);
   }
 
-  std::vector<SampleResult> runs;  // every closed loop, in the order run
-  tbb::task_arena arena(threads);
-  tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops;
-  const auto wall_start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+  BatchStudy study(scenario, options, threads);
   const auto evaluate = [&](const Eigen::MatrixXd& x) {
-    const auto first = static_cast<std::int64_t>(runs.size());
-    std::vector<SampleResult> batch(static_cast<std::size_t>(x.cols()));
-    arena.execute([&] {
-      tbb::parallel_for(Eigen::Index{0}, x.cols(), [&](Eigen::Index b) {
-        std::unique_ptr<mpc::ClosedLoop>& loop = loops.local();
-        if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, scenario.mpc);
-        Sample sample;
-        sample.index = first + b;
-        sample.xi = x.col(b);
-        sample.theta = scenario.theta_from_germ(sample.xi);
-        batch[static_cast<std::size_t>(b)] = run_sample_safely(*loop, sample, quantities, instants);
-      });
-    });
-    Eigen::MatrixXd y(quantities * instants, x.cols());
-    for (Eigen::Index b = 0; b < x.cols(); ++b) {
-      const Eigen::MatrixXd& v = batch[static_cast<std::size_t>(b)].values;
-      y.col(b) = Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
-      runs.push_back(std::move(batch[static_cast<std::size_t>(b)]));
-      if (options.observer) {
-        // The total is the budget while refining (the end is not known), the grid's size otherwise.
-        const std::int64_t total = options.gpc.tolerance > 0 ? options.gpc.max_runs : first + x.cols();
-        options.observer->on_sample({static_cast<std::int64_t>(runs.size()), total, s.failed_samples, elapsed()});
-      }
-    }
-    return y;
+    // The total is the budget while refining (the end is not known), the grid's size otherwise.
+    const std::int64_t total = options.gpc.tolerance > 0 ? options.gpc.max_runs
+                                                         : static_cast<std::int64_t>(study.runs().size()) + x.cols();
+    // Weights 0 for now: a run's weight is known once the grid is.
+    return study.run(x, Eigen::VectorXd::Zero(x.cols()), total);
   };
   chaos::AdaptiveSparseGridOptions adaptive;
   adaptive.tolerance = options.gpc.tolerance;
   adaptive.max_nodes = static_cast<int>(options.gpc.max_runs);
   // Output q + quantities·k is quantity q at instant k; a quantity is a group.
   for (int o = 0; o < quantities * instants; ++o) adaptive.output_group.push_back(o % quantities);
-  const double cpu_start = process_cpu_seconds();
   const chaos::AdaptiveSparseGridResult grid = options.gpc.tolerance > 0
                                                    ? chaos::adapt_sparse_grid(leja, evaluate, adaptive)
                                                    : fixed_leja_grid(leja, options.gpc, evaluate);
 
-  // The noise probes: the first closed loops again, by the tight reference solver.
-  const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, static_cast<std::int64_t>(runs.size())));
-  std::vector<Eigen::VectorXd> probe(static_cast<std::size_t>(probe_count));
-  const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
-  arena.execute([&] {
-    tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> reference_loops;
-    tbb::parallel_for(0, probe_count, [&](int i) {
-      const SampleResult& r = runs[static_cast<std::size_t>(i)];
-      if (r.failed) return;
-      std::unique_ptr<mpc::ClosedLoop>& reference = reference_loops.local();
-      if (!reference) reference = std::make_unique<mpc::ClosedLoop>(scenario.model, scenario.problem, reference_options);
-      Sample sample;
-      sample.index = r.index;
-      sample.xi = r.xi;
-      sample.theta = r.theta;
-      const SampleResult tight = run_sample_safely(*reference, sample, quantities, instants);
-      if (!tight.failed) probe[static_cast<std::size_t>(i)] = largest_difference(r.values, tight.values);
-    });
-  });
-  s.wall_seconds = elapsed();
-  s.cpu_seconds = process_cpu_seconds() - cpu_start;
+  study.probe_noise(s);
 
-  Result result;
-  result.method = Method::Gpc;
-  result.quantities = scenario.quantity_names();
-  for (const auto& u : scenario.uncertain) result.parameters.push_back(u.name);
-  result.times.resize(instants);
-  for (int k = 0; k < instants; ++k) result.times(k) = scenario.problem.time_of_step(k);
-  const auto reshape = [&](const Eigen::VectorXd& v) {
-    return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(v.data(), quantities, instants));
-  };
+  Result result = study.result_frame();
+  const auto reshape = [&](const Eigen::VectorXd& v) { return study.reshape(v); };
   result.mean = reshape(grid.mean);
   result.variance = reshape(grid.variance);
   result.mean_error = reshape(grid.mean_error);
   result.variance_error = reshape(grid.variance_error);
-  const chaos::HigherMoments higher = grid.expansion.higher_moments();
-  result.skewness = reshape(higher.skewness);
-  result.kurtosis = reshape(higher.kurtosis);
-  const Eigen::MatrixXd first = grid.expansion.first_order_sobol(), total = grid.expansion.total_sobol();
-  for (Eigen::Index d = 0; d < first.rows(); ++d) {
-    result.first_order_sobol.push_back(reshape(first.row(d).transpose()));
-    result.total_sobol.push_back(reshape(total.row(d).transpose()));
-  }
-  result.expansion = grid.expansion;
+  study.set_from_expansion(result, grid.expansion);
   result.used_samples = grid.set.size();
 
   // Every closed loop's record, with its weight in the reported quadrature
@@ -175,27 +107,11 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   for (Eigen::Index k = 0; k < grid.nodes.cols(); ++k) {
     weight_of[std::vector<double>(grid.nodes.col(k).data(), grid.nodes.col(k).data() + grid.nodes.rows())] = weights(k);
   }
-  // The runs in index order, reduced as one block of a blocked study is.
-  BlockState totals(Method::Gpc, quantities, instants);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    SampleResult& r = runs[i];
+  for (SampleResult& r : study.runs()) {
     const auto w = weight_of.find(std::vector<double>(r.xi.data(), r.xi.data() + r.xi.size()));
     r.weight = w == weight_of.end() ? 0.0 : w->second;
-    if (i < probe.size()) r.probe_difference = std::move(probe[i]);
-    totals.add(r, result.times, options.keep_samples);
-    if (r.failed) log->warn("sample {} failed at t = {}: {}", r.index, totals.failures.back().time, r.failure);
   }
-  totals.write_totals(s);
-  result.failures = totals.failures;
-  for (SampleRecord& record : totals.records) {
-    if (!options.keep_samples) record.values = Eigen::MatrixXd();
-    result.samples.push_back(std::move(record));
-  }
-  s.samples = totals.samples;
-  if (options.observer) options.observer->on_finish({s.samples, s.samples, s.failed_samples, elapsed()});
-
-  apply_noise_floor(noise_floor(scenario, totals.probe_difference, totals.probes), result, s);
-  s.moments_valid = result.mean.allFinite();
+  study.reduce(result, s);
   if (grid.stop != chaos::AdaptiveStop::Fixed) s.refinement_stop = chaos::adaptive_stop_name(grid.stop);
   for (const chaos::AdaptiveStep& step : grid.history) {
     s.refinement.push_back({step.refined, step.nodes, step.mean_estimate, step.variance_estimate});

@@ -14,7 +14,7 @@
 namespace hps::qp {
 namespace {
 
-QpOptions test_options(WarmStart warm = WarmStart::None) {
+QpOptions active_set_options(WarmStart warm = WarmStart::None) {
   QpOptions options;
   options.validate_input = true;
   options.warm_start = warm;
@@ -56,7 +56,7 @@ TEST(QpActiveSet, ColdMatchesActiveSetEnumeration) {
     ASSERT_TRUE(ref.found) << trial;
     ActiveSetSolver solver(problem.dimensions());
     QpSolution solution(problem.dimensions());
-    const QpSummary summary = solver.solve(test_options(), problem, &solution);
+    const QpSummary summary = solver.solve(active_set_options(), problem, &solution);
     ASSERT_EQ(summary.status, QpStatus::Solved) << "trial " << trial << ": " << summary.full_report();
     expect_matches(solution, ref, trial);
     expect_kkt(problem, solution, 1e-9, trial);
@@ -78,7 +78,7 @@ TEST(QpActiveSet, WarmFromTheSolutionTakesNoChangeAndFromWrongGuessesStillSolves
 
     // The exact solution as the guess: its working set is right.
     QpSolution solution = ref.solution;
-    QpSummary summary = solver.solve(test_options(WarmStart::PrimalDual), problem, &solution);
+    QpSummary summary = solver.solve(active_set_options(WarmStart::PrimalDual), problem, &solution);
     ASSERT_EQ(summary.status, QpStatus::Solved) << trial << ": " << summary.full_report();
     if (ref.margin > 1e-6) {
       EXPECT_EQ(summary.iterations, 0) << trial;
@@ -96,7 +96,7 @@ TEST(QpActiveSet, WarmFromTheSolutionTakesNoChangeAndFromWrongGuessesStillSolves
       }
       for (int j = 0; j < mi; ++j) wrong.lambda(j) = coin(rng) < 0.5 ? 5.0 : 0.0;
       wrong.z = ref.solution.z + Eigen::VectorXd::Random(n);
-      summary = solver.solve(test_options(WarmStart::PrimalDual), problem, &wrong);
+      summary = solver.solve(active_set_options(WarmStart::PrimalDual), problem, &wrong);
       ASSERT_EQ(summary.status, QpStatus::Solved) << trial << "/" << guess << ": " << summary.full_report();
       expect_matches(wrong, ref, trial);
       expect_kkt(problem, wrong, 1e-9, trial);
@@ -114,7 +114,7 @@ TEST(QpActiveSet, ClosedFormProjectionOntoABox) {
   p.upper.setOnes();
   ActiveSetSolver solver(p.dimensions());
   QpSolution s(p.dimensions());
-  const QpSummary summary = solver.solve(test_options(), p, &s);
+  const QpSummary summary = solver.solve(active_set_options(), p, &s);
   ASSERT_TRUE(summary.solved()) << summary.full_report();
   EXPECT_EQ(summary.iterations, 2);  // two bounds join, nothing leaves
   EXPECT_NEAR(s.z(0), 0.0, 1e-15);
@@ -144,7 +144,7 @@ TEST(QpActiveSet, InfeasibleProblemsAreReportedWithACertificate) {
   for (const QpProblem* p : {&a, &b, &c}) {
     ActiveSetSolver solver(p->dimensions());
     QpSolution s(p->dimensions());
-    const QpSummary summary = solver.solve(test_options(), *p, &s);
+    const QpSummary summary = solver.solve(active_set_options(), *p, &s);
     ASSERT_EQ(summary.status, QpStatus::Infeasible) << summary.full_report();
     // Farkas: Aᵀy + Cᵀλ − ν_l + ν_u = 0, multipliers ≥ 0, bᵀy + dᵀλ − lᵀν_l + uᵀν_u < 0.
     Eigen::VectorXd combination = -s.bound_lower + s.bound_upper;
@@ -184,7 +184,7 @@ TEST(QpActiveSet, DegenerateProblems) {
     s.lambda << 1.0;  // the guess: row and bound both active (dependent)
     s.bound_lower << 0, 1;
     s.bound_upper << 1, 0;
-    const QpSummary summary = solver.solve(test_options(warm), weak, &s);
+    const QpSummary summary = solver.solve(active_set_options(warm), weak, &s);
     ASSERT_EQ(summary.status, QpStatus::Solved) << summary.full_report();
     EXPECT_NEAR(s.z(0), 1.0, 1e-14);
     EXPECT_NEAR(s.z(1), -2.0, 1e-14);
@@ -197,7 +197,7 @@ TEST(QpActiveSet, DegenerateProblems) {
   dependent.b << 1, 2;
   ActiveSetSolver solver(dependent.dimensions());
   QpSolution s(dependent.dimensions());
-  const QpSummary summary = solver.solve(test_options(), dependent, &s);
+  const QpSummary summary = solver.solve(active_set_options(), dependent, &s);
   EXPECT_EQ(summary.status, QpStatus::NumericalError);
   EXPECT_NE(std::string(summary.message).find("dependent equalities"), std::string::npos) << summary.message;
   // H not positive definite: reported, not solved.
@@ -205,7 +205,7 @@ TEST(QpActiveSet, DegenerateProblems) {
   indefinite.H << 1, 0, 0, -1;
   ActiveSetSolver solver2(indefinite.dimensions());
   QpSolution s2(indefinite.dimensions());
-  EXPECT_EQ(solver2.solve(test_options(), indefinite, &s2).status, QpStatus::NumericalError);
+  EXPECT_EQ(solver2.solve(active_set_options(), indefinite, &s2).status, QpStatus::NumericalError);
 }
 
 TEST(QpActiveSet, AgreesWithTheInteriorPointSolverOnMpcQps) {
@@ -216,15 +216,15 @@ TEST(QpActiveSet, AgreesWithTheInteriorPointSolverOnMpcQps) {
       InteriorPointSolver ipm(problem.dimensions());
       ActiveSetSolver as(problem.dimensions());
       QpSolution reference(problem.dimensions()), cold(problem.dimensions());
-      ASSERT_TRUE(ipm.solve(test_options(), problem, &reference).solved());
-      const QpSummary summary = as.solve(test_options(), problem, &cold);
+      ASSERT_TRUE(ipm.solve(active_set_options(), problem, &reference).solved());
+      const QpSummary summary = as.solve(active_set_options(), problem, &cold);
       ASSERT_TRUE(summary.solved()) << summary.full_report();
       EXPECT_LE((cold.z - reference.z).lpNorm<Eigen::Infinity>(), 1e-7) << trial;
       expect_kkt(problem, cold, 1e-9, trial);
       // Warm from the interior point's answer (its tiny inactive
       // multipliers must not count as active).
       QpSolution warm = reference;
-      const QpSummary warm_summary = as.solve(test_options(WarmStart::PrimalDual), problem, &warm);
+      const QpSummary warm_summary = as.solve(active_set_options(WarmStart::PrimalDual), problem, &warm);
       ASSERT_TRUE(warm_summary.solved()) << warm_summary.full_report();
       EXPECT_LE(warm_summary.iterations, 1) << trial;
       EXPECT_LE((warm.z - cold.z).lpNorm<Eigen::Infinity>(), 1e-9) << trial;
@@ -237,13 +237,13 @@ TEST(QpActiveSet, IterationCapAndSizeErrorsAreReported) {
   p.H.setIdentity();
   p.g << 5, 5, 5;
   p.lower.setZero();
-  QpOptions options = test_options();
+  QpOptions options = active_set_options();
   options.max_iterations = 1;
   ActiveSetSolver solver(p.dimensions());
   QpSolution s(p.dimensions());
   EXPECT_EQ(solver.solve(options, p, &s).status, QpStatus::MaxIterations);
   QpSolution wrong_size(QpDimensions{2, 0, 0, {}});
-  EXPECT_EQ(solver.solve(test_options(), p, &wrong_size).status, QpStatus::InvalidInput);
+  EXPECT_EQ(solver.solve(active_set_options(), p, &wrong_size).status, QpStatus::InvalidInput);
 }
 
 }  // namespace
