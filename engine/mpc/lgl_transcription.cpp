@@ -73,6 +73,19 @@ LglTranscription::LglTranscription(std::shared_ptr<const Model> model, const Mpc
   node_scale_outer_ = node_scale * node_scale.transpose();
   model_hessian_.resize(nx_ + nu_, nx_ + nu_);
   hessian_weights_.resize(nx_);
+
+  // The defect Jacobian's constant part: row (k, i), column X_j,i holds D_kj
+  // (row scale 1/s_x,i and column scale s_x,i cancel). Only the model's
+  // Jacobians at the nodes change between evaluations; they enter scaled by
+  // h s_col/s_row.
+  constant_jacobian_.setZero(defect_count(), variable_count_);
+  for (int k = 0; k < nodes_; ++k) {
+    for (int j = 1; j < nodes_; ++j) {
+      for (int i = 0; i < nx_; ++i) constant_jacobian_(k * nx_ + i, state_offset(j) + i) = d_(k, j);
+    }
+  }
+  state_jacobian_scale_ = h_ * sx.cwiseInverse() * sx.transpose();
+  input_jacobian_scale_ = h_ * sx.cwiseInverse() * su.transpose();
 }
 
 void LglTranscription::set_parameters(const Eigen::VectorXd& theta, const TerminalIngredients& terminal) {
@@ -114,7 +127,9 @@ void LglTranscription::evaluate_nodes(const Eigen::Ref<const Eigen::VectorXd>& z
     absolute_state_ = target + states_.col(k);
     model_->linearize(absolute_state_, inputs_.col(k), theta_, f_.col(k), fx_[k], fu_[k]);
   }
-  state_derivatives_.noalias() = states_ * d_.transpose();
+  // A coefficient-wise product: at nx × N × N Eigen's blocked product costs
+  // more in packing and dispatch than in arithmetic.
+  state_derivatives_.noalias() = states_.lazyProduct(d_.transpose());
   cache_valid_ = true;
 }
 
@@ -128,8 +143,8 @@ double LglTranscription::cost(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen:
     const double hw = h_ * weights_(k);
     const auto x = states_.col(k);
     u_work_ = inputs_.col(k) - terminal_.steady_input;
-    qx_work_.noalias() = q * x;
-    ru_work_.noalias() = r * u_work_;
+    qx_work_.noalias() = q.lazyProduct(x);  // lazy: an nx × nx product is too small for Eigen's gemv
+    ru_work_.noalias() = r.lazyProduct(u_work_);
     value += 0.5 * hw * (x.dot(qx_work_) + u_work_.dot(ru_work_));
     if (gradient) {
       if (k >= 1) gradient->segment(state_offset(k), nx_) = hw * qx_work_.cwiseProduct(problem_.state_scale);
@@ -137,7 +152,7 @@ double LglTranscription::cost(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen:
     }
   }
   const auto x_end = states_.col(nodes_ - 1);
-  qx_work_.noalias() = terminal_.p * x_end;
+  qx_work_.noalias() = terminal_.p.lazyProduct(x_end);
   value += 0.5 * x_end.dot(qx_work_);
   if (gradient) gradient->segment(state_offset(nodes_ - 1), nx_) += qx_work_.cwiseProduct(problem_.state_scale);
   return value;
@@ -147,29 +162,25 @@ void LglTranscription::defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen
                                Eigen::MatrixXd* jacobian) {
   evaluate_nodes(z);
   const Eigen::VectorXd& sx = problem_.state_scale;
-  const Eigen::VectorXd& su = problem_.input_scale;
   for (int k = 0; k < nodes_; ++k) {
     values.segment(k * nx_, nx_) = (state_derivatives_.col(k) - h_ * f_.col(k)).cwiseQuotient(sx);
   }
   if (!jacobian) return;
-  jacobian->setZero(defect_count(), variable_count_);
+  *jacobian = constant_jacobian_;
   for (int k = 0; k < nodes_; ++k) {
     const int row = k * nx_;
-    for (int j = 1; j < nodes_; ++j) {
-      auto block = jacobian->block(row, state_offset(j), nx_, nx_);
-      for (int i = 0; i < nx_; ++i) block(i, i) = d_(k, j);
-      if (j == k) block -= h_ * fx_[k];
-      // Rows divided by the state scales, columns multiplied by them.
-      block = sx.cwiseInverse().asDiagonal() * block * sx.asDiagonal();
+    // Rows divided by the state scales, columns multiplied by theirs.
+    if (k >= 1) {
+      jacobian->block(row, state_offset(k), nx_, nx_) -= state_jacobian_scale_.cwiseProduct(fx_[k]);
     }
-    jacobian->block(row, input_offset(k), nx_, nu_) = -h_ * sx.cwiseInverse().asDiagonal() * fu_[k] * su.asDiagonal();
+    jacobian->block(row, input_offset(k), nx_, nu_) = -input_jacobian_scale_.cwiseProduct(fu_[k]);
   }
 }
 
 double LglTranscription::terminal_constraint(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient) {
   const int o = state_offset(nodes_ - 1);
   x_work_ = z.segment(o, nx_).cwiseProduct(problem_.state_scale);
-  qx_work_.noalias() = terminal_.p * x_work_;
+  qx_work_.noalias() = terminal_.p.lazyProduct(x_work_);
   const double factor = problem_.terminal_scale / terminal_.level;
   if (gradient) {
     gradient->setZero(variable_count_);

@@ -133,6 +133,9 @@ class LglTranscription {
   // product s sᵀ of the node scales (x, u), and scratch.
   Eigen::MatrixXd scaled_q_, scaled_r_, scaled_p_, node_scale_outer_, model_hessian_;
   Eigen::VectorXd hessian_weights_;
+  // Defect Jacobian: its constant part (the D entries) and the factors
+  // h s_x,j/s_x,i and h s_u,j/s_x,i by which F's Jacobians enter it.
+  Eigen::MatrixXd constant_jacobian_, state_jacobian_scale_, input_jacobian_scale_;
 };
 
 }  // namespace hps::mpc

@@ -15,6 +15,11 @@
 namespace hps::mpc {
 namespace {
 
+// RK4 steps per tail node of the shifted guess (a span of at most one sample
+// time). A guess only: more steps cost more than the SQP iterations they save
+// (with 8 the tail was a tenth of a CSTR closed loop's work).
+constexpr int kTailSubsteps = 2;
+
 std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcOptions& options) {
   if (options.solver == SolverKind::Sqp) return std::make_unique<SqpBackend>(nlp, options);
   return std::make_unique<SlsqpBackend>(nlp, options);
@@ -86,7 +91,9 @@ void MpcController::cold_start(const Eigen::VectorXd& x) {
 
 void MpcController::shift_nodes(const Eigen::MatrixXd& values, Eigen::MatrixXd& shifted) const {
   const int n = nlp_.nodes();
-  shifted.leftCols(interpolated_nodes_).noalias() = values * shift_rows_.transpose();
+  // Coefficient-wise: at these sizes (nx × N × N) a blocked product costs
+  // more in packing than in arithmetic.
+  shifted.leftCols(interpolated_nodes_).noalias() = values.lazyProduct(shift_rows_.transpose());
   for (int i = interpolated_nodes_; i < n; ++i) shifted.col(i) = values.col(n - 1);
 }
 
@@ -133,7 +140,7 @@ void MpcController::shifted_start() {
     const Model& model = nlp_.model();
     const Eigen::VectorXd& target = model.info().target_state;
     const auto control = [&](const Eigen::Ref<const Eigen::VectorXd>& state) {
-      tail_input_.noalias() = -t.k * state;
+      tail_input_.noalias() = -t.k.lazyProduct(state);  // lazy: too small for a gemv
       tail_input_ += t.steady_input;
       tail_input_ = tail_input_.cwiseMax(p.input_lower).cwiseMin(p.input_upper);
     };
@@ -152,7 +159,8 @@ void MpcController::shifted_start() {
       // do_step, not integrate_n_steps: that takes the stepper by value, and
       // copying it allocates its buffers at every call.
       if (span > 0.0) {
-        for (int j = 0; j < 8; ++j) tail_stepper_.do_step(rhs, tail_buffer_, elapsed + j * (span / 8.0), span / 8.0);
+        const double step = span / kTailSubsteps;
+        for (int j = 0; j < kTailSubsteps; ++j) tail_stepper_.do_step(rhs, tail_buffer_, elapsed + j * step, step);
       }
       elapsed = until;
       tail_state_ = Eigen::Map<const Eigen::VectorXd>(tail_buffer_.data(), nlp_.nx());

@@ -20,8 +20,11 @@ void NlpPoint::evaluate(LglTranscription& nlp, const Eigen::Ref<const Eigen::Vec
 }
 
 bool NlpPoint::all_finite() const {
-  return std::isfinite(cost) && std::isfinite(terminal) && gradient.allFinite() && defects.allFinite() &&
-         jacobian.allFinite() && terminal_gradient.allFinite();
+  // A sum is finite only if every term is (an inf or NaN term makes it inf
+  // or NaN; finite terms near 1e308 could overflow, which is no loss here):
+  // one vectorized pass instead of Eigen's allFinite.
+  return std::isfinite(cost) && std::isfinite(terminal) && std::isfinite(gradient.sum()) &&
+         std::isfinite(defects.sum()) && std::isfinite(jacobian.sum()) && std::isfinite(terminal_gradient.sum());
 }
 
 double NlpPoint::l1_violation() const { return defects.lpNorm<1>() + std::max(terminal, 0.0); }
