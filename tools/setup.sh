@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib
+  # bench only: bench/scipy_reference.py, the independent scipy reference (issue 13)
+  python3-numpy python3-scipy
 )
 
 missing=()
