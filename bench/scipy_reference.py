@@ -25,6 +25,10 @@ models/van_der_pol.hpp) are written out below. The terminal ingredients
   bench/scipy_reference.py cstr --out /tmp/cstr_scipy       # + trajectory.csv
   bench/scipy_reference.py cstr --compare-with /tmp/cstr_hps --repeats 1
 
+  bench/scipy_reference.py --check-derivatives cstr vdp    # analytic vs finite differences
+
+Exit codes: 0 success; 1 a closed loop failed; 2 bad input (scenario file,
+command line); 3 the trajectory (or a derivative) check failed.
 Needs python3 >= 3.11 (tomllib), numpy and scipy (Debian: python3-scipy).
 """
 
@@ -84,7 +88,7 @@ class Cstr:
         k0, dh = theta
         ca, t = x[..., 0], x[..., 1]
         rate = k0 * np.exp(-self.activation_energy / (self.gas_constant * t)) * ca
-        f = np.empty(np.broadcast_shapes(x.shape, u.shape))
+        f = np.empty(x.shape)
         f[..., 0] = self.dilution * (self.feed_concentration + u[..., 0] - ca) - rate
         f[..., 1] = (self.dilution * (self.feed_temperature - t) - dh / (self.density * self.heat_capacity) * rate
                      + self.heat_gain * u[..., 1])
@@ -127,7 +131,7 @@ class VanDerPol:
     def dynamics(self, x, u, theta):
         stiffness, damping = 1.0 + theta[0], 1.0 + theta[1]
         position = stiffness * x[..., 0]
-        f = np.empty(np.broadcast_shapes(x.shape, (2,)))
+        f = np.empty(x.shape)
         f[..., 0] = damping * x[..., 1]
         f[..., 1] = -position + u[..., 0] + (1.0 - position * position) * damping * x[..., 1]
         return f
@@ -431,7 +435,14 @@ class LglNlp:
             for j in range(1, n):
                 for i in range(nx):
                     self.jac_const[k * nx + i, self.xi[j - 1, i]] = self.d[k, j]
-        self.rows = np.arange(n * nx).reshape(n, nx)
+        # Where the model's Jacobians go, as (node, row, column) index arrays:
+        # ∂F/∂X_k into defect rows k at X_k's columns (k ≥ 1; X_0 is data),
+        # ∂F/∂U_k at U_k's columns.
+        rows = np.arange(n * nx).reshape(n, nx)
+        self.fx_rows = np.broadcast_to(rows[1:, :, None], (n - 1, nx, nx))
+        self.fx_cols = np.broadcast_to(self.xi[:, None, :], (n - 1, nx, nx))
+        self.fu_rows = np.broadcast_to(rows[:, :, None], (n, nx, nu))
+        self.fu_cols = np.broadcast_to(self.ui[:, None, :], (n, nx, nu))
         self.x_scale_ratio = self.sx[None, :] / self.sx[:, None]      # (1/s_x,i)·s_x,j
         self.u_scale_ratio = self.su[None, :] / self.sx[:, None]
         self.x0 = None
@@ -476,11 +487,8 @@ class LglNlp:
     def defect_jacobian(self, z):
         self.evaluate(z)
         jac = self.jac_const.copy()
-        for k in range(self.n):
-            r = self.rows[k][:, None]
-            if k >= 1:
-                jac[r, self.xi[k - 1][None, :]] -= self.h * self.fx[k] * self.x_scale_ratio
-            jac[r, self.ui[k][None, :]] = -self.h * self.fu[k] * self.u_scale_ratio
+        jac[self.fx_rows, self.fx_cols] -= self.h * self.fx[1:] * self.x_scale_ratio
+        jac[self.fu_rows, self.fu_cols] = -self.h * self.fu * self.u_scale_ratio
         return jac
 
     def terminal_row(self, z):
@@ -529,7 +537,8 @@ class Controller:
 
     def terminal_input(self, x):
         u = self.terminal["steady_input"] - self.terminal["K"] @ x
-        return np.clip(u, self.s["input_lower"], self.s["input_upper"])
+        # minimum/maximum rather than np.clip: the same, with less overhead per call.
+        return np.minimum(np.maximum(u, self.s["input_lower"]), self.s["input_upper"])
 
     def cold_start(self, x):
         n = self.nlp.n
@@ -607,7 +616,7 @@ def time_of_step(k, dt):
 
 
 def closed_loop(s, ftol, max_iterations):
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     terminal = design_terminal(s)
     controller = Controller(s, terminal, ftol, max_iterations)
     model, theta, target, tol = s["model"], s["theta"], s["model"].target, s["plant_tolerance"]
@@ -629,8 +638,8 @@ def closed_loop(s, ftol, max_iterations):
                 raise SolveError(f"step {k}: the plant integration failed ({sol.message})")
             x = sol.y[:, -1].copy()
             plant_seconds += time.perf_counter() - plant_start
-    seconds = time.perf_counter() - start
-    return {"seconds": seconds, "plant_seconds": plant_seconds, "states": states, "inputs": inputs,
+    seconds, cpu_seconds = time.perf_counter() - start, time.process_time() - cpu_start
+    return {"seconds": seconds, "cpu_seconds": cpu_seconds, "plant_seconds": plant_seconds, "states": states, "inputs": inputs,
             "times": [time_of_step(k, dt) for k in range(steps + 1)], "terminal": terminal,
             "iterations": controller.iterations, "retries": controller.retries, "solves": steps + 1}
 
@@ -683,7 +692,7 @@ def compare(s, run, hps_dir, limit):
         span = values.max() - values.min()
         worst = int(np.argmax(diff))
         relative = diff[worst] / span if span > 0 else diff[worst]
-        ok = ok and relative <= limit
+        ok = ok and bool(relative <= limit)
         print(f"    {name:4s} {relative:9.2e}  (|d| = {diff[worst]:.3e} at t = {times[worst]:g}, range {span:.4g})")
     simulate = hps_dir / "simulate.json"
     if simulate.exists():
@@ -716,6 +725,35 @@ def find_terminal(reference):
     return out
 
 
+def check_derivatives(path):
+    """Analytic derivatives against central differences at a random point."""
+    s = load_scenario(path)
+    nlp = LglNlp(s, design_terminal(s))
+    nlp.x0 = s["x0"]
+    z = np.random.default_rng(2019).uniform(0.2 * nlp.lower, 0.2 * nlp.upper)
+
+    def numeric(fun, step=1e-6):
+        columns = []
+        for i in range(nlp.nz):
+            e = np.zeros(nlp.nz)
+            e[i] = step
+            nlp.cache_z = None
+            columns.append((np.atleast_1d(fun(z + e)) - np.atleast_1d(fun(z - e))) / (2.0 * step))
+        nlp.cache_z = None
+        return np.array(columns).T
+
+    ok = True
+    print(f"{path}: analytic against central differences (largest difference / largest entry)")
+    for label, analytic, fun in [("cost gradient", nlp.cost(z)[1], lambda v: nlp.cost(v)[0]),
+                                 ("defect Jacobian", nlp.defect_jacobian(z), nlp.defects),
+                                 ("terminal gradient", nlp.terminal_gradient(z), nlp.terminal_row)]:
+        approx = numeric(fun).reshape(np.shape(analytic))
+        error = np.max(np.abs(analytic - approx)) / max(np.max(np.abs(analytic)), 1e-300)
+        ok = ok and error <= 1e-6
+        print(f"  {label:18s} {error:9.2e}")
+    return ok
+
+
 # --------------------------------------------------------------------------
 
 
@@ -723,8 +761,12 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenarios", nargs="+", help="cstr, vdp, or a scenario file")
     parser.add_argument("--repeats", type=int, default=3, help="closed loops timed (median reported), default 3")
-    parser.add_argument("--ftol", type=float, default=1e-12,
-                        help="SLSQP's ftol (its absolute cost-change and constraint tolerance), default 1e-12")
+    # SLSQP stops when the cost changes by less than ftol (absolutely) and the
+    # constraints' summed violation is below it. 1e-13: the CSTR's u1 then
+    # agrees with hps to 1.6e-4 of its range (1e-12: 9.7e-4, 1e-10: 3.5e-3;
+    # weakly curved directions); at 1e-14 the first CSTR step hits the cap.
+    parser.add_argument("--ftol", type=float, default=1e-13,
+                        help="SLSQP's ftol (its absolute cost-change and constraint tolerance), default 1e-13")
     parser.add_argument("--max-iterations", type=int, default=500, help="SLSQP iterations per solve, default 500")
     parser.add_argument("--out", help="write DIR/trajectory.csv (one scenario) or DIR/<name>/trajectory.csv")
     parser.add_argument("--compare-with", metavar="DIR",
@@ -732,11 +774,16 @@ def main(argv):
     parser.add_argument("--limit", type=float, default=1e-3,
                         help="largest trajectory difference accepted, relative to the range, default 1e-3")
     parser.add_argument("--json", help="write the timings to this file")
+    parser.add_argument("--check-derivatives", action="store_true",
+                        help="compare the analytic gradients and Jacobians with finite differences, then stop")
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error("--repeats: expected a positive integer")
     if not args.ftol > 0.0:
         parser.error("--ftol: expected a positive number")
+
+    if args.check_derivatives:
+        return 0 if all([check_derivatives(SCENARIOS.get(n, n)) for n in args.scenarios]) else 3
 
     several = len(args.scenarios) > 1
     summary, all_agree = {}, True
@@ -748,12 +795,14 @@ def main(argv):
         times = [r["seconds"] for r in runs]
         run = runs[0]
         median = statistics.median(times)
+        cpu_median = statistics.median(r["cpu_seconds"] for r in runs)
         print(f"{label}: {path}")
         print(f"  closed loop {1e3 * median:.1f} ms (median of {args.repeats}: "
-              f"{', '.join(f'{1e3 * t:.1f}' for t in times)}); plant {1e3 * run['plant_seconds']:.1f} ms of it; "
+              f"{', '.join(f'{1e3 * t:.1f}' for t in times)}; CPU {1e3 * cpu_median:.1f} ms); plant {1e3 * run['plant_seconds']:.1f} ms of it; "
               f"{run['solves']} solves, {run['iterations'] / run['solves']:.2f} SLSQP iterations per solve, "
               f"{run['retries']} cold retries")
         summary[label] = {"scenario": str(path), "median_ms": 1e3 * median, "runs_ms": [1e3 * t for t in times],
+                          "cpu_median_ms": 1e3 * cpu_median,
                           "plant_ms": 1e3 * run["plant_seconds"], "solves": run["solves"],
                           "iterations_per_solve": run["iterations"] / run["solves"], "retries": run["retries"]}
         if args.out:
@@ -770,7 +819,7 @@ def main(argv):
     if args.json:
         with open(args.json, "w") as f:
             json.dump(summary, f, indent=2)
-    return 0 if all_agree else 1
+    return 0 if all_agree else 3
 
 
 if __name__ == "__main__":
