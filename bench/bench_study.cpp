@@ -2,7 +2,10 @@
 // backend, with sample counts small enough that one run takes seconds:
 //   CSTR: gPC on a 3 × 3 Gauss–Hermite grid (order 2), MC with 8 draws;
 //   Van der Pol: gPC on the file's 20 × 20 Gauss–Legendre grid (order 19),
-//   MC with 100 draws.
+//   MC with 100 draws;
+// and, on the SQP only (SLSQP would take minutes), the CSTR file's own gPC
+// grid (6 × 6, order 5) and an MC of 400 draws: 8 or 9 CSTR samples cannot
+// show a 2-thread speed-up above 1.8.
 // Times are wall-clock (the process' CPU time is the CPU column). After the
 // usual table, a second one gives the 2-thread speed-up from the medians.
 
@@ -28,6 +31,8 @@ struct StudyCase {
   int gpc_points = 0;  // per uncertain parameter
   int gpc_order = 0;
   int mc_samples = 0;
+  const char* label = "";  // added to the name, to tell the sizes apart
+  bool sqp_only = false;
 };
 
 const StudyCase kStudies[] = {
@@ -35,6 +40,8 @@ const StudyCase kStudies[] = {
     {"cstr", Method::MonteCarlo, 0, 0, 8},
     {"vdp", Method::Gpc, 20, 19, 0},
     {"vdp", Method::MonteCarlo, 0, 0, 100},
+    {"cstr", Method::Gpc, 6, 5, 0, "-6x6", true},
+    {"cstr", Method::MonteCarlo, 0, 0, 400, "-400", true},
 };
 const int kThreads[] = {1, 2};
 
@@ -126,10 +133,11 @@ void register_benchmarks() {
   for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
   for (const StudyCase& c : kStudies) {
     for (const hps::mpc::SolverKind backend : hps::bench::kBackends) {
+      if (c.sqp_only && backend != hps::mpc::SolverKind::Sqp) continue;
       const hps::uq::Scenario s = hps::bench::with_backend(loaded.at(c.scenario), backend);
       for (const int threads : kThreads) {
-        const std::string name = std::string("Study/") + c.scenario + "/" + hps::uq::method_name(c.method) + "/" +
-                                 hps::mpc::solver_name(backend) + "/threads:" + std::to_string(threads);
+        const std::string name = std::string("Study/") + c.scenario + "/" + hps::uq::method_name(c.method) + c.label +
+                                 "/" + hps::mpc::solver_name(backend) + "/threads:" + std::to_string(threads);
         auto* b = benchmark::RegisterBenchmark(
             name.c_str(), [s, options = study_options(s, c, threads)](benchmark::State& state) { study(state, s, options); });
         hps::bench::report_medians(b, 3)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kSecond);
