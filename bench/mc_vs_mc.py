@@ -13,15 +13,11 @@ no error at all shows, against one MC, gaps of that size.
 
 usage: bench/mc_vs_mc.py MC_FOLDER_1 MC_FOLDER_2
 """
-import csv
 import json
 import math
 import sys
 
-
-def read(folder, name):
-    with open(f"{folder}/{name}") as f:
-        return {(row["time"], row["quantity"]): row for row in csv.DictReader(f)}
+from gap_to_mc import read  # the same CSV reading as the gPC-MC gaps
 
 
 def main():
