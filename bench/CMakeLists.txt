@@ -26,6 +26,7 @@ hps_add_bench(bench_equation_model bench_equation_model.cpp)
 hps_add_bench(bench_qp bench_qp.cpp)
 # The gPC surrogate's quantiles, bound risk and sizing (100,000 samples).
 hps_add_bench(bench_surrogate bench_surrogate.cpp)
+hps_add_bench(bench_gpc_finish bench_gpc_finish.cpp)
 # Closed-loop time against the LGL nodes N and the states nx (a chain of m
 # oscillators, bench/oscillator_chain.hpp), with the fitted exponents.
 hps_add_bench(bench_cost_growth bench_cost_growth.cpp)

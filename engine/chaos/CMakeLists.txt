@@ -6,7 +6,8 @@ target_sources(hps_engine
     leja.cpp
     leja_interpolation.cpp
     expansion.cpp
-    expansion_projector.cpp
+    fourth_power_quadrature.cpp
+    projection.cpp
     germ.cpp
     moment_error.cpp
     grid.cpp
@@ -28,7 +29,8 @@ target_sources(hps_engine
     leja.hpp
     leja_interpolation.hpp
     expansion.hpp
-    expansion_projector.hpp
+    fourth_power_quadrature.hpp
+    projection.hpp
     germ.hpp
     moment_error.hpp
     grid.hpp

@@ -5,31 +5,12 @@
 #include <string>
 
 #include "hps/chaos/detail/checks.hpp"
-#include "hps/chaos/smolyak_grid.hpp"
+#include "hps/chaos/fourth_power_quadrature.hpp"
 
 namespace hps::chaos {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-// A rule exact for the fourth power of every polynomial in the basis' span
-// (see Expansion::higher_moments for the choice), and whether it is sparse.
-struct FourthPowerRule {
-  Grid grid;
-  bool sparse;
-};
-
-FourthPowerRule fourth_power_rule(const PolynomialBasis& basis) {
-  std::vector<int> points;
-  double tensor_nodes = 1;
-  for (int i = 0; i < basis.dim(); ++i) {
-    points.push_back(2 * basis.indices().max_degree(i) + 1);
-    tensor_nodes *= points.back();
-  }
-  if (tensor_nodes <= Expansion::max_tensor_moment_nodes)
-    return {tensor_grid(basis.germs(), points), false};
-  return {smolyak_grid(basis.germs(), 2 * basis.indices().max_total_degree()), true};
-}
 
 }  // namespace
 
@@ -54,35 +35,7 @@ Eigen::Array<bool, Eigen::Dynamic, 1> Expansion::zero_variance() const {
   return variance().array() <= zero_variance_tolerance * zero_variance_tolerance * second_moment;
 }
 
-HigherMoments Expansion::higher_moments() const {
-  const auto [grid, sparse] = fourth_power_rule(basis_);
-  HigherMoments result;
-  result.sparse = sparse;
-  result.quadrature_nodes = grid.size();
-
-  const Eigen::VectorXd mu = mean();
-  Eigen::ArrayXd third = Eigen::ArrayXd::Zero(outputs());
-  Eigen::ArrayXd fourth = Eigen::ArrayXd::Zero(outputs());
-  PolynomialBasis::Workspace workspace = basis_.make_workspace();
-  Eigen::VectorXd phi(basis_.size());
-  Eigen::VectorXd deviation(outputs());
-  for (int j = 0; j < grid.size(); ++j) {
-    basis_.evaluate(grid.nodes.col(j), phi, workspace);
-    deviation.noalias() = coefficients_.transpose() * phi;
-    deviation -= mu;
-    const Eigen::ArrayXd squared = deviation.array().square();
-    third += grid.weights[j] * squared * deviation.array();
-    fourth += grid.weights[j] * squared.square();
-  }
-
-  const Eigen::ArrayXd var = variance().array();
-  result.skewness = (third / var.pow(1.5)).matrix();
-  result.kurtosis = (fourth / var.square()).matrix();
-  const auto zero = zero_variance();
-  for (int q = 0; q < outputs(); ++q)
-    if (zero[q]) result.skewness[q] = result.kurtosis[q] = nan;
-  return result;
-}
+HigherMoments Expansion::higher_moments() const { return FourthPowerQuadrature(basis_).moments(*this); }
 
 Eigen::MatrixXd Expansion::sobol(bool total) const {
   const MultiIndexSet& alpha = basis_.indices();

@@ -38,13 +38,16 @@ class Expansion {
   Eigen::VectorXd mean() const;
   Eigen::VectorXd variance() const;
   Eigen::VectorXd std_dev() const;
+  // Per output: whether the variance is zero to rounding (see above).
+  Eigen::Array<bool, Eigen::Dynamic, 1> zero_variance() const;
 
   // Third and fourth moments of the surrogate by a quadrature that is exact
   // for the surrogate's powers: (y - μ)⁴ has degree ≤ 4 p_i in dimension i
   // and total degree ≤ 4 P. A tensor Gauss rule with 2 p_i + 1 points per
   // dimension is used while it has at most max_tensor_moment_nodes nodes,
   // otherwise the Smolyak grid (linear growth) of level 2 P, exact to total
-  // degree 4 P + 1. One pass gives both; skewness()/kurtosis() call it.
+  // degree 4 P + 1 (FourthPowerQuadrature). One pass gives both;
+  // skewness()/kurtosis() call it.
   static constexpr double max_tensor_moment_nodes = 50000;
   HigherMoments higher_moments() const;
   Eigen::VectorXd skewness() const { return higher_moments().skewness; }
@@ -62,8 +65,6 @@ class Expansion {
   Eigen::MatrixXd evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& xi) const;
 
  private:
-  // Per output: whether the variance is zero to rounding (see above).
-  Eigen::Array<bool, Eigen::Dynamic, 1> zero_variance() const;
   Eigen::MatrixXd sobol(bool total) const;
 
   PolynomialBasis basis_;

@@ -43,6 +43,7 @@
 #include "hps/chaos/grid.hpp"
 #include "hps/chaos/multi_index_set.hpp"
 #include "hps/chaos/polynomial_basis.hpp"
+#include "hps/chaos/projection.hpp"
 
 namespace hps::chaos {
 
@@ -65,7 +66,12 @@ MultiIndexSet resolved_by_smolyak_grid(int dim, int level);
 // whose moments are being judged (its mean must be the grid's quadrature of
 // the values, as every projection over this grid gives). resolved: the germs
 // of the grid and the set from one of the functions above.
-MomentErrors estimate_moment_errors(const PolynomialBasis& resolved, const Grid& grid, const Eigen::MatrixXd& values,
+MomentErrors estimate_moment_errors(const PolynomialBasis& resolved, const Grid& grid,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& values,
+                                    const Expansion& reported);
+// The same with the resolved set's spectrum over the grid built already (the
+// gPC finish estimates blocks of outputs on several threads with one).
+MomentErrors estimate_moment_errors(const DiscreteSpectrum& resolved, const Eigen::Ref<const Eigen::MatrixXd>& values,
                                     const Expansion& reported);
 
 }  // namespace hps::chaos

@@ -15,8 +15,10 @@ namespace hps::uq {
 // invalid (NaN) from the earliest such instant. All nodes' values also feed
 // the error estimate of the mean and variance. The node records stay in the
 // Result (the terminal-set figure uses them), their trajectories only when
-// `keep_samples`.
+// `keep_samples`. The projection, higher moments and error estimate run on
+// `threads` threads, blocks of outputs apart, with the same bits on any
+// number.
 void finish_gpc(const chaos::PolynomialBasis& basis, const chaos::PolynomialBasis& resolved, BlockState&& root,
-                bool keep_samples, Result& result);
+                bool keep_samples, int threads, Result& result);
 
 }  // namespace hps::uq

@@ -8,7 +8,7 @@
 #include <oneapi/tbb/info.h>
 
 #include "hps/chaos/element_grid.hpp"
-#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/projection.hpp"
 #include "hps/chaos/multi_index_set.hpp"
 #include "hps/log.hpp"
 #include "hps/mpc/invalid_setting.hpp"

@@ -380,7 +380,8 @@ Result finish_study(const Scenario& scenario, const RunOptions& options, StudySt
   const int probes = root.probes;
   if (options.method == Method::Gpc) {
     const SamplePlan plan = SamplePlan::gpc(scenario, options.gpc);
-    finish_gpc(*plan.basis(), *plan.resolved_basis(), std::move(root), options.keep_samples, result);
+    finish_gpc(*plan.basis(), *plan.resolved_basis(), std::move(root), options.keep_samples,
+               options.threads > 0 ? options.threads : tbb::info::default_concurrency(), result);
   } else {
     finish_mc(std::move(root), result);
   }

@@ -11,7 +11,8 @@
 
 #include "hps/chaos/distribution.hpp"
 #include "hps/chaos/expansion.hpp"
-#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/fourth_power_quadrature.hpp"
+#include "hps/chaos/projection.hpp"
 #include "hps/chaos/grid.hpp"
 #include "hps/chaos/smolyak_grid.hpp"
 
@@ -187,6 +188,37 @@ TEST(Expansion, HigherMomentsUseASmolyakRuleInHighDimension) {
   EXPECT_NEAR(m.kurtosis[1], 9, 1e-10);
 }
 
+TEST(FourthPowerQuadrature, RuleOfManyBlocksAndEachOutputItsOwnBits) {
+  // Degree 12 in each of 2 dimensions: a 25 × 25 = 625-node rule; degree 20:
+  // 41 × 41 = 1681 nodes, more than one block of the tabulated basis (1024).
+  // ξ1² + ξ2² of two normal germs is χ²(2), an exponential of mean 2:
+  // skewness 2, kurtosis 9; ξ1 · ξ2 has skewness 0 and kurtosis 9.
+  const std::vector<Germ> germs(2, Germ::hermite());
+  for (const int degree : {12, 20}) {
+    const Grid grid = tensor_grid(germs, {degree + 1, degree + 1});
+    const PolynomialBasis basis(germs, MultiIndexSet::total_degree(2, degree));
+    const Expansion pce = project(basis, grid, sample(grid, 3, [](const Eigen::VectorXd& x) {
+                                    return Eigen::Vector3d(x.squaredNorm(), x[0] * x[1], std::sin(x[0]) + x[1]);
+                                  }));
+    const FourthPowerQuadrature quadrature(basis);
+    EXPECT_EQ(quadrature.rule().size(), (2 * degree + 1) * (2 * degree + 1));
+    const HigherMoments m = quadrature.moments(pce);
+    EXPECT_NEAR(m.skewness[0], 2, 1e-10) << degree;
+    EXPECT_NEAR(m.kurtosis[0], 9, 1e-9) << degree;
+    EXPECT_NEAR(m.skewness[1], 0, 1e-10) << degree;
+    EXPECT_NEAR(m.kurtosis[1], 9, 1e-9) << degree;
+    EXPECT_EQ(pce.higher_moments().skewness, m.skewness);
+    // One output's moments from an expansion of it alone: the same bits.
+    const Expansion third(basis, pce.coefficients().rightCols(1));
+    EXPECT_EQ(quadrature.moments(third).skewness[0], m.skewness[2]);
+    EXPECT_EQ(quadrature.moments(third).kurtosis[0], m.kurtosis[2]);
+  }
+  const PolynomialBasis other(germs, MultiIndexSet::total_degree(2, 3));
+  EXPECT_THROW(FourthPowerQuadrature(PolynomialBasis(germs, MultiIndexSet::total_degree(2, 2)))
+                   .moments(Expansion(other, Eigen::MatrixXd::Ones(other.size(), 1))),
+               std::invalid_argument);
+}
+
 TEST(Expansion, ZeroVarianceGivesNaNShapeAndSobol) {
   // A constant output (like x(t = 0) of every closed loop) next to a varying one.
   const std::vector<Germ> germs(2, Germ::legendre());
@@ -234,27 +266,51 @@ TEST(Expansion, SurrogateReproducesAPolynomialAtNewPoints) {
   }
 }
 
-TEST(ExpansionProjector, StreamingEqualsWholeGridAndCountsSamples) {
+TEST(Projection, SpectrumIsTheWeightedSumAndEachRowItsOwnBits) {
   const std::vector<Germ> germs{Germ::hermite(), Germ::legendre()};
   const Grid grid = tensor_grid(germs, {5, 5});
   const PolynomialBasis basis(germs, MultiIndexSet::total_degree(2, 4));
   const Eigen::MatrixXd y = sample(grid, 3, [](const Eigen::VectorXd& x) {
     return Eigen::Vector3d(std::exp(0.3 * x[0]), x[1] * x[0], std::cos(x[1]));
   });
-  ExpansionProjector projector(basis, 3);
-  for (int j = 0; j < grid.size(); ++j) projector.add(grid.nodes.col(j), grid.weights[j], y.col(j));
-  EXPECT_EQ(projector.samples(), 25);
-  EXPECT_NEAR(projector.weight_sum(), 1.0, 1e-15);
-  // Same arithmetic in the same order: identical bits.
-  EXPECT_EQ(projector.expansion().coefficients(), project(basis, grid, y).coefficients());
-  // a_k = Σ β y Φ_k written out for one coefficient.
+  const DiscreteSpectrum spectrum(basis, grid);
+  const Eigen::MatrixXd a = spectrum.of(y);
+  ASSERT_EQ(a.rows(), basis.size());
+  ASSERT_EQ(a.cols(), 3);
+  EXPECT_EQ(project(basis, grid, y).coefficients(), a);
+  // a_k = Σ β y Φ_k written out, for every coefficient.
   Eigen::VectorXd phi(basis.size());
-  double a = 0;
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(basis.size(), 3);
   for (int j = 0; j < grid.size(); ++j) {
     basis.evaluate(grid.nodes.col(j), phi);
-    a += grid.weights[j] * y(1, j) * phi[4];
+    expected += grid.weights[j] * phi * y.col(j).transpose();
   }
-  EXPECT_NEAR(projector.expansion().coefficients()(4, 1), a, 1e-15);
+  EXPECT_LT((a - expected).cwiseAbs().maxCoeff(), 1e-15);
+  // The gPC finish projects blocks of outputs on separate threads: a row's
+  // coefficients must not depend on which rows come with it.
+  EXPECT_EQ(spectrum.of(y.middleRows(1, 1)), a.col(1));
+  EXPECT_EQ(spectrum.of(y.bottomRows(2)), a.rightCols(2));
+}
+
+TEST(Projection, ExactOnALargeGrid) {
+  // 1600 nodes: the product's tiles must cover every node and term.
+  const std::vector<Germ> germs{Germ::legendre(), Germ::legendre()};
+  const Grid grid = tensor_grid(germs, {40, 40});
+  const PolynomialBasis basis(germs, MultiIndexSet::total_degree(2, 3));
+  const Eigen::MatrixXd y = sample(grid, 1, [](const Eigen::VectorXd& x) {
+    return Eigen::VectorXd::Constant(1, x[0] * x[0] + x[1]);
+  });
+  const Eigen::MatrixXd a = DiscreteSpectrum(basis, grid).of(y);
+  // ξ_1² + ξ_2 on U[-1, 1]²: mean 1/3; P_1(ξ_2) = √3 ξ_2 → a = 1/√3;
+  // P_2(ξ_1) = √5 (3ξ² − 1)/2 → a = 2/(3√5).
+  EXPECT_NEAR(a(0, 0), 1.0 / 3.0, 1e-14);
+  double linear = 0, quadratic = 0;
+  for (int k = 0; k < basis.size(); ++k) {
+    if (basis.indices()(k, 0) == 0 && basis.indices()(k, 1) == 1) linear = a(k, 0);
+    if (basis.indices()(k, 0) == 2 && basis.indices()(k, 1) == 0) quadratic = a(k, 0);
+  }
+  EXPECT_NEAR(linear, 1.0 / std::sqrt(3.0), 1e-14);
+  EXPECT_NEAR(quadratic, 2.0 / (3.0 * std::sqrt(5.0)), 1e-14);
 }
 
 TEST(Expansion, BadArgumentsThrow) {
@@ -264,12 +320,9 @@ TEST(Expansion, BadArgumentsThrow) {
                std::invalid_argument);
   EXPECT_THROW(Expansion(basis, Eigen::MatrixXd::Zero(5, 1)), std::invalid_argument);
   EXPECT_THROW(Expansion(basis, Eigen::MatrixXd::Zero(6, 0)), std::invalid_argument);
-  EXPECT_THROW(ExpansionProjector(basis, 0), std::invalid_argument);
-  ExpansionProjector projector(basis, 2);
-  EXPECT_THROW(projector.add(Eigen::Vector2d(0, 0), 1.0, Eigen::Vector3d(1, 2, 3)),
-               std::invalid_argument);
-  EXPECT_THROW(projector.add(Eigen::Vector3d(0, 0, 0), 1.0, Eigen::Vector2d(1, 2)),
-               std::invalid_argument);
+  const Grid grid = tensor_grid(basis.germs(), {2, 2});
+  EXPECT_THROW(DiscreteSpectrum(basis, grid).of(Eigen::MatrixXd::Zero(1, 3)), std::invalid_argument);
+  EXPECT_THROW(DiscreteSpectrum(basis, tensor_grid({Germ::hermite()}, {4})), std::invalid_argument);
   const Expansion pce(basis, Eigen::MatrixXd::Zero(6, 2));
   EXPECT_THROW(pce.evaluate(Eigen::Vector3d(0, 0, 0)), std::invalid_argument);
   EXPECT_THROW(pce.evaluate_batch(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "hps/chaos/expansion_projector.hpp"
+#include "hps/chaos/projection.hpp"
 #include "hps/chaos/grid.hpp"
 #include "hps/chaos/moment_error.hpp"
 #include "hps/chaos/multi_index_set.hpp"
@@ -123,6 +123,34 @@ TEST(MomentError, IsZeroForAPolynomialTheGridResolves) {
   const Outcome o = run(linear, 6);
   EXPECT_LT(o.mean_estimate, 1e-14);
   EXPECT_LT(o.variance_estimate, 1e-14);
+}
+
+TEST(MomentError, EachOutputItsOwnBits) {
+  // The gPC finish estimates blocks of outputs on separate threads: an
+  // output's estimate must not depend on which outputs come with it.
+  const std::vector<Germ> germs{Germ::legendre(), Germ::hermite()};
+  const std::vector<int> points{7, 5};
+  const Grid grid = tensor_grid(germs, points);
+  Eigen::MatrixXd values(3, grid.size());
+  for (int j = 0; j < grid.size(); ++j) {
+    const Eigen::VectorXd x = grid.nodes.col(j);
+    values.col(j) << std::abs(x(0) - 0.3) + 0.5 * x(1), std::exp(0.2 * x(1)), x(0) * x(1);
+  }
+  const PolynomialBasis basis(germs, MultiIndexSet::total_degree(2, 4));
+  const DiscreteSpectrum resolved(PolynomialBasis(germs, resolved_by_tensor_grid(points)), grid);
+  const Expansion all = project(basis, grid, values);
+  const MomentErrors whole = estimate_moment_errors(resolved, values, all);
+  const MomentErrors by_basis =
+      estimate_moment_errors(PolynomialBasis(germs, resolved_by_tensor_grid(points)), grid, values, all);
+  EXPECT_EQ(whole.mean, by_basis.mean);
+  EXPECT_EQ(whole.variance, by_basis.variance);
+  for (int q = 0; q < 3; ++q) {
+    const Expansion one = project(basis, grid, values.middleRows(q, 1));
+    const MomentErrors alone = estimate_moment_errors(resolved, values.middleRows(q, 1), one);
+    EXPECT_EQ(alone.mean(0), whole.mean(q)) << q;
+    EXPECT_EQ(alone.variance(0), whole.variance(q)) << q;
+  }
+  EXPECT_GT(whole.mean(0), 0);  // the kink is seen
 }
 
 TEST(MomentError, ResolvedSetsAndBadInput) {

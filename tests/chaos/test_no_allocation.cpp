@@ -1,26 +1,22 @@
-// The per-sample paths (basis evaluation with a workspace, streaming
-// projection) must not touch the heap: the gPC reducer calls them once per
-// sample. Every heap allocation of the process is counted, inside the shared
+// The per-node path (basis evaluation with a workspace) must not touch the
+// heap: the projection and the error estimate call it once per node. Every heap allocation of the process is counted, inside the shared
 // engine library too (tests/support/allocation_counter.hpp).
 
 #include <gtest/gtest.h>
 
-#include "hps/chaos/expansion_projector.hpp"
 #include "hps/chaos/polynomial_basis.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hps::chaos {
 namespace {
 
-TEST(NoAllocation, BasisEvaluateWithWorkspaceAndProjectorAdd) {
+TEST(NoAllocation, BasisEvaluateWithWorkspace) {
   const std::vector<Germ> germs{Germ::hermite(), Germ::legendre(), Germ::laguerre(1)};
   const PolynomialBasis basis(germs, MultiIndexSet::total_degree(3, 6));
   PolynomialBasis::Workspace workspace = basis.make_workspace();
   Eigen::VectorXd phi(basis.size());
   const Eigen::Vector3d xi(0.3, -0.7, 1.9);
   Eigen::MatrixXd nodes = Eigen::MatrixXd::Random(3, 10);
-  const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(242, 0, 1);  // a CSTR trajectory's size
-  ExpansionProjector projector(basis, static_cast<int>(y.size()));
 
   long allocations = 0;
   {
@@ -28,7 +24,6 @@ TEST(NoAllocation, BasisEvaluateWithWorkspaceAndProjectorAdd) {
     basis.evaluate(xi, phi, workspace);
     for (int j = 0; j < nodes.cols(); ++j) {
       basis.evaluate(nodes.col(j), phi, workspace);  // a column binds without a copy
-      projector.add(nodes.col(j), 0.1, y);
     }
     allocations = counter.count();
   }

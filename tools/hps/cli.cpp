@@ -3,6 +3,8 @@
 
 #include "hps/cli.hpp"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -36,9 +38,21 @@ int report(Distribution* distribution, int code, const char* prefix, const char*
   return code;
 }
 
+// Keeps freed memory in the process instead of returning it to the system:
+// glibc maps every block above 128 KiB (a gPC study's node values, basis
+// matrices, surrogate tiles) afresh and unmaps it when freed, and touching a
+// fresh page costs ~10 µs on a virtual machine — 2.5 ms per MiB, several per
+// cent of a short gPC study, paid again on each allocation. With these
+// limits, blocks up to 32 MiB come from the heap and the heap is not trimmed.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 }  // namespace
 
 int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution* distribution) {
+  keep_freed_memory();
   CLI::App app{"hps: how parametric uncertainty propagates through a nonlinear MPC (hybrid pseudo-spectral method)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(hps::version()));
