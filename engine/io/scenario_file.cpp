@@ -206,6 +206,7 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;
     // Ranged by validate_run_options (study.gpc.pilot_points ...).
     if (const auto kinks = g->optional_boolean("kinks")) r.gpc.kinks = *kinks;
+    r.gpc.pilot = read_choice(*g, "pilot", r.gpc.pilot, uq::parse_pilot, "\"corners\" or \"gauss\"");
     if (const auto v = g->optional_integer("pilot_points")) r.gpc.pilot_points = static_cast<int>(*v);
     if (const auto v = g->optional_integer("points_along")) r.gpc.points_along = static_cast<int>(*v);
     if (const auto v = g->optional_integer("points_across")) r.gpc.points_across = static_cast<int>(*v);

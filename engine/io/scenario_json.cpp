@@ -98,6 +98,7 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                   {"basis", uq::basis_name(r.gpc.basis)},
                   {"q", r.gpc.q},
                   {"kinks", r.gpc.kinks},
+                  {"pilot", uq::pilot_name(r.gpc.pilot)},
                   {"pilot_points", r.gpc.pilot_points},
                   {"points_along", r.gpc.points_along},
                   {"points_across", r.gpc.points_across},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include <oneapi/tbb/info.h>
@@ -43,6 +44,22 @@ std::vector<int> points_per_slab(const std::vector<double>& masses, int points_a
   return points;
 }
 
+Eigen::MatrixXd pilot_grid(const GpcOptions& options, int dim) {
+  if (options.pilot == PilotKind::Gauss) {
+    const auto d = static_cast<std::size_t>(dim);
+    return chaos::tensor_grid(std::vector<chaos::Germ>(d, chaos::Germ::hermite()),
+                              std::vector<int>(d, options.pilot_points))
+        .nodes;
+  }
+  const Eigen::Index corners = Eigen::Index{1} << dim;
+  Eigen::MatrixXd nodes(dim, corners + (dim == 1 ? 1 : 0));
+  for (Eigen::Index c = 0; c < corners; ++c) {
+    for (int i = 0; i < dim; ++i) nodes(i, c) = ((c >> i) & 1) ? std::sqrt(2.0) : -std::sqrt(2.0);
+  }
+  if (dim == 1) nodes(0, corners) = 0.0;
+  return nodes;
+}
+
 Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   scenario.validate();
   validate_run_options(options, scenario.dimension());
@@ -63,17 +80,17 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
   s.method = Method::Gpc;
   s.solver = mpc::solver_name(scenario.mpc.solver);
   s.threads = threads;
-  log->info("study: gpc split at kinks, pilot {} per parameter, {} along, {} across, on {} threads, solver {}",
-            g.pilot_points, g.points_along, g.points_across, threads, s.solver);
+  log->info("study: gpc split at kinks, pilot {}, {} along, {} across, on {} threads, solver {}",
+            g.pilot == PilotKind::Gauss ? std::to_string(g.pilot_points) + " Gauss points per parameter" : "corners",
+            g.points_along, g.points_across, threads, s.solver);
 
   BatchStudy study(scenario, options, threads);
   std::int64_t planned = 0;  // closed loops, as the progress is told
 
   // 1. The pilot (weights 0: it does not enter the moments).
-  const chaos::Grid pilot = chaos::tensor_grid(std::vector<chaos::Germ>(static_cast<std::size_t>(dim), chaos::Germ::hermite()),
-                                               std::vector<int>(static_cast<std::size_t>(dim), g.pilot_points));
-  planned = pilot.size();
-  study.run(pilot.nodes, Eigen::VectorXd::Zero(pilot.size()), planned);
+  const Eigen::MatrixXd pilot = pilot_grid(g, dim);
+  planned = pilot.cols();
+  study.run(pilot, Eigen::VectorXd::Zero(pilot.cols()), planned);
   // 2. The kinks the pilot shows.
   const KinkSplit split = detect_kinks(study.runs(), states, scenario.problem.input_lower, scenario.problem.input_upper,
                                        g.kink_reach);
@@ -126,8 +143,8 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
   s.kinks.cuts = cuts;
   s.kinks.points_along = along;
   s.kinks.points_across = g.points_across;
-  s.kinks.pilot_runs = pilot.size();
-  log->info("gpc split at kinks: {} cuts, {} pilot + {} grid closed loops", cuts.size(), pilot.size(), grid.grid.size());
+  s.kinks.pilot_runs = pilot.cols();
+  log->info("gpc split at kinks: {} cuts, {} pilot + {} grid closed loops", cuts.size(), pilot.cols(), grid.grid.size());
   if (summary) *summary = s;
   return result;
 }

@@ -3,7 +3,7 @@
 // The gPC study that splits the germ where the closed loop has kinks
 // (`[study.gpc] kinks = true`, `hps run --kinks`). Normal germs only.
 //
-//  1. A pilot: the tensor Gauss–Hermite grid of pilot_points per germ.
+//  1. A pilot (pilot_grid below): by default the 2^d corners ξ_i = ±√2.
 //  2. From the pilot's inputs, the switch of an input bound whose step
 //     depends on θ, its direction n in the germ and the cuts n·ξ = c_k where
 //     the switch passes step k (engine/uq/kink_detection.hpp).
@@ -20,12 +20,24 @@
 // says so. Runs in one process (no shards, no checkpoints); the same bits for
 // any thread count.
 
+#include <Eigen/Core>
+
 #include "hps/uq/result.hpp"
 #include "hps/uq/run_options.hpp"
 #include "hps/uq/run_summary.hpp"
 #include "hps/uq/scenario.hpp"
 
 namespace hps::uq {
+
+// The pilot's germ points (dim × runs). PilotKind::Corners: the 2^d corners
+// ξ_i = ±√2 (for one parameter also ξ = 0, so that the linear fit of the
+// switch time keeps a residual). ±√2 gives each coordinate the mean square
+// of the 3-point Gauss–Hermite nodes (0, ±√3), so the fit sees the switch
+// over the spread a 3 × 3 Gauss pilot does, with 4 runs instead of 9 for two
+// parameters (on the CSTR: the same cuts to three digits; BENCHMARKS.md,
+// "Kinks"). PilotKind::Gauss: the tensor Gauss–Hermite grid of pilot_points
+// per parameter.
+Eigen::MatrixXd pilot_grid(const GpcOptions& options, int dim);
 
 // Called by run() when options.gpc.kinks is set (options validated).
 Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary);

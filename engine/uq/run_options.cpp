@@ -19,6 +19,7 @@ const char* basis_name(BasisKind basis) {
   }
 }
 const char* rule_name(RuleKind rule) { return rule == RuleKind::Leja ? "leja" : "gauss"; }
+const char* pilot_name(PilotKind pilot) { return pilot == PilotKind::Gauss ? "gauss" : "corners"; }
 const char* sampling_name(Sampling sampling) {
   switch (sampling) {
     case Sampling::LatinHypercube: return "lhs";
@@ -55,6 +56,10 @@ std::optional<BasisKind> parse_basis(std::string_view name) {
 std::optional<RuleKind> parse_rule(std::string_view name) {
   static constexpr RuleKind all[] = {RuleKind::Gauss, RuleKind::Leja};
   return by_name(name, all, rule_name);
+}
+std::optional<PilotKind> parse_pilot(std::string_view name) {
+  static constexpr PilotKind all[] = {PilotKind::Corners, PilotKind::Gauss};
+  return by_name(name, all, pilot_name);
 }
 std::optional<Sampling> parse_sampling(std::string_view name) {
   static constexpr Sampling all[] = {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol};

@@ -15,6 +15,7 @@ enum class Method { Gpc, MonteCarlo };
 enum class GridKind { Tensor, Smolyak };
 enum class BasisKind { TotalDegree, Tensor, Hyperbolic };
 enum class RuleKind { Gauss, Leja };
+enum class PilotKind { Corners, Gauss };
 enum class Sampling { Random, LatinHypercube, Sobol };
 
 // Collocation gPC: a quadrature grid of the germs, and the expansion basis.
@@ -42,13 +43,15 @@ struct GpcOptions {
   std::int64_t max_runs = 200;
   // true: ignore grid/points/level/rule and split the germ where the closed
   // loop has kinks (engine/uq/kink_gpc.hpp; normal germs only): a pilot
-  // tensor grid of pilot_points per parameter finds the input bound whose
+  // (the 2^d corners ξ_i = ±√2, or the Gauss–Hermite tensor grid of
+  // pilot_points per parameter; engine/uq/kink_gpc.hpp) finds the input bound whose
   // switch step depends on θ, then a multi-element grid cut at every step
   // the switch passes within |n·ξ| < kink_reach, with points_along Gauss
   // points over the slabs and points_across in each other direction. `order`
   // is that of the expansion projected on it (surrogate, Sobol indices).
   bool kinks = false;
-  int pilot_points = 3;
+  PilotKind pilot = PilotKind::Corners;
+  int pilot_points = 3;  // with PilotKind::Gauss
   int points_along = 14;
   int points_across = 3;
   double kink_reach = 3.0;
@@ -117,11 +120,13 @@ const char* method_name(Method method);
 const char* grid_name(GridKind grid);
 const char* basis_name(BasisKind basis);
 const char* rule_name(RuleKind rule);
+const char* pilot_name(PilotKind pilot);
 const char* sampling_name(Sampling sampling);
 std::optional<Method> parse_method(std::string_view name);      // "gpc", "mc"
 std::optional<GridKind> parse_grid(std::string_view name);      // "tensor", "smolyak"
 std::optional<BasisKind> parse_basis(std::string_view name);    // "total", "tensor", "hyperbolic"
 std::optional<RuleKind> parse_rule(std::string_view name);      // "gauss", "leja"
+std::optional<PilotKind> parse_pilot(std::string_view name);    // "corners", "gauss"
 std::optional<Sampling> parse_sampling(std::string_view name);  // "random", "lhs", "sobol"
 
 }  // namespace hps::uq

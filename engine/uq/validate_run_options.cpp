@@ -46,7 +46,7 @@ void validate_run_options(const RunOptions& options, int dimension) {
     throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
   }
   if (g.kinks) {
-    if (g.pilot_points < 2 || g.pilot_points > 10) {
+    if (g.pilot == PilotKind::Gauss && (g.pilot_points < 2 || g.pilot_points > 10)) {
       throw InvalidSetting("study.gpc.pilot_points", "expected 2 to 10 pilot points per parameter");
     }
     if (g.points_along < 1 || g.points_along > 200) {

@@ -67,6 +67,31 @@ TEST(KinkDetection, FindsTheDirectionAndTheCutsOfALinearSwitchTime) {
   EXPECT_FALSE(detect_kinks(runs, 1, Eigen::Vector2d(-2, -1), Eigen::Vector2d(2, 1), 3.0).found);
 }
 
+TEST(KinkGpc, PilotGrids) {
+  GpcOptions options;  // the corners by default
+  const Eigen::MatrixXd two = pilot_grid(options, 2);
+  ASSERT_EQ(two.rows(), 2);
+  ASSERT_EQ(two.cols(), 4);
+  // Every corner once; each coordinate's mean square that of (0, ±√3): 2.
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(two.row(i).cwiseAbs().minCoeff(), std::sqrt(2.0), 1e-15);
+    EXPECT_NEAR(two.row(i).squaredNorm() / 4, 2.0, 1e-14);
+    EXPECT_NEAR(two.row(i).sum(), 0.0, 1e-15);
+  }
+  EXPECT_NEAR(two.row(0).dot(two.row(1)), 0.0, 1e-15);  // uncorrelated: the slopes fit apart
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) EXPECT_GT((two.col(a) - two.col(b)).norm(), 1.0);
+  EXPECT_EQ(pilot_grid(options, 3).cols(), 8);
+  // One parameter: the two corners and the centre, so the fit keeps a residual.
+  const Eigen::MatrixXd one = pilot_grid(options, 1);
+  ASSERT_EQ(one.cols(), 3);
+  EXPECT_DOUBLE_EQ(one(0, 2), 0.0);
+  options.pilot = PilotKind::Gauss;
+  options.pilot_points = 3;
+  EXPECT_EQ(pilot_grid(options, 2).cols(), 9);
+  EXPECT_NEAR(pilot_grid(options, 2).row(0).cwiseAbs().maxCoeff(), std::sqrt(3.0), 1e-14);
+}
+
 TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {
   const std::vector<double> masses{0.05, 0.2, 0.5, 0.2, 0.05};
   const std::vector<int> p = points_per_slab(masses, 20);
@@ -101,7 +126,18 @@ TEST(KinkGpc, CstrFindsTheSwitchOfU1AndAgreesWithAFineTensorGrid) {
   EXPECT_EQ(summary.kinks.bound, "lower");
   EXPECT_NEAR(summary.kinks.switch_step, 10.7, 0.5);
   EXPECT_FALSE(summary.kinks.cuts.empty());
-  EXPECT_EQ(summary.samples, 9 + 14 * 3);
+  EXPECT_EQ(summary.samples, 4 + 14 * 3);  // the corner pilot
+  // The 3 × 3 Gauss pilot the corners stand in for finds the same cuts to
+  // within a few hundredths (BENCHMARKS.md, "Kinks": 3 digits).
+  RunOptions gauss_pilot = split;
+  gauss_pilot.gpc.pilot = PilotKind::Gauss;
+  RunSummary gauss_summary;
+  run(scenario, gauss_pilot, &gauss_summary);
+  EXPECT_EQ(gauss_summary.kinks.pilot_runs, 9);
+  ASSERT_EQ(gauss_summary.kinks.cuts.size(), summary.kinks.cuts.size());
+  for (std::size_t c = 0; c < summary.kinks.cuts.size(); ++c) {
+    EXPECT_NEAR(summary.kinks.cuts[c], gauss_summary.kinks.cuts[c], 0.02) << c;
+  }
 
   RunOptions fine = scenario.study;
   fine.gpc.points = {16};
