@@ -6,6 +6,14 @@
 
 namespace hps::uq {
 
+namespace {
+
+// 2^12 = 4096 pilot runs: beyond that the pilot alone outweighs any grid
+// the split could save.
+constexpr int kMaxCornerPilotDimension = 12;
+
+}  // namespace
+
 void validate_run_options(const RunOptions& options, int dimension) {
   using mpc::InvalidSetting;
   if (options.threads < 0) throw InvalidSetting("threads", "expected a non-negative thread count (0: all cores)");
@@ -46,6 +54,12 @@ void validate_run_options(const RunOptions& options, int dimension) {
     throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
   }
   if (g.kinks) {
+    // The pilot is a tensor design: 2^d corners, or pilot_points^d.
+    if (g.pilot == PilotKind::Corners && dimension > kMaxCornerPilotDimension) {
+      throw InvalidSetting("study.gpc.pilot", "expected at most " + std::to_string(kMaxCornerPilotDimension) +
+                                                  " parameters for the corner pilot (2^d closed loops; this study has " +
+                                                  std::to_string(dimension) + ")");
+    }
     if (g.pilot == PilotKind::Gauss && (g.pilot_points < 2 || g.pilot_points > 10)) {
       throw InvalidSetting("study.gpc.pilot_points", "expected 2 to 10 pilot points per parameter");
     }

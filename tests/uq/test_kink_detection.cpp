@@ -13,7 +13,9 @@
 #include "hps/chaos/grid.hpp"
 #include "hps/uq/kink_detection.hpp"
 #include "hps/uq/kink_gpc.hpp"
+#include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
+#include "hps/uq/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
@@ -90,6 +92,22 @@ TEST(KinkGpc, PilotGrids) {
   options.pilot_points = 3;
   EXPECT_EQ(pilot_grid(options, 2).cols(), 9);
   EXPECT_NEAR(pilot_grid(options, 2).row(0).cwiseAbs().maxCoeff(), std::sqrt(3.0), 1e-14);
+}
+
+TEST(KinkGpc, CornerPilotRefusesTooManyParameters) {
+  RunOptions options;
+  options.method = Method::Gpc;
+  options.gpc.kinks = true;
+  EXPECT_NO_THROW(validate_run_options(options, 12));
+  try {
+    validate_run_options(options, 13);
+    ADD_FAILURE() << "13 parameters: 8192 corner runs were accepted";
+  } catch (const mpc::InvalidSetting& e) {
+    EXPECT_EQ(e.key(), "study.gpc.pilot");
+  }
+  options.gpc.pilot = PilotKind::Gauss;
+  options.gpc.pilot_points = 2;
+  EXPECT_NO_THROW(validate_run_options(options, 13));
 }
 
 TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {
