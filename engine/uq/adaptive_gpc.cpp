@@ -5,8 +5,6 @@
 #include <map>
 #include <vector>
 
-#include <oneapi/tbb/info.h>
-
 #include "hps/chaos/adaptive_sparse_grid.hpp"
 #include "hps/chaos/leja_interpolation.hpp"
 #include "hps/log.hpp"
@@ -50,7 +48,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
     throw mpc::InvalidSetting("study.gpc.tolerance", "expected a gPC study on Leja points (a tolerance or rule = \"leja\")");
   }
   const auto log = engine_log();
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int threads = thread_count(options);
   const int quantities = static_cast<int>(scenario.quantity_names().size());
   const int instants = scenario.problem.steps() + 1;
   std::vector<chaos::Germ> germs;

@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <oneapi/tbb/info.h>
-
 #include "hps/chaos/element_grid.hpp"
 #include "hps/chaos/projection.hpp"
 #include "hps/chaos/multi_index_set.hpp"
@@ -72,7 +70,7 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
     }
   }
   const auto log = engine_log();
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int threads = thread_count(options);
   const int dim = scenario.dimension();
   const int states = static_cast<int>(scenario.problem.state_lower.size());
 

@@ -15,7 +15,6 @@
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/flow_graph.h>
-#include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include "hps/log.hpp"
@@ -41,7 +40,6 @@ std::string theta_text(const Scenario& scenario, const Eigen::VectorXd& theta) {
   }
   return text;
 }
-
 
 std::string block_range_text(std::int64_t first, std::int64_t end) {
   return end - first == 1 ? "block " + std::to_string(first)
@@ -98,7 +96,7 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
   scenario.validate();
   validate_run_options(options, scenario.dimension());
   const std::shared_ptr<spdlog::logger> log = engine_log();
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int threads = thread_count(options);
   const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;
   const SamplePlan plan = options.method == Method::Gpc ? SamplePlan::gpc(scenario, options.gpc)
                                                          : SamplePlan::monte_carlo(scenario, options.mc);
@@ -380,8 +378,8 @@ Result finish_study(const Scenario& scenario, const RunOptions& options, StudySt
   const int probes = root.probes;
   if (options.method == Method::Gpc) {
     const SamplePlan plan = SamplePlan::gpc(scenario, options.gpc);
-    finish_gpc(*plan.basis(), *plan.resolved_basis(), std::move(root), options.keep_samples,
-               options.threads > 0 ? options.threads : tbb::info::default_concurrency(), result);
+    finish_gpc(*plan.basis(), *plan.resolved_basis(), std::move(root), options.keep_samples, thread_count(options),
+               result);
   } else {
     finish_mc(std::move(root), result);
   }

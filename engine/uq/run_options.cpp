@@ -1,5 +1,7 @@
 #include "hps/uq/run_options.hpp"
 
+#include <oneapi/tbb/info.h>
+
 namespace hps::uq {
 
 bool runs_on_leja_points(const RunOptions& options) {
@@ -8,6 +10,10 @@ bool runs_on_leja_points(const RunOptions& options) {
 }
 
 bool runs_split_at_kinks(const RunOptions& options) { return options.method == Method::Gpc && options.gpc.kinks; }
+
+int thread_count(const RunOptions& options) {
+  return options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+}
 
 const char* method_name(Method method) { return method == Method::Gpc ? "gpc" : "mc"; }
 const char* grid_name(GridKind grid) { return grid == GridKind::Tensor ? "tensor" : "smolyak"; }

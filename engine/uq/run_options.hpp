@@ -114,6 +114,8 @@ bool runs_on_leja_points(const RunOptions& options);
 // A gPC study split at kinks (options.gpc.kinks) runs by run_kink_gpc, also
 // in one process.
 bool runs_split_at_kinks(const RunOptions& options);
+// The threads a study runs on: options.threads, or all cores for 0.
+int thread_count(const RunOptions& options);
 
 // The names used in scenario files and on the command line, both ways.
 const char* method_name(Method method);
