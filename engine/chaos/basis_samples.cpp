@@ -5,6 +5,7 @@
 
 #include "hps/chaos/detail/checks.hpp"
 #include "hps/chaos/orthonormal_polynomials.hpp"
+#include "hps/simd_clones.hpp"
 
 // This file is compiled with -ffp-contract=off (engine/chaos/CMakeLists.txt):
 // a fused multiply-add rounds once where a multiply and an add round twice,
@@ -22,20 +23,11 @@ using Index = Eigen::Index;
 using Lanes = double __attribute__((vector_size(64)));  // 8 samples
 constexpr int kLanes = 8, kTileSamples = 2 * kLanes, kTileOutputs = 4;
 
-// The clones are chosen by an ifunc resolver while the program is loaded,
-// before a sanitizer's runtime is set up: sanitized builds use one version.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define HPS_PRODUCT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define HPS_PRODUCT_CLONES
-#endif
-
 #define HPS_LOAD(v, p) __builtin_memcpy(&(v), (p), sizeof(Lanes))
 #define HPS_STORE(p, v) __builtin_memcpy((p), &(v), sizeof(Lanes))
 
 // values(s, j) = Σ_k phi[k · phi_stride + s] · c[j · c_stride + k].
-HPS_PRODUCT_CLONES
+HPS_SIMD_CLONES
 void product(const double* __restrict phi, Index phi_stride, const double* __restrict c, Index c_stride,
              double* __restrict values, Index values_stride, Index samples, Index terms, Index outputs) {
   Index s0 = 0;
@@ -85,7 +77,7 @@ void product(const double* __restrict phi, Index phi_stride, const double* __res
 // tile[k · 16 + s] = Φ_k at the block's sample s: 1 · u_0 · u_1 · …, in
 // PolynomialBasis::evaluate's order, so the same bits. row[k · dim + d] is
 // the block row of dimension d at term k's degree; n ≤ 16 samples are valid.
-HPS_PRODUCT_CLONES
+HPS_SIMD_CLONES
 void build_tile(const double* __restrict block, const int* __restrict row, int dim, Index terms, Index n,
                 double* __restrict tile) {
   if (n == kTileSamples) {
@@ -133,7 +125,7 @@ BasisSamples::BasisSamples(const PolynomialBasis& basis, Eigen::Index samples) :
     rows_ += max_degree_.back() + 1;
   }
   const Index tiles = (samples + kTileSamples - 1) / kTileSamples;
-  blocks_.assign(static_cast<std::size_t>(tiles * rows_ * kTileSamples), 0.0);
+  blocks_.reset(new double[static_cast<std::size_t>(tiles * rows_ * kTileSamples)]);  // uninitialized
   const MultiIndexSet::IndexMatrix& alpha = basis.indices().indices();
   for (Index k = 0; k < alpha.rows(); ++k) {
     for (int d = 0; d < basis.dim(); ++d) term_rows_.push_back(first_row_[static_cast<std::size_t>(d)] + alpha(k, d));
@@ -154,7 +146,7 @@ void BasisSamples::set_samples(Eigen::Index first, const Eigen::Ref<const Eigen:
     for (Index i = 0; i < xi.cols(); ++i) {
       const Index s = first + i;
       orthonormal_values(basis_.germs()[du], xi(d, i), max_degree_[du], values);
-      double* block = blocks_.data() + (s / kTileSamples) * rows_ * kTileSamples + s % kTileSamples;
+      double* block = blocks_.get() + (s / kTileSamples) * rows_ * kTileSamples + s % kTileSamples;
       for (int j = 0; j <= max_degree_[du]; ++j) block[(first_row_[du] + j) * kTileSamples] = values(j);
     }
   }
@@ -168,7 +160,7 @@ void BasisSamples::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::R
   tile.resize(static_cast<std::size_t>(terms * kTileSamples));
   for (Index s0 = 0; s0 < samples_; s0 += kTileSamples) {
     const Index n = std::min<Index>(kTileSamples, samples_ - s0);
-    build_tile(blocks_.data() + (s0 / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(), terms, n,
+    build_tile(blocks_.get() + (s0 / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(), terms, n,
                tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, terms,
             c.cols());

@@ -12,6 +12,7 @@
 // bits whatever the machine, the tiling or the thread.
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "hps/chaos/polynomial_basis.hpp"
@@ -33,7 +34,9 @@ class BasisSamples {
 
   // Tabulates samples first, first + 1, … at the germ points xi.col(0),
   // xi.col(1), … (xi has dim rows). Calls for different samples may run at
-  // once.
+  // once. Every sample must be set before evaluate(): the table starts
+  // uninitialized, so that its pages are first touched here, on the threads
+  // that fill it.
   void set_samples(Eigen::Index first, const Eigen::Ref<const Eigen::MatrixXd>& xi);
 
   // values(s, j) = Σ_k Φ_k(ξ_s) · c(k, j) for every sample s, summed over
@@ -55,7 +58,7 @@ class BasisSamples {
   // t holds, for every dimension d and degree j, row first_row_[d] + j of 16
   // values (samples 16 t … 16 t + 15). A tile of Φ reads one block,
   // contiguous, rather than one cache line from each of rows_ columns.
-  std::vector<double> blocks_;
+  std::unique_ptr<double[]> blocks_;
 };
 
 // values(s, j) = Σ_k phi(s, k) · c(k, j) with the summation rule above: the

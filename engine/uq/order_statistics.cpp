@@ -4,8 +4,25 @@
 #include <cmath>
 #include <limits>
 
+#include "hps/simd_clones.hpp"
+
 namespace hps::uq {
 namespace {
+
+// A bucket this big is searched with one selection per wanted rank in it, not
+// sorted: a mass of equal values (an input clipped at its bound, a state at
+// rest) fills one bucket with thousands of values.
+constexpr std::int64_t kSelectFrom = 256;
+
+// bucket[i] = the bucket of values[i]: (v − low) · scale is monotone in v
+// under rounding, so a larger value never lands in an earlier bucket.
+HPS_SIMD_CLONES
+void bucket_indices(const double* __restrict values, std::size_t n, double low, double scale, double last,
+                    std::uint16_t* __restrict bucket) {
+  for (std::size_t i = 0; i < n; ++i) {
+    bucket[i] = static_cast<std::uint16_t>(static_cast<std::int32_t>(std::min((values[i] - low) * scale, last)));
+  }
+}
 
 // The order statistics of rank lo and lo + 1 (capped at n − 1) of each level.
 void wanted_ranks(std::size_t n, std::span<const double> levels, std::vector<std::int64_t>& ranks) {
@@ -34,40 +51,45 @@ void interpolate(std::size_t n, std::span<const double> levels, std::span<double
 
 }  // namespace
 
+ValueRange value_range(std::span<const double> values) {
+  ValueRange r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), true};
+  for (const double v : values) {
+    r.low = std::min(r.low, v);
+    r.high = std::max(r.high, v);
+    r.finite = r.finite && std::isfinite(v);
+  }
+  return r;
+}
+
 void type7_quantiles(std::span<double> values, std::span<const double> levels, std::span<double> out,
                      OrderStatisticsWorkspace& w) {
+  type7_quantiles(values, value_range(values), levels, out, w);
+}
+
+void type7_quantiles(std::span<double> values, const ValueRange& range, std::span<const double> levels,
+                     std::span<double> out, OrderStatisticsWorkspace& w) {
   const std::size_t n = values.size();
-  double low = std::numeric_limits<double>::infinity(), high = -low;
-  bool finite = true;
-  for (const double v : values) {
-    low = std::min(low, v);
-    high = std::max(high, v);
-    finite = finite && std::isfinite(v);
-  }
+  const bool finite = range.finite;
+  const double low = range.low, high = range.high;
   if (finite && low == high) {
-    std::fill(out.begin(), out.end(), low);
+    // All compare equal, +0 and −0 among them: the first value, whichever
+    // zero the range's own pass kept.
+    std::fill(out.begin(), out.end(), values[0]);
     return;
   }
   constexpr std::size_t max_buckets = std::numeric_limits<std::uint16_t>::max() + std::size_t{1};
   const std::size_t buckets = std::clamp<std::size_t>(n / 16, 1, max_buckets);
-  const double range = high - low, scale = static_cast<double>(buckets) / range;
-  if (!finite || !std::isfinite(range) || !std::isfinite(scale)) {
+  const double width = high - low, scale = static_cast<double>(buckets) / width;
+  if (!finite || !std::isfinite(width) || !std::isfinite(scale)) {
     std::sort(values.begin(), values.end());
     interpolate(n, levels, out, [&](std::int64_t r) { return values[static_cast<std::size_t>(r)]; });
     return;
   }
 
-  // Count: (v − low) · scale is monotone in v under rounding, so a larger
-  // value never lands in an earlier bucket.
   w.bucket.resize(n);
+  bucket_indices(values.data(), n, low, scale, static_cast<double>(buckets - 1), w.bucket.data());
   w.count.assign(buckets, 0);
-  const double last = static_cast<double>(buckets - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = std::min((values[i] - low) * scale, last);
-    const auto b = static_cast<std::uint16_t>(t);
-    w.bucket[i] = b;
-    ++w.count[b];
-  }
+  for (const std::uint16_t b : w.bucket) ++w.count[b];
   // Walk the buckets in order, keeping the rank of each one's first value;
   // mark those holding a wanted rank and give each its place in `gathered`.
   wanted_ranks(n, levels, w.ranks);
@@ -94,8 +116,22 @@ void type7_quantiles(std::span<double> values, std::span<const double> levels, s
     const std::int32_t s = w.slot[w.bucket[i]];
     if (s >= 0) w.gathered[static_cast<std::size_t>(w.gathered_end[static_cast<std::size_t>(s)]++)] = values[i];
   }
+  // Put each wanted rank's value in its place within its bucket.
+  std::size_t r = 0;
   for (std::size_t s = 0; s < w.gathered_start.size(); ++s) {
-    std::sort(w.gathered.begin() + w.gathered_start[s], w.gathered.begin() + w.gathered_end[s]);
+    const auto begin = w.gathered.begin() + w.gathered_start[s], end = w.gathered.begin() + w.gathered_end[s];
+    const std::int64_t bucket_end_rank = w.first_rank[s] + (end - begin);
+    if (end - begin < kSelectFrom) {
+      std::sort(begin, end);
+      while (r < w.ranks.size() && w.ranks[r] < bucket_end_rank) ++r;
+      continue;
+    }
+    auto from = begin;  // everything before is at most what follows
+    for (; r < w.ranks.size() && w.ranks[r] < bucket_end_rank; ++r) {
+      const auto nth = begin + (w.ranks[r] - w.first_rank[s]);
+      std::nth_element(from, nth, end);
+      from = nth + 1;
+    }
   }
   // A wanted rank r lies in the last gathered bucket whose first rank is at
   // most r.

@@ -11,6 +11,14 @@
 
 namespace hps::uq {
 
+// The smallest and the largest of some values, and whether all are finite
+// (a NaN is in neither bound).
+struct ValueRange {
+  double low, high;
+  bool finite;
+};
+ValueRange value_range(std::span<const double> values);
+
 // Scratch space for type7_quantiles; one per thread, reused.
 struct OrderStatisticsWorkspace {
   std::vector<std::uint16_t> bucket;  // per value
@@ -31,5 +39,8 @@ struct OrderStatisticsWorkspace {
 // Values that are not all finite fall back to a full sort.
 void type7_quantiles(std::span<double> values, std::span<const double> levels, std::span<double> out,
                      OrderStatisticsWorkspace& workspace);
+// The same, for a caller that found value_range(values) in a pass of its own.
+void type7_quantiles(std::span<double> values, const ValueRange& range, std::span<const double> levels,
+                     std::span<double> out, OrderStatisticsWorkspace& workspace);
 
 }  // namespace hps::uq

@@ -15,6 +15,7 @@
 #include "hps/chaos/basis_samples.hpp"
 #include "hps/chaos/germ.hpp"
 #include "hps/uq/order_statistics.hpp"
+#include "hps/simd_clones.hpp"
 #include "hps/uq/sample_plan.hpp"
 
 namespace hps::uq {
@@ -28,18 +29,81 @@ constexpr int kInstantsPerTask = 8;
 // Samples per task while the basis is tabulated.
 constexpr Eigen::Index kSamplesPerTask = 4096;
 
-// One thread's scratch and its share of the reductions over instants: the
-// per-sample peak |q| and "touched a bound" are merged by max and or, which
-// give the same result in any order.
+// One thread's scratch and its share of the reductions over instants: each
+// sample's smallest and largest value of each quantity over the instants,
+// merged by min and max, which give the same result in any order.
 struct Worker {
-  Eigen::MatrixXd values;  // samples × (instants of a task · quantities)
-  Eigen::MatrixXd peak;    // samples × quantities
-  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> touched;
+  Eigen::MatrixXd values;              // samples × (instants of a task · quantities)
+  Eigen::MatrixXd lowest, highest;     // samples × quantities
   chaos::BasisSamples::Workspace product;
   OrderStatisticsWorkspace order;
   std::vector<double> q_out;
   int valid_instants = 0;
 };
+
+// What one pass over an output's surrogate values counts: the values at or
+// below `low` and at or above `high`, and their range for the quantiles.
+struct OutputScan {
+  std::int64_t below = 0, above = 0;
+  ValueRange range;
+};
+
+using Lanes = double __attribute__((vector_size(64)));           // 8 samples
+using LaneMask = std::int64_t __attribute__((vector_size(64)));  // a comparison's lanes: −1 or 0
+constexpr int kLanes = 8;
+
+// Clips each value to [clip_low, clip_high] (in place), counts the bound
+// touches, folds the values into the samples' running lowest and highest,
+// and finds the range, in one pass. Every step is exact and lane-wise, with
+// std::min / std::max's comparisons (a NaN never replaces a number), so the
+// result is the same whatever vector unit runs it.
+HPS_SIMD_CLONES
+OutputScan scan_output(double* __restrict v, Eigen::Index n, double clip_low, double clip_high, double low, double high,
+                       double* __restrict lowest, double* __restrict highest) {
+  const Lanes clip_lo = Lanes{} + clip_low, clip_hi = Lanes{} + clip_high;
+  Lanes least = Lanes{} + std::numeric_limits<double>::infinity(), most = -least;
+  LaneMask below = {}, above = {}, not_finite = {};
+  Eigen::Index s = 0;
+  for (; s + kLanes <= n; s += kLanes) {
+    Lanes x, lo, hi;
+    __builtin_memcpy(&x, v + s, sizeof x);
+    __builtin_memcpy(&lo, lowest + s, sizeof lo);
+    __builtin_memcpy(&hi, highest + s, sizeof hi);
+    x = x < clip_lo ? clip_lo : x;
+    x = clip_hi < x ? clip_hi : x;
+    lo = x < lo ? x : lo;
+    hi = hi < x ? x : hi;
+    below -= x <= low;  // a true comparison is −1
+    above -= x >= high;
+    not_finite |= ~(x - x == 0);  // NaN and ±∞ alike
+    least = x < least ? x : least;
+    most = most < x ? x : most;
+    __builtin_memcpy(v + s, &x, sizeof x);
+    __builtin_memcpy(lowest + s, &lo, sizeof lo);
+    __builtin_memcpy(highest + s, &hi, sizeof hi);
+  }
+  OutputScan out;
+  out.range = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), true};
+  for (int l = 0; l < kLanes; ++l) {
+    out.below += below[l];
+    out.above += above[l];
+    out.range.finite = out.range.finite && not_finite[l] == 0;
+    out.range.low = std::min(out.range.low, least[l]);
+    out.range.high = std::max(out.range.high, most[l]);
+  }
+  for (; s < n; ++s) {
+    const double x = std::min(std::max(v[s], clip_low), clip_high);
+    v[s] = x;
+    lowest[s] = std::min(lowest[s], x);
+    highest[s] = std::max(highest[s], x);
+    out.below += x <= low;
+    out.above += x >= high;
+    out.range.finite = out.range.finite && std::isfinite(x);
+    out.range.low = std::min(out.range.low, x);
+    out.range.high = std::max(out.range.high, x);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -74,12 +138,13 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   a.p_touch_any = Eigen::VectorXd::Constant(nq, nan);
 
   // The germ samples come from one generator in sample order, so the sample
-  // set is the same whatever the thread count.
+  // set is the same whatever the thread count; only the uniform draws are
+  // serial (a germ's quantile function, in long double, is not cheap).
   Eigen::MatrixXd xi(dim, samples);
   {
     std::mt19937_64 rng = seeded_generator(options.seed, 0x5A5A5A5A5A5A5A5AULL);
     for (Eigen::Index s = 0; s < samples; ++s) {
-      for (int d = 0; d < dim; ++d) xi(d, s) = chaos::germ_from_unit(basis.germs()[d], to_unit_interval(rng()));
+      for (int d = 0; d < dim; ++d) xi(d, s) = to_unit_interval(rng());
     }
   }
 
@@ -88,16 +153,21 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   tbb::enumerable_thread_specific<Worker> workers([&] {
     Worker w;
     w.values.resize(samples, static_cast<Eigen::Index>(kInstantsPerTask) * nq);
-    w.peak = Eigen::MatrixXd::Zero(samples, nq);
-    w.touched.setConstant(samples, nq, false);
+    w.lowest.setConstant(samples, nq, std::numeric_limits<double>::infinity());
+    w.highest.setConstant(samples, nq, -std::numeric_limits<double>::infinity());
     return w;
   });
   arena.execute([&] {
-    // The basis at each germ sample, in factored form (every sample is
-    // tabulated alone, so the split does not matter).
+    // The germs from the uniform draws, and the basis at each germ sample in
+    // factored form (every sample is mapped and tabulated alone, so the split
+    // does not matter).
     tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, samples, kSamplesPerTask),
                       [&](const tbb::blocked_range<Eigen::Index>& range) {
-                        table.set_samples(range.begin(), xi.middleCols(range.begin(), range.size()));
+                        auto block = xi.middleCols(range.begin(), range.size());
+                        for (Eigen::Index s = 0; s < block.cols(); ++s) {
+                          for (int d = 0; d < dim; ++d) block(d, s) = chaos::germ_from_unit(basis.germs()[d], block(d, s));
+                        }
+                        table.set_samples(range.begin(), block);
                       });
 
     const int tasks = (nt + kInstantsPerTask - 1) / kInstantsPerTask;
@@ -114,45 +184,54 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
         ++w.valid_instants;
         for (int q = 0; q < nq; ++q) {
           auto v = values.col(offset + q);
-          if (options.clip_inputs && q >= scenario.model->nx()) v = v.cwiseMax(a.lower_bound(q)).cwiseMin(a.upper_bound(q));
-          const double low = a.lower_bound(q) + tolerance(q), high = a.upper_bound(q) - tolerance(q);
-          std::int64_t below = 0, above = 0;
-          for (Eigen::Index s = 0; s < samples; ++s) {
-            const double x = v(s);
-            w.peak(s, q) = std::max(w.peak(s, q), std::abs(x));
-            const bool is_low = x <= low, is_high = x >= high;
-            below += is_low;
-            above += is_high;
-            w.touched(s, q) = w.touched(s, q) || is_low || is_high;
-          }
-          a.p_touch_lower(q, k) = static_cast<double>(below) / static_cast<double>(samples);
-          a.p_touch_upper(q, k) = static_cast<double>(above) / static_cast<double>(samples);
+          const bool clip = options.clip_inputs && q >= scenario.model->nx();
+          const double inf = std::numeric_limits<double>::infinity();
+          const OutputScan scan = scan_output(v.data(), samples, clip ? a.lower_bound(q) : -inf,
+                                              clip ? a.upper_bound(q) : inf, a.lower_bound(q) + tolerance(q),
+                                              a.upper_bound(q) - tolerance(q), w.lowest.col(q).data(),
+                                              w.highest.col(q).data());
+          a.p_touch_lower(q, k) = static_cast<double>(scan.below) / static_cast<double>(samples);
+          a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
           // The column's order is not needed any more: the selection may reorder it.
           w.q_out.resize(options.levels.size());
-          type7_quantiles(std::span<double>(v.data(), static_cast<std::size_t>(samples)), options.levels, w.q_out, w.order);
+          type7_quantiles(std::span<double>(v.data(), static_cast<std::size_t>(samples)), scan.range, options.levels,
+                          w.q_out, w.order);
           for (std::size_t l = 0; l < w.q_out.size(); ++l) a.quantiles[l](q, k) = w.q_out[l];
         }
       }
     });
   });
 
+  // Into the first worker's extremes (no fresh pages: ~10 µs each on some
+  // virtual machines, and this part is serial).
   int valid_instants = 0;
-  Eigen::MatrixXd peak = Eigen::MatrixXd::Zero(samples, nq);
-  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> touched =
-      Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(samples, nq, false);
-  for (const Worker& w : workers) {
+  Worker* total = nullptr;
+  for (Worker& w : workers) {
     valid_instants += w.valid_instants;
-    peak = peak.cwiseMax(w.peak);
-    touched = touched || w.touched;
+    if (!total) {
+      total = &w;
+      continue;
+    }
+    total->lowest = total->lowest.cwiseMin(w.lowest);
+    total->highest = total->highest.cwiseMax(w.highest);
   }
   if (valid_instants > 0) {
+    const Eigen::MatrixXd& lowest = total->lowest;
+    const Eigen::MatrixXd& highest = total->highest;
     OrderStatisticsWorkspace order;
     const std::vector<double> level{options.sizing_probability};
     std::vector<double> q_out(1);
+    const std::span<double> peak(total->values.col(0).data(), static_cast<std::size_t>(samples));  // done with
     for (int q = 0; q < nq; ++q) {
-      type7_quantiles(std::span<double>(peak.col(q).data(), static_cast<std::size_t>(samples)), level, q_out, order);
+      // max_t |q(t)| and "touched a bound at some instant" from the extremes
+      // over the instants. The peak is +0 where every value is ±0 or none
+      // is valid (std::max keeps its first of equal arguments).
+      for (Eigen::Index s = 0; s < samples; ++s) peak[static_cast<std::size_t>(s)] = std::max({0.0, highest(s, q), -lowest(s, q)});
+      const double low = a.lower_bound(q) + tolerance(q), high = a.upper_bound(q) - tolerance(q);
+      const auto touched = (lowest.col(q).array() <= low) || (highest.col(q).array() >= high);
+      type7_quantiles(peak, level, q_out, order);
       a.peak_size(q) = q_out[0];
-      a.p_touch_any(q) = static_cast<double>(touched.col(q).count()) / static_cast<double>(samples);
+      a.p_touch_any(q) = static_cast<double>(touched.count()) / static_cast<double>(samples);
     }
   }
   return a;

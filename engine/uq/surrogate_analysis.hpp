@@ -45,8 +45,8 @@ struct SurrogateAnalysis {
 // the surrogate trajectory for each and reduces. Instants where the
 // expansion is invalid give NaN. Memory: about 8 · samples · (dim · (order +
 // 1) + threads · 10 · quantities) bytes (the univariate polynomials at the
-// samples, and per thread the values of 8 instants, the peaks and the touch
-// flags).
+// samples, and per thread the values of 8 instants and each sample's lowest
+// and highest value of each quantity).
 SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& result, const SurrogateOptions& options);
 
 }  // namespace hps::uq

@@ -101,6 +101,7 @@ TEST(SurrogateAnalysis, EqualsThePlainComputationOnAnyThreadCount) {
   const Result g = run(s, o);
   SurrogateOptions options;
   options.samples = 3001;
+  options.touch_tolerance = 0.25;  // wide: some samples touch, others not
   options.threads = 1;
   const SurrogateAnalysis one = analyze_surrogate(s, g, options);
   options.threads = 2;
@@ -119,8 +120,12 @@ TEST(SurrogateAnalysis, EqualsThePlainComputationOnAnyThreadCount) {
     phi.row(static_cast<Eigen::Index>(i)) = row.transpose();
   }
   std::vector<double> peak(n * nq, 0.0);
+  std::vector<bool> touched(n * nq, false);
   for (int k = 0; k < nt; ++k) {
     for (int q = 0; q < nq; ++q) {
+      const double tolerance = options.touch_tolerance * (one.upper_bound(q) - one.lower_bound(q));
+      const double low = one.lower_bound(q) + tolerance, high = one.upper_bound(q) - tolerance;
+      std::int64_t below = 0, above = 0;
       std::vector<double> v(n);
       for (std::size_t i = 0; i < n; ++i) {
         double sum = 0;
@@ -131,7 +136,12 @@ TEST(SurrogateAnalysis, EqualsThePlainComputationOnAnyThreadCount) {
         if (q >= nx) sum = std::clamp(sum, one.lower_bound(q), one.upper_bound(q));
         v[i] = sum;
         peak[i * nq + q] = std::max(peak[i * nq + q], std::abs(sum));
+        below += sum <= low;
+        above += sum >= high;
+        if (sum <= low || sum >= high) touched[i * nq + q] = true;
       }
+      ASSERT_EQ(one.p_touch_lower(q, k), static_cast<double>(below) / static_cast<double>(n)) << g.quantities[q] << " k=" << k;
+      ASSERT_EQ(one.p_touch_upper(q, k), static_cast<double>(above) / static_cast<double>(n)) << g.quantities[q] << " k=" << k;
       std::sort(v.begin(), v.end());
       for (std::size_t l = 0; l < options.levels.size(); ++l) {
         const double position = options.levels[l] * static_cast<double>(n - 1);
@@ -146,15 +156,23 @@ TEST(SurrogateAnalysis, EqualsThePlainComputationOnAnyThreadCount) {
   EXPECT_EQ(one.p_touch_lower, two.p_touch_lower);
   EXPECT_EQ(one.p_touch_upper, two.p_touch_upper);
   EXPECT_EQ(one.p_touch_any, two.p_touch_any);
+  bool some_touch = false;
   for (int q = 0; q < nq; ++q) {
     std::vector<double> p(n);
-    for (std::size_t i = 0; i < n; ++i) p[i] = peak[i * nq + q];
+    std::int64_t touching = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      p[i] = peak[i * nq + q];
+      touching += touched[i * nq + q];
+    }
+    EXPECT_EQ(one.p_touch_any(q), static_cast<double>(touching) / static_cast<double>(n)) << g.quantities[q];
+    some_touch = some_touch || (touching > 0 && touching < static_cast<std::int64_t>(n));
     std::sort(p.begin(), p.end());
     const double position = options.sizing_probability * static_cast<double>(n - 1);
     const auto lo = static_cast<std::size_t>(std::floor(position));
     EXPECT_EQ(one.peak_size(q), p[lo] + (position - static_cast<double>(lo)) * (p[lo + 1] - p[lo])) << g.quantities[q];
     EXPECT_EQ(two.peak_size(q), one.peak_size(q));
   }
+  EXPECT_TRUE(some_touch);  // a quantity that touches a bound in some samples only
 }
 
 }  // namespace
