@@ -154,14 +154,24 @@ void BasisSamples::set_samples(Eigen::Index first, const Eigen::Ref<const Eigen:
 
 void BasisSamples::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::Ref<Eigen::MatrixXd> values,
                             Workspace& workspace) const {
+  check_product_shapes("BasisSamples::evaluate", samples_, basis_.size(), c, values);
+  evaluate(0, c, values, workspace);
+}
+
+void BasisSamples::evaluate(Eigen::Index first, const Eigen::Ref<const Eigen::MatrixXd>& c,
+                            Eigen::Ref<Eigen::MatrixXd> values, Workspace& workspace) const {
+  if (first < 0 || first % kTileSamples != 0 || first + values.rows() > samples_)
+    detail::throw_invalid("BasisSamples::evaluate", "first",
+                          "a multiple of 16 with first + values.rows() within the " + std::to_string(samples_) + " samples",
+                          first);
   const Index terms = basis_.size();
-  check_product_shapes("BasisSamples::evaluate", samples_, terms, c, values);
+  check_product_shapes("BasisSamples::evaluate", values.rows(), terms, c, values);
   std::vector<double>& tile = workspace.tile;
   tile.resize(static_cast<std::size_t>(terms * kTileSamples));
-  for (Index s0 = 0; s0 < samples_; s0 += kTileSamples) {
-    const Index n = std::min<Index>(kTileSamples, samples_ - s0);
-    build_tile(blocks_.get() + (s0 / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(), terms, n,
-               tile.data());
+  for (Index s0 = 0; s0 < values.rows(); s0 += kTileSamples) {
+    const Index n = std::min<Index>(kTileSamples, values.rows() - s0);
+    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(),
+               terms, n, tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, terms,
             c.cols());
   }

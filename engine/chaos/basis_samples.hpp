@@ -46,6 +46,11 @@ class BasisSamples {
   // vector unit the CPU has (AVX-512, AVX2 or SSE2, chosen at load time).
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::Ref<Eigen::MatrixXd> values,
                 Workspace& workspace) const;
+  // The same for the samples first, first + 1, …, first + values.rows() − 1
+  // only (first a multiple of 16, the tiles' size): calls for different
+  // samples may run at once.
+  void evaluate(Eigen::Index first, const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::Ref<Eigen::MatrixXd> values,
+                Workspace& workspace) const;
 
  private:
   const PolynomialBasis& basis_;

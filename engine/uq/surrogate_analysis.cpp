@@ -21,24 +21,23 @@
 namespace hps::uq {
 namespace {
 
-// Instants per task: one product of Φ with 8 · quantities coefficient
-// columns. Each task rebuilds Φ from the univariate tables (dim multiplies
-// per entry of Φ against 8 · quantities in the product), so fewer instants
-// per task cost more; more would leave a core idle at the end.
-constexpr int kInstantsPerTask = 8;
-// Samples per task while the basis is tabulated.
+// Instants per block: one product of Φ with 8 · quantities coefficient
+// columns, split over the samples. Each block rebuilds Φ from the univariate
+// tables (dim multiplies per entry of Φ against 8 · quantities in the
+// product), so smaller blocks cost more; larger ones take more memory.
+constexpr int kInstantsPerBlock = 8;
+// Samples per task while the basis is tabulated and the surrogate evaluated
+// (a multiple of BasisSamples' 16-sample tiles).
 constexpr Eigen::Index kSamplesPerTask = 4096;
 
 // One thread's scratch and its share of the reductions over instants: each
 // sample's smallest and largest value of each quantity over the instants,
 // merged by min and max, which give the same result in any order.
 struct Worker {
-  Eigen::MatrixXd values;              // samples × (instants of a task · quantities)
-  Eigen::MatrixXd lowest, highest;     // samples × quantities
+  Eigen::MatrixXd lowest, highest;  // samples × quantities
   chaos::BasisSamples::Workspace product;
   OrderStatisticsWorkspace order;
   std::vector<double> q_out;
-  int valid_instants = 0;
 };
 
 // What one pass over an output's surrogate values counts: the values at or
@@ -149,14 +148,18 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   }
 
   chaos::BasisSamples table(basis, samples);
+  // The surrogate at every sample for one block of instants, shared by the
+  // threads: fresh pages cost ~10 µs each on some virtual machines, so one
+  // buffer, not one per thread.
+  Eigen::MatrixXd values(samples, static_cast<Eigen::Index>(kInstantsPerBlock) * nq);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::info::default_concurrency());
   tbb::enumerable_thread_specific<Worker> workers([&] {
     Worker w;
-    w.values.resize(samples, static_cast<Eigen::Index>(kInstantsPerTask) * nq);
     w.lowest.setConstant(samples, nq, std::numeric_limits<double>::infinity());
     w.highest.setConstant(samples, nq, -std::numeric_limits<double>::infinity());
     return w;
   });
+  int valid_instants = 0;
   arena.execute([&] {
     // The germs from the uniform draws, and the basis at each germ sample in
     // factored form (every sample is mapped and tabulated alone, so the split
@@ -170,44 +173,49 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
                         table.set_samples(range.begin(), block);
                       });
 
-    const int tasks = (nt + kInstantsPerTask - 1) / kInstantsPerTask;
-    tbb::parallel_for(0, tasks, [&](int task) {
-      Worker& w = workers.local();
-      const int first = task * kInstantsPerTask, count = std::min(kInstantsPerTask, nt - first);
+    const Eigen::Index chunks = (samples + kSamplesPerTask - 1) / kSamplesPerTask;
+    for (int first = 0; first < nt; first += kInstantsPerBlock) {
+      const int count = std::min(kInstantsPerBlock, nt - first);
       const auto coefficients =
           expansion.coefficients().middleCols(static_cast<Eigen::Index>(first) * nq, static_cast<Eigen::Index>(count) * nq);
-      auto values = w.values.leftCols(coefficients.cols());
-      table.evaluate(coefficients, values, w.product);
+      auto block = values.leftCols(coefficients.cols());
+      // Every sample's value is its own sum: the split does not matter.
+      tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
+        const Eigen::Index begin = chunk * kSamplesPerTask, size = std::min(kSamplesPerTask, samples - begin);
+        table.evaluate(begin, coefficients, block.middleRows(begin, size), workers.local().product);
+      });
+      std::vector<int> outputs;  // columns of the block at valid instants
       for (int k = first; k < first + count; ++k) {
         const Eigen::Index offset = static_cast<Eigen::Index>(k - first) * nq;
         if (!coefficients.middleCols(offset, nq).allFinite()) continue;
-        ++w.valid_instants;
-        for (int q = 0; q < nq; ++q) {
-          auto v = values.col(offset + q);
-          const bool clip = options.clip_inputs && q >= scenario.model->nx();
-          const double inf = std::numeric_limits<double>::infinity();
-          const OutputScan scan = scan_output(v.data(), samples, clip ? a.lower_bound(q) : -inf,
-                                              clip ? a.upper_bound(q) : inf, a.lower_bound(q) + tolerance(q),
-                                              a.upper_bound(q) - tolerance(q), w.lowest.col(q).data(),
-                                              w.highest.col(q).data());
-          a.p_touch_lower(q, k) = static_cast<double>(scan.below) / static_cast<double>(samples);
-          a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
-          // The column's order is not needed any more: the selection may reorder it.
-          w.q_out.resize(options.levels.size());
-          type7_quantiles(std::span<double>(v.data(), static_cast<std::size_t>(samples)), scan.range, options.levels,
-                          w.q_out, w.order);
-          for (std::size_t l = 0; l < w.q_out.size(); ++l) a.quantiles[l](q, k) = w.q_out[l];
-        }
+        ++valid_instants;
+        for (int q = 0; q < nq; ++q) outputs.push_back(static_cast<int>(offset) + q);
       }
-    });
+      // Each output alone.
+      tbb::parallel_for(std::size_t{0}, outputs.size(), [&](std::size_t i) {
+        Worker& w = workers.local();
+        const int column = outputs[i], k = first + column / nq, q = column % nq;
+        auto v = block.col(column);
+        const bool clip = options.clip_inputs && q >= scenario.model->nx();
+        const double inf = std::numeric_limits<double>::infinity();
+        const OutputScan scan = scan_output(v.data(), samples, clip ? a.lower_bound(q) : -inf,
+                                            clip ? a.upper_bound(q) : inf, a.lower_bound(q) + tolerance(q),
+                                            a.upper_bound(q) - tolerance(q), w.lowest.col(q).data(),
+                                            w.highest.col(q).data());
+        a.p_touch_lower(q, k) = static_cast<double>(scan.below) / static_cast<double>(samples);
+        a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
+        // The column's order is not needed any more: the selection may reorder it.
+        w.q_out.resize(options.levels.size());
+        type7_quantiles(std::span<double>(v.data(), static_cast<std::size_t>(samples)), scan.range, options.levels,
+                        w.q_out, w.order);
+        for (std::size_t l = 0; l < w.q_out.size(); ++l) a.quantiles[l](q, k) = w.q_out[l];
+      });
+    }
   });
 
-  // Into the first worker's extremes (no fresh pages: ~10 µs each on some
-  // virtual machines, and this part is serial).
-  int valid_instants = 0;
+  // Into the first worker's extremes (no fresh pages, and this part is serial).
   Worker* total = nullptr;
   for (Worker& w : workers) {
-    valid_instants += w.valid_instants;
     if (!total) {
       total = &w;
       continue;
@@ -221,7 +229,7 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
     OrderStatisticsWorkspace order;
     const std::vector<double> level{options.sizing_probability};
     std::vector<double> q_out(1);
-    const std::span<double> peak(total->values.col(0).data(), static_cast<std::size_t>(samples));  // done with
+    const std::span<double> peak(values.col(0).data(), static_cast<std::size_t>(samples));  // done with
     for (int q = 0; q < nq; ++q) {
       // max_t |q(t)| and "touched a bound at some instant" from the extremes
       // over the instants. The peak is +0 where every value is ±0 or none

@@ -69,6 +69,14 @@ void expect_same_as_plain_evaluation(const PolynomialBasis& basis, Eigen::Index 
     phi.row(s) = row.transpose();
     for (Eigen::Index j = 0; j < outputs; ++j) ASSERT_EQ(values(s, j), term_order_sum(row, c, j)) << s << ", " << j;
   }
+  // Samples from a multiple of 16 on, into rows of a larger matrix: the
+  // same rows.
+  if (samples > 16) {
+    Eigen::MatrixXd part = Eigen::MatrixXd::Zero(samples + 1, outputs);
+    table.evaluate(16, c, part.middleRows(1, samples - 16), workspace);
+    EXPECT_EQ(part.middleRows(1, samples - 16), values.bottomRows(samples - 16));
+    EXPECT_EQ(part.row(0).norm() + part.bottomRows(16).norm(), 0.0);  // nothing written outside
+  }
   // The kernel alone, on a stored Φ, and on a block of a larger matrix.
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(samples + 5, outputs + 3);
   multiply_in_term_order(phi, c, big.block(2, 1, samples, outputs));
@@ -98,6 +106,12 @@ TEST(BasisSamples, RejectsShapesThatDoNotMatch) {
   EXPECT_THROW(table.evaluate(Eigen::MatrixXd::Zero(6, 2), wrong, workspace), std::invalid_argument);
   EXPECT_THROW(table.set_samples(0, Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);  // dim 2
   EXPECT_THROW(table.set_samples(8, Eigen::MatrixXd::Zero(2, 4)), std::invalid_argument);  // past the end
+  BasisSamples longer(basis, 40);
+  Eigen::MatrixXd rows(8, 2);
+  EXPECT_THROW(longer.evaluate(8, Eigen::MatrixXd::Zero(6, 2), rows, workspace), std::invalid_argument);  // not a tile
+  EXPECT_THROW(longer.evaluate(-16, Eigen::MatrixXd::Zero(6, 2), rows, workspace), std::invalid_argument);
+  Eigen::MatrixXd too_many(25, 2);
+  EXPECT_THROW(longer.evaluate(16, Eigen::MatrixXd::Zero(6, 2), too_many, workspace), std::invalid_argument);
 }
 
 }  // namespace
