@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <utility>
 #include <stdexcept>
 
-#include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -14,8 +14,8 @@
 
 #include "hps/chaos/basis_samples.hpp"
 #include "hps/chaos/germ.hpp"
-#include "hps/uq/order_statistics.hpp"
 #include "hps/simd_clones.hpp"
+#include "hps/uq/order_statistics.hpp"
 #include "hps/uq/sample_plan.hpp"
 
 namespace hps::uq {
@@ -27,14 +27,12 @@ namespace {
 // product), so smaller blocks cost more; larger ones take more memory.
 constexpr int kInstantsPerBlock = 8;
 // Samples per task while the basis is tabulated and the surrogate evaluated
-// (a multiple of BasisSamples' 16-sample tiles).
+// and scanned (a multiple of BasisSamples' 16-sample tiles; 32 outputs of
+// them, 1 MB, stay in a core's cache between the product and the scan).
 constexpr Eigen::Index kSamplesPerTask = 4096;
 
-// One thread's scratch and its share of the reductions over instants: each
-// sample's smallest and largest value of each quantity over the instants,
-// merged by min and max, which give the same result in any order.
+// One thread's scratch.
 struct Worker {
-  Eigen::MatrixXd lowest, highest;  // samples × quantities
   chaos::BasisSamples::Workspace product;
   OrderStatisticsWorkspace order;
   std::vector<double> q_out;
@@ -148,42 +146,40 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   }
 
   chaos::BasisSamples table(basis, samples);
-  // The surrogate at every sample for one block of instants, shared by the
-  // threads: fresh pages cost ~10 µs each on some virtual machines, so one
-  // buffer, not one per thread.
+  // The surrogate at every sample for one block of instants, and each
+  // sample's lowest and highest value of each quantity over the instants so
+  // far, shared by the threads: fresh pages cost ~10 µs each on some virtual
+  // machines, so one of each, not one per thread.
   Eigen::MatrixXd values(samples, static_cast<Eigen::Index>(kInstantsPerBlock) * nq);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::info::default_concurrency());
-  tbb::enumerable_thread_specific<Worker> workers([&] {
-    Worker w;
-    w.lowest.setConstant(samples, nq, std::numeric_limits<double>::infinity());
-    w.highest.setConstant(samples, nq, -std::numeric_limits<double>::infinity());
-    return w;
-  });
+  Eigen::MatrixXd lowest(samples, nq), highest(samples, nq);
+  const Eigen::Index chunks = (samples + kSamplesPerTask - 1) / kSamplesPerTask;
+  const auto chunk_rows = [&](Eigen::Index chunk) {
+    const Eigen::Index begin = chunk * kSamplesPerTask;
+    return std::pair{begin, std::min(kSamplesPerTask, samples - begin)};
+  };
+  tbb::enumerable_thread_specific<Worker> workers;
   int valid_instants = 0;
-  arena.execute([&] {
+  tbb::task_arena(options.threads > 0 ? options.threads : tbb::info::default_concurrency()).execute([&] {
     // The germs from the uniform draws, and the basis at each germ sample in
     // factored form (every sample is mapped and tabulated alone, so the split
     // does not matter).
-    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, samples, kSamplesPerTask),
-                      [&](const tbb::blocked_range<Eigen::Index>& range) {
-                        auto block = xi.middleCols(range.begin(), range.size());
-                        for (Eigen::Index s = 0; s < block.cols(); ++s) {
-                          for (int d = 0; d < dim; ++d) block(d, s) = chaos::germ_from_unit(basis.germs()[d], block(d, s));
-                        }
-                        table.set_samples(range.begin(), block);
-                      });
+    tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
+      const auto [begin, size] = chunk_rows(chunk);
+      auto germs = xi.middleCols(begin, size);
+      for (Eigen::Index s = 0; s < size; ++s) {
+        for (int d = 0; d < dim; ++d) germs(d, s) = chaos::germ_from_unit(basis.germs()[d], germs(d, s));
+      }
+      table.set_samples(begin, germs);
+      lowest.middleRows(begin, size).setConstant(std::numeric_limits<double>::infinity());
+      highest.middleRows(begin, size).setConstant(-std::numeric_limits<double>::infinity());
+    });
 
-    const Eigen::Index chunks = (samples + kSamplesPerTask - 1) / kSamplesPerTask;
+    std::vector<OutputScan> parts;  // chunk-major: each chunk's scan of each output
     for (int first = 0; first < nt; first += kInstantsPerBlock) {
       const int count = std::min(kInstantsPerBlock, nt - first);
       const auto coefficients =
           expansion.coefficients().middleCols(static_cast<Eigen::Index>(first) * nq, static_cast<Eigen::Index>(count) * nq);
       auto block = values.leftCols(coefficients.cols());
-      // Every sample's value is its own sum: the split does not matter.
-      tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
-        const Eigen::Index begin = chunk * kSamplesPerTask, size = std::min(kSamplesPerTask, samples - begin);
-        table.evaluate(begin, coefficients, block.middleRows(begin, size), workers.local().product);
-      });
       std::vector<int> outputs;  // columns of the block at valid instants
       for (int k = first; k < first + count; ++k) {
         const Eigen::Index offset = static_cast<Eigen::Index>(k - first) * nq;
@@ -191,41 +187,49 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
         ++valid_instants;
         for (int q = 0; q < nq; ++q) outputs.push_back(static_cast<int>(offset) + q);
       }
-      // Each output alone.
-      tbb::parallel_for(std::size_t{0}, outputs.size(), [&](std::size_t i) {
+      const std::size_t width = outputs.size();
+      parts.assign(static_cast<std::size_t>(chunks) * width, OutputScan{});
+      // Per chunk of samples, while its values are in cache: the product
+      // (every sample's value is its own sum), then one pass over each output.
+      tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
+        const auto [begin, size] = chunk_rows(chunk);
+        table.evaluate(begin, coefficients, block.middleRows(begin, size), workers.local().product);
+        for (std::size_t i = 0; i < width; ++i) {
+          const int q = outputs[i] % nq;
+          const bool clip = options.clip_inputs && q >= scenario.model->nx();
+          const double inf = std::numeric_limits<double>::infinity();
+          parts[static_cast<std::size_t>(chunk) * width + i] =
+              scan_output(&block(begin, outputs[i]), size, clip ? a.lower_bound(q) : -inf, clip ? a.upper_bound(q) : inf,
+                          a.lower_bound(q) + tolerance(q), a.upper_bound(q) - tolerance(q), &lowest(begin, q),
+                          &highest(begin, q));
+        }
+      });
+      // Each output alone: its chunks' counts and ranges (integer sums, minima
+      // and maxima: exact in any order), then the quantiles.
+      tbb::parallel_for(std::size_t{0}, width, [&](std::size_t i) {
         Worker& w = workers.local();
         const int column = outputs[i], k = first + column / nq, q = column % nq;
-        auto v = block.col(column);
-        const bool clip = options.clip_inputs && q >= scenario.model->nx();
-        const double inf = std::numeric_limits<double>::infinity();
-        const OutputScan scan = scan_output(v.data(), samples, clip ? a.lower_bound(q) : -inf,
-                                            clip ? a.upper_bound(q) : inf, a.lower_bound(q) + tolerance(q),
-                                            a.upper_bound(q) - tolerance(q), w.lowest.col(q).data(),
-                                            w.highest.col(q).data());
+        OutputScan scan = parts[i];
+        for (Eigen::Index chunk = 1; chunk < chunks; ++chunk) {
+          const OutputScan& part = parts[static_cast<std::size_t>(chunk) * width + i];
+          scan.below += part.below;
+          scan.above += part.above;
+          scan.range.low = std::min(scan.range.low, part.range.low);
+          scan.range.high = std::max(scan.range.high, part.range.high);
+          scan.range.finite = scan.range.finite && part.range.finite;
+        }
         a.p_touch_lower(q, k) = static_cast<double>(scan.below) / static_cast<double>(samples);
         a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
         // The column's order is not needed any more: the selection may reorder it.
         w.q_out.resize(options.levels.size());
-        type7_quantiles(std::span<double>(v.data(), static_cast<std::size_t>(samples)), scan.range, options.levels,
-                        w.q_out, w.order);
+        type7_quantiles(std::span<double>(&block(0, column), static_cast<std::size_t>(samples)), scan.range,
+                        options.levels, w.q_out, w.order);
         for (std::size_t l = 0; l < w.q_out.size(); ++l) a.quantiles[l](q, k) = w.q_out[l];
       });
     }
   });
 
-  // Into the first worker's extremes (no fresh pages, and this part is serial).
-  Worker* total = nullptr;
-  for (Worker& w : workers) {
-    if (!total) {
-      total = &w;
-      continue;
-    }
-    total->lowest = total->lowest.cwiseMin(w.lowest);
-    total->highest = total->highest.cwiseMax(w.highest);
-  }
   if (valid_instants > 0) {
-    const Eigen::MatrixXd& lowest = total->lowest;
-    const Eigen::MatrixXd& highest = total->highest;
     OrderStatisticsWorkspace order;
     const std::vector<double> level{options.sizing_probability};
     std::vector<double> q_out(1);

@@ -44,9 +44,9 @@ struct SurrogateAnalysis {
 // Samples the germs `samples` times (a seeded generator: reproducible), evaluates
 // the surrogate trajectory for each and reduces. Instants where the
 // expansion is invalid give NaN. Memory: about 8 · samples · (dim · (order +
-// 1) + 8 · quantities + threads · 2 · quantities) bytes (the univariate
-// polynomials at the samples, the values of 8 instants, and per thread each
-// sample's lowest and highest value of each quantity).
+// 1) + 10 · quantities) bytes, whatever the thread count (the univariate
+// polynomials at the samples, the values of 8 instants, and each sample's
+// lowest and highest value of each quantity).
 SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& result, const SurrogateOptions& options);
 
 }  // namespace hps::uq
