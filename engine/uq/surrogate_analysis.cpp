@@ -126,7 +126,9 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   a.upper_bound.resize(nq);
   a.lower_bound << p.state_lower, p.input_lower;
   a.upper_bound << p.state_upper, p.input_upper;
+  // A value at or beyond these touches its bound (SurrogateOptions::touch_tolerance).
   const Eigen::VectorXd tolerance = options.touch_tolerance * (a.upper_bound - a.lower_bound);
+  const Eigen::VectorXd touches_low = a.lower_bound + tolerance, touches_high = a.upper_bound - tolerance;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   a.quantiles.assign(options.levels.size(), Eigen::MatrixXd::Constant(nq, nt, nan));
   a.p_touch_lower = Eigen::MatrixXd::Constant(nq, nt, nan);
@@ -200,8 +202,7 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
           const double inf = std::numeric_limits<double>::infinity();
           parts[static_cast<std::size_t>(chunk) * width + i] =
               scan_output(&block(begin, outputs[i]), size, clip ? a.lower_bound(q) : -inf, clip ? a.upper_bound(q) : inf,
-                          a.lower_bound(q) + tolerance(q), a.upper_bound(q) - tolerance(q), &lowest(begin, q),
-                          &highest(begin, q));
+                          touches_low(q), touches_high(q), &lowest(begin, q), &highest(begin, q));
         }
       });
       // Each output alone: its chunks' counts and ranges (integer sums, minima
@@ -239,8 +240,7 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
       // over the instants. The peak is +0 where every value is ±0 or none
       // is valid (std::max keeps its first of equal arguments).
       for (Eigen::Index s = 0; s < samples; ++s) peak[static_cast<std::size_t>(s)] = std::max({0.0, highest(s, q), -lowest(s, q)});
-      const double low = a.lower_bound(q) + tolerance(q), high = a.upper_bound(q) - tolerance(q);
-      const auto touched = (lowest.col(q).array() <= low) || (highest.col(q).array() >= high);
+      const auto touched = (lowest.col(q).array() <= touches_low(q)) || (highest.col(q).array() >= touches_high(q));
       type7_quantiles(peak, level, q_out, order);
       a.peak_size(q) = q_out[0];
       a.p_touch_any(q) = static_cast<double>(touched.count()) / static_cast<double>(samples);
