@@ -52,12 +52,8 @@ void interpolate(std::size_t n, std::span<const double> levels, std::span<double
 }  // namespace
 
 ValueRange value_range(std::span<const double> values) {
-  ValueRange r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), true};
-  for (const double v : values) {
-    r.low = std::min(r.low, v);
-    r.high = std::max(r.high, v);
-    r.finite = r.finite && std::isfinite(v);
-  }
+  ValueRange r;
+  for (const double v : values) r.merge({v, v, std::isfinite(v)});
   return r;
 }
 

@@ -5,17 +5,27 @@
 // instant, and a sort (or one selection per level) of each column is most of
 // its cost.
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
 namespace hps::uq {
 
 // The smallest and the largest of some values, and whether all are finite
-// (a NaN is in neither bound).
+// (a NaN is in neither bound). The default is the range of no values.
 struct ValueRange {
-  double low, high;
-  bool finite;
+  double low = std::numeric_limits<double>::infinity();
+  double high = -std::numeric_limits<double>::infinity();
+  bool finite = true;
+
+  // This range and `other` together (exact, in any order).
+  void merge(const ValueRange& other) {
+    low = std::min(low, other.low);
+    high = std::max(high, other.high);
+    finite = finite && other.finite;
+  }
 };
 ValueRange value_range(std::span<const double> values);
 

@@ -80,13 +80,10 @@ OutputScan scan_output(double* __restrict v, Eigen::Index n, double clip_low, do
     __builtin_memcpy(highest + s, &hi, sizeof hi);
   }
   OutputScan out;
-  out.range = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), true};
   for (int l = 0; l < kLanes; ++l) {
     out.below += below[l];
     out.above += above[l];
-    out.range.finite = out.range.finite && not_finite[l] == 0;
-    out.range.low = std::min(out.range.low, least[l]);
-    out.range.high = std::max(out.range.high, most[l]);
+    out.range.merge({least[l], most[l], not_finite[l] == 0});
   }
   for (; s < n; ++s) {
     const double x = std::min(std::max(v[s], clip_low), clip_high);
@@ -95,9 +92,7 @@ OutputScan scan_output(double* __restrict v, Eigen::Index n, double clip_low, do
     highest[s] = std::max(highest[s], x);
     out.below += x <= low;
     out.above += x >= high;
-    out.range.finite = out.range.finite && std::isfinite(x);
-    out.range.low = std::min(out.range.low, x);
-    out.range.high = std::max(out.range.high, x);
+    out.range.merge({x, x, std::isfinite(x)});
   }
   return out;
 }
@@ -215,9 +210,7 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
           const OutputScan& part = parts[static_cast<std::size_t>(chunk) * width + i];
           scan.below += part.below;
           scan.above += part.above;
-          scan.range.low = std::min(scan.range.low, part.range.low);
-          scan.range.high = std::max(scan.range.high, part.range.high);
-          scan.range.finite = scan.range.finite && part.range.finite;
+          scan.range.merge(part.range);
         }
         a.p_touch_lower(q, k) = static_cast<double>(scan.below) / static_cast<double>(samples);
         a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
