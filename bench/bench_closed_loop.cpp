@@ -14,12 +14,13 @@ namespace {
 void closed_loop(benchmark::State& state, const hps::uq::Scenario& s) {
   hps::mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
   hps::mpc::ClosedLoopResult r;
-  double solves = 0, iterations = 0, retries = 0, failed = 0, solve_seconds = 0;
+  double solves = 0, iterations = 0, qp_iterations = 0, retries = 0, failed = 0, solve_seconds = 0;
   int max_iterations = 0;
   for (auto _ : state) {
     r = loop.run(s.nominal_theta);
     solves += r.summary.solves();
     iterations += r.summary.total_iterations();
+    qp_iterations += static_cast<double>(r.summary.total_qp_iterations());
     retries += r.summary.retries();
     failed += r.failed;
     solve_seconds += r.summary.total_seconds();
@@ -30,6 +31,8 @@ void closed_loop(benchmark::State& state, const hps::uq::Scenario& s) {
   state.counters["solves"] = Counter(solves, Counter::kAvgIterations);
   state.counters["mean_iterations"] = solves > 0 ? iterations / solves : 0.0;  // per solve
   state.counters["max_iterations"] = max_iterations;                           // of any solve
+  // Active set: working-set changes; interior point: its iterations.
+  state.counters["qp_iterations"] = solves > 0 ? qp_iterations / solves : 0.0;  // per solve
   state.counters["retries"] = Counter(retries, Counter::kAvgIterations);
   state.counters["failed"] = Counter(failed, Counter::kAvgIterations);
   // Time inside MpcController::solve per solve (the rest is the plant and the

@@ -8,12 +8,30 @@
 // show a 2-thread speed-up above 1.8.
 // Times are wall-clock (the process' CPU time is the CPU column). After the
 // usual table, a second one gives the 2-thread speed-up from the medians.
+//
+// Then, for the SQP studies, the speed-up from interleaved pairs (--pairs=N,
+// default 7; 0: none; the --benchmark_filter applies): each pair runs the
+// study on 1 and then on 2 threads, so both see the machine of the same few
+// seconds. Google Benchmark runs all repetitions of one thread count before
+// the other, and on this VM one vCPU can run 25-30 % slower than the other
+// for seconds at a time (another tenant; BENCHMARKS.md), which moves a plain
+// ratio of medians by as much. Printed: the median of the pairs' wall-time
+// ratios, and the median of their ratios at equal loop cost, each wall time
+// divided by its own run's mean closed-loop time: what the scheduling and
+// the serial parts leave of the ideal 2, whatever the speed of each core.
+// The pairs' names end in "/sqp" (the table's in "/threads:N"), so
+// --benchmark_filter='sqp$' runs the pairs only.
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -128,6 +146,77 @@ class SpeedupReporter : public benchmark::ConsoleReporter {
   std::map<std::string, Row> rows_;
 };
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// Interleaved 1- and 2-thread runs of the SQP studies (see the top of the file).
+void interleaved_pairs(int pairs, const std::string& filter) {
+  if (pairs <= 0) return;
+  // As Google Benchmark reads it: a leading '-' selects what does not match.
+  const bool negated = !filter.empty() && filter[0] == '-';
+  const std::regex selected(filter.empty() ? std::string(".") : filter.substr(negated ? 1 : 0));
+  std::map<std::string, hps::uq::Scenario> loaded;
+  for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
+  std::printf("\n2-thread speed-up from %d interleaved pairs (1 thread, then 2; medians over the pairs)\n", pairs);
+  std::printf("%-26s %8s %10s %10s %14s %14s %11s %15s\n", "study", "samples", "t(1) [s]", "t(2) [s]", "loop(1) [ms]",
+              "loop(2) [ms]", "wall ratio", "at equal loops");
+  for (const StudyCase& c : kStudies) {
+    const std::string name = std::string("Study/") + c.scenario + "/" + hps::uq::method_name(c.method) + c.label + "/sqp";
+    if (std::regex_search(name, selected) == negated) continue;
+    const hps::uq::Scenario s = hps::bench::with_backend(loaded.at(c.scenario), hps::mpc::SolverKind::Sqp);
+    std::vector<double> wall[2], loop[2], ratio, normalized;
+    double samples = 0;
+    for (int p = 0; p < pairs; ++p) {
+      for (int t = 0; t < 2; ++t) {
+        hps::uq::RunSummary summary;
+        const auto start = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(hps::uq::run(s, study_options(s, c, t + 1), &summary));
+        wall[t].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        loop[t].push_back(summary.mean_sample_seconds);
+        samples = static_cast<double>(summary.samples);
+      }
+      ratio.push_back(wall[0].back() / wall[1].back());
+      normalized.push_back((wall[0].back() / loop[0].back()) / (wall[1].back() / loop[1].back()));
+    }
+    std::printf("%-26s %8.0f %10.3f %10.3f %14.3f %14.3f %11.2f %15.2f\n", name.c_str(), samples, median(wall[0]),
+                median(wall[1]), 1e3 * median(loop[0]), 1e3 * median(loop[1]), median(ratio), median(normalized));
+    std::fflush(stdout);
+  }
+}
+
+// Takes --pairs=N out of the arguments (Google Benchmark refuses flags it
+// does not know); the default when absent is 7.
+int take_pairs_flag(int& argc, char** argv) {
+  int pairs = 7;
+  int kept = 0;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::strncmp(argv[i], "--pairs=", 8) == 0) {
+      char* end = nullptr;
+      const long value = std::strtol(argv[i] + 8, &end, 10);
+      if (end == argv[i] + 8 || *end != '\0' || value < 0 || value > 1000) {
+        std::fprintf(stderr, "bench_study: --pairs expects a whole number from 0 to 1000, not '%s'\n", argv[i] + 8);
+        std::exit(1);
+      }
+      pairs = static_cast<int>(value);
+      continue;
+    }
+    argv[kept++] = argv[i];
+  }
+  argc = kept;
+  return pairs;
+}
+
+// The --benchmark_filter's value, if any.
+std::string filter_flag(int argc, char** argv) {
+  std::string filter;
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--benchmark_filter=", 19) == 0) filter = argv[i] + 19;
+  return filter;
+}
+
 void register_benchmarks() {
   std::map<std::string, hps::uq::Scenario> loaded;
   for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
@@ -149,6 +238,8 @@ void register_benchmarks() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const int pairs = take_pairs_flag(argc, argv);
+  const std::string filter = filter_flag(argc, argv);
   hps::bench::note_command_line(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
@@ -156,5 +247,6 @@ int main(int argc, char** argv) {
   SpeedupReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
+  interleaved_pairs(pairs, filter);
   return 0;
 }
