@@ -1,6 +1,7 @@
 #pragma once
 // Kernels for the small diagonal blocks of H (sizes ~2-8), shared by the
-// interior-point KKT system and the active-set working-set system (internal).
+// interior-point KKT system, the active-set working-set system and the
+// SQP's convexity test of its Hessian blocks (internal).
 
 #include <Eigen/Core>
 
@@ -77,6 +78,27 @@ inline void back_substitute(const double* L, Eigen::Index lda, int size, double*
       double v = x[i];
       for (int k = i + 1; k < n; ++k) v -= L[k + i * lda] * x[k];
       x[i] = v / L[i + i * lda];
+    }
+  });
+}
+
+// B ← B L⁻ᵀ for a panel B of `rows` rows and `size` columns (column-major,
+// leading dimension ldb): column i loses L(i, j) × column j for j < i, then
+// is divided by L(i, i). Each entry sees the same operations in the same
+// order as the column expressions it replaces, without their per-call cost.
+inline void right_solve_transposed(const double* L, Eigen::Index lda, int size, double* B, Eigen::Index ldb,
+                                   Eigen::Index rows) {
+  dispatch(size, [&](auto n_) {
+    const int n = n_();
+    for (int i = 0; i < n; ++i) {
+      double* target = B + i * ldb;
+      for (int j = 0; j < i; ++j) {
+        const double l = L[i + j * lda];
+        const double* source = B + j * ldb;
+        for (Eigen::Index r = 0; r < rows; ++r) target[r] -= l * source[r];
+      }
+      const double d = L[i + i * lda];
+      for (Eigen::Index r = 0; r < rows; ++r) target[r] /= d;
     }
   });
 }

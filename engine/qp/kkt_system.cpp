@@ -105,10 +105,8 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
   if (mi_ > 0) W_.bottomRows(mi_) = problem.C;
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];
-    for (int i = 0; i < s; ++i) {
-      for (int j = 0; j < i; ++j) W_.col(o + i) -= blocks_(o + i, j) * W_.col(o + j);
-      W_.col(o + i) /= blocks_(o + i, i);
-    }
+    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W_.col(o).data(), W_.outerStride(),
+                                    W_.rows());
   }
   S_.setZero();
   S_.selfadjointView<Eigen::Lower>().rankUpdate(W_);

@@ -1,6 +1,9 @@
 #include "hps/mpc/sqp/sqp_convexification.hpp"
 
+#include "hps/qp/block_kernels.hpp"
+
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace hps::mpc {
@@ -18,15 +21,27 @@ auto* find_size(Workspaces& workspaces, int size) {
 
 template <class Matrix>
 BlockConvexification::Workspace<Matrix>::Workspace(int n)
-    : size(n), block(n, n), shifted(n, n), scaled_vectors(n, n), cholesky(n), eigen(n), clipped(n) {}
+    : size(n), block(n, n), shifted(n, n), scaled_vectors(n, n), eigen(n), clipped(n) {}
 
 template <class Matrix>
 bool BlockConvexification::Workspace<Matrix>::project(Eigen::Ref<Eigen::MatrixXd> target, double relative_floor) {
+  // Plain loops and the QP's block Cholesky (unrolled for small blocks):
+  // at these sizes Eigen's dynamic-size copy, norm and LLT cost more in
+  // dispatch than in arithmetic, and this test runs on every block of every QP.
+  const Eigen::Index ld = shifted.outerStride();
+  double* a = shifted.data();
+  double squared_norm = 0.0;
+  for (int j = 0; j < size; ++j) {
+    for (int i = 0; i < size; ++i) {
+      const double v = target(i, j);
+      a[i + j * ld] = v;
+      squared_norm += v * v;
+    }
+  }
+  const double shift = relative_floor * std::sqrt(squared_norm);
+  for (int i = 0; i < size; ++i) a[i + i * ld] -= shift;
+  if (qp::detail::kernels::cholesky_in_place(a, ld, size)) return false;
   block = target;
-  shifted = block;
-  shifted.diagonal().array() -= relative_floor * block.norm();
-  cholesky.compute(shifted);
-  if (cholesky.info() == Eigen::Success) return false;
   eigen.compute(block);
   const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
   // A zero block gets the floor of a unit one: strictly convex all the same.

@@ -32,7 +32,6 @@ class BlockConvexification {
   struct Workspace {
     int size = 0;
     Matrix block, shifted, scaled_vectors;
-    Eigen::LLT<Matrix> cholesky;
     Eigen::SelfAdjointEigenSolver<Matrix> eigen;
     typename Eigen::SelfAdjointEigenSolver<Matrix>::RealVectorType clipped;
     explicit Workspace(int n);
