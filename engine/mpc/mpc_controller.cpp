@@ -112,6 +112,12 @@ void MpcController::shift_multipliers() {
   for (Eigen::VectorXd NlpMultipliers::*bound : {&NlpMultipliers::bound_lower, &NlpMultipliers::bound_upper}) {
     const Eigen::VectorXd& from = old.*bound;
     Eigen::VectorXd& to = multipliers_.*bound;
+    // No bound active (most steps): the shift of zeros is zeros (+0: the
+    // interpolation weights sum to one, so not all of them are negative).
+    if (from.isZero(0.0)) {
+      to.setZero();
+      continue;
+    }
     for (int k = 0; k < n; ++k) {
       input_nodes_.col(k) = from.segment(nlp_.input_offset(k), nu) / w(k);
       // X_0 has no bounds (it is not a variable): its column copies node 1's.
