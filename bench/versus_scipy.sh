@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
 # hps's nominal closed loops against an independent scipy implementation of
-# the same NLP (bench/scipy_reference.py), measured one after the other in one
-# invocation, so that both see the same machine (issue 13; BENCHMARKS.md,
-# "Against an independent scipy implementation").
+# the same NLP (bench/scipy_reference.py), measured side by side in one
+# invocation (issue 13; BENCHMARKS.md, "Against an independent scipy
+# implementation").
 #
 #   bench/versus_scipy.sh [HPS_BUILD_DIR]      # default: build/release
-#   PYTHON=/path/to/python3 bench/versus_scipy.sh
+#   ROUNDS=7 CPU=1 PYTHON=/path/to/python3 bench/versus_scipy.sh
 #
 # 1. `hps simulate` of both paper scenarios, for the trajectory check;
-# 2. bench_closed_loop's ClosedLoop/{cstr,vdp}/sqp (median of 5 wall times);
-# 3. the scipy closed loops (median of 3), checked against step 1's
+# 2. ROUNDS rounds (default 5), all pinned to one cpu (CPU, default 0), each:
+#    bench_closed_loop's ClosedLoop/{cstr,vdp}/sqp (median of 5 wall times),
+#    then one scipy closed loop of each, checked against step 1's
 #    trajectories (exit 1 if they differ by more than 1e-3 of a range);
-# then a table: scenario, hps ms, scipy ms, ratio. Builds nothing.
+# then a table per round and the medians over the rounds of the times and
+# of the rounds' ratios. On a shared VM a core's speed can change by 30 %
+# from one minute to the next (BENCHMARKS.md, "the 2-thread speed-up and
+# this VM's two cores"): the two programs are timed on the same core within
+# seconds of each other, and the ratio is taken per round. Builds nothing.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -51,52 +56,72 @@ for name in cstr vdp; do
   echo "$name: $file -> $work/hps/$name"
 done
 
-echo
-echo "=== hps: bench_closed_loop (median of 5)"
-"$bench" --benchmark_filter='ClosedLoop/(cstr|vdp)/sqp/' --benchmark_color=false \
-  --benchmark_out="$work/hps.json" --benchmark_out_format=json
-
-echo
-echo "=== scipy: bench/scipy_reference.py (median of 3)"
+rounds=${ROUNDS:-5}
+cpu=${CPU:-0}
+[[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "versus_scipy: ROUNDS must be a positive whole number, not '$rounds'" >&2; exit 2; }
+taskset -c "$cpu" true 2>/dev/null || { echo "versus_scipy: CPU=$cpu is not a cpu of this machine (taskset -c $cpu failed)" >&2; exit 2; }
 status=0
-# One BLAS thread: hps's closed loop is single-threaded, and for matrices this
-# small extra BLAS threads only add contention.
-OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 "$python" "$root/bench/scipy_reference.py" cstr vdp --repeats 3 --compare-with "$work/hps" \
-  --json "$work/scipy.json" || status=$?
-# 0: ran and agrees; 3: ran, but the trajectories differ (the table still
-# prints, marked); anything else: it did not finish.
-if [[ $status -ne 0 && $status -ne 3 ]]; then
-  echo "versus_scipy: the scipy reference did not finish (exit $status)" >&2
-  exit 1
-fi
+for round in $(seq 1 "$rounds"); do
+  echo
+  echo "=== round $round of $rounds, cpu $cpu: bench_closed_loop (median of 5), then bench/scipy_reference.py (one loop each)"
+  taskset -c "$cpu" "$bench" --benchmark_filter='ClosedLoop/(cstr|vdp)/sqp/' --benchmark_color=false \
+    --benchmark_out="$work/hps.$round.json" --benchmark_out_format=json >"$work/hps.$round.txt"
+  # One BLAS thread: hps's closed loop is single-threaded, and for matrices
+  # this small extra BLAS threads only add contention.
+  round_status=0
+  OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 taskset -c "$cpu" "$python" "$root/bench/scipy_reference.py" cstr vdp \
+    --repeats 1 --compare-with "$work/hps" --json "$work/scipy.$round.json" || round_status=$?
+  # 0: ran and agrees; 3: ran, but the trajectories differ (the table still
+  # prints, marked); anything else: it did not finish.
+  if [[ $round_status -ne 0 && $round_status -ne 3 ]]; then
+    echo "versus_scipy: the scipy reference did not finish (exit $round_status)" >&2
+    exit 1
+  fi
+  [[ $round_status -eq 0 ]] || status=$round_status
+done
 
 echo
 echo "load:    $(uptime)"
 echo
-"$python" - "$work/hps.json" "$work/scipy.json" <<'EOF'
-import json, sys
+"$python" - "$work" "$rounds" <<'EOF'
+import json, statistics, sys
 
-with open(sys.argv[1]) as f:
-    medians = [b for b in json.load(f)["benchmarks"] if b.get("aggregate_name") == "median"]
-with open(sys.argv[2]) as f:
-    scipy = json.load(f)
+work, rounds = sys.argv[1], int(sys.argv[2])
 units = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+rows = {"cstr": [], "vdp": []}  # per round: hps ms, scipy ms, hps CPU ms, scipy CPU ms, agrees
+for r in range(1, rounds + 1):
+    with open(f"{work}/hps.{r}.json") as f:
+        medians = [b for b in json.load(f)["benchmarks"] if b.get("aggregate_name") == "median"]
+    with open(f"{work}/scipy.{r}.json") as f:
+        scipy = json.load(f)
+    for name in rows:
+        # run_name is e.g. ClosedLoop/cstr/sqp/repeats:5
+        found = [b for b in medians if b["run_name"].startswith(f"ClosedLoop/{name}/sqp/")]
+        if len(found) != 1:
+            sys.exit(f"versus_scipy: bench_closed_loop reported no single median for ClosedLoop/{name}/sqp")
+        b = found[0]
+        rows[name].append((b["real_time"] * units[b["time_unit"]], scipy[name]["median_ms"],
+                           b["cpu_time"] * units[b["time_unit"]], scipy[name]["cpu_median_ms"],
+                           bool(scipy[name].get("agrees"))))
 # Wall time is what issue 13 asks for; CPU time beside it, because on a shared
 # machine a loaded core stretches wall times more than CPU times.
-print(f"{'scenario':10s} {'hps ms':>10s} {'scipy ms':>10s} {'ratio':>8s}   "
-      f"{'hps CPU ms':>10s} {'scipy CPU ms':>12s} {'CPU ratio':>9s}   trajectory")
-for name in ("cstr", "vdp"):
-    # run_name is e.g. ClosedLoop/cstr/sqp/repeats:5
-    found = [b for b in medians if b["run_name"].startswith(f"ClosedLoop/{name}/sqp/")]
-    if len(found) != 1:
-        sys.exit(f"versus_scipy: bench_closed_loop reported no single median for ClosedLoop/{name}/sqp")
-    b = found[0]
-    hps_ms = b["real_time"] * units[b["time_unit"]]
-    scipy_ms = scipy[name]["median_ms"]
-    agrees = "agrees" if scipy[name].get("agrees") else "DIFFERS"
-    hps_cpu_ms = b["cpu_time"] * units[b["time_unit"]]
-    scipy_cpu_ms = scipy[name]["cpu_median_ms"]
-    print(f"{name:10s} {hps_ms:10.3f} {scipy_ms:10.1f} {scipy_ms / hps_ms:7.0f}x   "
-          f"{hps_cpu_ms:10.3f} {scipy_cpu_ms:12.1f} {scipy_cpu_ms / hps_cpu_ms:8.0f}x   {agrees}")
+header = (f"{'scenario':10s} {'round':>6s} {'hps ms':>10s} {'scipy ms':>10s} {'ratio':>8s}   "
+          f"{'hps CPU ms':>10s} {'scipy CPU ms':>12s} {'CPU ratio':>9s}   trajectory")
+print(header)
+for name, runs in rows.items():
+    for r, (h, s, hc, sc, agrees) in enumerate(runs, 1):
+        print(f"{name:10s} {r:6d} {h:10.3f} {s:10.1f} {s / h:7.0f}x   {hc:10.3f} {sc:12.1f} {sc / hc:8.0f}x   "
+              f"{'agrees' if agrees else 'DIFFERS'}")
+print()
+print(f"medians over the {rounds} rounds (the ratio: the median of the rounds' ratios)")
+print(header)
+for name, runs in rows.items():
+    def med(i):
+        return statistics.median(run[i] for run in runs)
+    ratio = statistics.median(run[1] / run[0] for run in runs)
+    cpu_ratio = statistics.median(run[3] / run[2] for run in runs)
+    agrees = "agrees" if all(run[4] for run in runs) else "DIFFERS"
+    print(f"{name:10s} {'all':>6s} {med(0):10.3f} {med(1):10.1f} {ratio:7.0f}x   {med(2):10.3f} {med(3):12.1f} "
+          f"{cpu_ratio:8.0f}x   {agrees}")
 EOF
 [[ $status -eq 0 ]] || { echo "versus_scipy: the trajectories differ (see above)" >&2; exit 1; }
