@@ -14,7 +14,7 @@
 // study on 1 and then on 2 threads, so both see the machine of the same few
 // seconds. Google Benchmark runs all repetitions of one thread count before
 // the other, and on this VM one vCPU can run 25-30 % slower than the other
-// for seconds at a time (another tenant; BENCHMARKS.md), which moves a plain
+// for minutes at a time (another tenant; BENCHMARKS.md), which moves a plain
 // ratio of medians by as much. Printed: the median of the pairs' wall-time
 // ratios, and the median of their ratios at equal loop cost, each wall time
 // divided by its own run's mean closed-loop time: what the scheduling and
@@ -146,6 +146,13 @@ class SpeedupReporter : public benchmark::ConsoleReporter {
   std::map<std::string, Row> rows_;
 };
 
+// The scenario files of bench_support, by name.
+std::map<std::string, hps::uq::Scenario> load_scenarios() {
+  std::map<std::string, hps::uq::Scenario> loaded;
+  for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
+  return loaded;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -157,9 +164,15 @@ void interleaved_pairs(int pairs, const std::string& filter) {
   if (pairs <= 0) return;
   // As Google Benchmark reads it: a leading '-' selects what does not match.
   const bool negated = !filter.empty() && filter[0] == '-';
-  const std::regex selected(filter.empty() ? std::string(".") : filter.substr(negated ? 1 : 0));
-  std::map<std::string, hps::uq::Scenario> loaded;
-  for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
+  std::regex selected;
+  try {
+    selected.assign(filter.empty() ? std::string(".") : filter.substr(negated ? 1 : 0));
+  } catch (const std::regex_error& e) {
+    std::fprintf(stderr, "bench_study: --benchmark_filter '%s' is not a regular expression (%s): no pairs run\n",
+                 filter.c_str(), e.what());
+    return;
+  }
+  const std::map<std::string, hps::uq::Scenario> loaded = load_scenarios();
   std::printf("\n2-thread speed-up from %d interleaved pairs (1 thread, then 2; medians over the pairs)\n", pairs);
   std::printf("%-26s %8s %10s %10s %14s %14s %11s %15s\n", "study", "samples", "t(1) [s]", "t(2) [s]", "loop(1) [ms]",
               "loop(2) [ms]", "wall ratio", "at equal loops");
@@ -218,8 +231,7 @@ std::string filter_flag(int argc, char** argv) {
 }
 
 void register_benchmarks() {
-  std::map<std::string, hps::uq::Scenario> loaded;
-  for (const auto& file : hps::bench::kScenarioFiles) loaded.emplace(file.name, hps::bench::load(file));
+  const std::map<std::string, hps::uq::Scenario> loaded = load_scenarios();
   for (const StudyCase& c : kStudies) {
     for (const hps::mpc::SolverKind backend : hps::bench::kBackends) {
       if (c.sqp_only && backend != hps::mpc::SolverKind::Sqp) continue;
