@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <span>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/info.h>
