@@ -6,6 +6,7 @@ target_sources(hps_engine PRIVATE
     qp_kkt_residuals.cpp
     qp_problem.cpp
     qp_summary.cpp
+    schur_complement.cpp
     working_set_kkt.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     active_set_solver.hpp
@@ -19,4 +20,5 @@ target_sources(hps_engine PRIVATE
     qp_problem.hpp
     qp_solution.hpp
     qp_summary.hpp
+    schur_complement.hpp
     working_set_kkt.hpp)

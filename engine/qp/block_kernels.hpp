@@ -34,38 +34,43 @@ inline void dispatch(int size, Kernel&& kernel) {
   }
 }
 
-// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
+// a = L Lᵀ in place (lower triangle); false if not numerically positive
+// definite. Column j loses L(i, k) L(j, k) for k < j in ascending k, then is
+// divided by its pivot: the order of a dot-product form, with the inner loop
+// running down a contiguous column (so it vectorizes at the Schur
+// complement's sizes without reordering a sum).
 inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
   bool ok = true;
   dispatch(size, [&](auto n_) {
     const int n = n_();
-    for (int j = 0; j < n && ok; ++j) {
-      double diagonal = a[j + j * lda];
-      for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
-      if (!(diagonal > 0.0)) {
+    for (int j = 0; j < n; ++j) {
+      double* column = a + j * lda;
+      for (int k = 0; k < j; ++k) {
+        const double* previous = a + k * lda;
+        const double l = previous[j];
+        for (int i = j; i < n; ++i) column[i] -= previous[i] * l;
+      }
+      if (!(column[j] > 0.0)) {
         ok = false;
-        break;
+        return;
       }
-      diagonal = std::sqrt(diagonal);
-      a[j + j * lda] = diagonal;
-      for (int i = j + 1; i < n; ++i) {
-        double v = a[i + j * lda];
-        for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
-        a[i + j * lda] = v / diagonal;
-      }
+      const double pivot = std::sqrt(column[j]);
+      column[j] = pivot;
+      for (int i = j + 1; i < n; ++i) column[i] /= pivot;
     }
   });
   return ok;
 }
 
-// x ← L⁻¹ x.
+// x ← L⁻¹ x, column by column (each x_i loses L(i, k) x_k in ascending k,
+// then is divided by L(i, i)).
 inline void forward_substitute(const double* L, Eigen::Index lda, int size, double* x) {
   dispatch(size, [&](auto n_) {
     const int n = n_();
-    for (int i = 0; i < n; ++i) {
-      double v = x[i];
-      for (int k = 0; k < i; ++k) v -= L[i + k * lda] * x[k];
-      x[i] = v / L[i + i * lda];
+    for (int k = 0; k < n; ++k) {
+      x[k] /= L[k + k * lda];
+      const double xk = x[k];
+      for (int i = k + 1; i < n; ++i) x[i] -= L[i + k * lda] * xk;
     }
   });
 }

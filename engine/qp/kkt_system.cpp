@@ -16,7 +16,6 @@ KktSystem::KktSystem(const QpDimensions& dims)
     : n_(dims.num_variables),
       me_(dims.num_equalities),
       mi_(dims.num_inequalities),
-      schur_(dims.num_equalities + dims.num_inequalities),
       ldlt_(dims.num_variables + dims.num_equalities + dims.num_inequalities) {
   const int m = me_ + mi_, p = mi_ + 2 * n_, nd = n_ + m;
   int max_block = 0, offset = 0;
@@ -31,8 +30,7 @@ KktSystem::KktSystem(const QpDimensions& dims)
   sigma_.setZero(n_);
   if (!block_sizes_.empty()) {
     blocks_.setZero(n_, max_block);
-    W_.setZero(m, n_);
-    S_.setZero(m, m);
+    schur_ = SchurComplement(m, n_);
     t_.setZero(n_);
     v_.setZero(m);
   }
@@ -101,19 +99,18 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
   if (m == 0) return true;
   // W = M L⁻ᵀ (m × n, so that each row of L⁻¹Mᵀ is a contiguous column here):
   // per block, column i of W becomes (W_i − Σ_{k<i} L_ik W_k) / L_ii.
-  if (me_ > 0) W_.topRows(me_) = problem.A;
-  if (mi_ > 0) W_.bottomRows(mi_) = problem.C;
+  Eigen::MatrixXd& W = schur_.w();
+  if (me_ > 0) W.topRows(me_) = problem.A;
+  if (mi_ > 0) W.bottomRows(mi_) = problem.C;
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];
-    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W_.col(o).data(), W_.outerStride(),
-                                    W_.rows());
+    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W.col(o).data(), W.outerStride(),
+                                    W.rows());
   }
-  S_.setZero();
-  S_.selfadjointView<Eigen::Lower>().rankUpdate(W_);
-  S_.diagonal().head(me_).array() += delta;
-  S_.diagonal().tail(mi_) += D_.head(mi_);
-  schur_.compute(S_);
-  return schur_.info() == Eigen::Success;
+  schur_.form();
+  schur_.diagonal_shift().head(me_).setConstant(delta);
+  schur_.diagonal_shift().tail(mi_) = D_.head(mi_);
+  return schur_.factor();
 }
 
 void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::VectorXd& ry,
@@ -135,11 +132,9 @@ void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::Vector
       forward_substitute(&blocks_(o, 0), blocks_.outerStride(), s, &t_[o]);
     }
     if (m > 0) {
-      v_.noalias() = W_ * t_;
-      v_.head(me_) -= ry.head(me_);
-      v_.tail(mi_) -= rw.head(mi_);
-      schur_.solveInPlace(v_);
-      t_.noalias() -= W_.transpose() * v_;
+      v_.head(me_) = ry.head(me_);
+      v_.tail(mi_) = rw.head(mi_);
+      schur_.eliminate(t_, v_);
     }
     for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
       const int o = block_offsets_[k], s = block_sizes_[k];

@@ -4,6 +4,7 @@
 
 #include "hps/qp/inequality_rows.hpp"
 #include "hps/qp/qp_problem.hpp"
+#include "hps/qp/schur_complement.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -71,9 +72,7 @@ class KktSystem {
   Eigen::VectorXd sigma_;  // n: Σ + ρ
   // Block path.
   Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in rows of block k
-  Eigen::MatrixXd W_;       // m × n: M L⁻ᵀ, i.e. (L⁻¹Mᵀ)ᵀ
-  Eigen::MatrixXd S_;       // m × m
-  Eigen::LLT<Eigen::MatrixXd> schur_;
+  SchurComplement schur_;   // W: m × n, M L⁻ᵀ, i.e. (L⁻¹Mᵀ)ᵀ
   Eigen::VectorXd t_, v_;
   // Dense path.
   Eigen::MatrixXd dense_;  // (n+m) × (n+m)

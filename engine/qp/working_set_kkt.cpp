@@ -19,7 +19,7 @@ WorkingSetKkt::WorkingSetKkt(const QpDimensions& dims)
     : n_(dims.num_variables),
       me_(dims.num_equalities),
       mi_(dims.num_inequalities),
-      schur_(dims.num_equalities + dims.num_inequalities) {
+      schur_(dims.num_equalities + dims.num_inequalities, dims.num_variables) {
   // Without a hint H is one dense block (the kernels' run-time size path).
   std::vector<int> sizes = dims.block_sizes;
   if (sizes.empty() && n_ > 0) sizes.push_back(n_);
@@ -30,12 +30,8 @@ WorkingSetKkt::WorkingSetKkt(const QpDimensions& dims)
     offset += size;
     max_block = std::max(max_block, size);
   }
-  const int m = me_ + mi_;
   blocks_.setZero(n_, max_block);
-  W_.setZero(m, n_);
-  S_.setZero(m, m);
   t_.setZero(n_);
-  diagonal_.setZero(m);
 }
 
 void WorkingSetKkt::multiply_hessian(const QpProblem& problem, const Eigen::VectorXd& x,
@@ -63,34 +59,26 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
   }
   const int m = me_ + mi_;
   if (m == 0) return true;
-  if (me_ > 0) W_.topRows(me_) = problem.A;
+  Eigen::MatrixXd& W = schur_.w();
+  if (me_ > 0) W.topRows(me_) = problem.A;
   for (int j = 0; j < mi_; ++j) {
     if (row_active(j))
-      W_.row(me_ + j) = problem.C.row(j);
+      W.row(me_ + j) = problem.C.row(j);
     else
-      W_.row(me_ + j).setZero();
+      W.row(me_ + j).setZero();
   }
   for (int i = 0; i < n_; ++i)
-    if (fixed(i) != 0) W_.col(i).setZero();
+    if (fixed(i) != 0) W.col(i).setZero();
   // W = M̃ L⁻ᵀ, column by column within each block (as KktSystem does).
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];
-    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W_.col(o).data(), W_.outerStride(),
-                                    W_.rows());
+    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W.col(o).data(), W.outerStride(),
+                                    W.rows());
   }
-  S_.setZero();
-  S_.selfadjointView<Eigen::Lower>().rankUpdate(W_);
+  schur_.form();
   for (int j = 0; j < mi_; ++j)
-    if (!row_active(j)) S_(me_ + j, me_ + j) = 1.0;
-  diagonal_ = S_.diagonal();  // kept for the dependence test below
-  schur_.compute(S_);
-  if (schur_.info() != Eigen::Success) return false;
-  const auto& L = schur_.matrixLLT();
-  for (int r = 0; r < m; ++r) {
-    const double pivot = L(r, r) * L(r, r);
-    if (!(diagonal_(r) > 0.0) || !(pivot > kDependentRow * diagonal_(r))) return false;
-  }
-  return true;
+    if (!row_active(j)) schur_.diagonal_shift()(me_ + j) = 1.0;
+  return schur_.factor() && schur_.smallest_pivot_ratio() > kDependentRow;
 }
 
 double WorkingSetKkt::solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rv, Eigen::VectorXd& x,
@@ -103,10 +91,8 @@ double WorkingSetKkt::solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rv
   }
   const double norm2 = t_.squaredNorm();
   if (m > 0) {
-    v.noalias() = W_ * t_;
-    v -= rv;
-    schur_.solveInPlace(v);
-    t_.noalias() -= W_.transpose() * v;
+    v = rv;
+    schur_.eliminate(t_, v);
   }
   for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
     const int o = block_offsets_[k], s = block_sizes_[k];

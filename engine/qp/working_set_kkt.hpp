@@ -3,8 +3,8 @@
 // (internal to the active-set solver).
 
 #include "hps/qp/qp_problem.hpp"
+#include "hps/qp/schur_complement.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <vector>
@@ -52,11 +52,8 @@ class WorkingSetKkt {
   int n_ = 0, me_ = 0, mi_ = 0;
   std::vector<int> block_offsets_, block_sizes_;
   Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in the rows of block k
-  Eigen::MatrixXd W_;       // (m_e + m_i) × n
-  Eigen::MatrixXd S_;
-  Eigen::LLT<Eigen::MatrixXd> schur_;
+  SchurComplement schur_;   // W: (m_e + m_i) × n
   Eigen::VectorXd t_;
-  Eigen::VectorXd diagonal_;  // S's diagonal before factoring
 };
 
 }  // namespace hps::qp::detail

@@ -7,6 +7,7 @@ hps_add_test(test_qp
   test_active_set.cpp
   test_closed_form.cpp
   test_random.cpp
+  test_schur_complement.cpp
   test_status.cpp
   test_structure.cpp
   test_warm_start.cpp)

@@ -1,0 +1,116 @@
+#include "hps/qp/schur_complement.hpp"
+
+#include "hps/qp/block_kernels.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace hps::qp::detail {
+
+namespace {
+
+// Two doubles in one register (GCC's and Clang's vector extension: SSE2 on
+// x86-64, NEON on arm64). Each lane computes what the scalar code would, so
+// the result does not depend on whether a register holds one or two.
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+// The same at a double's alignment, to read and write pairs anywhere in a
+// column (GCC and Clang let a vector of doubles alias doubles).
+using UnalignedPair = double __attribute__((vector_size(2 * sizeof(double)), aligned(alignof(double))));
+
+Pair load(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); }
+
+void store(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
+
+// S(i, j) = Σ_k W(i, k) W(j, k) for i ≥ j, summed in ascending k (W is
+// m × n, column-major). A tile of up to eight rows (Rows pairs) by two
+// columns of S stays in registers over the whole sum.
+template <int Rows>
+void gram_tile(const double* w, Eigen::Index ldw, int n, int i, int j, double* s, Eigen::Index lds) {
+  Pair first[Rows] = {}, second[Rows] = {};
+  for (int k = 0; k < n; ++k) {
+    const double* column = w + k * ldw;
+    const double c0 = column[j], c1 = column[j + 1];
+    for (int r = 0; r < Rows; ++r) {
+      const Pair rows = load(column + i + 2 * r);
+      first[r] += rows * c0;
+      second[r] += rows * c1;
+    }
+  }
+  for (int r = 0; r < Rows; ++r) {
+    store(s + i + 2 * r + j * lds, first[r]);
+    store(s + i + 2 * r + (j + 1) * lds, second[r]);
+  }
+}
+
+void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eigen::Index lds) {
+  int j = 0;
+  for (; j + 1 < m; j += 2) {
+    // (The tile at i = j also writes S(j, j + 1), above the diagonal: unused.)
+    int i = j;
+    for (; i + 7 < m; i += 8) gram_tile<4>(w, ldw, n, i, j, s, lds);
+    switch ((m - i) / 2) {
+      case 3: gram_tile<3>(w, ldw, n, i, j, s, lds); break;
+      case 2: gram_tile<2>(w, ldw, n, i, j, s, lds); break;
+      case 1: gram_tile<1>(w, ldw, n, i, j, s, lds); break;
+      default: break;
+    }
+    i += (m - i) / 2 * 2;
+    if (i < m) {  // an odd row left below the tiles
+      double c0 = 0.0, c1 = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const double* column = w + k * ldw;
+        c0 += column[i] * column[j];
+        c1 += column[i] * column[j + 1];
+      }
+      s[i + j * lds] = c0;
+      s[i + (j + 1) * lds] = c1;
+    }
+  }
+  if (j < m) {  // an odd m leaves the last diagonal entry
+    double c = 0.0;
+    for (int k = 0; k < n; ++k) c += w[j + k * ldw] * w[j + k * ldw];
+    s[j + j * lds] = c;
+  }
+}
+
+}  // namespace
+
+SchurComplement::SchurComplement(int rows, int columns) : m_(rows), n_(columns) {
+  w_.setZero(m_, n_);
+  s_.setZero(m_, m_);
+  shift_.setZero(m_);
+  diagonal_.setZero(m_);
+  product_.setZero(m_);
+}
+
+void SchurComplement::form() {
+  lower_gram(w_.data(), w_.outerStride(), m_, n_, s_.data(), s_.outerStride());
+  shift_.setZero();
+}
+
+bool SchurComplement::factor() {
+  double* s = s_.data();
+  const Eigen::Index ld = s_.outerStride();
+  for (int r = 0; r < m_; ++r) {
+    s[r + r * ld] += shift_(r);
+    diagonal_(r) = s[r + r * ld];
+  }
+  if (!kernels::cholesky_in_place(s, ld, m_)) return false;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < m_; ++r) {
+    const double pivot = s[r + r * ld] * s[r + r * ld];
+    smallest = std::min(smallest, diagonal_(r) > 0.0 ? pivot / diagonal_(r) : 0.0);
+  }
+  smallest_pivot_ratio_ = smallest;
+  return true;
+}
+
+void SchurComplement::eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v) {
+  product_.noalias() = w_ * t;
+  v = product_ - v;
+  kernels::forward_substitute(s_.data(), s_.outerStride(), m_, v.data());
+  kernels::back_substitute(s_.data(), s_.outerStride(), m_, v.data());
+  t.noalias() -= w_.transpose() * v;
+}
+
+}  // namespace hps::qp::detail

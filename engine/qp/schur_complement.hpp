@@ -1,0 +1,55 @@
+#pragma once
+// The Schur complement S = W Wᵀ of the range-space KKT solves, and its
+// Cholesky factor (internal to the QP solvers).
+
+#include <Eigen/Core>
+
+namespace hps::qp::detail {
+
+/// The KKT systems of both QP solvers eliminate x block by block and are
+/// left with S = W Wᵀ (+ a diagonal), W = M L⁻ᵀ (m × n), dense and of the
+/// size of the constraint count (~20 for the paper's scenarios). At that
+/// size Eigen's blocked rank update and LLT cost more in packing and
+/// dispatch than in arithmetic, so S and its factor are plain loops here
+/// (register tiles for S, the column form for L), each ordered so that it
+/// vectorizes without reordering a sum: every entry sees its operations in
+/// one fixed order on every machine. The products with W stay Eigen's
+/// (hand-written ones measured no faster).
+///
+/// Sizes are fixed by the constructor; nothing allocates afterwards.
+class SchurComplement {
+ public:
+  SchurComplement() = default;
+  SchurComplement(int rows, int columns);
+
+  /// W (rows × columns, column-major), filled by the caller before form().
+  Eigen::MatrixXd& w() { return w_; }
+
+  /// S = W Wᵀ (lower triangle); sets diagonal_shift() to zero.
+  void form();
+  /// Added to S's diagonal by factor() (regularization, inactive rows).
+  Eigen::VectorXd& diagonal_shift() { return shift_; }
+
+  /// S = L Lᵀ in place. False when a pivot is not positive; otherwise
+  /// smallest_pivot_ratio() is min_r L_rr² / S_rr (a row that is, up to
+  /// rounding, a combination of the rows before it has a ratio near 0).
+  bool factor();
+  double smallest_pivot_ratio() const { return smallest_pivot_ratio_; }
+
+  /// S after form(), L after factor() (the lower triangle; above it, junk).
+  const Eigen::MatrixXd& lower() const { return s_; }
+
+  /// On entry v holds r; on exit v = S⁻¹(W t − r), and t ← t − Wᵀ v.
+  void eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v);
+
+ private:
+  int m_ = 0, n_ = 0;
+  Eigen::MatrixXd w_;         // m × n
+  Eigen::MatrixXd s_;         // m × m: S, then L (lower triangles)
+  Eigen::VectorXd shift_;     // m
+  Eigen::VectorXd diagonal_;  // m: S's diagonal before factoring
+  Eigen::VectorXd product_;   // m: W t
+  double smallest_pivot_ratio_ = 0.0;
+};
+
+}  // namespace hps::qp::detail
