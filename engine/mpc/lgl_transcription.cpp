@@ -207,19 +207,27 @@ void LglTranscription::lagrangian_hessian(const Eigen::Ref<const Eigen::VectorXd
     hessian_weights_ = -h_ * defect_multipliers.segment(k * nx_, nx_).cwiseQuotient(problem_.state_scale);
     absolute_state_ = target + states_.col(k);
     model_->weighted_hessian(absolute_state_, inputs_.col(k), theta_, hessian_weights_, model_hessian_);
-    model_hessian_.array() *= node_scale_outer_.array();  // physical → scaled variables
+    // Physical → scaled variables, plus the cost's curvature h w_k Q and
+    // h w_k R, and at the last node Vf's P (in the cost and, times μ·γ/a, in
+    // the terminal row): one pass over the node's (x, u) block, as plain
+    // loops (Eigen's dynamic-size block expressions cost more at 4 × 4).
     const double hw = h_ * weights_(k);
-    const int o = block_offset(k);
-    auto uu = hessian.block(input_offset(k), input_offset(k), nu_, nu_);
-    uu = model_hessian_.bottomRightCorner(nu_, nu_) + hw * scaled_r_;
-    if (k == 0) continue;  // X_0 is fixed: block 0 is U_0 only
-    hessian.block(o, o, nx_ + nu_, nx_ + nu_).topRows(nx_) = model_hessian_.topRows(nx_);
-    hessian.block(o + nx_, o, nu_, nx_) = model_hessian_.bottomLeftCorner(nu_, nx_);
-    hessian.block(o, o, nx_, nx_) += hw * scaled_q_;
-    if (k == nodes_ - 1) {
-      // Vf in the cost and μ·γ(Vf − a)/a in the terminal row.
-      const double terminal_factor = 1.0 + terminal_multiplier * problem_.terminal_scale / terminal_.level;
-      hessian.block(o, o, nx_, nx_) += terminal_factor * scaled_p_;
+    const bool last = k == nodes_ - 1;
+    const double terminal_factor = last ? 1.0 + terminal_multiplier * problem_.terminal_scale / terminal_.level : 0.0;
+    const int first = k == 0 ? nx_ : 0;  // X_0 is fixed: block 0 is U_0 only
+    const int o = block_offset(k) - first;  // hessian(o + a, o + b) is entry (a, b) of the node's block
+    const int nz = nx_ + nu_;
+    for (int b = first; b < nz; ++b) {
+      for (int a = first; a < nz; ++a) {
+        double value = model_hessian_(a, b) * node_scale_outer_(a, b);
+        if (a >= nx_ && b >= nx_) {
+          value += hw * scaled_r_(a - nx_, b - nx_);
+        } else if (a < nx_ && b < nx_) {
+          value += hw * scaled_q_(a, b);
+          if (last) value += terminal_factor * scaled_p_(a, b);
+        }
+        hessian(o + a, o + b) = value;
+      }
     }
   }
   // Q, R, P are symmetric only to rounding: make every block exactly so.
