@@ -34,29 +34,25 @@ inline void dispatch(int size, Kernel&& kernel) {
   }
 }
 
-// a = L Lᵀ in place (lower triangle); false if not numerically positive
-// definite. Column j loses L(i, k) L(j, k) for k < j in ascending k, then is
-// divided by its pivot: the order of a dot-product form, with the inner loop
-// running down a contiguous column (so it vectorizes at the Schur
-// complement's sizes without reordering a sum).
+// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
 inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
   bool ok = true;
   dispatch(size, [&](auto n_) {
     const int n = n_();
-    for (int j = 0; j < n; ++j) {
-      double* column = a + j * lda;
-      for (int k = 0; k < j; ++k) {
-        const double* previous = a + k * lda;
-        const double l = previous[j];
-        for (int i = j; i < n; ++i) column[i] -= previous[i] * l;
-      }
-      if (!(column[j] > 0.0)) {
+    for (int j = 0; j < n && ok; ++j) {
+      double diagonal = a[j + j * lda];
+      for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
+      if (!(diagonal > 0.0)) {
         ok = false;
-        return;
+        break;
       }
-      const double pivot = std::sqrt(column[j]);
-      column[j] = pivot;
-      for (int i = j + 1; i < n; ++i) column[i] /= pivot;
+      diagonal = std::sqrt(diagonal);
+      a[j + j * lda] = diagonal;
+      for (int i = j + 1; i < n; ++i) {
+        double v = a[i + j * lda];
+        for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
+        a[i + j * lda] = v / diagonal;
+      }
     }
   });
   return ok;

@@ -3,6 +3,7 @@
 #include "hps/qp/block_kernels.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace hps::qp::detail {
@@ -73,6 +74,48 @@ void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eige
   }
 }
 
+// Column j of the Cholesky factor before its division by the pivot, rows i
+// to i + 2 Rows − 1: a(i, j) − Σ_{k<j} a(i, k) a(j, k), in ascending k (the
+// order of kernels::cholesky_in_place), the partial sums in registers.
+template <int Rows>
+void factor_tile(double* a, Eigen::Index lda, int i, int j) {
+  double* column = a + j * lda;
+  Pair sum[Rows];
+  for (int r = 0; r < Rows; ++r) sum[r] = load(column + i + 2 * r);
+  for (int k = 0; k < j; ++k) {
+    const double* previous = a + k * lda;
+    const double l = previous[j];
+    for (int r = 0; r < Rows; ++r) sum[r] -= load(previous + i + 2 * r) * l;
+  }
+  for (int r = 0; r < Rows; ++r) store(column + i + 2 * r, sum[r]);
+}
+
+// a = L Lᵀ in place (lower triangle, m × m): kernels::cholesky_in_place's
+// operations in its order, by tiles of up to eight rows. False if a pivot
+// is not positive.
+bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
+  for (int j = 0; j < m; ++j) {
+    int i = j;
+    for (; i + 7 < m; i += 8) factor_tile<4>(a, lda, i, j);
+    switch ((m - i) / 2) {
+      case 3: factor_tile<3>(a, lda, i, j); break;
+      case 2: factor_tile<2>(a, lda, i, j); break;
+      case 1: factor_tile<1>(a, lda, i, j); break;
+      default: break;
+    }
+    i += (m - i) / 2 * 2;
+    double* column = a + j * lda;
+    if (i < m) {
+      for (int k = 0; k < j; ++k) column[i] -= a[i + k * lda] * a[j + k * lda];
+    }
+    if (!(column[j] > 0.0)) return false;
+    const double pivot = std::sqrt(column[j]);
+    column[j] = pivot;
+    for (int r = j + 1; r < m; ++r) column[r] /= pivot;
+  }
+  return true;
+}
+
 }  // namespace
 
 SchurComplement::SchurComplement(int rows, int columns) : m_(rows), n_(columns) {
@@ -95,7 +138,7 @@ bool SchurComplement::factor() {
     s[r + r * ld] += shift_(r);
     diagonal_(r) = s[r + r * ld];
   }
-  if (!kernels::cholesky_in_place(s, ld, m_)) return false;
+  if (!cholesky_by_tiles(s, ld, m_)) return false;
   double smallest = std::numeric_limits<double>::infinity();
   for (int r = 0; r < m_; ++r) {
     const double pivot = s[r + r * ld] * s[r + r * ld];

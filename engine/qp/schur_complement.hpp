@@ -11,10 +11,10 @@ namespace hps::qp::detail {
 /// size of the constraint count (~20 for the paper's scenarios). At that
 /// size Eigen's blocked rank update and LLT cost more in packing and
 /// dispatch than in arithmetic, so S and its factor are plain loops here
-/// (register tiles for S, the column form for L), each ordered so that it
-/// vectorizes without reordering a sum: every entry sees its operations in
-/// one fixed order on every machine. The products with W stay Eigen's
-/// (hand-written ones measured no faster).
+/// (register tiles of up to eight rows, two doubles a register), ordered so
+/// that no sum is reordered: every entry sees its operations in one fixed
+/// order on every machine. The products with W stay Eigen's (hand-written
+/// ones measured no faster).
 ///
 /// Sizes are fixed by the constructor; nothing allocates afterwards.
 class SchurComplement {
