@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace hps::qp::detail {
 
@@ -22,22 +23,37 @@ Pair load(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); 
 
 void store(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
 
+// Rows i, i+1, … of an m-row column in tiles of eight, then one tile of six,
+// four or two: calls tile(std::integral_constant<int, pairs>{}, row) for
+// each and returns the first row left over (m − 1 when m − i is odd, else m).
+template <class Tile>
+int by_tiles(int i, int m, Tile&& tile) {
+  for (; i + 7 < m; i += 8) tile(std::integral_constant<int, 4>{}, i);
+  switch ((m - i) / 2) {
+    case 3: tile(std::integral_constant<int, 3>{}, i); break;
+    case 2: tile(std::integral_constant<int, 2>{}, i); break;
+    case 1: tile(std::integral_constant<int, 1>{}, i); break;
+    default: break;
+  }
+  return i + (m - i) / 2 * 2;
+}
+
 // S(i, j) = Σ_k W(i, k) W(j, k) for i ≥ j, summed in ascending k (W is
-// m × n, column-major). A tile of up to eight rows (Rows pairs) by two
+// m × n, column-major). A tile of 2 × Pairs rows (up to eight) by two
 // columns of S stays in registers over the whole sum.
-template <int Rows>
+template <int Pairs>
 void gram_tile(const double* w, Eigen::Index ldw, int n, int i, int j, double* s, Eigen::Index lds) {
-  Pair first[Rows] = {}, second[Rows] = {};
+  Pair first[Pairs] = {}, second[Pairs] = {};
   for (int k = 0; k < n; ++k) {
     const double* column = w + k * ldw;
     const double c0 = column[j], c1 = column[j + 1];
-    for (int r = 0; r < Rows; ++r) {
+    for (int r = 0; r < Pairs; ++r) {
       const Pair rows = load(column + i + 2 * r);
       first[r] += rows * c0;
       second[r] += rows * c1;
     }
   }
-  for (int r = 0; r < Rows; ++r) {
+  for (int r = 0; r < Pairs; ++r) {
     store(s + i + 2 * r + j * lds, first[r]);
     store(s + i + 2 * r + (j + 1) * lds, second[r]);
   }
@@ -47,15 +63,7 @@ void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eige
   int j = 0;
   for (; j + 1 < m; j += 2) {
     // (The tile at i = j also writes S(j, j + 1), above the diagonal: unused.)
-    int i = j;
-    for (; i + 7 < m; i += 8) gram_tile<4>(w, ldw, n, i, j, s, lds);
-    switch ((m - i) / 2) {
-      case 3: gram_tile<3>(w, ldw, n, i, j, s, lds); break;
-      case 2: gram_tile<2>(w, ldw, n, i, j, s, lds); break;
-      case 1: gram_tile<1>(w, ldw, n, i, j, s, lds); break;
-      default: break;
-    }
-    i += (m - i) / 2 * 2;
+    const int i = by_tiles(j, m, [&](auto pairs, int row) { gram_tile<pairs()>(w, ldw, n, row, j, s, lds); });
     if (i < m) {  // an odd row left below the tiles
       double c0 = 0.0, c1 = 0.0;
       for (int k = 0; k < n; ++k) {
@@ -75,19 +83,19 @@ void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eige
 }
 
 // Column j of the Cholesky factor before its division by the pivot, rows i
-// to i + 2 Rows − 1: a(i, j) − Σ_{k<j} a(i, k) a(j, k), in ascending k (the
+// to i + 2 Pairs − 1: a(i, j) − Σ_{k<j} a(i, k) a(j, k), in ascending k (the
 // order of kernels::cholesky_in_place), the partial sums in registers.
-template <int Rows>
+template <int Pairs>
 void factor_tile(double* a, Eigen::Index lda, int i, int j) {
   double* column = a + j * lda;
-  Pair sum[Rows];
-  for (int r = 0; r < Rows; ++r) sum[r] = load(column + i + 2 * r);
+  Pair sum[Pairs];
+  for (int r = 0; r < Pairs; ++r) sum[r] = load(column + i + 2 * r);
   for (int k = 0; k < j; ++k) {
     const double* previous = a + k * lda;
     const double l = previous[j];
-    for (int r = 0; r < Rows; ++r) sum[r] -= load(previous + i + 2 * r) * l;
+    for (int r = 0; r < Pairs; ++r) sum[r] -= load(previous + i + 2 * r) * l;
   }
-  for (int r = 0; r < Rows; ++r) store(column + i + 2 * r, sum[r]);
+  for (int r = 0; r < Pairs; ++r) store(column + i + 2 * r, sum[r]);
 }
 
 // a = L Lᵀ in place (lower triangle, m × m): kernels::cholesky_in_place's
@@ -95,15 +103,7 @@ void factor_tile(double* a, Eigen::Index lda, int i, int j) {
 // is not positive.
 bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
   for (int j = 0; j < m; ++j) {
-    int i = j;
-    for (; i + 7 < m; i += 8) factor_tile<4>(a, lda, i, j);
-    switch ((m - i) / 2) {
-      case 3: factor_tile<3>(a, lda, i, j); break;
-      case 2: factor_tile<2>(a, lda, i, j); break;
-      case 1: factor_tile<1>(a, lda, i, j); break;
-      default: break;
-    }
-    i += (m - i) / 2 * 2;
+    const int i = by_tiles(j, m, [&](auto pairs, int row) { factor_tile<pairs()>(a, lda, row, j); });
     double* column = a + j * lda;
     if (i < m) {
       for (int k = 0; k < j; ++k) column[i] -= a[i + k * lda] * a[j + k * lda];
