@@ -141,8 +141,8 @@ bool SchurComplement::factor() {
   if (!cholesky_by_tiles(s, ld, m_)) return false;
   double smallest = std::numeric_limits<double>::infinity();
   for (int r = 0; r < m_; ++r) {
-    const double pivot = s[r + r * ld] * s[r + r * ld];
-    smallest = std::min(smallest, diagonal_(r) > 0.0 ? pivot / diagonal_(r) : 0.0);
+    // diagonal_(r) ≥ L_rr² > 0 here: the factorization succeeded.
+    smallest = std::min(smallest, s[r + r * ld] * s[r + r * ld] / diagonal_(r));
   }
   smallest_pivot_ratio_ = smallest;
   return true;
