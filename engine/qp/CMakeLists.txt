@@ -22,3 +22,11 @@ target_sources(hps_engine PRIVATE
     qp_summary.hpp
     schur_complement.hpp
     working_set_kkt.hpp)
+
+# The Schur complement's tiles run as AVX-512, AVX2 or SSE2 clones
+# (simd_clones.hpp) with a separate multiply and add on every CPU: no
+# contraction into fused multiply-adds, so every clone gives the same bits.
+# Its own translation unit, outside the unity batches, so the flag reaches
+# nothing else.
+set_source_files_properties(schur_complement.cpp TARGET_DIRECTORY hps_engine PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)

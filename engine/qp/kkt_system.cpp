@@ -102,11 +102,7 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
   Eigen::MatrixXd& W = schur_.w();
   if (me_ > 0) W.topRows(me_) = problem.A;
   if (mi_ > 0) W.bottomRows(mi_) = problem.C;
-  for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-    const int o = block_offsets_[k], s = block_sizes_[k];
-    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W.col(o).data(), W.outerStride(),
-                                    W.rows());
-  }
+  schur_.divide_by_block_factor(blocks_, block_offsets_, block_sizes_);
   schur_.form();
   schur_.diagonal_shift().head(me_).setConstant(delta);
   schur_.diagonal_shift().tail(mi_) = D_.head(mi_);

@@ -1,80 +1,115 @@
 #include "hps/qp/schur_complement.hpp"
 
 #include "hps/qp/block_kernels.hpp"
+#include "hps/simd_clones.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <vector>
 
 namespace hps::qp::detail {
 
 namespace {
 
-// Two doubles in one register (GCC's and Clang's vector extension: SSE2 on
-// x86-64, NEON on arm64). Each lane computes what the scalar code would, so
-// the result does not depend on whether a register holds one or two.
-using Pair = double __attribute__((vector_size(2 * sizeof(double))));
-// The same at a double's alignment, to read and write pairs anywhere in a
-// column (GCC and Clang let a vector of doubles alias doubles).
-using UnalignedPair = double __attribute__((vector_size(2 * sizeof(double)), aligned(alignof(double))));
+// Rows doubles as one vector (GCC's and Clang's vector extension). Each lane
+// computes what the scalar code would, so the result does not depend on how
+// many lanes a register holds: two with SSE2 (the compiler splits wider
+// vectors), four with AVX2, eight with AVX-512 (HPS_SIMD_CLONES below).
+// (Spelled out per width: GCC drops a vector_size attribute whose size
+// depends on a template parameter in an alias template.)
+using Lanes2 = double __attribute__((vector_size(2 * sizeof(double))));
+using Lanes4 = double __attribute__((vector_size(4 * sizeof(double))));
+using Lanes8 = double __attribute__((vector_size(8 * sizeof(double))));
+// The same at a double's alignment, to read and write anywhere in a column
+// (GCC and Clang let a vector of doubles alias doubles).
+using UnalignedLanes2 = double __attribute__((vector_size(2 * sizeof(double)), aligned(alignof(double))));
+using UnalignedLanes4 = double __attribute__((vector_size(4 * sizeof(double)), aligned(alignof(double))));
+using UnalignedLanes8 = double __attribute__((vector_size(8 * sizeof(double)), aligned(alignof(double))));
 
-Pair load(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); }
+template <int Rows>
+struct VectorOf;
+template <>
+struct VectorOf<2> {
+  using Type = Lanes2;
+  using Unaligned = UnalignedLanes2;
+};
+template <>
+struct VectorOf<4> {
+  using Type = Lanes4;
+  using Unaligned = UnalignedLanes4;
+};
+template <>
+struct VectorOf<8> {
+  using Type = Lanes8;
+  using Unaligned = UnalignedLanes8;
+};
+template <int Rows>
+using Lanes = typename VectorOf<Rows>::Type;
+template <int Rows>
+using UnalignedLanes = typename VectorOf<Rows>::Unaligned;
 
-void store(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
+template <int Rows>
+[[gnu::always_inline]] inline const UnalignedLanes<Rows>& lanes(const double* p) {
+  return *reinterpret_cast<const UnalignedLanes<Rows>*>(p);
+}
 
-// Rows i, i+1, … of an m-row column in tiles of eight, then one tile of six,
-// four or two: calls tile(std::integral_constant<int, pairs>{}, row) for
-// each and returns the first row left over (m − 1 when m − i is odd, else m).
+template <int Rows>
+[[gnu::always_inline]] inline UnalignedLanes<Rows>& lanes(double* p) {
+  return *reinterpret_cast<UnalignedLanes<Rows>*>(p);
+}
+
+// Rows i, i+1, … of an m-row column in tiles of eight, then at most one of
+// four and one of two: calls tile(std::integral_constant<int, rows>{}, row)
+// for each and returns the first row left over (m − 1 when m − i is odd,
+// else m).
 template <class Tile>
-int by_tiles(int i, int m, Tile&& tile) {
-  for (; i + 7 < m; i += 8) tile(std::integral_constant<int, 4>{}, i);
-  switch ((m - i) / 2) {
-    case 3: tile(std::integral_constant<int, 3>{}, i); break;
-    case 2: tile(std::integral_constant<int, 2>{}, i); break;
-    case 1: tile(std::integral_constant<int, 1>{}, i); break;
-    default: break;
-  }
-  return i + (m - i) / 2 * 2;
+[[gnu::always_inline]] inline int by_tiles(int i, int m, Tile&& tile) {
+  for (; i + 7 < m; i += 8) tile(std::integral_constant<int, 8>{}, i);
+  if (i + 3 < m) tile(std::integral_constant<int, 4>{}, i), i += 4;
+  if (i + 1 < m) tile(std::integral_constant<int, 2>{}, i), i += 2;
+  return i;
 }
 
 // S(i, j) = Σ_k W(i, k) W(j, k) for i ≥ j, summed in ascending k (W is
-// m × n, column-major). A tile of 2 × Pairs rows (up to eight) by two
-// columns of S stays in registers over the whole sum.
-template <int Pairs>
-void gram_tile(const double* w, Eigen::Index ldw, int n, int i, int j, double* s, Eigen::Index lds) {
-  Pair first[Pairs] = {}, second[Pairs] = {};
+// m × n, column-major). A tile of Rows rows (up to eight) by Columns
+// columns of S stays in registers over the whole sum: Columns independent
+// sums per step, so the adds' latency does not serialize it.
+template <int Rows, int Columns>
+[[gnu::always_inline]] inline void gram_tile(const double* w, Eigen::Index ldw, int n, int i, int j, double* s,
+                                             Eigen::Index lds) {
+  Lanes<Rows> sum[Columns] = {};
   for (int k = 0; k < n; ++k) {
     const double* column = w + k * ldw;
-    const double c0 = column[j], c1 = column[j + 1];
-    for (int r = 0; r < Pairs; ++r) {
-      const Pair rows = load(column + i + 2 * r);
-      first[r] += rows * c0;
-      second[r] += rows * c1;
-    }
+    const Lanes<Rows> rows = lanes<Rows>(column + i);
+    for (int c = 0; c < Columns; ++c) sum[c] += rows * column[j + c];
   }
-  for (int r = 0; r < Pairs; ++r) {
-    store(s + i + 2 * r + j * lds, first[r]);
-    store(s + i + 2 * r + (j + 1) * lds, second[r]);
+  for (int c = 0; c < Columns; ++c) lanes<Rows>(s + i + (j + c) * lds) = sum[c];
+}
+
+// Columns j to j + Columns − 1 of S, from row j down (the tiles at row j
+// also write entries above the diagonal: unused).
+template <int Columns>
+[[gnu::always_inline]] inline void gram_columns(const double* w, Eigen::Index ldw, int m, int n, int j, double* s,
+                                                Eigen::Index lds) {
+  const int i = by_tiles(j, m, [&](auto rows, int row) __attribute__((always_inline)) {
+    gram_tile<rows(), Columns>(w, ldw, n, row, j, s, lds);
+  });
+  if (i < m) {  // an odd row left below the tiles
+    double sum[Columns] = {};
+    for (int k = 0; k < n; ++k) {
+      const double* column = w + k * ldw;
+      for (int c = 0; c < Columns; ++c) sum[c] += column[i] * column[j + c];
+    }
+    for (int c = 0; c < Columns; ++c) s[i + (j + c) * lds] = sum[c];
   }
 }
 
-void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eigen::Index lds) {
+HPS_SIMD_CLONES void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eigen::Index lds) {
   int j = 0;
-  for (; j + 1 < m; j += 2) {
-    // (The tile at i = j also writes S(j, j + 1), above the diagonal: unused.)
-    const int i = by_tiles(j, m, [&](auto pairs, int row) { gram_tile<pairs()>(w, ldw, n, row, j, s, lds); });
-    if (i < m) {  // an odd row left below the tiles
-      double c0 = 0.0, c1 = 0.0;
-      for (int k = 0; k < n; ++k) {
-        const double* column = w + k * ldw;
-        c0 += column[i] * column[j];
-        c1 += column[i] * column[j + 1];
-      }
-      s[i + j * lds] = c0;
-      s[i + (j + 1) * lds] = c1;
-    }
-  }
+  for (; j + 3 < m; j += 4) gram_columns<4>(w, ldw, m, n, j, s, lds);
+  if (j + 1 < m) gram_columns<2>(w, ldw, m, n, j, s, lds), j += 2;
   if (j < m) {  // an odd m leaves the last diagonal entry
     double c = 0.0;
     for (int k = 0; k < n; ++k) c += w[j + k * ldw] * w[j + k * ldw];
@@ -83,27 +118,26 @@ void lower_gram(const double* w, Eigen::Index ldw, int m, int n, double* s, Eige
 }
 
 // Column j of the Cholesky factor before its division by the pivot, rows i
-// to i + 2 Pairs − 1: a(i, j) − Σ_{k<j} a(i, k) a(j, k), in ascending k (the
+// to i + Rows − 1: a(i, j) − Σ_{k<j} a(i, k) a(j, k), in ascending k (the
 // order of kernels::cholesky_in_place), the partial sums in registers.
-template <int Pairs>
-void factor_tile(double* a, Eigen::Index lda, int i, int j) {
+template <int Rows>
+[[gnu::always_inline]] inline void factor_tile(double* a, Eigen::Index lda, int i, int j) {
   double* column = a + j * lda;
-  Pair sum[Pairs];
-  for (int r = 0; r < Pairs; ++r) sum[r] = load(column + i + 2 * r);
+  Lanes<Rows> sum = lanes<Rows>(column + i);
   for (int k = 0; k < j; ++k) {
     const double* previous = a + k * lda;
-    const double l = previous[j];
-    for (int r = 0; r < Pairs; ++r) sum[r] -= load(previous + i + 2 * r) * l;
+    sum -= lanes<Rows>(previous + i) * previous[j];
   }
-  for (int r = 0; r < Pairs; ++r) store(column + i + 2 * r, sum[r]);
+  lanes<Rows>(column + i) = sum;
 }
 
 // a = L Lᵀ in place (lower triangle, m × m): kernels::cholesky_in_place's
 // operations in its order, by tiles of up to eight rows. False if a pivot
 // is not positive.
-bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
+HPS_SIMD_CLONES bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
   for (int j = 0; j < m; ++j) {
-    const int i = by_tiles(j, m, [&](auto pairs, int row) { factor_tile<pairs()>(a, lda, row, j); });
+    const int i =
+        by_tiles(j, m, [&](auto rows, int row) __attribute__((always_inline)) { factor_tile<rows()>(a, lda, row, j); });
     double* column = a + j * lda;
     if (i < m) {
       for (int k = 0; k < j; ++k) column[i] -= a[i + k * lda] * a[j + k * lda];
@@ -124,6 +158,16 @@ SchurComplement::SchurComplement(int rows, int columns) : m_(rows), n_(columns) 
   shift_.setZero(m_);
   diagonal_.setZero(m_);
   product_.setZero(m_);
+  inverse_pivot_.setZero(m_);
+}
+
+void SchurComplement::divide_by_block_factor(const Eigen::MatrixXd& factors, const std::vector<int>& offsets,
+                                             const std::vector<int>& sizes) {
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const int o = offsets[k];
+    kernels::right_solve_transposed(&factors(o, 0), factors.outerStride(), sizes[k], w_.col(o).data(), w_.outerStride(),
+                                    m_);
+  }
 }
 
 void SchurComplement::form() {
@@ -143,16 +187,35 @@ bool SchurComplement::factor() {
   for (int r = 0; r < m_; ++r) {
     // diagonal_(r) ≥ L_rr² > 0 here: the factorization succeeded.
     smallest = std::min(smallest, s[r + r * ld] * s[r + r * ld] / diagonal_(r));
+    inverse_pivot_(r) = 1.0 / s[r + r * ld];
   }
   smallest_pivot_ratio_ = smallest;
   return true;
 }
 
+void SchurComplement::solve_in_place(double* x) const {
+  // Both substitutions column by column, multiplying by the pivots'
+  // reciprocals: each step's update of the other entries is independent of
+  // the others, so the only chain is one multiply and one subtract per row
+  // (a dot-product form, or a division per row, makes it several times
+  // longer at this size).
+  const double* l = s_.data();
+  const Eigen::Index ld = s_.outerStride();
+  for (int k = 0; k < m_; ++k) {  // x ← L⁻¹ x
+    const double xk = x[k] *= inverse_pivot_(k);
+    const double* column = l + k * ld;
+    for (int i = k + 1; i < m_; ++i) x[i] -= column[i] * xk;
+  }
+  for (int k = m_ - 1; k >= 0; --k) {  // x ← L⁻ᵀ x: row k of L is column k of Lᵀ
+    const double xk = x[k] *= inverse_pivot_(k);
+    for (int i = 0; i < k; ++i) x[i] -= l[k + i * ld] * xk;
+  }
+}
+
 void SchurComplement::eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v) {
   product_.noalias() = w_ * t;
   v = product_ - v;
-  kernels::forward_substitute(s_.data(), s_.outerStride(), m_, v.data());
-  kernels::back_substitute(s_.data(), s_.outerStride(), m_, v.data());
+  solve_in_place(v.data());
   t.noalias() -= w_.transpose() * v;
 }
 

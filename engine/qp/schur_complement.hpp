@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace hps::qp::detail {
 
 /// The KKT systems of both QP solvers eliminate x block by block and are
@@ -11,10 +13,11 @@ namespace hps::qp::detail {
 /// size of the constraint count (~20 for the paper's scenarios). At that
 /// size Eigen's blocked rank update and LLT cost more in packing and
 /// dispatch than in arithmetic, so S and its factor are plain loops here
-/// (register tiles of up to eight rows, two doubles a register), ordered so
-/// that no sum is reordered: every entry sees its operations in one fixed
-/// order on every machine. The products with W stay Eigen's (hand-written
-/// ones measured no faster).
+/// (register tiles of up to eight rows, as many doubles a register as the
+/// CPU holds: SSE2, AVX2 or AVX-512 clones), ordered so that no sum is
+/// reordered and nothing is fused: every entry sees its operations in one
+/// fixed order on every machine. The products with W stay Eigen's
+/// (hand-written ones measured no faster).
 ///
 /// Sizes are fixed by the constructor; nothing allocates afterwards.
 class SchurComplement {
@@ -24,6 +27,12 @@ class SchurComplement {
 
   /// W (rows × columns, column-major), filled by the caller before form().
   Eigen::MatrixXd& w() { return w_; }
+
+  /// W ← W L⁻ᵀ for the block-diagonal L whose block k (size sizes[k], at
+  /// offsets[k]) is the lower triangle of factors' rows offsets[k]… and
+  /// first sizes[k] columns (the block Cholesky factors of H).
+  void divide_by_block_factor(const Eigen::MatrixXd& factors, const std::vector<int>& offsets,
+                              const std::vector<int>& sizes);
 
   /// S = W Wᵀ (lower triangle); sets diagonal_shift() to zero.
   void form();
@@ -43,12 +52,16 @@ class SchurComplement {
   void eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v);
 
  private:
+  // x ← S⁻¹ x with the factor (m entries).
+  void solve_in_place(double* x) const;
+
   int m_ = 0, n_ = 0;
   Eigen::MatrixXd w_;         // m × n
   Eigen::MatrixXd s_;         // m × m: S, then L (lower triangles)
   Eigen::VectorXd shift_;     // m
   Eigen::VectorXd diagonal_;  // m: S's diagonal before factoring
   Eigen::VectorXd product_;   // m: W t
+  Eigen::VectorXd inverse_pivot_;  // m: 1 / L_rr
   double smallest_pivot_ratio_ = 0.0;
 };
 

@@ -69,12 +69,8 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
   }
   for (int i = 0; i < n_; ++i)
     if (fixed(i) != 0) W.col(i).setZero();
-  // W = M̃ L⁻ᵀ, column by column within each block (as KktSystem does).
-  for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-    const int o = block_offsets_[k], s = block_sizes_[k];
-    kernels::right_solve_transposed(&blocks_(o, 0), blocks_.outerStride(), s, W.col(o).data(), W.outerStride(),
-                                    W.rows());
-  }
+  // W = M̃ L⁻ᵀ.
+  schur_.divide_by_block_factor(blocks_, block_offsets_, block_sizes_);
   schur_.form();
   for (int j = 0; j < mi_; ++j)
     if (!row_active(j)) schur_.diagonal_shift()(me_ + j) = 1.0;
