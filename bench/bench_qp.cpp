@@ -1,8 +1,10 @@
 // Latency of one QP subproblem solve at the MPC's sizes (CSTR: n = 38,
 // m_e = 20, m_i = 1, 4×4 blocks; Van der Pol: n = 10, m_e = 8), cold and
-// warm-started from the solution of a nearby problem (the SQP's situation).
+// warm-started from the solution of a nearby problem (the SQP's situation);
+// and the Schur complement of its KKT systems alone.
 
 #include "hps/qp/qp.hpp"
+#include "hps/qp/schur_complement.hpp"
 #include "tests/qp/mpc_like_qp.hpp"
 
 #include <benchmark/benchmark.h>
@@ -88,6 +90,28 @@ BENCHMARK(BM_CstrActiveSetCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->
 BENCHMARK(BM_CstrActiveSetWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_VdpActiveSetCold)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_VdpActiveSetWarm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The Schur complement alone at the CSTR's size (W 21 × 38, random): S = W Wᵀ,
+// and S's Cholesky factor, whichever clone (AVX-512, AVX2, SSE2) this CPU runs.
+void schur_complement(benchmark::State& state, bool factor) {
+  detail::SchurComplement schur(21, 38);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  for (Eigen::Index j = 0; j < schur.w().cols(); ++j)
+    for (Eigen::Index i = 0; i < schur.w().rows(); ++i) schur.w()(i, j) = normal(rng);
+  for (auto _ : state) {
+    schur.form();
+    if (factor) {
+      schur.diagonal_shift().setOnes();
+      benchmark::DoNotOptimize(schur.factor());
+    }
+    benchmark::ClobberMemory();
+  }
+}
+void BM_SchurForm21x38(benchmark::State& s) { schur_complement(s, false); }
+void BM_SchurFormAndFactor21x38(benchmark::State& s) { schur_complement(s, true); }
+BENCHMARK(BM_SchurForm21x38)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_SchurFormAndFactor21x38)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 
