@@ -1,6 +1,7 @@
 #include "hps/mpc/lgl_transcription.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -167,14 +168,31 @@ void LglTranscription::defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen
   }
   if (!jacobian) return;
   *jacobian = constant_jacobian_;
+  write_model_blocks(*jacobian);
+}
+
+bool LglTranscription::update_defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> values,
+                                      Eigen::MatrixXd& jacobian) {
+  defects(z, values, nullptr);
+  return write_model_blocks(jacobian);
+}
+
+bool LglTranscription::write_model_blocks(Eigen::MatrixXd& jacobian) const {
+  // A sum is finite only if every term is (as NlpPoint::all_finite argues).
+  double sum = 0.0;
   for (int k = 0; k < nodes_; ++k) {
     const int row = k * nx_;
     // Rows divided by the state scales, columns multiplied by theirs.
     if (k >= 1) {
-      jacobian->block(row, state_offset(k), nx_, nx_) -= state_jacobian_scale_.cwiseProduct(fx_[k]);
+      auto block = jacobian.block(row, state_offset(k), nx_, nx_);
+      block = constant_jacobian_.block(row, state_offset(k), nx_, nx_) - state_jacobian_scale_.cwiseProduct(fx_[k]);
+      sum += block.sum();
     }
-    jacobian->block(row, input_offset(k), nx_, nu_) = -input_jacobian_scale_.cwiseProduct(fu_[k]);
+    auto block = jacobian.block(row, input_offset(k), nx_, nu_);
+    block = -input_jacobian_scale_.cwiseProduct(fu_[k]);
+    sum += block.sum();
   }
+  return std::isfinite(sum);
 }
 
 double LglTranscription::terminal_constraint(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient) {

@@ -77,6 +77,13 @@ class LglTranscription {
   void defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> values,
                Eigen::MatrixXd* jacobian);
   double terminal_constraint(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* gradient);
+  // As defects(z, values, &jacobian) for a jacobian that already holds the
+  // constant part, the differentiation matrix's entries (an earlier result,
+  // or constant_defect_jacobian()): only the model's blocks are rewritten.
+  // True if every entry written is finite (the constant part always is).
+  bool update_defects(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> values,
+                      Eigen::MatrixXd& jacobian);
+  const Eigen::MatrixXd& constant_defect_jacobian() const { return constant_jacobian_; }
 
   // The Lagrangian Hessian is block diagonal, one block per node: block 0 is
   // U_0 (nu × nu; X_0 is not a variable), block k ≥ 1 is (X_k, U_k).
@@ -106,6 +113,9 @@ class LglTranscription {
 
  private:
   void evaluate_nodes(const Eigen::Ref<const Eigen::VectorXd>& z);
+  // The model's blocks of the defect Jacobian at the evaluated nodes, into a
+  // matrix holding the constant part; true if all are finite.
+  bool write_model_blocks(Eigen::MatrixXd& jacobian) const;
 
   std::shared_ptr<const Model> model_;
   MpcProblem problem_;

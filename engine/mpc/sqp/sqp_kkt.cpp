@@ -9,13 +9,14 @@ NlpPoint::NlpPoint(const LglTranscription& nlp)
     : z(Eigen::VectorXd::Zero(nlp.variable_count())),
       gradient(Eigen::VectorXd::Zero(nlp.variable_count())),
       defects(Eigen::VectorXd::Zero(nlp.defect_count())),
-      jacobian(Eigen::MatrixXd::Zero(nlp.defect_count(), nlp.variable_count())),
+      // The constant part once: evaluate() rewrites only the model's blocks.
+      jacobian(nlp.constant_defect_jacobian()),
       terminal_gradient(Eigen::VectorXd::Zero(nlp.variable_count())) {}
 
 void NlpPoint::evaluate(LglTranscription& nlp, const Eigen::Ref<const Eigen::VectorXd>& at) {
   z = at;
   cost = nlp.cost(z, &gradient);
-  nlp.defects(z, defects, &jacobian);
+  jacobian_finite = nlp.update_defects(z, defects, jacobian);
   terminal = nlp.terminal_constraint(z, &terminal_gradient);
 }
 
@@ -24,7 +25,7 @@ bool NlpPoint::all_finite() const {
   // or NaN; finite terms near 1e308 could overflow, which is no loss here):
   // one vectorized pass instead of Eigen's allFinite.
   return std::isfinite(cost) && std::isfinite(terminal) && std::isfinite(gradient.sum()) &&
-         std::isfinite(defects.sum()) && std::isfinite(jacobian.sum()) && std::isfinite(terminal_gradient.sum());
+         std::isfinite(defects.sum()) && jacobian_finite && std::isfinite(terminal_gradient.sum());
 }
 
 double NlpPoint::l1_violation() const { return defects.lpNorm<1>() + std::max(terminal, 0.0); }

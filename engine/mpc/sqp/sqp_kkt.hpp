@@ -15,6 +15,7 @@ struct NlpPoint {
   Eigen::VectorXd gradient;   // ∇J
   Eigen::VectorXd defects;    // c
   Eigen::MatrixXd jacobian;   // ∇c, defect_count × variable_count
+  bool jacobian_finite = true;
   double terminal = 0.0;      // t = γ(Vf − a)/a
   Eigen::VectorXd terminal_gradient;
 
