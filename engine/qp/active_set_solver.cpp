@@ -25,7 +25,8 @@ ActiveSetSolver::ActiveSetSolver(const QpDimensions& dims) : dims_(dims), kkt_(d
   const int n = dims.num_variables, me = dims.num_equalities, mi = dims.num_inequalities;
   fixed_.setZero(n);
   row_active_.setZero(mi);
-  for (Eigen::VectorXd* v : {&z_, &nu_lower_, &nu_upper_, &dz_, &dnu_, &rx_, &x_, &fixed_value_, &hz_, &stat_})
+  for (Eigen::VectorXd* v :
+       {&z_, &nu_lower_, &nu_upper_, &dz_, &dnu_, &rx_, &x_, &fixed_value_, &hz_, &stat_, &hz_iterate_, &aty_})
     v->setZero(n);
   for (Eigen::VectorXd* v : {&y_, &dy_}) v->setZero(me);
   for (Eigen::VectorXd* v : {&lambda_, &dlambda_}) v->setZero(mi);
@@ -65,6 +66,22 @@ void ActiveSetSolver::stationarity(const QpProblem& p, const Eigen::VectorXd& z,
   if (dims_.num_inequalities > 0) out.noalias() += p.C.transpose() * lambda;
 }
 
+void ActiveSetSolver::update_iterate_products(const QpProblem& p) {
+  if (products_current_) return;
+  kkt_.multiply_hessian(p, z_, hz_iterate_);
+  if (dims_.num_equalities > 0) aty_.noalias() = p.A.transpose() * y_;
+  products_current_ = true;
+}
+
+void ActiveSetSolver::iterate_stationarity(const QpProblem& p, Eigen::VectorXd& out) {
+  const int me = dims_.num_equalities, mi = dims_.num_inequalities;
+  update_iterate_products(p);
+  // (Hz + Aᵀy, then + Cᵀλ: the sums of stationarity(), in its order.)
+  if (me > 0) out = hz_iterate_ + aty_;
+  else out = hz_iterate_;
+  if (mi > 0) out.noalias() += p.C.transpose() * lambda_;
+}
+
 void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   const int me = dims_.num_equalities, mi = dims_.num_inequalities;
   for (Eigen::Index i = 0; i < fixed_.size(); ++i)
@@ -83,7 +100,8 @@ void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   z_ = x_ + fixed_value_;
   y_ = v_.head(me);
   for (int j = 0; j < mi; ++j) lambda_(j) = row_active_(j) ? v_(me + j) : 0.0;
-  stationarity(p, z_, y_, lambda_, stat_);
+  iterate_moved();
+  iterate_stationarity(p, stat_);
   stat_ += p.g;
   // A fixed variable's bound multiplier is what its stationarity row leaves.
   for (Eigen::Index i = 0; i < fixed_.size(); ++i) {
@@ -196,6 +214,7 @@ QpSummary ActiveSetSolver::solve(const QpOptions& options, const QpProblem& prob
     fixed_(i) = problem.lower(i) == problem.upper(i) && std::abs(problem.lower(i)) < infinity ? 2 : 0;
   }
   cold_working_set();
+  iterate_moved();
   const bool warm = options.warm_start == WarmStart::PrimalDual && s.z.allFinite() && s.y.allFinite() &&
                     s.lambda.allFinite() && s.bound_lower.allFinite() && s.bound_upper.allFinite();
   summary.warm_started = warm;
@@ -255,6 +274,7 @@ QpSummary ActiveSetSolver::solve(const QpOptions& options, const QpProblem& prob
       const double t = std::min(t1, t2);
       if (!dependent) z_ += t * dz_;
       y_ += t * dy_;
+      iterate_moved();
       for (int j = 0; j < mi; ++j)
         if (row_active_(j)) lambda_(j) += t * dlambda_(j);
       for (int i = 0; i < n; ++i) {
@@ -298,7 +318,7 @@ void ActiveSetSolver::refine(const QpProblem& p) {
   // One Newton correction on the same working set: the residual of its
   // equations, solved with the factorization at hand.
   const int me = dims_.num_equalities, mi = dims_.num_inequalities;
-  stationarity(p, z_, y_, lambda_, rx_);
+  iterate_stationarity(p, rx_);
   rx_ = -(rx_ + p.g);
   for (Eigen::Index i = 0; i < fixed_.size(); ++i)
     if (fixed_(i) != 0) rx_(i) = 0.0;
@@ -312,7 +332,8 @@ void ActiveSetSolver::refine(const QpProblem& p) {
   y_ += v_.head(me);
   for (int j = 0; j < mi; ++j)
     if (row_active_(j)) lambda_(j) += v_(me + j);
-  stationarity(p, z_, y_, lambda_, stat_);
+  iterate_moved();
+  iterate_stationarity(p, stat_);
   stat_ += p.g;
   for (Eigen::Index i = 0; i < fixed_.size(); ++i) {
     const int f = fixed_(i);
@@ -324,7 +345,8 @@ void ActiveSetSolver::refine(const QpProblem& p) {
 void ActiveSetSolver::measure(const QpProblem& p, QpSummary& summary) {
   // QpSummary's definitions, at (z, y, λ, ν) with the multipliers clipped at 0.
   const int me = dims_.num_equalities, mi = dims_.num_inequalities;
-  kkt_.multiply_hessian(p, z_, hz_);
+  update_iterate_products(p);
+  const Eigen::VectorXd& hz = hz_iterate_;
   double primal = 0.0, gap = 0.0;
   if (me > 0) {
     rv_.head(me).noalias() = p.A * z_;
@@ -346,20 +368,20 @@ void ActiveSetSolver::measure(const QpProblem& p, QpSummary& summary) {
     if (fixed_(i) == 1 || fixed_(i) == 2) gap += std::max(nu_upper_(i), 0.0) * std::abs(p.upper(i) - z_(i));
   }
   // Dual: stat_ = Hz + g + Aᵀy + Cᵀλ⁺ − ν_l⁺ + ν_u⁺, scaled by its parts.
-  double scale = std::max({1.0, max_abs(p.g), max_abs(hz_)});
+  double scale = std::max({1.0, max_abs(p.g), max_abs(hz)});
   x_.setZero();
   if (me > 0) {
-    x_.noalias() = p.A.transpose() * y_;
+    x_ = aty_;
     scale = std::max(scale, max_abs(x_));
   }
   dlambda_ = lambda_.cwiseMax(0.0);  // a free buffer here: no direction is pending
-  stat_ = hz_ + p.g + x_;
+  stat_ = hz + p.g + x_;
   x_.setZero();
   if (mi > 0) x_.noalias() = p.C.transpose() * dlambda_;
   x_ += nu_upper_.cwiseMax(0.0) - nu_lower_.cwiseMax(0.0);
   scale = std::max(scale, max_abs(x_));
   stat_ += x_;
-  const double objective = 0.5 * z_.dot(hz_) + p.g.dot(z_);
+  const double objective = 0.5 * z_.dot(hz) + p.g.dot(z_);
   summary.primal_residual = primal;
   summary.dual_residual = max_abs(stat_) / scale;
   summary.gap = gap / std::max(1.0, std::abs(objective));

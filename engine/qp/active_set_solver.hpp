@@ -73,6 +73,12 @@ class ActiveSetSolver {
   bool factor(const QpProblem& problem, QpSummary& summary);
   // z and all multipliers: the minimizer on the working set.
   void solve_working_set(const QpProblem& problem);
+  // out = H z + Aᵀ y + Cᵀ λ at the iterate (z_, y_, λ_). H z and Aᵀ y are
+  // kept for measure() and refine() until iterate_moved() says z_ or y_
+  // changed: the end of most solves measures the point it just solved for.
+  void iterate_stationarity(const QpProblem& problem, Eigen::VectorXd& out);
+  void iterate_moved() { products_current_ = false; }
+  void update_iterate_products(const QpProblem& problem);
   // Multipliers of the fixed variables from the stationarity rows of v.
   void stationarity(const QpProblem& problem, const Eigen::VectorXd& z, const Eigen::VectorXd& y,
                     const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
@@ -99,6 +105,8 @@ class ActiveSetSolver {
   Eigen::VectorXd z_, y_, lambda_, nu_lower_, nu_upper_;
   Eigen::VectorXd dz_, dy_, dlambda_, dnu_;  // dnu_: stationarity residual of the direction
   Eigen::VectorXd rx_, rv_, x_, v_, fixed_value_, hz_, stat_;
+  Eigen::VectorXd hz_iterate_, aty_;  // H z_ and Aᵀ y_ (iterate_stationarity)
+  bool products_current_ = false;
   double reference_ = 0.0;
 };
 
