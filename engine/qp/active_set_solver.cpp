@@ -87,10 +87,15 @@ void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   for (Eigen::Index i = 0; i < fixed_.size(); ++i)
     fixed_value_(i) = fixed_(i) == 0 ? 0.0 : (fixed_(i) == 1 ? p.upper(i) : p.lower(i));
   // The fixed part moves to the right-hand side; the free part is solved for.
-  kkt_.multiply_hessian(p, fixed_value_, hz_);
+  // With nothing fixed both products are +0 exactly (a sum of ±0 onto +0),
+  // so they are skipped (most of an MPC's QPs have no bound active).
+  const bool any_fixed = (fixed_.array() != 0).any();
+  if (any_fixed) kkt_.multiply_hessian(p, fixed_value_, hz_);
+  else hz_.setZero();
   rx_ = -(p.g + hz_);
   if (me > 0) {
-    rv_.head(me).noalias() = p.A * fixed_value_;
+    if (any_fixed) rv_.head(me).noalias() = p.A * fixed_value_;
+    else rv_.head(me).setZero();
     rv_.head(me) = p.b - rv_.head(me);
   }
   for (int j = 0; j < mi; ++j) rv_(me + j) = row_active_(j) ? p.d(j) - p.C.row(j).dot(fixed_value_) : 0.0;
