@@ -178,19 +178,33 @@ bool LglTranscription::update_defects(const Eigen::Ref<const Eigen::VectorXd>& z
 }
 
 bool LglTranscription::write_model_blocks(Eigen::MatrixXd& jacobian) const {
-  // A sum is finite only if every term is (as NlpPoint::all_finite argues).
+  // Plain loops: at nx, nu ~2 Eigen's dynamic-size block expressions cost
+  // several times their arithmetic. A sum is finite only if every term is
+  // (as NlpPoint::all_finite argues).
+  const Eigen::Index ld = jacobian.outerStride();
   double sum = 0.0;
   for (int k = 0; k < nodes_; ++k) {
     const int row = k * nx_;
     // Rows divided by the state scales, columns multiplied by theirs.
     if (k >= 1) {
-      auto block = jacobian.block(row, state_offset(k), nx_, nx_);
-      block = constant_jacobian_.block(row, state_offset(k), nx_, nx_) - state_jacobian_scale_.cwiseProduct(fx_[k]);
-      sum += block.sum();
+      const int column = state_offset(k);
+      for (int j = 0; j < nx_; ++j) {
+        double* target = jacobian.data() + row + (column + j) * ld;
+        const double* constant = constant_jacobian_.data() + row + (column + j) * constant_jacobian_.outerStride();
+        for (int i = 0; i < nx_; ++i) {
+          target[i] = constant[i] - state_jacobian_scale_(i, j) * fx_[k](i, j);
+          sum += target[i];
+        }
+      }
     }
-    auto block = jacobian.block(row, input_offset(k), nx_, nu_);
-    block = -input_jacobian_scale_.cwiseProduct(fu_[k]);
-    sum += block.sum();
+    const int column = input_offset(k);
+    for (int j = 0; j < nu_; ++j) {
+      double* target = jacobian.data() + row + (column + j) * ld;
+      for (int i = 0; i < nx_; ++i) {
+        target[i] = -(input_jacobian_scale_(i, j) * fu_[k](i, j));
+        sum += target[i];
+      }
+    }
   }
   return std::isfinite(sum);
 }
