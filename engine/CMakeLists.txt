@@ -18,6 +18,10 @@ target_compile_definitions(hps_engine PUBLIC HPS_VERSION="${PROJECT_VERSION}")
 # -fPIC lets calls between the engine's own functions be interposed, which
 # stops GCC from inlining them; nobody interposes them.
 target_compile_options(hps_engine PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+# The same at link time for calls between translation units (and for the
+# inline templates every unit emits): bound inside the library, not
+# through the PLT.
+target_link_options(hps_engine PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wl,-Bsymbolic-functions>)
 
 foreach(module IN ITEMS spectral chaos qp mpc uq io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
