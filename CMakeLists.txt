@@ -56,6 +56,13 @@ target_compile_options(hps_warnings INTERFACE -Wall -Wextra -Wpedantic
   # operator+ / insert at -O2 (GCC PR 105651, fixed in 13).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
+# Our shared libraries call their own functions directly. -fPIC lets every
+# call between a library's functions be interposed, which stops GCC from
+# inlining them and sends each call through the PLT; nobody interposes them.
+add_library(hps_local_binding INTERFACE)
+target_compile_options(hps_local_binding INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+target_link_options(hps_local_binding INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wl,-Bsymbolic-functions>)
+
 # Public headers are included as <hps/...>, the names an installed tree has
 # (include/hps/mpc/model.hpp, include/hps/models/registry.hpp,
 # include/hps/cli.hpp). The build tree gets the same names from a folder of

@@ -13,15 +13,9 @@ target_sources(hps_engine PRIVATE version.cpp log.cpp simd_clones.hpp
 target_include_directories(hps_engine PUBLIC $<BUILD_INTERFACE:${HPS_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hps_engine
   PUBLIC Eigen3::Eigen spdlog::spdlog Boost::headers nlohmann_json::nlohmann_json
-  PRIVATE NLopt::nlopt_cxx TBB::tbb tomlplusplus::tomlplusplus $<BUILD_INTERFACE:hps_warnings>)
+  PRIVATE NLopt::nlopt_cxx TBB::tbb tomlplusplus::tomlplusplus $<BUILD_INTERFACE:hps_warnings>
+    $<BUILD_INTERFACE:hps_local_binding>)
 target_compile_definitions(hps_engine PUBLIC HPS_VERSION="${PROJECT_VERSION}")
-# -fPIC lets calls between the engine's own functions be interposed, which
-# stops GCC from inlining them; nobody interposes them.
-target_compile_options(hps_engine PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
-# The same at link time for calls between translation units (and for the
-# inline templates every unit emits): bound inside the library, not
-# through the PLT.
-target_link_options(hps_engine PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wl,-Bsymbolic-functions>)
 
 foreach(module IN ITEMS spectral chaos qp mpc uq io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
