@@ -21,8 +21,9 @@ Eigen::MatrixXd random_matrix(std::mt19937_64& rng, int rows, int columns) {
   return m;
 }
 
-// Sizes around every tile boundary of the kernels (tiles of 8, 6, 4, 2 rows,
-// odd rows and columns), the paper's CSTR (21 × 38) and one beyond.
+// Sizes around every tile boundary of the kernels (tiles of 8, 4 and 2 rows,
+// groups of 4 and 2 columns of S: m mod 4 of 0 to 3; odd rows and columns),
+// the paper's CSTR (21 × 38) and one beyond.
 const std::vector<std::pair<int, int>> kSizes = {{1, 1},  {1, 5},  {2, 3},  {3, 2},   {5, 7},   {7, 4},
                                                  {8, 9},  {9, 8},  {10, 1}, {11, 13}, {16, 16}, {17, 3},
                                                  {21, 38}, {20, 38}, {33, 61}};
