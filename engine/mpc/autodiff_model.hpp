@@ -8,12 +8,14 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "hps/mpc/model.hpp"
+#include "hps/mpc/second_order_scalar.hpp"
 
 namespace hps::mpc {
 
 // Wraps a ModelDefinition as a run-time Model. First derivatives come from
-// forward-mode AutoDiff over (x, u); second derivatives from AutoDiff nested in
-// AutoDiff. No derivative is written by hand anywhere.
+// Eigen's forward-mode AutoDiff over (x, u); second derivatives from forward
+// mode to second order (SecondOrderScalar). No derivative of a model is
+// written by hand anywhere.
 template <ModelDefinition M>
 class AutoDiffModel final : public Model {
  public:
@@ -51,30 +53,23 @@ class AutoDiffModel final : public Model {
   void weighted_hessian(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                         const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& mu,
                         Eigen::Ref<Eigen::MatrixXd> hessian) const override {
-    using Inner = Eigen::AutoDiffScalar<Eigen::Matrix<double, nz, 1>>;
-    using Outer = Eigen::AutoDiffScalar<Eigen::Matrix<Inner, nz, 1>>;
-    const auto seed = [](double value, int index) {
-      Outer s(Inner(value, Eigen::Matrix<double, nz, 1>::Unit(index)), Eigen::Matrix<Inner, nz, 1>::Zero());
-      for (int j = 0; j < nz; ++j) s.derivatives()(j) = Inner(j == index ? 1.0 : 0.0, Eigen::Matrix<double, nz, 1>::Zero());
-      return s;
-    };
-    Vec<Outer, nx> xa;
-    Vec<Outer, nu> ua;
-    Vec<Outer, ntheta> ta;
-    for (int i = 0; i < nx; ++i) xa(i) = seed(x(i), i);
-    for (int i = 0; i < nu; ++i) ua(i) = seed(u(i), nx + i);
-    for (int i = 0; i < ntheta; ++i) {
-      ta(i) = Outer(Inner(theta(i), Eigen::Matrix<double, nz, 1>::Zero()), Eigen::Matrix<Inner, nz, 1>::Zero());
-      for (int j = 0; j < nz; ++j) ta(i).derivatives()(j) = Inner(0.0, Eigen::Matrix<double, nz, 1>::Zero());
+    using Jet = SecondOrderScalar<nz>;
+    Vec<Jet, nx> xa;
+    Vec<Jet, nu> ua;
+    Vec<Jet, ntheta> ta;
+    for (int i = 0; i < nx; ++i) xa(i) = Jet::variable(x(i), i);
+    for (int i = 0; i < nu; ++i) ua(i) = Jet::variable(u(i), nx + i);
+    for (int i = 0; i < ntheta; ++i) ta(i) = Jet(theta(i));
+    const Vec<Jet, nx> fa = definition_.template dynamics<Jet>(xa, ua, ta);
+    // Each F_k's Hessian is symmetric by construction (one triangle), so
+    // their weighted sum is too.
+    for (int b = 0; b < nz; ++b) {
+      for (int a = b; a < nz; ++a) {
+        double sum = 0.0;
+        for (int k = 0; k < nx; ++k) sum += mu(k) * fa(k).hessian(a, b);
+        hessian(a, b) = hessian(b, a) = sum;
+      }
     }
-    const Vec<Outer, nx> fa = definition_.template dynamics<Outer>(xa, ua, ta);
-    // Accumulated in a fixed-size matrix: symmetrizing a dynamic one in place
-    // would need a heap temporary, and the SQP calls this inside its solves.
-    Eigen::Matrix<double, nz, nz> sum = Eigen::Matrix<double, nz, nz>::Zero();
-    for (int k = 0; k < nx; ++k) {
-      for (int j = 0; j < nz; ++j) sum.row(j) += mu(k) * fa(k).derivatives()(j).derivatives().transpose();
-    }
-    hessian = 0.5 * (sum + sum.transpose());
   }
 
   std::optional<Eigen::VectorXd> closed_form_steady_input(

@@ -1,0 +1,267 @@
+// SecondOrderScalar against Eigen's AutoDiff nested in AutoDiff (an
+// independent implementation of the same derivatives), against identities for
+// the functions nested AutoDiff lacks, and against closed forms.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "hps/mpc/autodiff_model.hpp"
+#include "hps/mpc/second_order_scalar.hpp"
+
+namespace hps {
+namespace {
+
+constexpr int n = 3;
+using Jet = mpc::SecondOrderScalar<n>;
+using Inner = Eigen::AutoDiffScalar<Eigen::Matrix<double, n, 1>>;
+using Outer = Eigen::AutoDiffScalar<Eigen::Matrix<Inner, n, 1>>;
+
+struct Derivatives {
+  double value = 0.0;
+  Eigen::Vector3d gradient;
+  Eigen::Matrix3d hessian;
+};
+
+Derivatives of(const Jet& f) {
+  Derivatives d;
+  d.value = f.value();
+  for (int i = 0; i < n; ++i) {
+    d.gradient(i) = f.gradient(i);
+    for (int j = 0; j < n; ++j) d.hessian(i, j) = f.hessian(i, j);
+  }
+  return d;
+}
+
+Derivatives of(const Outer& f) {
+  Derivatives d;
+  d.value = f.value().value();
+  d.gradient = f.value().derivatives();
+  for (int j = 0; j < n; ++j) d.hessian.col(j) = f.derivatives()(j).derivatives();
+  return d;
+}
+
+template <class Function>
+Derivatives jet(const Function& f, const Eigen::Vector3d& at) {
+  return of(f(Jet::variable(at(0), 0), Jet::variable(at(1), 1), Jet::variable(at(2), 2)));
+}
+
+template <class Function>
+Derivatives nested(const Function& f, const Eigen::Vector3d& at) {
+  Eigen::Vector<Outer, n> v;
+  for (int i = 0; i < n; ++i) {
+    v(i) = Outer(Inner(at(i), Eigen::Vector3d::Unit(i)), Eigen::Vector<Inner, n>::Zero());
+    for (int j = 0; j < n; ++j) v(i).derivatives()(j) = Inner(i == j ? 1.0 : 0.0, Eigen::Vector3d::Zero());
+  }
+  return of(f(v(0), v(1), v(2)));
+}
+
+double scale(const Derivatives& d) {
+  return std::max({1.0, std::abs(d.value), d.gradient.cwiseAbs().maxCoeff(), d.hessian.cwiseAbs().maxCoeff()});
+}
+
+void expect_near(const Derivatives& a, const Derivatives& b, double tolerance) {
+  const double s = tolerance * scale(b);
+  EXPECT_NEAR(a.value, b.value, s);
+  EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), s) << a.gradient.transpose() << " vs "
+                                                                << b.gradient.transpose();
+  EXPECT_LE((a.hessian - b.hessian).cwiseAbs().maxCoeff(), s) << a.hessian << "\nvs\n" << b.hessian;
+}
+
+// Each expression combines the three variables so that every Hessian entry is
+// exercised; each is evaluated in both types at two points.
+template <class Function>
+void expect_matches_nested_autodiff(const Function& f) {
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
+    SCOPED_TRACE(::testing::Message() << "at " << at.transpose());
+    expect_near(jet(f, at), nested(f, at), 1e-14);
+  }
+}
+
+TEST(SecondOrderScalar, ArithmeticMatchesNestedAutoDiff) {
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return x * y * z + 2.0 * x - y / 3.0 + 1.5; });
+  // Nested AutoDiff's quotient of two unevaluated expressions reads freed
+  // temporaries (its Hessian comes out unsymmetric): S(...) evaluates them.
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) {
+    using S = decltype(x);
+    return S(x - y) / S(z + 2.0) - S(y * z + 4.0) / S(x + 3.0);
+  });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return 1.0 - x * x * z + (y - 2.0) * (y + z); });
+  // The compound assignments against the same steps written out: nested
+  // AutoDiff's own compound assignments read what they are writing.
+  const auto compound = [](auto x, auto y, auto z) {
+    auto s = x;
+    s += y;
+    s *= z;
+    s -= 0.5 * x;
+    s /= (y + 3.0);
+    s *= 2.0;
+    s /= 4.0;
+    s -= 1.0;
+    s += 0.25;
+    return -s;
+  };
+  const auto written_out = [](auto x, auto y, auto z) {
+    using S = decltype(x);
+    const S product = (x + y) * z;
+    const S quotient = S(product - 0.5 * x) / S(y + 3.0);
+    return -((quotient * 2.0) / 4.0 - 1.0 + 0.25);
+  };
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
+    expect_near(jet(compound, at), nested(written_out, at), 1e-14);
+  }
+}
+
+TEST(SecondOrderScalar, ElementaryFunctionsMatchNestedAutoDiff) {
+  using std::acos, std::asin, std::cos, std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh,
+      std::sqrt, std::tan, std::tanh;
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return exp(x * y - z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return log(2.0 + x * y + z * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sqrt(1.0 + x * x + y * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sin(x * y) * cos(y + z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return tan(x + y * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return asin(0.5 * x * y + 0.3 * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return acos(0.5 * x * y - 0.3 * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sinh(x * z) + cosh(y - z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return tanh(x + 2.0 * y * z); });
+  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return abs2(x * y + z); });
+}
+
+// Nested AutoDiff's min and max lose the second derivatives of their
+// operands, so each is checked against the branch it must pick.
+TEST(SecondOrderScalar, MinAndMaxPickTheBranchAutoDiffPicks) {
+  using std::max, std::min;
+  const Eigen::Vector3d at(-0.2, 0.55, 0.8);  // x y = −0.11 < z y = 0.44 < z = 0.8
+  const auto branch = [&](const auto& f, const auto& picked) { expect_near(jet(f, at), jet(picked, at), 0.0); };
+  branch([](auto x, auto y, auto z) { return min(x * y, z); }, [](auto x, auto y, auto) { return x * y; });
+  branch([](auto x, auto y, auto z) { return max(x * y, y * z); }, [](auto, auto y, auto z) { return y * z; });
+  branch([](auto x, auto y, auto) { return min(x * y, 0.1); }, [](auto x, auto y, auto) { return x * y; });
+  branch([](auto, auto y, auto z) { return max(y * z, 0.1); }, [](auto, auto y, auto z) { return y * z; });
+  branch([](auto, auto y, auto z) { return min(0.1, y * z); }, [](auto, auto, auto) { return 0.1; });
+  branch([](auto x, auto y, auto) { return max(0.1, x * y); }, [](auto, auto, auto) { return 0.1; });
+  // Ties: the branch of Eigen's AutoDiff in every form.
+  const Jet a = Jet::variable(1.0, 0), b = Jet::variable(1.0, 1);
+  EXPECT_EQ(min(a, b).gradient(1), 1.0);
+  EXPECT_EQ(max(a, b).gradient(0), 1.0);
+  EXPECT_EQ(min(a, 1.0).gradient(0), 1.0);
+  EXPECT_EQ(max(a, 1.0).gradient(0), 1.0);
+  EXPECT_EQ(min(1.0, a).gradient(0), 1.0);
+  EXPECT_EQ(max(1.0, a).gradient(0), 1.0);
+}
+
+// Nested AutoDiff has no atan, its atan2 changes the derivative type and its
+// pow and abs do not compile: these are checked against identities in functions
+// checked above.
+TEST(SecondOrderScalar, PowAtanAndAtan2MatchTheirIdentities) {
+  using std::abs, std::asin, std::atan, std::atan2, std::exp, std::log, std::pow, std::sqrt;
+  const auto compare = [](const auto& f, const auto& identity) {
+    for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
+      expect_near(jet(f, at), jet(identity, at), 1e-14);
+    }
+  };
+  for (const double c : {2.5, 2.0, 1.0, -1.5, 0.5}) {
+    compare([c](auto x, auto y, auto z) { return pow(1.5 + x * y + z, c); },
+            [c](auto x, auto y, auto z) { return exp(c * log(1.5 + x * y + z)); });
+  }
+  compare([](auto x, auto y, auto z) { return abs(x * y - z) + abs(y * z); },
+          [](auto x, auto y, auto z) { return sqrt((x * y - z) * (x * y - z)) + sqrt(y * z * y * z); });
+  compare([](auto x, auto y, auto z) { return atan(x * y + z); },
+          [](auto x, auto y, auto z) {
+            const auto t = x * y + z;
+            return asin(t / sqrt(1.0 + t * t));
+          });
+  // x > 0: atan2(y, x) = atan(y/x); x < 0 < y: atan(y/x) + π.
+  compare([](auto x, auto y, auto z) { return atan2(y * z, 1.0 + x * x); },
+          [](auto x, auto y, auto z) { return atan(y * z / (1.0 + x * x)); });
+  compare([](auto x, auto y, auto z) { return atan2(1.0 + y * y, -(1.0 + x * z)); },
+          [](auto x, auto y, auto z) { return atan((1.0 + y * y) / (-(1.0 + x * z))) + std::numbers::pi; });
+}
+
+TEST(SecondOrderScalar, ClosedForms) {
+  // f = x² y: ∇f = (2xy, x²), ∇²f = [[2y, 2x], [2x, 0]].
+  using Pair = mpc::SecondOrderScalar<2>;
+  const Pair x = Pair::variable(1.5, 0), y = Pair::variable(-2.0, 1);
+  const Pair f = x * x * y;
+  EXPECT_EQ(f.value(), -4.5);
+  EXPECT_EQ(f.gradient(0), -6.0);
+  EXPECT_EQ(f.gradient(1), 2.25);
+  EXPECT_EQ(f.hessian(0, 0), -4.0);
+  EXPECT_EQ(f.hessian(0, 1), 3.0);
+  EXPECT_EQ(f.hessian(1, 0), 3.0);
+  EXPECT_EQ(f.hessian(1, 1), 0.0);
+  // c/x (nested AutoDiff gets a number over a variable wrong):
+  // ∂/∂x = −c/x², ∂²/∂x² = 2c/x³.
+  const Pair g = 3.0 / x;
+  EXPECT_DOUBLE_EQ(g.value(), 2.0);
+  EXPECT_DOUBLE_EQ(g.gradient(0), -3.0 / 2.25);
+  EXPECT_DOUBLE_EQ(g.hessian(0, 0), 6.0 / 3.375);
+  EXPECT_EQ(g.gradient(1), 0.0);
+  // pow at 0: x² has curvature 2, x¹ none, x⁰ is a constant (no 0 · ∞).
+  const Pair zero = Pair::variable(0.0, 0);
+  EXPECT_EQ(pow(zero, 2.0).hessian(0, 0), 2.0);
+  EXPECT_EQ(pow(zero, 1.0).gradient(0), 1.0);
+  EXPECT_EQ(pow(zero, 1.0).hessian(0, 0), 0.0);
+  EXPECT_EQ(pow(zero, 0.0).gradient(0), 0.0);
+  EXPECT_EQ(pow(zero, 0.0).hessian(0, 0), 0.0);
+  // Comparisons read values only.
+  EXPECT_TRUE(x > y && x >= 1.5 && 1.5 <= x && x == 1.5 && -2.0 == y && y != x && y < 0.0 && 0.0 > y);
+}
+
+// What a model writes with Eigen: vectors, products with double matrices,
+// reductions, casts.
+TEST(SecondOrderScalar, WorksInEigenExpressions) {
+  using Pair = mpc::SecondOrderScalar<2>;
+  Eigen::Vector<Pair, 2> v(Pair::variable(3.0, 0), Pair::variable(4.0, 1));
+  const Eigen::Matrix2d m{{1.0, 2.0}, {0.0, -1.0}};
+  const Eigen::Vector<Pair, 2> w = m.cast<Pair>() * v * 2.0 + Eigen::Vector2d(1.0, 1.0).cast<Pair>();
+  EXPECT_EQ(w(0).value(), 23.0);
+  EXPECT_EQ(w(0).gradient(1), 4.0);
+  const Pair norm = v.norm();  // √(x² + y²): ∂²/∂x² = y²/r³
+  EXPECT_DOUBLE_EQ(norm.value(), 5.0);
+  EXPECT_DOUBLE_EQ(norm.gradient(0), 0.6);
+  EXPECT_DOUBLE_EQ(norm.hessian(0, 0), 16.0 / 125.0);
+  EXPECT_DOUBLE_EQ(norm.hessian(0, 1), -12.0 / 125.0);
+  EXPECT_EQ(v.dot(v).hessian(1, 1), 2.0);
+  EXPECT_EQ(v.squaredNorm().value(), 25.0);
+  EXPECT_EQ(v.sum().gradient(0), 1.0);
+}
+
+// A model with curvature in states, inputs and their products.
+struct Curved {
+  static constexpr int nx = 2, nu = 1, ntheta = 1;
+  mpc::ModelInfo info() const { return {}; }
+  template <class S>
+  mpc::Vec<S, 2> dynamics(const mpc::Vec<S, 2>& x, const mpc::Vec<S, 1>& u, const mpc::Vec<S, 1>& theta) const {
+    using std::exp, std::sin;
+    mpc::Vec<S, 2> f;
+    f(0) = theta(0) * exp(-2.0 / x(1)) * x(0) + u(0);
+    f(1) = sin(x(0) * u(0)) - x(1) / (1.0 + u(0) * u(0));
+    return f;
+  }
+};
+
+// The model's weighted Hessian (one run in SecondOrderScalar) against nested
+// AutoDiff of the same model, μ-weighted.
+TEST(SecondOrderScalar, WeightedHessianOfAModelMatchesNestedAutoDiff) {
+  const mpc::AutoDiffModel<Curved> model;
+  const Eigen::Vector2d x(0.6, 1.3), mu(0.3, -1.7);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.4), theta = Eigen::VectorXd::Constant(1, 2.5);
+  Eigen::MatrixXd h(3, 3);
+  model.weighted_hessian(x, u, theta, mu, h);
+  const auto weighted = [&](auto a, auto b, auto c) {
+    using S = decltype(a);
+    const mpc::Vec<S, 2> f =
+        Curved{}.dynamics<S>(mpc::Vec<S, 2>(a, b), mpc::Vec<S, 1>(c), mpc::Vec<S, 1>(S(theta(0))));
+    return mu(0) * f(0) + mu(1) * f(1);
+  };
+  const Derivatives reference = nested(weighted, Eigen::Vector3d(x(0), x(1), u(0)));
+  EXPECT_LE((h - reference.hessian).cwiseAbs().maxCoeff(), 1e-14 * reference.hessian.cwiseAbs().maxCoeff());
+  EXPECT_EQ(h, h.transpose());
+}
+
+}  // namespace
+}  // namespace hps
