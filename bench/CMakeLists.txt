@@ -30,9 +30,5 @@ hps_add_bench(bench_gpc_finish bench_gpc_finish.cpp)
 # Closed-loop time against the LGL nodes N and the states nx (a chain of m
 # oscillators, bench/oscillator_chain.hpp), with the fitted exponents.
 hps_add_bench(bench_cost_growth bench_cost_growth.cpp)
-# A compiled model of 20 states and 10 inputs has second-order AutoDiff
-# vectors past Eigen's 128 kB limit for objects on the stack (a static check
-# only; the closed loop runs on the main thread's 8 MB stack).
-target_compile_definitions(bench_cost_growth PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 # The block reduction's merge tree and its checkpoints (issue 14).
 hps_add_bench(bench_block_reduction bench_block_reduction.cpp)

@@ -4,14 +4,15 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace hps::mpc {
 namespace {
 
-// Register files are arrays on the stack; most models fit the small one,
-// whose SecondOrder array is 54 kB (the large one 215 kB: 1680 bytes a
-// scalar with 12 derivative directions).
+// Register files are arrays on the stack; most models fit the small one.
+// A SecondOrderScalar<12> is 736 bytes: 24 kB for the small file, 94 kB for
+// the large one.
 constexpr int kSmallRegisterFile = 32;
 
 // Seeds the symbols in place (the scalars are large enough for copies to
@@ -26,12 +27,18 @@ void seed(FirstOrder& s, double value, int direction, int nz) {
   if (direction >= 0) s.derivatives()(direction) = 1.0;
 }
 
-// The seeds of AutoDiffModel::weighted_hessian: the outer derivatives of a
-// variable are unit values with zero inner derivatives.
-void seed(SecondOrder& s, double value, int direction, int nz) {
-  seed(s.value(), value, direction, nz);
-  s.derivatives().resize(nz);
-  for (int j = 0; j < nz; ++j) seed(s.derivatives()(j), j == direction ? 1.0 : 0.0, -1, nz);
+// The seeds of AutoDiffModel::weighted_hessian.
+template <int N>
+void seed(SecondOrderScalar<N>& s, double value, int direction, int) {
+  s = direction >= 0 ? SecondOrderScalar<N>::variable(value, direction) : SecondOrderScalar<N>(value);
+}
+
+// Calls f(std::integral_constant<int, nz>{}) for nz in [1, kMaxEquationVariables].
+template <class F>
+void with_variable_count(int nz, F&& f) {
+  [&]<int... K>(std::integer_sequence<int, K...>) {
+    ((nz == K + 1 ? (f(std::integral_constant<int, K + 1>{}), true) : false) || ...);
+  }(std::make_integer_sequence<int, kMaxEquationVariables>{});
 }
 
 template <class S, std::size_t C>
@@ -110,21 +117,24 @@ template <int Capacity>
 void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                                const Eigen::Ref<const Eigen::VectorXd>& theta,
                                const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::MatrixXd> hessian) const {
-  const int nz = info_.nx() + info_.nu();
-  using Outer = SecondOrder;
-  std::array<Outer, Capacity> r;
-  load_symbols(r, x, u, theta);
-  dynamics_program_.run(r.data());
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables> sum =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEquationVariables, kMaxEquationVariables>::Zero(nz,
-                                                                                                               nz);
-  for (int k = 0; k < dynamics_program_.output_count(); ++k) {
-    const ProgramValue& out = dynamics_program_.output(k);
-    if (out.slot < 0) continue;  // a constant right-hand side has no curvature
-    const Outer& v = r[static_cast<std::size_t>(out.slot)];
-    for (int j = 0; j < nz; ++j) sum.row(j) += mu(k) * v.derivatives()(j).derivatives().transpose();
-  }
-  hessian = 0.5 * (sum + sum.transpose());
+  with_variable_count(info_.nx() + info_.nu(), [&](auto nz_) {
+    constexpr int nz = decltype(nz_)::value;
+    std::array<SecondOrderScalar<nz>, Capacity> r;
+    load_symbols(r, x, u, theta);
+    dynamics_program_.run(r.data());
+    // Each output's Hessian is symmetric by construction (one triangle), so
+    // the weighted sum is too; a constant output has no curvature.
+    for (int b = 0; b < nz; ++b) {
+      for (int a = b; a < nz; ++a) {
+        double sum = 0.0;
+        for (int k = 0; k < dynamics_program_.output_count(); ++k) {
+          const ProgramValue& out = dynamics_program_.output(k);
+          if (out.slot >= 0) sum += mu(k) * r[static_cast<std::size_t>(out.slot)].hessian(a, b);
+        }
+        hessian(a, b) = hessian(b, a) = sum;
+      }
+    }
+  });
 }
 
 void EquationModel::dynamics(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,

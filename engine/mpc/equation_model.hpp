@@ -16,9 +16,10 @@ namespace hps::mpc {
 //   [nx + nu, nx + nu + nθ) parameters
 //   nx + nu + nθ + k        intermediate k (it may use the symbols before it)
 // Value, Jacobians and the weighted Hessian come from one interpreter run in
-// double, FirstOrder or SecondOrder (engine/mpc/expression_program.hpp): the
-// same AutoDiff arithmetic as AutoDiffModel, in the same order, with no
-// derivative written by hand. At most kMaxEquationVariables states + inputs.
+// double, FirstOrder or SecondOrderScalar<nx + nu>
+// (engine/mpc/expression_program.hpp): the same arithmetic as AutoDiffModel,
+// in the order the equations write it, with no derivative written by hand.
+// At most kMaxEquationVariables states + inputs.
 struct EquationSystem {
   ModelInfo info;
   std::vector<Expression> intermediates;  // none may be a bare number or symbol

@@ -8,9 +8,8 @@
 namespace hps::mpc {
 namespace {
 
-// Powers and the constant branch of min/max for every scalar type, by
-// recursion on the nesting of AutoDiff (Eigen's own pow takes only a
-// constant exponent of the innermost scalar type).
+// Powers and the constant branch of min/max for every scalar type (Eigen's
+// own pow takes only a constant exponent).
 double power(double x, double y) { return std::pow(x, y); }
 
 template <class D>
@@ -38,19 +37,50 @@ Eigen::AutoDiffScalar<D> power(const Eigen::AutoDiffScalar<D>& x, const Eigen::A
   return Eigen::AutoDiffScalar<D>(value, D(x.derivatives() * base_slope + y.derivatives() * exponent_slope));
 }
 
+// x^y of SecondOrderScalar: pow with a number exponent is its own; a
+// variable exponent goes through the two-argument chain rule, with the
+// partial derivatives of the FirstOrder power above.
+template <int N>
+SecondOrderScalar<N> power(const SecondOrderScalar<N>& x, double c) {
+  return pow(x, c);
+}
+
+template <int N>
+SecondOrderScalar<N> power(double c, const SecondOrderScalar<N>& y) {
+  const double value = std::pow(c, y.value()), log_c = std::log(c);
+  return SecondOrderScalar<N>::chain(y, value, log_c * value, log_c * log_c * value);
+}
+
+template <int N>
+SecondOrderScalar<N> power(const SecondOrderScalar<N>& x, const SecondOrderScalar<N>& y) {
+  const double b = x.value(), e = y.value();
+  const double value = std::pow(b, e), below = std::pow(b, e - 1.0), log_b = std::log(b);
+  // ∂/∂x = e b^(e−1), ∂/∂y = log b · b^e, ∂²/∂x² = e (e−1) b^(e−2),
+  // ∂²/∂x∂y = b^(e−1) (1 + e log b), ∂²/∂y² = log² b · b^e.
+  return SecondOrderScalar<N>::chain(x, y, value, e * below, log_b * value, e * (e - 1.0) * std::pow(b, e - 2.0),
+                                     below * (1.0 + e * log_b), log_b * log_b * value);
+}
+
 double value_of(double v) { return v; }
 template <class D>
 double value_of(const Eigen::AutoDiffScalar<D>& v) {
   return value_of(v.value());
 }
+template <int N>
+double value_of(const SecondOrderScalar<N>& v) {
+  return v.value();
+}
 
-// |x| with Eigen's derivative convention (slope +1 at 0), for nested
-// AutoDiff too (Eigen's abs multiplies by an int, which the nested type
-// cannot take).
+// |x| with Eigen's derivative convention (slope +1 at 0), as
+// SecondOrderScalar's abs has it.
 double absolute(double x) { return std::abs(x); }
 template <class D>
 Eigen::AutoDiffScalar<D> absolute(const Eigen::AutoDiffScalar<D>& x) {
   return value_of(x) < 0.0 ? Eigen::AutoDiffScalar<D>(-x) : x;
+}
+template <int N>
+SecondOrderScalar<N> absolute(const SecondOrderScalar<N>& x) {
+  return abs(x);
 }
 
 // s becomes the number c with all derivatives zero, keeping every
@@ -61,6 +91,10 @@ template <class D>
 void set_constant(Eigen::AutoDiffScalar<D>& s, double c) {
   set_constant(s.value(), c);
   for (Eigen::Index i = 0; i < s.derivatives().size(); ++i) set_constant(s.derivatives()(i), 0.0);
+}
+template <int N>
+void set_constant(SecondOrderScalar<N>& s, double c) {
+  s = SecondOrderScalar<N>(c);
 }
 
 template <class S>
@@ -243,6 +277,19 @@ void ExpressionProgram::run(S* r) const {
 
 template void ExpressionProgram::run<double>(double*) const;
 template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
-template void ExpressionProgram::run<SecondOrder>(SecondOrder*) const;
+#define HPS_EQUATION_JET(N) template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
+HPS_EQUATION_JET(1)
+HPS_EQUATION_JET(2)
+HPS_EQUATION_JET(3)
+HPS_EQUATION_JET(4)
+HPS_EQUATION_JET(5)
+HPS_EQUATION_JET(6)
+HPS_EQUATION_JET(7)
+HPS_EQUATION_JET(8)
+HPS_EQUATION_JET(9)
+HPS_EQUATION_JET(10)
+HPS_EQUATION_JET(11)
+HPS_EQUATION_JET(12)
+#undef HPS_EQUATION_JET
 
 }  // namespace hps::mpc

@@ -8,19 +8,19 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "hps/mpc/expression.hpp"
+#include "hps/mpc/second_order_scalar.hpp"
 
 namespace hps::mpc {
 
-// The scalar types an equation model is evaluated in: values, first
-// derivatives by forward-mode AutoDiff, and second derivatives by AutoDiff
-// nested in AutoDiff, as engine/mpc/autodiff_model.hpp does for compiled
-// models. The derivative vectors have a run-time size (states + inputs) but a
-// fixed maximum, so they live inside the scalar: no evaluation allocates.
+// The scalar types an equation model is evaluated in, as
+// engine/mpc/autodiff_model.hpp evaluates compiled models: values, first
+// derivatives by Eigen's forward-mode AutoDiff (a run-time number of
+// directions, states + inputs, with a fixed maximum, so the vector lives
+// inside the scalar and no evaluation allocates), and second derivatives by
+// SecondOrderScalar<nz>, one instantiation per number nz of states + inputs.
 inline constexpr int kMaxEquationVariables = 12;  // states + inputs of an equation model
 using EquationGradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>;
 using FirstOrder = Eigen::AutoDiffScalar<EquationGradient>;
-using SecondOrder =
-    Eigen::AutoDiffScalar<Eigen::Matrix<FirstOrder, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>>;
 
 // How many registers (symbols, intermediates, outputs and temporaries
 // together) one program may use: the register file is an array on the C++
@@ -52,7 +52,7 @@ class ExpressionProgram {
 
   // Runs the code on `registers` (register_count() of them, the first
   // `symbols` set by the caller). Instantiated for double, FirstOrder and
-  // SecondOrder.
+  // SecondOrderScalar<1> … SecondOrderScalar<kMaxEquationVariables>.
   template <class S>
   void run(S* registers) const;
 
@@ -73,6 +73,21 @@ class ExpressionProgram {
 
 extern template void ExpressionProgram::run<double>(double*) const;
 extern template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
-extern template void ExpressionProgram::run<SecondOrder>(SecondOrder*) const;
+#define HPS_EXTERN_EQUATION_JET(N) \
+  extern template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
+HPS_EXTERN_EQUATION_JET(1)
+HPS_EXTERN_EQUATION_JET(2)
+HPS_EXTERN_EQUATION_JET(3)
+HPS_EXTERN_EQUATION_JET(4)
+HPS_EXTERN_EQUATION_JET(5)
+HPS_EXTERN_EQUATION_JET(6)
+HPS_EXTERN_EQUATION_JET(7)
+HPS_EXTERN_EQUATION_JET(8)
+HPS_EXTERN_EQUATION_JET(9)
+HPS_EXTERN_EQUATION_JET(10)
+HPS_EXTERN_EQUATION_JET(11)
+HPS_EXTERN_EQUATION_JET(12)
+#undef HPS_EXTERN_EQUATION_JET
+static_assert(kMaxEquationVariables == 12, "one instantiation per size up to kMaxEquationVariables");
 
 }  // namespace hps::mpc

@@ -72,9 +72,9 @@ TEST(EquationCartPole, ValuesJacobiansAndHessiansEqualTheCompiledModel) {
   }
   std::printf("  largest relative differences: F %.1e, Jacobians %.1e, Hessian %.1e\n", worst.values, worst.jacobians,
               worst.hessian);
-  EXPECT_LE(worst.values, 1e-14);
-  EXPECT_LE(worst.jacobians, 1e-12);
-  EXPECT_LE(worst.hessian, 1e-12);
+  EXPECT_LE(worst.values, testing::same_bits_or(1e-14));
+  EXPECT_LE(worst.jacobians, testing::same_bits_or(1e-12));
+  EXPECT_LE(worst.hessian, testing::same_bits_or(1e-12));
 }
 
 // The nominal θ and the four corners of the study's range: the pole mass at
@@ -98,7 +98,7 @@ TEST(EquationCartPole, ClosedLoopsEqualTheCompiledModelAtTheNominalAndAtTheCorne
     std::printf("  mp = %g kg, muc = %.3g: largest difference %.1e of the range\n", corner(0), corner(1), gap);
     worst = std::max(worst, gap);
   }
-  EXPECT_LE(worst, 1e-9);
+  EXPECT_LE(worst, testing::same_bits_or(1e-9));
 }
 
 }  // namespace

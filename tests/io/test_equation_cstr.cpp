@@ -65,10 +65,10 @@ TEST(EquationCstr, ValuesJacobiansAndHessiansEqualTheCompiledModel) {
   }
   std::printf("  largest relative differences: F %.1e, Jacobians %.1e, Hessian %.1e, u_s %.1e\n", worst.values,
               worst.jacobians, worst.hessian, worst_us);
-  EXPECT_LE(worst.values, 1e-14);
-  EXPECT_LE(worst.jacobians, 1e-12);
-  EXPECT_LE(worst.hessian, 1e-12);
-  EXPECT_LE(worst_us, 1e-14);
+  EXPECT_LE(worst.values, testing::same_bits_or(1e-14));
+  EXPECT_LE(worst.jacobians, testing::same_bits_or(1e-12));
+  EXPECT_LE(worst.hessian, testing::same_bits_or(1e-12));
+  EXPECT_LE(worst_us, testing::same_bits_or(1e-14));
 }
 
 // The same file with the target found by Newton's method from a start near
@@ -113,7 +113,7 @@ TEST_P(EquationCstrClosedLoop, EqualsTheCompiledModelAtTheNominalAndAtThreeSigma
                 mpc::solver_name(GetParam()), shift(0), shift(1), gap);
     worst = std::max(worst, gap);
   }
-  EXPECT_LE(worst, 1e-9);
+  EXPECT_LE(worst, testing::same_bits_or(1e-9));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, EquationCstrClosedLoop,
@@ -140,7 +140,7 @@ TEST(EquationCstr, GpcMomentsEqualTheCompiledModel) {
     }
     std::printf("  gPC 3 x 3, %s: largest difference of mean and std %.1e of the range\n", mpc::solver_name(solver),
                 worst);
-    EXPECT_LE(worst, 1e-9);
+    EXPECT_LE(worst, testing::same_bits_or(1e-9));
   }
 }
 

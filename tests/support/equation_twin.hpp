@@ -15,6 +15,20 @@
 
 namespace hps::testing {
 
+// The bound for a difference between an equation model and its compiled
+// twin. The interpreter performs the C++'s floating-point operations in the
+// same order, in the same scalar types, so they agree bit for bit where the
+// compiler does not fuse a multiply and an add (x86-64's baseline has no
+// fused multiply-add); where it may (__FP_FAST_FMA), only to `rounding`.
+inline double same_bits_or(double rounding) {
+#ifdef __FP_FAST_FMA
+  return rounding;
+#else
+  (void)rounding;
+  return 0.0;
+#endif
+}
+
 // max |a − b| relative to max |b|.
 inline double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
