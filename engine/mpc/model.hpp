@@ -37,7 +37,8 @@ struct ModelInfo {
 };
 
 // A model definition: plain data plus one templated right-hand side, written
-// once for every scalar type so that Jacobians and Hessians come from AutoDiff.
+// once for every scalar type so that Jacobians (Eigen's AutoDiff) and
+// Hessians (SecondOrderScalar) come from automatic differentiation.
 template <class M>
 concept ModelDefinition = requires(const M& m, const Vec<double, M::nx>& x, const Vec<double, M::nu>& u,
                                    const Vec<double, M::ntheta>& theta) {

@@ -17,7 +17,8 @@ namespace hps::mpc {
 
 // A structure-aware SQP for the LGL transcription (MpcOptions::sqp):
 // - the exact Hessian of the Lagrangian (LglTranscription::
-//   lagrangian_hessian: nested AutoDiff of the model), block diagonal by node,
+//   lagrangian_hessian: second-order forward AD of the model), block
+//   diagonal by node,
 //   each block projected onto the positive definite cone where it is not
 //   (BlockConvexification);
 // - the QP subproblem (linearized defects as equalities, the linearized
