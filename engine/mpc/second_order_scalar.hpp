@@ -10,7 +10,8 @@ namespace hps::mpc {
 // A number that carries its gradient and its Hessian with respect to n
 // variables: forward-mode automatic differentiation to second order. One run
 // of a compiled model's dynamics in this type gives the weighted Hessian
-// (AutoDiffModel::weighted_hessian).
+// (AutoDiffModel::weighted_hessian); an equation model runs its interpreter
+// in it (EquationModel).
 //
 // Eigen's AutoDiff nested in AutoDiff gives the same derivatives, but it
 // carries the gradient twice (as the inner value's derivatives and as the
@@ -20,9 +21,9 @@ namespace hps::mpc {
 //
 // It offers what Eigen's AutoDiffScalar offers a model (arithmetic with
 // itself and with double, comparisons, abs, abs2, sqrt, exp, log, pow with a
-// number exponent, sin, cos, tan, asin, acos, atan, atan2, sinh, cosh, tanh,
-// min, max), so a model that compiles with AutoDiff compiles with it. The
-// functions are found by argument-dependent lookup, as `using std::exp;
+// number exponent, sin, cos, tan, asin, acos, atan2, sinh, cosh, tanh, min,
+// max), so a model that compiles with AutoDiff compiles with it, and atan.
+// The functions are found by argument-dependent lookup, as `using std::exp;
 // exp(x)` in a model expects.
 template <int N>
 class SecondOrderScalar {
