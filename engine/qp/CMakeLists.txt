@@ -1,5 +1,6 @@
 target_sources(hps_engine PRIVATE
     active_set_solver.cpp
+    block_cholesky.cpp
     inequality_rows.cpp
     interior_point_solver.cpp
     kkt_system.cpp
@@ -10,6 +11,7 @@ target_sources(hps_engine PRIVATE
     working_set_kkt.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     active_set_solver.hpp
+    block_cholesky.hpp
     block_kernels.hpp
     inequality_rows.hpp
     interior_point_solver.hpp

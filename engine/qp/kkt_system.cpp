@@ -1,35 +1,22 @@
 #include "hps/qp/kkt_system.hpp"
 
-#include "hps/qp/block_kernels.hpp"
-
 #include <algorithm>
 #include <cmath>
 
 namespace hps::qp::detail {
 
-using kernels::back_substitute;
-using kernels::block_multiply;
-using kernels::cholesky_in_place;
-using kernels::forward_substitute;
-
 KktSystem::KktSystem(const QpDimensions& dims)
     : n_(dims.num_variables),
       me_(dims.num_equalities),
       mi_(dims.num_inequalities),
+      has_blocks_(!dims.block_sizes.empty()),
       ldlt_(dims.num_variables + dims.num_equalities + dims.num_inequalities) {
   const int m = me_ + mi_, p = mi_ + 2 * n_, nd = n_ + m;
-  int max_block = 0, offset = 0;
-  for (const int size : dims.block_sizes) {
-    block_offsets_.push_back(offset);
-    block_sizes_.push_back(size);
-    offset += size;
-    max_block = std::max(max_block, size);
-  }
   D_.setZero(p);
   D_inverse_.setZero(p);
   sigma_.setZero(n_);
-  if (!block_sizes_.empty()) {
-    blocks_.setZero(n_, max_block);
+  if (has_blocks_) {
+    blocks_ = BlockCholesky(n_, dims.block_sizes);
     schur_ = SchurComplement(m, n_);
     t_.setZero(n_);
     v_.setZero(m);
@@ -44,14 +31,10 @@ KktSystem::KktSystem(const QpDimensions& dims)
 
 void KktSystem::multiply_hessian(const QpProblem& problem, bool use_blocks,
                                  const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
-  if (!use_blocks) {
+  if (use_blocks) {
+    blocks_.multiply(problem.H, x, out);
+  } else {
     out.noalias() = problem.H * x;
-    return;
-  }
-  const Eigen::Index ld = problem.H.outerStride();
-  for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-    const int o = block_offsets_[k], s = block_sizes_[k];
-    block_multiply(problem.H.data() + o + o * ld, ld, s, x.data() + o, out.data() + o);
   }
 }
 
@@ -59,7 +42,7 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
                        const Eigen::VectorXd& D, bool use_blocks, double rho, double delta) {
   problem_ = &problem;
   rows_ = &rows;
-  use_blocks_ = use_blocks && !block_sizes_.empty();
+  use_blocks_ = use_blocks && has_blocks_;
   const int p = rows.size(), m = me_ + mi_;
   D_.head(p) = D.head(p);
   D_inverse_.head(p) = D_.head(p).cwiseInverse();
@@ -89,20 +72,16 @@ bool KktSystem::factor(const QpProblem& problem, const InequalityRows& rows,
     return positive == n_ && pivots.allFinite();
   }
 
-  for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-    const int o = block_offsets_[k], s = block_sizes_[k];
-    auto block = blocks_.block(o, 0, s, s);
-    block = problem.H.block(o, o, s, s);
-    block.diagonal() += sigma_.segment(o, s);
-    if (!cholesky_in_place(&blocks_(o, 0), blocks_.outerStride(), s)) return false;
-  }
+  const bool positive_definite =
+      blocks_.factor(problem.H, [&](int o, auto block) { block.diagonal() += sigma_.segment(o, block.rows()); });
+  if (!positive_definite) return false;
   if (m == 0) return true;
   // W = M L⁻ᵀ (m × n, so that each row of L⁻¹Mᵀ is a contiguous column here):
   // per block, column i of W becomes (W_i − Σ_{k<i} L_ik W_k) / L_ii.
   Eigen::MatrixXd& W = schur_.w();
   if (me_ > 0) W.topRows(me_) = problem.A;
   if (mi_ > 0) W.bottomRows(mi_) = problem.C;
-  schur_.divide_by_block_factor(blocks_, block_offsets_, block_sizes_);
+  schur_.divide_by_block_factor(blocks_);
   schur_.form();
   schur_.diagonal_shift().head(me_).setConstant(delta);
   schur_.diagonal_shift().tail(mi_) = D_.head(mi_);
@@ -123,19 +102,13 @@ void KktSystem::solve_regularized(const Eigen::VectorXd& rx, const Eigen::Vector
     phat[rows.upper_variable(k)] += rw[up + k] * D_inverse_[up + k];
 
   if (use_blocks_) {
-    for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-      const int o = block_offsets_[k], s = block_sizes_[k];
-      forward_substitute(&blocks_(o, 0), blocks_.outerStride(), s, &t_[o]);
-    }
+    blocks_.forward_substitute(t_);
     if (m > 0) {
       v_.head(me_) = ry.head(me_);
       v_.tail(mi_) = rw.head(mi_);
       schur_.eliminate(t_, v_);
     }
-    for (std::size_t k = 0; k < block_sizes_.size(); ++k) {
-      const int o = block_offsets_[k], s = block_sizes_[k];
-      back_substitute(&blocks_(o, 0), blocks_.outerStride(), s, &t_[o]);
-    }
+    blocks_.back_substitute(t_);
     x.head(n_) = t_;
     if (me_ > 0) y.head(me_) = v_.head(me_);
     if (mi_ > 0) w.head(mi_) = v_.tail(mi_);

@@ -2,14 +2,13 @@
 // The Newton (KKT) system of the interior-point method, factored either by
 // exploiting the block-diagonal H (Schur complement) or densely (internal).
 
+#include "hps/qp/block_cholesky.hpp"
 #include "hps/qp/inequality_rows.hpp"
 #include "hps/qp/qp_problem.hpp"
 #include "hps/qp/schur_complement.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-
-#include <vector>
 
 namespace hps::qp::detail {
 
@@ -61,7 +60,7 @@ class KktSystem {
                   const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& w);
 
   int n_ = 0, me_ = 0, mi_ = 0;
-  std::vector<int> block_offsets_, block_sizes_;
+  bool has_blocks_ = false;  // the dimensions carry a block hint
 
   const QpProblem* problem_ = nullptr;
   const InequalityRows* rows_ = nullptr;
@@ -71,7 +70,7 @@ class KktSystem {
   Eigen::VectorXd D_inverse_;
   Eigen::VectorXd sigma_;  // n: Σ + ρ
   // Block path.
-  Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in rows of block k
+  BlockCholesky blocks_;    // H's blocks + Σ + ρ
   SchurComplement schur_;   // W: m × n, M L⁻ᵀ, i.e. (L⁻¹Mᵀ)ᵀ
   Eigen::VectorXd t_, v_;
   // Dense path.

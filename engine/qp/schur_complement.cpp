@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include <vector>
 
 namespace hps::qp::detail {
 
@@ -161,12 +160,12 @@ SchurComplement::SchurComplement(int rows, int columns) : m_(rows), n_(columns) 
   inverse_pivot_.setZero(m_);
 }
 
-void SchurComplement::divide_by_block_factor(const Eigen::MatrixXd& factors, const std::vector<int>& offsets,
-                                             const std::vector<int>& sizes) {
-  for (std::size_t k = 0; k < sizes.size(); ++k) {
-    const int o = offsets[k];
-    kernels::right_solve_transposed(&factors(o, 0), factors.outerStride(), sizes[k], w_.col(o).data(), w_.outerStride(),
-                                    m_);
+void SchurComplement::divide_by_block_factor(const BlockCholesky& factor) {
+  const Eigen::MatrixXd& factors = factor.factors();
+  for (std::size_t k = 0; k < factor.sizes().size(); ++k) {
+    const int o = factor.offsets()[k];
+    kernels::right_solve_transposed(&factors(o, 0), factors.outerStride(), factor.sizes()[k], w_.col(o).data(),
+                                    w_.outerStride(), m_);
   }
 }
 

@@ -2,9 +2,9 @@
 // The Schur complement S = W Wᵀ of the range-space KKT solves, and its
 // Cholesky factor (internal to the QP solvers).
 
-#include <Eigen/Core>
+#include "hps/qp/block_cholesky.hpp"
 
-#include <vector>
+#include <Eigen/Core>
 
 namespace hps::qp::detail {
 
@@ -28,11 +28,8 @@ class SchurComplement {
   /// W (rows × columns, column-major), filled by the caller before form().
   Eigen::MatrixXd& w() { return w_; }
 
-  /// W ← W L⁻ᵀ for the block-diagonal L whose block k (size sizes[k], at
-  /// offsets[k]) is the lower triangle of factors' rows offsets[k]… and
-  /// first sizes[k] columns (the block Cholesky factors of H).
-  void divide_by_block_factor(const Eigen::MatrixXd& factors, const std::vector<int>& offsets,
-                              const std::vector<int>& sizes);
+  /// W ← W L⁻ᵀ for the block-diagonal factor L of H's blocks.
+  void divide_by_block_factor(const BlockCholesky& factor);
 
   /// S = W Wᵀ (lower triangle); sets diagonal_shift() to zero.
   void form();

@@ -2,12 +2,11 @@
 // The equality-constrained QP of one working set, factored exactly
 // (internal to the active-set solver).
 
+#include "hps/qp/block_cholesky.hpp"
 #include "hps/qp/qp_problem.hpp"
 #include "hps/qp/schur_complement.hpp"
 
 #include <Eigen/Core>
-
-#include <vector>
 
 namespace hps::qp::detail {
 
@@ -50,9 +49,8 @@ class WorkingSetKkt {
 
  private:
   int n_ = 0, me_ = 0, mi_ = 0;
-  std::vector<int> block_offsets_, block_sizes_;
-  Eigen::MatrixXd blocks_;  // n × max block: block k's Cholesky factor in the rows of block k
-  SchurComplement schur_;   // W: (m_e + m_i) × n
+  BlockCholesky blocks_;   // K̃'s blocks
+  SchurComplement schur_;  // W: (m_e + m_i) × n
   Eigen::VectorXd t_;
 };
 
