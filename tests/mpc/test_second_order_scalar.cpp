@@ -1,6 +1,10 @@
-// SecondOrderScalar against Eigen's AutoDiff nested in AutoDiff (an
-// independent implementation of the same derivatives), against identities for
-// the functions nested AutoDiff lacks, and against closed forms.
+// SecondOrderScalar against an independent computation (the gradient by
+// Eigen's first-order AutoDiff, the Hessian by central differences of it),
+// against identities and against closed forms.
+//
+// Every test function names its return type (-> decltype(x)): returned as
+// `auto`, an AutoDiff result is a lazy expression over temporaries that end
+// with the return statement.
 
 #include <gtest/gtest.h>
 
@@ -18,8 +22,7 @@ namespace {
 
 constexpr int n = 3;
 using Jet = mpc::SecondOrderScalar<n>;
-using Inner = Eigen::AutoDiffScalar<Eigen::Matrix<double, n, 1>>;
-using Outer = Eigen::AutoDiffScalar<Eigen::Matrix<Inner, n, 1>>;
+using FirstOrder = Eigen::AutoDiffScalar<Eigen::Vector3d>;
 
 struct Derivatives {
   double value = 0.0;
@@ -37,63 +40,69 @@ Derivatives of(const Jet& f) {
   return d;
 }
 
-Derivatives of(const Outer& f) {
-  Derivatives d;
-  d.value = f.value().value();
-  d.gradient = f.value().derivatives();
-  for (int j = 0; j < n; ++j) d.hessian.col(j) = f.derivatives()(j).derivatives();
-  return d;
-}
-
 template <class Function>
 Derivatives jet(const Function& f, const Eigen::Vector3d& at) {
   return of(f(Jet::variable(at(0), 0), Jet::variable(at(1), 1), Jet::variable(at(2), 2)));
 }
 
 template <class Function>
-Derivatives nested(const Function& f, const Eigen::Vector3d& at) {
-  Eigen::Vector<Outer, n> v;
-  for (int i = 0; i < n; ++i) {
-    v(i) = Outer(Inner(at(i), Eigen::Vector3d::Unit(i)), Eigen::Vector<Inner, n>::Zero());
-    for (int j = 0; j < n; ++j) v(i).derivatives()(j) = Inner(i == j ? 1.0 : 0.0, Eigen::Vector3d::Zero());
+Eigen::Vector3d first_order_gradient(const Function& f, const Eigen::Vector3d& at) {
+  const FirstOrder value = f(FirstOrder(at(0), 3, 0), FirstOrder(at(1), 3, 1), FirstOrder(at(2), 3, 2));
+  return value.derivatives();
+}
+
+// The value in double, the gradient by first-order AutoDiff (exact to
+// rounding), the Hessian by central differences of that gradient (to ~1e-9
+// with steps of 1e-5: the expressions below have no third derivative above
+// a few hundred).
+template <class Function>
+Derivatives reference(const Function& f, const Eigen::Vector3d& at) {
+  Derivatives d;
+  d.value = f(at(0), at(1), at(2));
+  d.gradient = first_order_gradient(f, at);
+  const double step = 1e-5;
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector3d e = step * Eigen::Vector3d::Unit(j);
+    d.hessian.col(j) = (first_order_gradient(f, at + e) - first_order_gradient(f, at - e)) / (2.0 * step);
   }
-  return of(f(v(0), v(1), v(2)));
+  return d;
 }
 
 double scale(const Derivatives& d) {
   return std::max({1.0, std::abs(d.value), d.gradient.cwiseAbs().maxCoeff(), d.hessian.cwiseAbs().maxCoeff()});
 }
 
-void expect_near(const Derivatives& a, const Derivatives& b, double tolerance) {
-  const double s = tolerance * scale(b);
+void expect_near(const Derivatives& a, const Derivatives& b, double tolerance, double hessian_tolerance) {
+  const double s = tolerance * scale(b), sh = hessian_tolerance * scale(b);
   EXPECT_NEAR(a.value, b.value, s);
   EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), s) << a.gradient.transpose() << " vs "
                                                                 << b.gradient.transpose();
-  EXPECT_LE((a.hessian - b.hessian).cwiseAbs().maxCoeff(), s) << a.hessian << "\nvs\n" << b.hessian;
+  EXPECT_LE((a.hessian - b.hessian).cwiseAbs().maxCoeff(), sh) << a.hessian << "\nvs\n" << b.hessian;
+}
+
+void expect_near(const Derivatives& a, const Derivatives& b, double tolerance) {
+  expect_near(a, b, tolerance, tolerance);
 }
 
 // Each expression combines the three variables so that every Hessian entry is
-// exercised; each is evaluated in both types at two points.
+// exercised; each is evaluated in both ways at two points.
 template <class Function>
-void expect_matches_nested_autodiff(const Function& f) {
+void expect_matches_reference(const Function& f) {
   for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
     SCOPED_TRACE(::testing::Message() << "at " << at.transpose());
-    expect_near(jet(f, at), nested(f, at), 1e-14);
+    expect_near(jet(f, at), reference(f, at), 1e-14, 1e-8);
   }
 }
 
-TEST(SecondOrderScalar, ArithmeticMatchesNestedAutoDiff) {
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return x * y * z + 2.0 * x - y / 3.0 + 1.5; });
-  // Nested AutoDiff's quotient of two unevaluated expressions reads freed
-  // temporaries (its Hessian comes out unsymmetric): S(...) evaluates them.
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) {
-    using S = decltype(x);
-    return S(x - y) / S(z + 2.0) - S(y * z + 4.0) / S(x + 3.0);
+TEST(SecondOrderScalar, ArithmeticMatchesTheReference) {
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return x * y * z + 2.0 * x - y / 3.0 + 1.5; });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
+    return (x - y) / (z + 2.0) - (y * z + 4.0) / (x + 3.0);
   });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return 1.0 - x * x * z + (y - 2.0) * (y + z); });
-  // The compound assignments against the same steps written out: nested
-  // AutoDiff's own compound assignments read what they are writing.
-  const auto compound = [](auto x, auto y, auto z) {
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
+    return 1.0 - x * x * z + (y - 2.0) * (y + z) - 4.0 / x;
+  });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
     auto s = x;
     s += y;
     s *= z;
@@ -104,38 +113,32 @@ TEST(SecondOrderScalar, ArithmeticMatchesNestedAutoDiff) {
     s -= 1.0;
     s += 0.25;
     return -s;
-  };
-  const auto written_out = [](auto x, auto y, auto z) {
-    using S = decltype(x);
-    const S product = (x + y) * z;
-    const S quotient = S(product - 0.5 * x) / S(y + 3.0);
-    return -((quotient * 2.0) / 4.0 - 1.0 + 0.25);
-  };
-  for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
-    expect_near(jet(compound, at), nested(written_out, at), 1e-14);
-  }
+  });
 }
 
-TEST(SecondOrderScalar, ElementaryFunctionsMatchNestedAutoDiff) {
-  using std::acos, std::asin, std::cos, std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh,
+TEST(SecondOrderScalar, ElementaryFunctionsMatchTheReference) {
+  using std::abs, std::acos, std::asin, std::cos, std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh,
       std::sqrt, std::tan, std::tanh;
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return exp(x * y - z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return log(2.0 + x * y + z * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sqrt(1.0 + x * x + y * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sin(x * y) * cos(y + z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return tan(x + y * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return asin(0.5 * x * y + 0.3 * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return acos(0.5 * x * y - 0.3 * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return sinh(x * z) + cosh(y - z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return tanh(x + 2.0 * y * z); });
-  expect_matches_nested_autodiff([](auto x, auto y, auto z) { return abs2(x * y + z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return exp(x * y - z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return log(2.0 + x * y + z * z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return sqrt(1.0 + x * x + y * z); });
+  for (const double c : {2.5, 2.0, 1.0, -1.5, 0.5}) {
+    expect_matches_reference([c](auto x, auto y, auto z) -> decltype(x) { return pow(1.5 + x * y + z, c); });
+  }
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return sin(x * y) * cos(y + z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return tan(x + y * z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return asin(0.5 * x * y + 0.3 * z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return acos(0.5 * x * y - 0.3 * z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return sinh(x * z) + cosh(y - z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return tanh(x + 2.0 * y * z); });
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) { return abs(x * y - z) + abs(y * z); });
 }
 
-// Nested AutoDiff's min and max lose the second derivatives of their
-// operands, so each is checked against the branch it must pick.
+// min and max are checked against the branch they must pick, exactly.
 TEST(SecondOrderScalar, MinAndMaxPickTheBranchAutoDiffPicks) {
   using std::max, std::min;
   const Eigen::Vector3d at(-0.2, 0.55, 0.8);  // x y = −0.11 < z y = 0.44 < z = 0.8
+  // (Only SecondOrderScalar here, whose operations return values.)
   const auto branch = [&](const auto& f, const auto& picked) { expect_near(jet(f, at), jet(picked, at), 0.0); };
   branch([](auto x, auto y, auto z) { return min(x * y, z); }, [](auto x, auto y, auto) { return x * y; });
   branch([](auto x, auto y, auto z) { return max(x * y, y * z); }, [](auto, auto y, auto z) { return y * z; });
@@ -153,32 +156,34 @@ TEST(SecondOrderScalar, MinAndMaxPickTheBranchAutoDiffPicks) {
   EXPECT_EQ(max(1.0, a).gradient(0), 1.0);
 }
 
-// Nested AutoDiff has no atan, its atan2 changes the derivative type and its
-// pow and abs do not compile: these are checked against identities in functions
-// checked above.
+// Eigen's AutoDiff has no atan, and its atan2 changes the derivative type:
+// these, abs2 and pow are checked against identities in functions checked
+// above, to rounding.
 TEST(SecondOrderScalar, PowAtanAndAtan2MatchTheirIdentities) {
-  using std::abs, std::asin, std::atan, std::atan2, std::exp, std::log, std::pow, std::sqrt;
+  using std::asin, std::atan, std::atan2, std::exp, std::log, std::pow, std::sqrt;
   const auto compare = [](const auto& f, const auto& identity) {
     for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
       expect_near(jet(f, at), jet(identity, at), 1e-14);
     }
   };
   for (const double c : {2.5, 2.0, 1.0, -1.5, 0.5}) {
-    compare([c](auto x, auto y, auto z) { return pow(1.5 + x * y + z, c); },
-            [c](auto x, auto y, auto z) { return exp(c * log(1.5 + x * y + z)); });
+    compare([c](auto x, auto y, auto z) -> decltype(x) { return pow(1.5 + x * y + z, c); },
+            [c](auto x, auto y, auto z) -> decltype(x) { return exp(c * log(1.5 + x * y + z)); });
   }
-  compare([](auto x, auto y, auto z) { return abs(x * y - z) + abs(y * z); },
-          [](auto x, auto y, auto z) { return sqrt((x * y - z) * (x * y - z)) + sqrt(y * z * y * z); });
-  compare([](auto x, auto y, auto z) { return atan(x * y + z); },
-          [](auto x, auto y, auto z) {
+  compare([](auto x, auto y, auto z) -> decltype(x) { return abs2(x * y + z); },
+          [](auto x, auto y, auto z) -> decltype(x) { return (x * y + z) * (x * y + z); });
+  compare([](auto x, auto y, auto z) -> decltype(x) { return atan(x * y + z); },
+          [](auto x, auto y, auto z) -> decltype(x) {
             const auto t = x * y + z;
             return asin(t / sqrt(1.0 + t * t));
           });
   // x > 0: atan2(y, x) = atan(y/x); x < 0 < y: atan(y/x) + π.
-  compare([](auto x, auto y, auto z) { return atan2(y * z, 1.0 + x * x); },
-          [](auto x, auto y, auto z) { return atan(y * z / (1.0 + x * x)); });
-  compare([](auto x, auto y, auto z) { return atan2(1.0 + y * y, -(1.0 + x * z)); },
-          [](auto x, auto y, auto z) { return atan((1.0 + y * y) / (-(1.0 + x * z))) + std::numbers::pi; });
+  compare([](auto x, auto y, auto z) -> decltype(x) { return atan2(y * z, 1.0 + x * x); },
+          [](auto x, auto y, auto z) -> decltype(x) { return atan(y * z / (1.0 + x * x)); });
+  compare([](auto x, auto y, auto z) -> decltype(x) { return atan2(1.0 + y * y, -(1.0 + x * z)); },
+          [](auto x, auto y, auto z) -> decltype(x) {
+            return atan((1.0 + y * y) / (-(1.0 + x * z))) + std::numbers::pi;
+          });
 }
 
 TEST(SecondOrderScalar, ClosedForms) {
@@ -193,8 +198,7 @@ TEST(SecondOrderScalar, ClosedForms) {
   EXPECT_EQ(f.hessian(0, 1), 3.0);
   EXPECT_EQ(f.hessian(1, 0), 3.0);
   EXPECT_EQ(f.hessian(1, 1), 0.0);
-  // c/x (nested AutoDiff gets a number over a variable wrong):
-  // ∂/∂x = −c/x², ∂²/∂x² = 2c/x³.
+  // c/x: ∂/∂x = −c/x², ∂²/∂x² = 2c/x³.
   const Pair g = 3.0 / x;
   EXPECT_DOUBLE_EQ(g.value(), 2.0);
   EXPECT_DOUBLE_EQ(g.gradient(0), -3.0 / 2.25);
@@ -244,22 +248,22 @@ struct Curved {
   }
 };
 
-// The model's weighted Hessian (one run in SecondOrderScalar) against nested
-// AutoDiff of the same model, μ-weighted.
-TEST(SecondOrderScalar, WeightedHessianOfAModelMatchesNestedAutoDiff) {
+// The model's weighted Hessian (one run in SecondOrderScalar) against the
+// reference for the same model, μ-weighted.
+TEST(SecondOrderScalar, WeightedHessianOfAModelMatchesTheReference) {
   const mpc::AutoDiffModel<Curved> model;
   const Eigen::Vector2d x(0.6, 1.3), mu(0.3, -1.7);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.4), theta = Eigen::VectorXd::Constant(1, 2.5);
   Eigen::MatrixXd h(3, 3);
   model.weighted_hessian(x, u, theta, mu, h);
-  const auto weighted = [&](auto a, auto b, auto c) {
+  const auto weighted = [&](auto a, auto b, auto c) -> decltype(a) {
     using S = decltype(a);
     const mpc::Vec<S, 2> f =
         Curved{}.dynamics<S>(mpc::Vec<S, 2>(a, b), mpc::Vec<S, 1>(c), mpc::Vec<S, 1>(S(theta(0))));
     return mu(0) * f(0) + mu(1) * f(1);
   };
-  const Derivatives reference = nested(weighted, Eigen::Vector3d(x(0), x(1), u(0)));
-  EXPECT_LE((h - reference.hessian).cwiseAbs().maxCoeff(), 1e-14 * reference.hessian.cwiseAbs().maxCoeff());
+  const Derivatives expected = reference(weighted, Eigen::Vector3d(x(0), x(1), u(0)));
+  EXPECT_LE((h - expected.hessian).cwiseAbs().maxCoeff(), 1e-8 * expected.hessian.cwiseAbs().maxCoeff());
   EXPECT_EQ(h, h.transpose());
 }
 
