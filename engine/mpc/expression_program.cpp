@@ -278,18 +278,7 @@ void ExpressionProgram::run(S* r) const {
 template void ExpressionProgram::run<double>(double*) const;
 template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
 #define HPS_EQUATION_JET(N) template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
-HPS_EQUATION_JET(1)
-HPS_EQUATION_JET(2)
-HPS_EQUATION_JET(3)
-HPS_EQUATION_JET(4)
-HPS_EQUATION_JET(5)
-HPS_EQUATION_JET(6)
-HPS_EQUATION_JET(7)
-HPS_EQUATION_JET(8)
-HPS_EQUATION_JET(9)
-HPS_EQUATION_JET(10)
-HPS_EQUATION_JET(11)
-HPS_EQUATION_JET(12)
+HPS_EQUATION_JET_SIZES(HPS_EQUATION_JET)
 #undef HPS_EQUATION_JET
 
 }  // namespace hps::mpc

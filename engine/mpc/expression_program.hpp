@@ -73,21 +73,12 @@ class ExpressionProgram {
 
 extern template void ExpressionProgram::run<double>(double*) const;
 extern template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
+// Applies F to each size of SecondOrderScalar an equation model may need.
+#define HPS_EQUATION_JET_SIZES(F) F(1) F(2) F(3) F(4) F(5) F(6) F(7) F(8) F(9) F(10) F(11) F(12)
 #define HPS_EXTERN_EQUATION_JET(N) \
   extern template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
-HPS_EXTERN_EQUATION_JET(1)
-HPS_EXTERN_EQUATION_JET(2)
-HPS_EXTERN_EQUATION_JET(3)
-HPS_EXTERN_EQUATION_JET(4)
-HPS_EXTERN_EQUATION_JET(5)
-HPS_EXTERN_EQUATION_JET(6)
-HPS_EXTERN_EQUATION_JET(7)
-HPS_EXTERN_EQUATION_JET(8)
-HPS_EXTERN_EQUATION_JET(9)
-HPS_EXTERN_EQUATION_JET(10)
-HPS_EXTERN_EQUATION_JET(11)
-HPS_EXTERN_EQUATION_JET(12)
+HPS_EQUATION_JET_SIZES(HPS_EXTERN_EQUATION_JET)
 #undef HPS_EXTERN_EQUATION_JET
-static_assert(kMaxEquationVariables == 12, "one instantiation per size up to kMaxEquationVariables");
+static_assert(kMaxEquationVariables == 12, "HPS_EQUATION_JET_SIZES lists 1 … kMaxEquationVariables");
 
 }  // namespace hps::mpc
