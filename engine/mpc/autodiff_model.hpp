@@ -61,15 +61,7 @@ class AutoDiffModel final : public Model {
     for (int i = 0; i < nu; ++i) ua(i) = Jet::variable(u(i), nx + i);
     for (int i = 0; i < ntheta; ++i) ta(i) = Jet(theta(i));
     const Vec<Jet, nx> fa = definition_.template dynamics<Jet>(xa, ua, ta);
-    // Each F_k's Hessian is symmetric by construction (one triangle), so
-    // their weighted sum is too.
-    for (int b = 0; b < nz; ++b) {
-      for (int a = b; a < nz; ++a) {
-        double sum = 0.0;
-        for (int k = 0; k < nx; ++k) sum += mu(k) * fa(k).hessian(a, b);
-        hessian(a, b) = hessian(b, a) = sum;
-      }
-    }
+    write_weighted_hessian<nz>(nx, mu, [&](int k) { return &fa(k); }, hessian);
   }
 
   std::optional<Eigen::VectorXd> closed_form_steady_input(

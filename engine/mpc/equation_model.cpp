@@ -122,18 +122,13 @@ void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const
     std::array<SecondOrderScalar<nz>, Capacity> r;
     load_symbols(r, x, u, theta);
     dynamics_program_.run(r.data());
-    // Each output's Hessian is symmetric by construction (one triangle), so
-    // the weighted sum is too; a constant output has no curvature.
-    for (int b = 0; b < nz; ++b) {
-      for (int a = b; a < nz; ++a) {
-        double sum = 0.0;
-        for (int k = 0; k < dynamics_program_.output_count(); ++k) {
+    write_weighted_hessian<nz>(
+        dynamics_program_.output_count(), mu,
+        [&](int k) -> const SecondOrderScalar<nz>* {
           const ProgramValue& out = dynamics_program_.output(k);
-          if (out.slot >= 0) sum += mu(k) * r[static_cast<std::size_t>(out.slot)].hessian(a, b);
-        }
-        hessian(a, b) = hessian(b, a) = sum;
-      }
-    }
+          return out.slot < 0 ? nullptr : &r[static_cast<std::size_t>(out.slot)];  // a constant: no curvature
+        },
+        hessian);
   });
 }
 

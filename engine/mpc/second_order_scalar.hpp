@@ -30,7 +30,6 @@ class SecondOrderScalar {
   static_assert(N >= 1, "at least one variable");
 
  public:
-  static constexpr int kVariables = N;
   static constexpr int kTriangle = N * (N + 1) / 2;  // entries of the Hessian's lower triangle
 
   SecondOrderScalar() = default;
@@ -258,6 +257,24 @@ class SecondOrderScalar {
   std::array<double, N> gradient_{};
   std::array<double, kTriangle> hessian_{};  // (i, j), j ≤ i, row by row
 };
+
+// hessian = Σ_k μ_k ∇²f_k over the `count` outputs f_k = *output(k); an
+// output that is null (a constant) has no curvature. Each f_k's Hessian is
+// symmetric by construction (one triangle), so the sum is too: both
+// triangles get the same numbers.
+template <int N, class Output>
+void write_weighted_hessian(int count, const Eigen::Ref<const Eigen::VectorXd>& mu, Output&& output,
+                            Eigen::Ref<Eigen::MatrixXd> hessian) {
+  for (int b = 0; b < N; ++b) {
+    for (int a = b; a < N; ++a) {
+      double sum = 0.0;
+      for (int k = 0; k < count; ++k) {
+        if (const SecondOrderScalar<N>* f = output(k)) sum += mu(k) * f->hessian(a, b);
+      }
+      hessian(a, b) = hessian(b, a) = sum;
+    }
+  }
+}
 
 }  // namespace hps::mpc
 
