@@ -13,19 +13,20 @@ BlockCholesky::BlockCholesky(int n, const std::vector<int>& sizes) : sizes_(size
     largest = std::max(largest, size);
   }
   factors_.setZero(n, largest);
+  inverse_diagonal_.setZero(n);
 }
 
 void BlockCholesky::forward_substitute(Eigen::VectorXd& x) const {
   for (std::size_t k = 0; k < sizes_.size(); ++k) {
     const int o = offsets_[k];
-    kernels::forward_substitute(&factors_(o, 0), factors_.outerStride(), sizes_[k], &x[o]);
+    kernels::forward_substitute(&factors_(o, 0), factors_.outerStride(), &inverse_diagonal_[o], sizes_[k], &x[o]);
   }
 }
 
 void BlockCholesky::back_substitute(Eigen::VectorXd& x) const {
   for (std::size_t k = 0; k < sizes_.size(); ++k) {
     const int o = offsets_[k];
-    kernels::back_substitute(&factors_(o, 0), factors_.outerStride(), sizes_[k], &x[o]);
+    kernels::back_substitute(&factors_(o, 0), factors_.outerStride(), &inverse_diagonal_[o], sizes_[k], &x[o]);
   }
 }
 

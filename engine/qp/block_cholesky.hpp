@@ -12,8 +12,9 @@ namespace hps::qp::detail {
 
 /// L_k L_kᵀ = block k of H (after the caller's change to it), block by
 /// block: block k's factor is the lower triangle of factors()'s rows
-/// offsets()[k] … and first sizes()[k] columns. Sizes are fixed by the
-/// constructor; nothing allocates afterwards.
+/// offsets()[k] … and first sizes()[k] columns, and the reciprocals of its
+/// diagonal are inverse_diagonal()'s entries offsets()[k] …. Sizes are
+/// fixed by the constructor; nothing allocates afterwards.
 class BlockCholesky {
  public:
   BlockCholesky() = default;
@@ -23,6 +24,7 @@ class BlockCholesky {
   const std::vector<int>& offsets() const { return offsets_; }
   const std::vector<int>& sizes() const { return sizes_; }
   const Eigen::MatrixXd& factors() const { return factors_; }
+  const Eigen::VectorXd& inverse_diagonal() const { return inverse_diagonal_; }
 
   /// Copies each diagonal block of H, lets prepare(offset, block) change
   /// the copy (an Eigen block of it, sizes × sizes), and factors it. False
@@ -34,7 +36,7 @@ class BlockCholesky {
       auto block = factors_.block(o, 0, s, s);
       block = H.block(o, o, s, s);
       prepare(o, block);
-      if (!kernels::cholesky_in_place(&factors_(o, 0), factors_.outerStride(), s)) return false;
+      if (!kernels::cholesky_in_place(&factors_(o, 0), factors_.outerStride(), s, &inverse_diagonal_[o])) return false;
     }
     return true;
   }
@@ -48,7 +50,8 @@ class BlockCholesky {
 
  private:
   std::vector<int> offsets_, sizes_;
-  Eigen::MatrixXd factors_;  // n × largest block
+  Eigen::MatrixXd factors_;           // n × largest block
+  Eigen::VectorXd inverse_diagonal_;  // n: 1 / L_ii
 };
 
 }  // namespace hps::qp::detail

@@ -34,8 +34,12 @@ inline void dispatch(int size, Kernel&& kernel) {
   }
 }
 
-// a = L Lᵀ in place (lower triangle); false if not numerically positive definite.
-inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
+// a = L Lᵀ in place (lower triangle), and inverse_diagonal[j] = 1 / L_jj;
+// false if not numerically positive definite. Below the diagonal a column
+// is multiplied by its pivot's reciprocal (as LAPACK's potrf does), and the
+// substitutions below multiply by the reciprocals too: a division's latency
+// is several multiplies', and at these sizes the divisions made the chains.
+inline bool cholesky_in_place(double* a, Eigen::Index lda, int size, double* inverse_diagonal) {
   bool ok = true;
   dispatch(size, [&](auto n_) {
     const int n = n_();
@@ -48,10 +52,12 @@ inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
       }
       diagonal = std::sqrt(diagonal);
       a[j + j * lda] = diagonal;
+      const double inverse = 1.0 / diagonal;
+      inverse_diagonal[j] = inverse;
       for (int i = j + 1; i < n; ++i) {
         double v = a[i + j * lda];
         for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
-        a[i + j * lda] = v / diagonal;
+        a[i + j * lda] = v * inverse;
       }
     }
   });
@@ -59,12 +65,13 @@ inline bool cholesky_in_place(double* a, Eigen::Index lda, int size) {
 }
 
 // x ← L⁻¹ x, column by column (each x_i loses L(i, k) x_k in ascending k,
-// then is divided by L(i, i)).
-inline void forward_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+// then is multiplied by 1 / L(i, i)).
+inline void forward_substitute(const double* L, Eigen::Index lda, const double* inverse_diagonal, int size,
+                               double* x) {
   dispatch(size, [&](auto n_) {
     const int n = n_();
     for (int k = 0; k < n; ++k) {
-      x[k] /= L[k + k * lda];
+      x[k] *= inverse_diagonal[k];
       const double xk = x[k];
       for (int i = k + 1; i < n; ++i) x[i] -= L[i + k * lda] * xk;
     }
@@ -72,23 +79,24 @@ inline void forward_substitute(const double* L, Eigen::Index lda, int size, doub
 }
 
 // x ← L⁻ᵀ x.
-inline void back_substitute(const double* L, Eigen::Index lda, int size, double* x) {
+inline void back_substitute(const double* L, Eigen::Index lda, const double* inverse_diagonal, int size, double* x) {
   dispatch(size, [&](auto n_) {
     const int n = n_();
     for (int i = n - 1; i >= 0; --i) {
       double v = x[i];
       for (int k = i + 1; k < n; ++k) v -= L[k + i * lda] * x[k];
-      x[i] = v / L[i + i * lda];
+      x[i] = v * inverse_diagonal[i];
     }
   });
 }
 
 // B ← B L⁻ᵀ for a panel B of `rows` rows and `size` columns (column-major,
 // leading dimension ldb): column i loses L(i, j) × column j for j < i, then
-// is divided by L(i, i). Each entry sees the same operations in the same
-// order as the column expressions it replaces, without their per-call cost.
-inline void right_solve_transposed(const double* L, Eigen::Index lda, int size, double* B, Eigen::Index ldb,
-                                   Eigen::Index rows) {
+// is multiplied by 1 / L(i, i). Each entry sees the same operations in the
+// same order as the column expressions it replaces, without their per-call
+// cost.
+inline void right_solve_transposed(const double* L, Eigen::Index lda, const double* inverse_diagonal, int size,
+                                   double* B, Eigen::Index ldb, Eigen::Index rows) {
   dispatch(size, [&](auto n_) {
     const int n = n_();
     for (int i = 0; i < n; ++i) {
@@ -98,8 +106,8 @@ inline void right_solve_transposed(const double* L, Eigen::Index lda, int size, 
         const double* source = B + j * ldb;
         for (Eigen::Index r = 0; r < rows; ++r) target[r] -= l * source[r];
       }
-      const double d = L[i + i * lda];
-      for (Eigen::Index r = 0; r < rows; ++r) target[r] /= d;
+      const double inverse = inverse_diagonal[i];
+      for (Eigen::Index r = 0; r < rows; ++r) target[r] *= inverse;
     }
   });
 }

@@ -130,10 +130,10 @@ template <int Rows>
   lanes<Rows>(column + i) = sum;
 }
 
-// a = L Lᵀ in place (lower triangle, m × m): kernels::cholesky_in_place's
-// operations in its order, by tiles of up to eight rows. False if a pivot
-// is not positive.
-HPS_SIMD_CLONES bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
+// a = L Lᵀ in place (lower triangle, m × m) and inverse_pivot[j] = 1 / L_jj:
+// kernels::cholesky_in_place's operations in its order, by tiles of up to
+// eight rows. False if a pivot is not positive.
+HPS_SIMD_CLONES bool cholesky_by_tiles(double* a, Eigen::Index lda, int m, double* inverse_pivot) {
   for (int j = 0; j < m; ++j) {
     const int i =
         by_tiles(j, m, [&](auto rows, int row) __attribute__((always_inline)) { factor_tile<rows()>(a, lda, row, j); });
@@ -144,9 +144,51 @@ HPS_SIMD_CLONES bool cholesky_by_tiles(double* a, Eigen::Index lda, int m) {
     if (!(column[j] > 0.0)) return false;
     const double pivot = std::sqrt(column[j]);
     column[j] = pivot;
-    for (int r = j + 1; r < m; ++r) column[r] /= pivot;
+    const double inverse = 1.0 / pivot;
+    inverse_pivot[j] = inverse;
+    for (int r = j + 1; r < m; ++r) column[r] *= inverse;
   }
   return true;
+}
+
+// W ← W L⁻ᵀ on one block's Size columns (at w, leading dimension ldw), rows
+// i to i + Rows − 1 in registers: kernels::right_solve_transposed's
+// operations on each entry in its order (column c loses L(c, j) × column j
+// for ascending j < c, then is multiplied by 1 / L(c, c)), with each column
+// loaded and stored once instead of once per term.
+template <int Size, int Rows>
+[[gnu::always_inline]] inline void right_solve_tile(const double* l, Eigen::Index ldl, const double* inverse,
+                                                    double* w, Eigen::Index ldw, int i) {
+  Lanes<Rows> column[Size];
+  for (int c = 0; c < Size; ++c) column[c] = lanes<Rows>(w + i + c * ldw);
+  for (int c = 0; c < Size; ++c) {
+    for (int j = 0; j < c; ++j) column[c] -= l[c + j * ldl] * column[j];
+    column[c] *= inverse[c];
+  }
+  for (int c = 0; c < Size; ++c) lanes<Rows>(w + i + c * ldw) = column[c];
+}
+
+template <int Size>
+[[gnu::always_inline]] inline void right_solve_block(const double* l, Eigen::Index ldl, const double* inverse,
+                                                     double* w, Eigen::Index ldw, int m) {
+  const int i = by_tiles(0, m, [&](auto rows, int row) __attribute__((always_inline)) {
+    right_solve_tile<Size, rows()>(l, ldl, inverse, w, ldw, row);
+  });
+  if (i < m) kernels::right_solve_transposed(l, ldl, inverse, Size, w + i, ldw, 1);
+}
+
+// W ← W L⁻ᵀ on one block of `size` columns (m rows).
+HPS_SIMD_CLONES void right_solve_by_tiles(const double* l, Eigen::Index ldl, const double* inverse, int size,
+                                          double* w, Eigen::Index ldw, int m) {
+  switch (size) {
+    case 1: right_solve_block<1>(l, ldl, inverse, w, ldw, m); break;
+    case 2: right_solve_block<2>(l, ldl, inverse, w, ldw, m); break;
+    case 3: right_solve_block<3>(l, ldl, inverse, w, ldw, m); break;
+    case 4: right_solve_block<4>(l, ldl, inverse, w, ldw, m); break;
+    case 5: right_solve_block<5>(l, ldl, inverse, w, ldw, m); break;
+    case 6: right_solve_block<6>(l, ldl, inverse, w, ldw, m); break;
+    default: kernels::right_solve_transposed(l, ldl, inverse, size, w, ldw, m); break;
+  }
 }
 
 }  // namespace
@@ -164,8 +206,8 @@ void SchurComplement::divide_by_block_factor(const BlockCholesky& factor) {
   const Eigen::MatrixXd& factors = factor.factors();
   for (std::size_t k = 0; k < factor.sizes().size(); ++k) {
     const int o = factor.offsets()[k];
-    kernels::right_solve_transposed(&factors(o, 0), factors.outerStride(), factor.sizes()[k], w_.col(o).data(),
-                                    w_.outerStride(), m_);
+    right_solve_by_tiles(&factors(o, 0), factors.outerStride(), &factor.inverse_diagonal()[o], factor.sizes()[k],
+                         w_.col(o).data(), w_.outerStride(), m_);
   }
 }
 
@@ -181,12 +223,11 @@ bool SchurComplement::factor() {
     s[r + r * ld] += shift_(r);
     diagonal_(r) = s[r + r * ld];
   }
-  if (!cholesky_by_tiles(s, ld, m_)) return false;
+  if (!cholesky_by_tiles(s, ld, m_, inverse_pivot_.data())) return false;
   double smallest = std::numeric_limits<double>::infinity();
   for (int r = 0; r < m_; ++r) {
     // diagonal_(r) ≥ L_rr² > 0 here: the factorization succeeded.
     smallest = std::min(smallest, s[r + r * ld] * s[r + r * ld] / diagonal_(r));
-    inverse_pivot_(r) = 1.0 / s[r + r * ld];
   }
   smallest_pivot_ratio_ = smallest;
   return true;

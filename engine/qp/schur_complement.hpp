@@ -28,7 +28,9 @@ class SchurComplement {
   /// W (rows × columns, column-major), filled by the caller before form().
   Eigen::MatrixXd& w() { return w_; }
 
-  /// W ← W L⁻ᵀ for the block-diagonal factor L of H's blocks.
+  /// W ← W L⁻ᵀ for the block-diagonal factor L of H's blocks, by register
+  /// tiles of rows as S (each entry's operations in the order of
+  /// kernels::right_solve_transposed).
   void divide_by_block_factor(const BlockCholesky& factor);
 
   /// S = W Wᵀ (lower triangle); sets diagonal_shift() to zero.

@@ -1,6 +1,7 @@
-// The Schur complement's hand-written S = W Wᵀ and Cholesky factor: against
-// Eigen's products and LLT, against plain scalar loops bit for bit (the
-// fixed summation order its comment promises), and on singular input.
+// The Schur complement's hand-written S = W Wᵀ, Cholesky factor and
+// W ← W L⁻ᵀ: against Eigen's products, LLT and triangular solves, against
+// plain scalar loops bit for bit (the fixed order of operations their
+// comments promise), and on singular input.
 
 #include "hps/qp/schur_complement.hpp"
 
@@ -42,17 +43,18 @@ Eigen::MatrixXd scalar_lower_gram(const Eigen::MatrixXd& w) {
   return s;
 }
 
-// Dot-product Cholesky: L_ij = (S_ij − Σ_{k<j} L_ik L_jk) / L_jj.
+// Dot-product Cholesky: L_ij = (S_ij − Σ_{k<j} L_ik L_jk) · (1 / L_jj).
 Eigen::MatrixXd scalar_cholesky(Eigen::MatrixXd s) {
   const Eigen::Index m = s.rows();
   for (Eigen::Index j = 0; j < m; ++j) {
     double d = s(j, j);
     for (Eigen::Index k = 0; k < j; ++k) d -= s(j, k) * s(j, k);
     s(j, j) = std::sqrt(d);
+    const double inverse = 1.0 / s(j, j);
     for (Eigen::Index i = j + 1; i < m; ++i) {
       double v = s(i, j);
       for (Eigen::Index k = 0; k < j; ++k) v -= s(i, k) * s(j, k);
-      s(i, j) = v / s(j, j);
+      s(i, j) = v * inverse;
     }
   }
   return s.triangularView<Eigen::Lower>();
@@ -82,6 +84,53 @@ TEST(SchurComplement, FormsAndFactorsBitForBitAsScalarLoops) {
     double smallest = 1e300;
     for (int r = 0; r < m; ++r) smallest = std::min(smallest, l(r, r) * l(r, r) / s(r, r));
     EXPECT_DOUBLE_EQ(schur.smallest_pivot_ratio(), smallest);
+  }
+}
+
+// W ← W L⁻ᵀ block by block, as the promised scalar loop: column c loses
+// L(c, j) × column j for ascending j < c, then is multiplied by 1 / L(c, c).
+Eigen::MatrixXd scalar_divide_by_blocks(Eigen::MatrixXd w, const BlockCholesky& blocks) {
+  for (std::size_t k = 0; k < blocks.sizes().size(); ++k) {
+    const int o = blocks.offsets()[k];
+    for (int c = 0; c < blocks.sizes()[k]; ++c) {
+      for (int j = 0; j < c; ++j) w.col(o + c) -= blocks.factors()(o + c, j) * w.col(o + j);
+      w.col(o + c) *= blocks.inverse_diagonal()(o + c);
+    }
+  }
+  return w;
+}
+
+TEST(SchurComplement, DividesByTheBlockFactorBitForBitAsScalarLoops) {
+  std::mt19937_64 rng(5);
+  // Blocks of every unrolled size (1 to 6) and one beyond, on row counts
+  // around every tile boundary.
+  const std::vector<int> sizes = {4, 1, 2, 3, 5, 6, 7, 4};
+  const int n = 32;
+  const Eigen::MatrixXd root = random_matrix(rng, n, n);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  for (int o = 0; const int size : sizes) {
+    const Eigen::MatrixXd r = root.block(o, o, size, size);
+    h.block(o, o, size, size) = r * r.transpose() + Eigen::MatrixXd::Identity(size, size);
+    o += size;
+  }
+  BlockCholesky blocks(n, sizes);
+  ASSERT_TRUE(blocks.factor(h, [](int, auto) {}));
+  for (const int m : {1, 2, 3, 5, 7, 8, 9, 13, 16, 21}) {
+    SCOPED_TRACE(::testing::Message() << m << " rows");
+    const Eigen::MatrixXd w = random_matrix(rng, m, n);
+    SchurComplement schur(m, n);
+    schur.w() = w;
+    schur.divide_by_block_factor(blocks);
+    EXPECT_EQ(schur.w(), scalar_divide_by_blocks(w, blocks));
+    // And it is W L⁻ᵀ, to rounding.
+    for (int o = 0; const int size : sizes) {
+      const Eigen::MatrixXd l = blocks.factors().block(o, 0, size, size).triangularView<Eigen::Lower>();
+      const Eigen::MatrixXd expected =
+          l.triangularView<Eigen::Lower>().solve(w.middleCols(o, size).transpose()).transpose();
+      EXPECT_LE((schur.w().middleCols(o, size) - expected).lpNorm<Eigen::Infinity>(),
+                1e-12 * (1.0 + expected.lpNorm<Eigen::Infinity>()));
+      o += size;
+    }
   }
 }
 

@@ -21,7 +21,7 @@ auto* find_size(Workspaces& workspaces, int size) {
 
 template <class Matrix>
 BlockConvexification::Workspace<Matrix>::Workspace(int n)
-    : size(n), block(n, n), shifted(n, n), scaled_vectors(n, n), eigen(n), clipped(n) {}
+    : size(n), block(n, n), shifted(n, n), scaled_vectors(n, n), eigen(n), clipped(n), inverse_pivots(n) {}
 
 template <class Matrix>
 bool BlockConvexification::Workspace<Matrix>::project(Eigen::Ref<Eigen::MatrixXd> target, double relative_floor) {
@@ -40,7 +40,7 @@ bool BlockConvexification::Workspace<Matrix>::project(Eigen::Ref<Eigen::MatrixXd
   }
   const double shift = relative_floor * std::sqrt(squared_norm);
   for (int i = 0; i < size; ++i) a[i + i * ld] -= shift;
-  if (qp::detail::kernels::cholesky_in_place(a, ld, size)) return false;
+  if (qp::detail::kernels::cholesky_in_place(a, ld, size, inverse_pivots.data())) return false;
   block = target;
   eigen.compute(block);
   const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();

@@ -34,6 +34,7 @@ class BlockConvexification {
     Matrix block, shifted, scaled_vectors;
     Eigen::SelfAdjointEigenSolver<Matrix> eigen;
     typename Eigen::SelfAdjointEigenSolver<Matrix>::RealVectorType clipped;
+    typename Eigen::SelfAdjointEigenSolver<Matrix>::RealVectorType inverse_pivots;  // the test's, unused
     explicit Workspace(int n);
     // True when the block changed.
     bool project(Eigen::Ref<Eigen::MatrixXd> target, double relative_floor);
