@@ -200,7 +200,7 @@ bool MpcController::attempt(MpcStepStats& stats) {
   stats.violation = v.max();
   const bool feasible = std::isfinite(stats.violation) && stats.violation <= options_.feasibility_tolerance;
   const bool accepted = feasible && result.accept_if_feasible;
-  if (accepted) stats.cost = nlp_.cost(z_, nullptr);
+  if (accepted) stats.cost = result.cost;
   return accepted;
 }
 

@@ -19,7 +19,7 @@ struct BackendResult {
   int iterations = 0;
   int qp_iterations = 0;          // SQP: interior-point iterations, all QPs summed
   bool fell_back = false;         // SQP: the step failed and was solved by SLSQP
-  double cost = 0.0;
+  double cost = 0.0;               // J at the final z
   const char* message = "";       // static string
 };
 

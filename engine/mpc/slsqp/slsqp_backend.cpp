@@ -117,7 +117,6 @@ BackendResult SlsqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, Nlp
       result.message = "cost converged";
       result.stopped_normally = true;
       Eigen::Map<Eigen::VectorXd>(x_.data(), z.size()) = stop_point_;
-      value = nlp.cost(stop_point_, nullptr);
     }
   } catch (const std::invalid_argument&) {
     result.message = "invalid argument";
@@ -131,7 +130,9 @@ BackendResult SlsqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, Nlp
   if (model_error_) std::rethrow_exception(model_error_);
   z = Eigen::Map<const Eigen::VectorXd>(x_.data(), z.size());
   result.iterations = evaluations_;
-  result.cost = value;
+  // At z itself, so that every way the solve ends (converged, stopped by us,
+  // an exception) reports the cost of the point it returns.
+  result.cost = nlp.cost(z, nullptr);
   return result;
 }
 
