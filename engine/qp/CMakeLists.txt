@@ -1,6 +1,7 @@
 target_sources(hps_engine PRIVATE
     active_set_solver.cpp
     block_cholesky.cpp
+    dense_product.cpp
     inequality_rows.cpp
     interior_point_solver.cpp
     kkt_system.cpp
@@ -13,6 +14,7 @@ target_sources(hps_engine PRIVATE
     active_set_solver.hpp
     block_cholesky.hpp
     block_kernels.hpp
+    dense_product.hpp
     inequality_rows.hpp
     interior_point_solver.hpp
     kkt_system.hpp
@@ -23,12 +25,13 @@ target_sources(hps_engine PRIVATE
     qp_solution.hpp
     qp_summary.hpp
     schur_complement.hpp
+    simd_lanes.hpp
     working_set_kkt.hpp)
 
-# The Schur complement's tiles run as AVX-512, AVX2 or SSE2 clones
-# (simd_clones.hpp) with a separate multiply and add on every CPU: no
-# contraction into fused multiply-adds, so every clone gives the same bits.
-# Its own translation unit, outside the unity batches, so the flag reaches
-# nothing else.
-set_source_files_properties(schur_complement.cpp TARGET_DIRECTORY hps_engine PROPERTIES
+# The Schur complement's tiles and the dense product run as AVX-512, AVX2 or
+# SSE2 clones (simd_clones.hpp) with a separate multiply and add on every
+# CPU: no contraction into fused multiply-adds, so every clone gives the
+# same bits. Their own translation units, outside the unity batches, so the
+# flag reaches nothing else.
+set_source_files_properties(schur_complement.cpp dense_product.cpp TARGET_DIRECTORY hps_engine PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,5 +1,7 @@
 #include "hps/qp/active_set_solver.hpp"
 
+#include "hps/qp/dense_product.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -94,7 +96,7 @@ void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   else hz_.setZero();
   rx_ = -(p.g + hz_);
   if (me > 0) {
-    if (any_fixed) rv_.head(me).noalias() = p.A * fixed_value_;
+    if (any_fixed) detail::multiply(p.A, fixed_value_, rv_.head(me));
     else rv_.head(me).setZero();
     rv_.head(me) = p.b - rv_.head(me);
   }
@@ -328,7 +330,7 @@ void ActiveSetSolver::refine(const QpProblem& p) {
   for (Eigen::Index i = 0; i < fixed_.size(); ++i)
     if (fixed_(i) != 0) rx_(i) = 0.0;
   if (me > 0) {
-    rv_.head(me).noalias() = p.A * z_;
+    detail::multiply(p.A, z_, rv_.head(me));
     rv_.head(me) = p.b - rv_.head(me);
   }
   for (int j = 0; j < mi; ++j) rv_(me + j) = row_active_(j) ? p.d(j) - p.C.row(j).dot(z_) : 0.0;
@@ -354,7 +356,7 @@ void ActiveSetSolver::measure(const QpProblem& p, QpSummary& summary) {
   const Eigen::VectorXd& hz = hz_iterate_;
   double primal = 0.0, gap = 0.0;
   if (me > 0) {
-    rv_.head(me).noalias() = p.A * z_;
+    detail::multiply(p.A, z_, rv_.head(me));
     const double scale = std::max({1.0, max_abs(p.b), rv_.head(me).lpNorm<Eigen::Infinity>()});
     primal = (rv_.head(me) - p.b).lpNorm<Eigen::Infinity>() / scale;
   }
