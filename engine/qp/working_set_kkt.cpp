@@ -1,5 +1,7 @@
 #include "hps/qp/working_set_kkt.hpp"
 
+#include <algorithm>
+
 namespace hps::qp::detail {
 
 namespace {
@@ -39,7 +41,8 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
   const int m = me_ + mi_;
   if (m == 0) return true;
   Eigen::MatrixXd& W = schur_.w();
-  if (me_ > 0) W.topRows(me_) = problem.A;
+  // Column by column (a plain copy: the rows of A are W's first me_ of m).
+  for (int k = 0; k < n_ && me_ > 0; ++k) std::copy_n(problem.A.col(k).data(), me_, W.col(k).data());
   for (int j = 0; j < mi_; ++j) {
     if (row_active(j))
       W.row(me_ + j) = problem.C.row(j);
