@@ -17,8 +17,10 @@ namespace {
 
 // RK4 steps per tail node of the shifted guess (a span of at most one sample
 // time). A guess only: more steps cost more than the SQP iterations they save
-// (with 8 the tail was a tenth of a CSTR closed loop's work).
-constexpr int kTailSubsteps = 2;
+// (with 8 the tail was a tenth of a CSTR closed loop's work; 2 instead of 1
+// saved 2 SQP iterations in 36,300 CSTR solves and none on the Van der Pol
+// system, for 2.5 % more time a loop).
+constexpr int kTailSubsteps = 1;
 
 std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcOptions& options) {
   if (options.solver == SolverKind::Sqp) return std::make_unique<SqpBackend>(nlp, options);
