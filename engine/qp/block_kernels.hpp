@@ -37,8 +37,8 @@ inline void dispatch(int size, Kernel&& kernel) {
 // a = L Lᵀ in place (lower triangle), and inverse_diagonal[j] = 1 / L_jj;
 // false if not numerically positive definite. Below the diagonal a column
 // is multiplied by its pivot's reciprocal (as LAPACK's potrf does), and the
-// substitutions below multiply by the reciprocals too: a division's latency
-// is several multiplies', and at these sizes the divisions made the chains.
+// substitutions below multiply by the reciprocals too: a division costs
+// several multiplies, and these kernels run thousands of times a closed loop.
 inline bool cholesky_in_place(double* a, Eigen::Index lda, int size, double* inverse_diagonal) {
   bool ok = true;
   dispatch(size, [&](auto n_) {
