@@ -19,6 +19,10 @@ target_sources(hps_engine
     truncated_normal.cpp
     truncated_normal_rule.cpp
     element_grid.cpp
+    sparse_regression.cpp
+    sparse_expansion.cpp
+    sampled_moments.cpp
+    control_variate.cpp
     # Private helpers: included by the .cpp files only.
     detail/boost_policy.hpp
     detail/checks.hpp
@@ -41,7 +45,11 @@ target_sources(hps_engine
     smolyak_grid.hpp
     truncated_normal.hpp
     truncated_normal_rule.hpp
-    element_grid.hpp)
+    element_grid.hpp
+    sparse_regression.hpp
+    sparse_expansion.hpp
+    sampled_moments.hpp
+    control_variate.hpp)
 
 # The surrogate's product sums with a separate multiply and add on every CPU
 # (basis_samples.hpp): no contraction into fused multiply-adds. Its own

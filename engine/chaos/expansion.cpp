@@ -6,6 +6,7 @@
 
 #include "hps/chaos/detail/checks.hpp"
 #include "hps/chaos/fourth_power_quadrature.hpp"
+#include "hps/chaos/sampled_moments.hpp"
 
 namespace hps::chaos {
 namespace {
@@ -35,7 +36,10 @@ Eigen::Array<bool, Eigen::Dynamic, 1> Expansion::zero_variance() const {
   return variance().array() <= zero_variance_tolerance * zero_variance_tolerance * second_moment;
 }
 
-HigherMoments Expansion::higher_moments() const { return FourthPowerQuadrature(basis_).moments(*this); }
+HigherMoments Expansion::higher_moments() const {
+  return FourthPowerQuadrature::fits(basis_) ? FourthPowerQuadrature(basis_).moments(*this)
+                                             : sampled_higher_moments(*this, kSampledMomentPoints);
+}
 
 Eigen::MatrixXd Expansion::sobol(bool total) const {
   const MultiIndexSet& alpha = basis_.indices();

@@ -46,8 +46,10 @@ class Expansion {
   // and total degree ≤ 4 P. A tensor Gauss rule with 2 p_i + 1 points per
   // dimension is used while it has at most max_tensor_moment_nodes nodes,
   // otherwise the Smolyak grid (linear growth) of level 2 P, exact to total
-  // degree 4 P + 1 (FourthPowerQuadrature). One pass gives both;
-  // skewness()/kurtosis() call it.
+  // degree 4 P + 1 (FourthPowerQuadrature), while that is of a size to build
+  // (FourthPowerQuadrature::fits); beyond, in many dimensions, the surrogate
+  // at kSampledMomentPoints Sobol points (sampled_moments.hpp). One pass
+  // gives both; skewness()/kurtosis() call it.
   static constexpr double max_tensor_moment_nodes = 50000;
   HigherMoments higher_moments() const;
   Eigen::VectorXd skewness() const { return higher_moments().skewness; }

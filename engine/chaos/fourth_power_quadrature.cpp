@@ -16,6 +16,17 @@ constexpr Eigen::Index kNodesPerBlock = 1024;
 
 }  // namespace
 
+bool FourthPowerQuadrature::fits(const PolynomialBasis& basis) {
+  double tensor_nodes = 1;
+  for (int i = 0; i < basis.dim(); ++i) tensor_nodes *= 2 * basis.indices().max_degree(i) + 1;
+  if (tensor_nodes <= Expansion::max_tensor_moment_nodes) return true;
+  // C(d + L, d) for L = 2P, as a running product (no overflow at any size).
+  const int level = 2 * basis.indices().max_total_degree();
+  double terms = 1;
+  for (int k = 1; k <= basis.dim() && terms <= max_sparse_moment_terms; ++k) terms = terms * (level + k) / k;
+  return terms <= max_sparse_moment_terms;
+}
+
 FourthPowerQuadrature::FourthPowerQuadrature(PolynomialBasis basis) : basis_(std::move(basis)) {
   std::vector<int> points;
   double tensor_nodes = 1;

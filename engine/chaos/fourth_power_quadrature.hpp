@@ -19,6 +19,14 @@ namespace hps::chaos {
 class FourthPowerQuadrature {
  public:
   explicit FourthPowerQuadrature(PolynomialBasis basis);
+  // Whether the rule is of a size to build: the tensor rule while it has at
+  // most Expansion::max_tensor_moment_nodes nodes, else the Smolyak rule
+  // while the total-degree set of its level, C(d + 2P, d), has at most
+  // max_sparse_moment_terms members (its node count is a multiple of that;
+  // in many dimensions it outgrows any memory). Otherwise the moments are
+  // sampled (sampled_moments.hpp).
+  static constexpr double max_sparse_moment_terms = 5000;
+  static bool fits(const PolynomialBasis& basis);
   // The tabulated blocks refer to basis_: neither copied nor moved.
   FourthPowerQuadrature(const FourthPowerQuadrature&) = delete;
   FourthPowerQuadrature& operator=(const FourthPowerQuadrature&) = delete;

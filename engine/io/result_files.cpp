@@ -120,13 +120,26 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
                              {"max", number_or_null(s.max_max_level)},
                              {"samples_with_level_above_max", s.samples_level_exceeds_max}};
   if (result.method == uq::Method::Gpc && result.expansion) {
-    const bool leja = options.gpc.rule == uq::RuleKind::Leja || options.gpc.tolerance > 0;
-    j["gpc"] = {{"grid", options.gpc.tolerance > 0 ? "adaptive" : uq::grid_name(options.gpc.grid)},
+    // The settings the study ran with: an automatic choice as it was made.
+    const uq::GpcOptions g = uq::resolve_algorithm(options, scenario.dimension()).gpc;
+    const bool adaptive = g.algorithm == uq::GpcAlgorithm::Adaptive;
+    const bool leja = g.rule == uq::RuleKind::Leja || adaptive;
+    j["gpc"] = {{"algorithm", uq::algorithm_name(g.algorithm)},
+                {"grid", adaptive ? "adaptive" : uq::grid_name(g.grid)},
                 {"rule", leja ? "leja" : "gauss"},
                 {"nodes", result.used_samples},
-                {"order", options.gpc.order},
-                {"basis", uq::basis_name(options.gpc.basis)},
+                {"order", g.order},
+                {"basis", uq::basis_name(g.basis)},
                 {"terms", result.expansion->basis().size()}};
+    if (!s.algorithm_reason.empty()) j["gpc"]["chosen_because"] = s.algorithm_reason;
+    if (g.algorithm == uq::GpcAlgorithm::Regression) {
+      j["gpc"]["grid"] = "regression";
+      j["gpc"]["design"] = uq::sampling_name(g.design);
+      j["gpc"]["seed"] = options.mc.seed;
+      j["gpc"]["max_runs"] = g.max_runs;
+      j["gpc"]["max_degree"] = g.max_degree;
+      j["gpc"]["q"] = g.q;
+    }
     if (const auto e = uq::largest_estimated_errors(result)) {
       const auto entry = [](const uq::LargestEstimatedError& x) {
         return nlohmann::json{{"quantity", x.quantity}, {"value", x.value}, {"time", x.time}, {"relative", x.relative}};
@@ -134,7 +147,23 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
       j["gpc"]["largest_estimated_error"] = {{"mean", entry(e->mean)}, {"variance", entry(e->variance)}};
     }
   } else {
-    j["mc"] = {{"sampling", uq::sampling_name(options.mc.sampling)}, {"seed", options.mc.seed}};
+    j["mc"] = {{"sampling", uq::sampling_name(options.mc.sampling)},
+               {"seed", options.mc.seed},
+               {"control_variate", options.mc.control_variate}};
+    if (options.mc.control_variate) {
+      j["mc"]["variance_reduction"] = {{"mean", s.mean_variance_reduction}, {"variance", s.variance_variance_reduction}};
+    }
+  }
+  if (!s.sparse_fits.empty()) {
+    nlohmann::json fits = nlohmann::json::array();
+    for (const uq::RunSummary::SparseFit& f : s.sparse_fits) {
+      fits.push_back({{"quantity", f.quantity},
+                      {"degree", f.degree},
+                      {"terms", f.terms},
+                      {"components", f.components},
+                      {"loo_error", f.loo_error}});
+    }
+    j["sparse_expansion"] = fits;
   }
   nlohmann::json peaks = nlohmann::json::object();
   for (int q = 0; q < result.quantity_count(); ++q) {

@@ -194,6 +194,9 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
   TomlSection& s = *section;
   r.method = read_choice(s, "method", r.method, uq::parse_method, "\"gpc\" or \"mc\"");
   if (auto g = s.optional_section("gpc")) {
+    const bool algorithm_given = g->has("algorithm");
+    r.gpc.algorithm = read_choice(*g, "algorithm", r.gpc.algorithm, uq::parse_algorithm,
+                                  "\"grid\", \"adaptive\", \"kinks\", \"regression\" or \"auto\"");
     r.gpc.grid = read_choice(*g, "grid", r.gpc.grid, uq::parse_grid, "\"tensor\" or \"smolyak\"");
     if (g->has("points")) r.gpc.points = g->integers("points");
     if (const auto level = g->optional_integer("level")) r.gpc.level = static_cast<int>(*level);
@@ -204,8 +207,18 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     // Ranged by validate_run_options (study.gpc.tolerance, study.gpc.max_runs).
     r.gpc.tolerance = g->optional_number("tolerance").value_or(r.gpc.tolerance);
     if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;
+    r.gpc.design = read_choice(*g, "design", r.gpc.design, uq::parse_sampling, "\"random\", \"lhs\" or \"sobol\"");
+    if (const auto v = g->optional_integer("max_degree")) r.gpc.max_degree = static_cast<int>(*v);
+    // The older spellings of two algorithms: a tolerance alone means the
+    // adaptive grid, kinks = true the split.
+    const bool kinks = g->optional_boolean("kinks").value_or(false);
+    if (!algorithm_given && r.gpc.tolerance > 0) r.gpc.algorithm = uq::GpcAlgorithm::Adaptive;
+    if (kinks && !algorithm_given) r.gpc.algorithm = uq::GpcAlgorithm::KinkSplit;
+    if (kinks && r.gpc.algorithm != uq::GpcAlgorithm::KinkSplit) {
+      g->fail("kinks", "contradicts algorithm = \"" + std::string(uq::algorithm_name(r.gpc.algorithm)) +
+                           "\" (kinks = true is algorithm = \"kinks\")");
+    }
     // Ranged by validate_run_options (study.gpc.pilot_points ...).
-    if (const auto kinks = g->optional_boolean("kinks")) r.gpc.kinks = *kinks;
     r.gpc.pilot = read_choice(*g, "pilot", r.gpc.pilot, uq::parse_pilot, "\"corners\" or \"gauss\"");
     if (const auto v = g->optional_integer("pilot_points")) r.gpc.pilot_points = static_cast<int>(*v);
     if (const auto v = g->optional_integer("points_along")) r.gpc.points_along = static_cast<int>(*v);
@@ -220,6 +233,7 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
       r.mc.seed = static_cast<std::uint64_t>(*seed);
     }
     r.mc.sampling = read_choice(*m, "sampling", r.mc.sampling, uq::parse_sampling, "\"random\", \"lhs\" or \"sobol\"");
+    r.mc.control_variate = m->optional_boolean("control_variate").value_or(r.mc.control_variate);
     m->finish();
   }
   s.finish();

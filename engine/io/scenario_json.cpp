@@ -91,20 +91,27 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
   const uq::RunOptions& r = scenario.study;
   j["study"] = {{"method", uq::method_name(r.method)},
                 {"gpc",
-                 {{"grid", uq::grid_name(r.gpc.grid)},
+                 {{"algorithm", uq::algorithm_name(r.gpc.algorithm)},
+                  {"grid", uq::grid_name(r.gpc.grid)},
                   {"points", r.gpc.points},
                   {"level", r.gpc.level},
                   {"order", r.gpc.order},
                   {"basis", uq::basis_name(r.gpc.basis)},
                   {"q", r.gpc.q},
-                  {"kinks", r.gpc.kinks},
                   {"pilot", uq::pilot_name(r.gpc.pilot)},
                   {"pilot_points", r.gpc.pilot_points},
                   {"points_along", r.gpc.points_along},
                   {"points_across", r.gpc.points_across},
-                  {"kink_reach", r.gpc.kink_reach}}},
+                  {"kink_reach", r.gpc.kink_reach},
+                  {"tolerance", r.gpc.tolerance},
+                  {"max_runs", r.gpc.max_runs},
+                  {"design", uq::sampling_name(r.gpc.design)},
+                  {"max_degree", r.gpc.max_degree}}},
                 {"mc",
-                 {{"samples", r.mc.samples}, {"seed", r.mc.seed}, {"sampling", uq::sampling_name(r.mc.sampling)}}}};
+                 {{"samples", r.mc.samples},
+                  {"seed", r.mc.seed},
+                  {"sampling", uq::sampling_name(r.mc.sampling)},
+                  {"control_variate", r.mc.control_variate}}}};
   return j;
 }
 

@@ -44,8 +44,10 @@ chaos::AdaptiveSparseGridResult fixed_leja_grid(const chaos::LejaInterpolation& 
 Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   scenario.validate();
   validate_run_options(options, scenario.dimension());
-  if (!runs_on_leja_points(options)) {
-    throw mpc::InvalidSetting("study.gpc.tolerance", "expected a gPC study on Leja points (a tolerance or rule = \"leja\")");
+  const bool refining = options.gpc.algorithm == GpcAlgorithm::Adaptive;
+  if (options.method != Method::Gpc || !(refining || (options.gpc.algorithm == GpcAlgorithm::Grid &&
+                                                     options.gpc.rule == RuleKind::Leja))) {
+    throw mpc::InvalidSetting("study.gpc.algorithm", "expected a gPC study on Leja points (adaptive, or rule = \"leja\")");
   }
   const auto log = engine_log();
   const int threads = thread_count(options);
@@ -62,7 +64,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   s.tolerance = options.gpc.tolerance;
   s.min_max_level = std::numeric_limits<double>::infinity();
   s.max_max_level = -std::numeric_limits<double>::infinity();
-  if (options.gpc.tolerance > 0) {
+  if (refining) {
     log->info("study: adaptive gpc to tolerance {}, at most {} closed loops on {} threads, solver {}, model {}",
               options.gpc.tolerance, options.gpc.max_runs, threads, s.solver, scenario.model->info().name);
   } else {
@@ -73,7 +75,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   BatchStudy study(scenario, options, threads);
   const auto evaluate = [&](const Eigen::MatrixXd& x) {
     // The total is the budget while refining (the end is not known), the grid's size otherwise.
-    const std::int64_t total = options.gpc.tolerance > 0 ? options.gpc.max_runs
+    const std::int64_t total = refining ? options.gpc.max_runs
                                                          : static_cast<std::int64_t>(study.runs().size()) + x.cols();
     // Weights 0 for now: a run's weight is known once the grid is.
     return study.run(x, Eigen::VectorXd::Zero(x.cols()), total);
@@ -83,7 +85,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   adaptive.max_nodes = static_cast<int>(options.gpc.max_runs);
   // Output q + quantities·k is quantity q at instant k; a quantity is a group.
   for (int o = 0; o < quantities * instants; ++o) adaptive.output_group.push_back(o % quantities);
-  const chaos::AdaptiveSparseGridResult grid = options.gpc.tolerance > 0
+  const chaos::AdaptiveSparseGridResult grid = refining
                                                    ? chaos::adapt_sparse_grid(leja, evaluate, adaptive)
                                                    : fixed_leja_grid(leja, options.gpc, evaluate);
 

@@ -23,8 +23,8 @@
 
 namespace hps::uq {
 
-// Called by run() when options.method is gPC and options.gpc.tolerance > 0
-// (options already validated).
+// Called by run() for gPC by GpcAlgorithm::Adaptive, and by a Grid on Leja
+// rules (options already validated).
 Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary);
 
 }  // namespace hps::uq

@@ -101,7 +101,11 @@ Eigen::MatrixXd BatchStudy::reshape(const Eigen::VectorXd& v) const {
 }
 
 void BatchStudy::set_from_expansion(Result& result, const chaos::Expansion& expansion) const {
-  const chaos::HigherMoments higher = expansion.higher_moments();
+  set_from_expansion(result, expansion, expansion.higher_moments());
+}
+
+void BatchStudy::set_from_expansion(Result& result, const chaos::Expansion& expansion,
+                                    const chaos::HigherMoments& higher) const {
   result.skewness = reshape(higher.skewness);
   result.kurtosis = reshape(higher.kurtosis);
   const Eigen::MatrixXd first = expansion.first_order_sobol(), total = expansion.total_sobol();

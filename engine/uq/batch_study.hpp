@@ -47,8 +47,10 @@ class BatchStudy {
   // matrix from one column of values.
   Result result_frame() const;
   Eigen::MatrixXd reshape(const Eigen::VectorXd& v) const;
-  // Skewness, kurtosis and Sobol indices from the expansion, which is kept.
+  // Skewness, kurtosis and Sobol indices from the expansion, which is kept;
+  // the higher moments by its exact fourth-power rule unless given.
   void set_from_expansion(Result& result, const chaos::Expansion& expansion) const;
+  void set_from_expansion(Result& result, const chaos::Expansion& expansion, const chaos::HigherMoments& higher) const;
 
   // Reduces runs() (each with its weight set) into the result and summary:
   // failures, sample records, totals, the noise floor.

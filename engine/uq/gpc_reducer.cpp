@@ -11,6 +11,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "hps/chaos/fourth_power_quadrature.hpp"
+#include "hps/chaos/sampled_moments.hpp"
 #include "hps/chaos/moment_error.hpp"
 #include "hps/chaos/projection.hpp"
 
@@ -48,14 +49,17 @@ void finish_gpc(const chaos::PolynomialBasis& basis, const chaos::PolynomialBasi
   std::optional<chaos::FourthPowerQuadrature> fourth_power;
   tbb::task_arena(threads).execute([&] {
     tbb::parallel_invoke([&] { spectrum.emplace(basis, grid); }, [&] { resolved_spectrum.emplace(resolved, grid); },
-                         [&] { fourth_power.emplace(basis); });
+                         [&] {
+                           if (chaos::FourthPowerQuadrature::fits(basis)) fourth_power.emplace(basis);
+                         });
     tbb::parallel_for(
         tbb::blocked_range<Eigen::Index>(0, outputs, kOutputsPerTask),
         [&](const tbb::blocked_range<Eigen::Index>& r) {
           const Eigen::Index first = r.begin(), count = r.size();
           const auto block = values.middleRows(first, count);
           const chaos::Expansion part(basis, spectrum->of(block));
-          const chaos::HigherMoments higher = fourth_power->moments(part);
+          const chaos::HigherMoments higher =
+              fourth_power ? fourth_power->moments(part) : chaos::sampled_higher_moments(part, chaos::kSampledMomentPoints);
           const chaos::MomentErrors errors = chaos::estimate_moment_errors(*resolved_spectrum, block, part);
           coefficients.middleCols(first, count) = part.coefficients();
           skewness.segment(first, count) = higher.skewness;

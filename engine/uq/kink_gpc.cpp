@@ -64,7 +64,7 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
   const GpcOptions& g = options.gpc;
   for (const auto& u : scenario.uncertain) {
     if (u.distribution.germ().family != chaos::GermFamily::Hermite) {
-      throw mpc::InvalidSetting("study.gpc.kinks", "expected normal germs only (parameter '" + u.name +
+      throw mpc::InvalidSetting("study.gpc.algorithm", "expected normal germs only (parameter '" + u.name +
                                                        "' has a " + u.distribution.germ().name() +
                                                        " germ): the split rotates the germ, which keeps N(0, I) only");
     }

@@ -39,7 +39,7 @@ namespace hps::uq {
 // per parameter.
 Eigen::MatrixXd pilot_grid(const GpcOptions& options, int dim);
 
-// Called by run() when options.gpc.kinks is set (options validated).
+// Called by run() for gPC by GpcAlgorithm::KinkSplit (options validated).
 Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary);
 
 // How many of points_along each slab gets: at least 2 (a slab with one point

@@ -23,7 +23,9 @@
 #include "hps/uq/gpc_reducer.hpp"
 #include "hps/uq/mc_reducer.hpp"
 #include "hps/uq/adaptive_gpc.hpp"
+#include "hps/uq/control_variate_mc.hpp"
 #include "hps/uq/kink_gpc.hpp"
+#include "hps/uq/regression_gpc.hpp"
 #include "hps/uq/noise_floor.hpp"
 #include "hps/uq/run_sample.hpp"
 #include "hps/uq/sample_plan.hpp"
@@ -253,11 +255,26 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   if (options.shard.count != 1) {
     throw mpc::InvalidSetting("shard", "run() runs a whole study; run_shard runs a share of one");
   }
-  if (runs_on_leja_points(options)) return run_adaptive_gpc(scenario, options, summary);
-  if (runs_split_at_kinks(options)) return run_kink_gpc(scenario, options, summary);
+  std::string why;
+  const RunOptions resolved = resolve_algorithm(options, scenario.dimension(), &why);
   RunSummary s;
-  StudyState state = *run_blocks(scenario, options, s, nullptr);
-  Result result = finish_study(scenario, options, std::move(state), &s);
+  Result result;
+  if (resolved.method == Method::MonteCarlo && resolved.mc.control_variate) {
+    result = run_control_variate_mc(scenario, resolved, &s);
+  } else if (runs_in_blocks(resolved)) {
+    StudyState state = *run_blocks(scenario, resolved, s, nullptr);
+    result = finish_study(scenario, resolved, std::move(state), &s);
+  } else {
+    switch (resolved.gpc.algorithm) {
+      case GpcAlgorithm::KinkSplit: result = run_kink_gpc(scenario, resolved, &s); break;
+      case GpcAlgorithm::Regression: result = run_regression_gpc(scenario, resolved, &s); break;
+      default: result = run_adaptive_gpc(scenario, resolved, &s); break;  // adaptive, or a grid of Leja points
+    }
+  }
+  if (resolved.method == Method::Gpc) {
+    s.algorithm = algorithm_name(resolved.gpc.algorithm);
+    s.algorithm_reason = why;
+  }
   if (summary) *summary = s;
   return result;
 }
@@ -277,11 +294,8 @@ std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions
   if (!options.checkpoint.path.empty()) {
     throw mpc::InvalidSetting("checkpoint", "a distributed run writes no checkpoints and resumes none");
   }
-  if (runs_on_leja_points(options)) {
-    throw mpc::InvalidSetting("gpc", "gPC on Leja points (a tolerance, or rule = \"leja\") runs in one process");
-  }
-  if (runs_split_at_kinks(options)) {
-    throw mpc::InvalidSetting("gpc", "gPC split at kinks (kinks = true) runs in one process");
+  if (!runs_in_blocks(options) || (options.method == Method::MonteCarlo && options.mc.control_variate)) {
+    throw mpc::InvalidSetting("gpc", one_process_study(options) + " runs in one process");
   }
   RunSummary s;
   std::optional<StudyState> state = run_blocks(scenario, options, s, &exchange);

@@ -1,21 +1,76 @@
 #include "hps/uq/run_options.hpp"
 
+#include <string>
+
 #include <oneapi/tbb/info.h>
 
 namespace hps::uq {
 
-bool runs_on_leja_points(const RunOptions& options) {
-  return options.method == Method::Gpc && !options.gpc.kinks &&
-         (options.gpc.tolerance > 0.0 || options.gpc.rule == RuleKind::Leja);
+bool runs_in_blocks(const RunOptions& options) {
+  return options.method == Method::MonteCarlo ||
+         (options.gpc.algorithm == GpcAlgorithm::Grid && options.gpc.rule == RuleKind::Gauss);
 }
 
-bool runs_split_at_kinks(const RunOptions& options) { return options.method == Method::Gpc && options.gpc.kinks; }
+std::string one_process_study(const RunOptions& options) {
+  if (options.method == Method::MonteCarlo) return "Monte Carlo with a control variate (--control-variate)";
+  switch (options.gpc.algorithm) {
+    case GpcAlgorithm::KinkSplit: return "gPC split at kinks (--kinks)";
+    case GpcAlgorithm::Regression: return "gPC by sparse regression (--regression)";
+    case GpcAlgorithm::Automatic: return "gPC chosen by the budget (--max-runs)";
+    default: return "gPC on Leja points (--tolerance or rule = \"leja\")";
+  }
+}
+
+RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::string* why) {
+  if (options.method != Method::Gpc || options.gpc.algorithm != GpcAlgorithm::Automatic) return options;
+  RunOptions resolved = options;
+  GpcOptions& g = resolved.gpc;
+  // A tensor grid while it affords the paper's 6 Gauss points per parameter
+  // (it is exact and needs no fit); beyond, the sparse regression, whose cost
+  // does not grow with the dimension.
+  std::int64_t points = 1;
+  while (points < 12) {
+    std::int64_t size = 1;
+    for (int d = 0; d < dimension && size <= g.max_runs; ++d) size *= points + 1;
+    if (size > g.max_runs) break;
+    ++points;
+  }
+  if (dimension >= 1 && points >= 6) {
+    g.algorithm = GpcAlgorithm::Grid;
+    g.grid = GridKind::Tensor;
+    g.rule = RuleKind::Gauss;
+    g.points = {static_cast<int>(points)};
+    g.order = static_cast<int>(points) - 1;
+    g.basis = BasisKind::TotalDegree;
+    if (why) {
+      *why = std::to_string(dimension) + " parameter(s): a tensor Gauss grid of " + std::to_string(points) +
+             " points each fits in " + std::to_string(options.gpc.max_runs) + " closed loops";
+    }
+  } else {
+    g.algorithm = GpcAlgorithm::Regression;
+    if (why) {
+      *why = std::to_string(dimension) + " parameters: a tensor grid of 6 points each would need more than " +
+             std::to_string(options.gpc.max_runs) + " closed loops; sparse regression on " +
+             std::to_string(options.gpc.max_runs) + " runs instead";
+    }
+  }
+  return resolved;
+}
 
 int thread_count(const RunOptions& options) {
   return options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 }
 
 const char* method_name(Method method) { return method == Method::Gpc ? "gpc" : "mc"; }
+const char* algorithm_name(GpcAlgorithm algorithm) {
+  switch (algorithm) {
+    case GpcAlgorithm::Adaptive: return "adaptive";
+    case GpcAlgorithm::KinkSplit: return "kinks";
+    case GpcAlgorithm::Regression: return "regression";
+    case GpcAlgorithm::Automatic: return "auto";
+    default: return "grid";
+  }
+}
 const char* grid_name(GridKind grid) { return grid == GridKind::Tensor ? "tensor" : "smolyak"; }
 const char* basis_name(BasisKind basis) {
   switch (basis) {
@@ -66,6 +121,11 @@ std::optional<RuleKind> parse_rule(std::string_view name) {
 std::optional<PilotKind> parse_pilot(std::string_view name) {
   static constexpr PilotKind all[] = {PilotKind::Corners, PilotKind::Gauss};
   return by_name(name, all, pilot_name);
+}
+std::optional<GpcAlgorithm> parse_algorithm(std::string_view name) {
+  static constexpr GpcAlgorithm all[] = {GpcAlgorithm::Grid, GpcAlgorithm::Adaptive, GpcAlgorithm::KinkSplit,
+                                         GpcAlgorithm::Regression, GpcAlgorithm::Automatic};
+  return by_name(name, all, algorithm_name);
 }
 std::optional<Sampling> parse_sampling(std::string_view name) {
   static constexpr Sampling all[] = {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol};

@@ -18,8 +18,21 @@ enum class RuleKind { Gauss, Leja };
 enum class PilotKind { Corners, Gauss };
 enum class Sampling { Random, LatinHypercube, Sobol };
 
+// How a gPC study chooses its closed loops and builds its expansion. It is
+// chosen once, where the options are read (a scenario's study.gpc.algorithm;
+// on the command line --tolerance, --kinks, --regression, or --max-runs
+// alone), and run() dispatches on it once.
+enum class GpcAlgorithm {
+  Grid,        // a fixed tensor or Smolyak grid (Gauss or Leja rules)
+  Adaptive,    // the dimension-adaptive sparse grid on Leja points, to a tolerance
+  KinkSplit,   // the germ split where an input bound switches (engine/uq/kink_gpc.hpp)
+  Regression,  // sparse regression on max_runs closed loops at a design (engine/uq/regression_gpc.hpp)
+  Automatic,   // one of the above, chosen by the dimension within max_runs closed loops
+};
+
 // Collocation gPC: a quadrature grid of the germs, and the expansion basis.
 struct GpcOptions {
+  GpcAlgorithm algorithm = GpcAlgorithm::Grid;
   GridKind grid = GridKind::Tensor;
   std::vector<int> points{6};  // tensor: points per germ (one value: the same for all)
   int level = 5;               // Smolyak level k (exact to total degree 2k + 1)
@@ -34,14 +47,22 @@ struct GpcOptions {
   // and basis are not used) and the error estimate the difference to the
   // grid one level lower (engine/uq/adaptive_gpc.hpp).
   RuleKind rule = RuleKind::Gauss;
-  // > 0: ignore grid/points/level/order and run the dimension-adaptive
-  // sparse grid on Leja points (engine/uq/adaptive_gpc.hpp) until every
-  // quantity's estimated mean error is below tolerance × its largest std
-  // over time and its variance error below tolerance × its largest variance,
-  // or max_runs closed loops are spent. 0: the fixed grid above.
+  // Adaptive: refine the dimension-adaptive sparse grid on Leja points
+  // (engine/uq/adaptive_gpc.hpp) until every quantity's estimated mean error
+  // is below tolerance × its largest std over time and its variance error
+  // below tolerance × its largest variance, or max_runs closed loops are
+  // spent (grid/points/level/order are not used).
   double tolerance = 0.0;
+  // Adaptive: the budget; Regression: the closed loops run; Automatic: the
+  // budget of whichever algorithm is chosen.
   std::int64_t max_runs = 200;
-  // true: ignore grid/points/level/rule and split the germ where the closed
+  // Regression: the design of the closed loops (its seed is McOptions::seed)
+  // and the largest total degree of the candidate basis, a hyperbolic cross
+  // of exponent q (the expansion's terms are chosen from it by the corrected
+  // leave-one-out error; engine/chaos/sparse_expansion.hpp).
+  Sampling design = Sampling::LatinHypercube;
+  int max_degree = 6;
+  // KinkSplit: split the germ where the closed
   // loop has kinks (engine/uq/kink_gpc.hpp; normal germs only): a pilot
   // (the 2^d corners ξ_i = ±√2, or the Gauss–Hermite tensor grid of
   // pilot_points per parameter; engine/uq/kink_gpc.hpp) finds the input bound whose
@@ -49,7 +70,6 @@ struct GpcOptions {
   // the switch passes within |n·ξ| < kink_reach, with points_along Gauss
   // points over the slabs and points_across in each other direction. `order`
   // is that of the expansion projected on it (surrogate, Sobol indices).
-  bool kinks = false;
   PilotKind pilot = PilotKind::Corners;
   int pilot_points = 3;  // with PilotKind::Gauss
   int points_along = 14;
@@ -63,6 +83,11 @@ struct McOptions {
   std::int64_t samples = 1000;
   std::uint64_t seed = 1;
   Sampling sampling = Sampling::Random;
+  // Use a sparse polynomial chaos of the samples, cross-fitted, as a control
+  // variate: unbiased means and variances with smaller standard errors
+  // (engine/chaos/control_variate.hpp). Keeps every sample's trajectory in
+  // memory while the study runs.
+  bool control_variate = false;
 };
 
 // Which share of a study's blocks this process runs (`hps run --shard i/K`):
@@ -108,12 +133,17 @@ struct RunOptions {
   std::vector<std::pair<std::string, std::string>> identity;
 };
 
-// A gPC study on Leja points (a tolerance, or rule = "leja") runs by
-// run_adaptive_gpc: in one process, without blocks, checkpoints or shards.
-bool runs_on_leja_points(const RunOptions& options);
-// A gPC study split at kinks (options.gpc.kinks) runs by run_kink_gpc, also
-// in one process.
-bool runs_split_at_kinks(const RunOptions& options);
+// Whether the study runs in blocks of fixed samples (Monte Carlo, a Gauss
+// grid), which can be checkpointed, sharded and spread over MPI ranks; the
+// other gPC algorithms choose their points as they go, in one process.
+bool runs_in_blocks(const RunOptions& options);
+// For messages about a study that does not run in blocks: what it is and
+// the option that asks for it, e.g. "gPC split at kinks (--kinks)".
+std::string one_process_study(const RunOptions& options);
+// The algorithm an Automatic gPC study runs for `dimension` uncertain
+// parameters, with the options it needs (grid points, order); any other
+// options come back unchanged. `why` gets one sentence for the report.
+RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::string* why = nullptr);
 // The threads a study runs on: options.threads, or all cores for 0.
 int thread_count(const RunOptions& options);
 
@@ -124,11 +154,14 @@ const char* basis_name(BasisKind basis);
 const char* rule_name(RuleKind rule);
 const char* pilot_name(PilotKind pilot);
 const char* sampling_name(Sampling sampling);
+const char* algorithm_name(GpcAlgorithm algorithm);
 std::optional<Method> parse_method(std::string_view name);      // "gpc", "mc"
 std::optional<GridKind> parse_grid(std::string_view name);      // "tensor", "smolyak"
 std::optional<BasisKind> parse_basis(std::string_view name);    // "total", "tensor", "hyperbolic"
 std::optional<RuleKind> parse_rule(std::string_view name);      // "gauss", "leja"
 std::optional<PilotKind> parse_pilot(std::string_view name);    // "corners", "gauss"
 std::optional<Sampling> parse_sampling(std::string_view name);  // "random", "lhs", "sobol"
+// "grid", "adaptive", "kinks", "regression", "auto"
+std::optional<GpcAlgorithm> parse_algorithm(std::string_view name);
 
 }  // namespace hps::uq

@@ -75,6 +75,26 @@ std::string RunSummary::full_report() const {
                   tolerance);
     report += entry;
   }
+  if (!algorithm.empty()) {
+    report += "\n  gPC algorithm: " + algorithm;
+    if (!algorithm_reason.empty()) report += " (chosen: " + algorithm_reason + ")";
+  }
+  for (const SparseFit& f : sparse_fits) {
+    char entry[200];
+    std::snprintf(entry, sizeof entry,
+                  "\n  sparse expansion of %s: %d terms of degree <= %d on %d principal components, "
+                  "leave-one-out error %.2g",
+                  f.quantity.c_str(), f.terms, f.degree, f.components, f.loo_error);
+    report += entry;
+  }
+  if (mean_variance_reduction > 0.0) {
+    char entry[200];
+    std::snprintf(entry, sizeof entry,
+                  "\n  control variate: the estimators' variance %.1fx (mean) and %.1fx (variance) smaller than plain "
+                  "Monte Carlo's on the same samples (median over instants)",
+                  mean_variance_reduction, variance_variance_reduction);
+    report += entry;
+  }
   return report;
 }
 

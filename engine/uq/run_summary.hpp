@@ -64,6 +64,21 @@ struct RunSummary {
     std::int64_t pilot_runs = 0;
   };
   KinkReport kinks;
+  // gPC: the algorithm that ran, and why where hps chose it (Automatic).
+  std::string algorithm, algorithm_reason;
+  // gPC by sparse regression and Monte Carlo with a control variate: per
+  // quantity, the sparse expansion's largest total degree, its terms and
+  // corrected leave-one-out error (engine/chaos/sparse_expansion.hpp).
+  struct SparseFit {
+    std::string quantity;
+    int degree = 0, terms = 0, components = 0;
+    double loo_error = 0.0;
+  };
+  std::vector<SparseFit> sparse_fits;
+  // Monte Carlo with a control variate: the median over the instants (where
+  // the quantity varies) of plain Monte Carlo's variance of the estimator
+  // over the control variate's, for the mean and for the variance.
+  double mean_variance_reduction = 0.0, variance_variance_reduction = 0.0;
 
   double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
   std::string brief_report() const;

@@ -25,16 +25,14 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (!(options.checkpoint.seconds >= 0.0)) {
     throw InvalidSetting("checkpoint.seconds", "expected a non-negative interval in seconds");
   }
-  // The adaptive grid picks each step's nodes from the runs before it, so it
-  // has no fixed blocks to checkpoint or to share out.
-  if (runs_on_leja_points(options) && (options.shard.count != 1 || !options.checkpoint.path.empty())) {
+  // The gPC algorithms other than a Gauss grid pick their nodes as they go,
+  // so they have no fixed blocks to checkpoint or to share out.
+  if (!runs_in_blocks(options) && (options.shard.count != 1 || !options.checkpoint.path.empty())) {
     throw InvalidSetting(options.shard.count != 1 ? "shard" : "checkpoint",
-                         "not available for gPC on Leja points (a tolerance or rule = \"leja\"), which runs in one "
-                         "process");
+                         "not available for " + one_process_study(options) + ", which runs in one process");
   }
-  if (runs_split_at_kinks(options) && (options.shard.count != 1 || !options.checkpoint.path.empty())) {
-    throw InvalidSetting(options.shard.count != 1 ? "shard" : "checkpoint",
-                         "not available for gPC split at kinks (study.gpc.kinks), which runs in one process");
+  if (options.mc.control_variate && options.shard.count != 1) {
+    throw InvalidSetting("shard", "not available for " + one_process_study(options) + ", which needs every sample");
   }
   if (options.noise_probes < 0 || options.noise_probes > 100) {
     throw InvalidSetting("noise_probes", "expected a number of probe samples in [0, 100]");
@@ -53,7 +51,24 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (g.max_runs < 1 || g.max_runs > 100000) {
     throw InvalidSetting("study.gpc.max_runs", "expected a budget of closed loops in [1, 100000]");
   }
-  if (g.kinks) {
+  if (g.algorithm == GpcAlgorithm::Adaptive && !(g.tolerance > 0.0)) {
+    throw InvalidSetting("study.gpc.tolerance", "expected a relative tolerance in (0, 1) for the adaptive grid");
+  }
+  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic ||
+      options.mc.control_variate) {
+    if (g.max_degree < 1 || g.max_degree > 20) {
+      throw InvalidSetting("study.gpc.max_degree", "expected a largest degree in [1, 20]");
+    }
+    if (!(g.q > 0.0 && g.q <= 1.0)) throw InvalidSetting("study.gpc.q", "expected a hyperbolic-cross exponent in (0, 1]");
+  }
+  if (options.mc.control_variate && options.mc.samples < 20) {
+    throw InvalidSetting("study.mc.samples", "expected at least 20 samples for a control variate (it is fitted to them)");
+  }
+  if (g.algorithm == GpcAlgorithm::Regression && g.max_runs < 10) {
+    throw InvalidSetting("study.gpc.max_runs", "expected at least 10 closed loops for a sparse regression");
+  }
+  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic) return;
+  if (g.algorithm == GpcAlgorithm::KinkSplit) {
     // The pilot is a tensor design: 2^d corners, or pilot_points^d.
     if (g.pilot == PilotKind::Corners && dimension > kMaxCornerPilotDimension) {
       throw InvalidSetting("study.gpc.pilot", "expected at most " + std::to_string(kMaxCornerPilotDimension) +
@@ -75,7 +90,7 @@ void validate_run_options(const RunOptions& options, int dimension) {
     if (g.order < 0 || g.order > 60) throw InvalidSetting("study.gpc.order", "expected an order in [0, 60]");
     return;
   }
-  if (g.tolerance > 0.0) return;  // the adaptive grid has no fixed grid to check
+  if (g.algorithm == GpcAlgorithm::Adaptive) return;  // no fixed grid to check
   if (g.rule == RuleKind::Leja) {
     // The expansion is the interpolant of the grid: no order to fit.
     if (g.grid == GridKind::Tensor) {

@@ -24,6 +24,7 @@ namespace {
 
 RunOptions adaptive_options(double tolerance, int threads) {
   RunOptions o;
+  o.gpc.algorithm = GpcAlgorithm::Adaptive;
   o.gpc.tolerance = tolerance;
   o.threads = threads;
   return o;

@@ -97,7 +97,7 @@ TEST(KinkGpc, PilotGrids) {
 TEST(KinkGpc, CornerPilotRefusesTooManyParameters) {
   RunOptions options;
   options.method = Method::Gpc;
-  options.gpc.kinks = true;
+  options.gpc.algorithm = GpcAlgorithm::KinkSplit;
   EXPECT_NO_THROW(validate_run_options(options, 12));
   try {
     validate_run_options(options, 13);
@@ -135,7 +135,7 @@ namespace {
 TEST(KinkGpc, CstrFindsTheSwitchOfU1AndAgreesWithAFineTensorGrid) {
   const Scenario scenario = testing::shipped_scenario("cstr_paper.toml");
   RunOptions split = scenario.study;
-  split.gpc.kinks = true;
+  split.gpc.algorithm = GpcAlgorithm::KinkSplit;
   split.threads = 2;
   RunSummary summary;
   const Result kinks = run(scenario, split, &summary);

@@ -79,6 +79,7 @@ INSTANTIATE_TEST_SUITE_P(
                   [](Scenario& s, RunOptions&) { s.problem.state_weight = Eigen::MatrixXd::Identity(3, 3); }},
         StudyCase{"AdaptiveGpcWithACheckpoint", "checkpoint",
                   [](Scenario&, RunOptions& o) {
+                    o.gpc.algorithm = GpcAlgorithm::Adaptive;
                     o.gpc.tolerance = 1e-3;
                     o.checkpoint.path = "unused.hpsstate";
                   }},

@@ -46,9 +46,12 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   std::filesystem::create_directories(mc_folder);
 
   uq::RunSummary gs, ms;
-  if (gpc.gpc.tolerance > 0) {
+  if (gpc.gpc.algorithm == uq::GpcAlgorithm::Adaptive) {
     std::fprintf(stderr, "hps compare: gPC (adaptive Leja sparse grid, tolerance %g, at most %lld closed loops)\n",
                  gpc.gpc.tolerance, static_cast<long long>(gpc.gpc.max_runs));
+  } else if (gpc.gpc.algorithm != uq::GpcAlgorithm::Grid) {
+    std::fprintf(stderr, "hps compare: gPC (%s, at most %lld closed loops)\n", uq::algorithm_name(gpc.gpc.algorithm),
+                 static_cast<long long>(gpc.gpc.max_runs));
   } else {
     std::fprintf(stderr, "hps compare: gPC (%s grid, order %d)\n", uq::grid_name(gpc.gpc.grid), gpc.gpc.order);
   }

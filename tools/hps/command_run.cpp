@@ -55,17 +55,14 @@ class StudyObserver : public uq::RunObserver {
 
 // What is refused under mpirun with several ranks, and why.
 void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
-  const char* why = nullptr;
+  std::string why;
   if (!args.shard.empty()) why = "--shard: not with mpirun (the ranks already share the blocks)";
   if (args.resume) why = "--resume: not with mpirun (ranks write no checkpoints; resume without mpirun)";
   if (args.checkpoint_seconds_given) why = "--checkpoint-seconds: not with mpirun (ranks write no checkpoints)";
-  if (uq::runs_on_leja_points(options)) {
-    why = "gPC on Leja points (--tolerance or rule = \"leja\") runs in one process: run it without mpirun";
+  if (!uq::runs_in_blocks(options) || (options.method == uq::Method::MonteCarlo && options.mc.control_variate)) {
+    why = uq::one_process_study(options) + " runs in one process: run it without mpirun";
   }
-  if (uq::runs_split_at_kinks(options)) {
-    why = "gPC split at kinks (--kinks) runs in one process: run it without mpirun";
-  }
-  if (why) throw std::invalid_argument(why);
+  if (!why.empty()) throw std::invalid_argument(why);
 }
 
 // The study spread over the ranks of `distribution`: every rank runs
@@ -136,16 +133,10 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   if (sharded && fs::exists(shard_file)) {
     throw std::invalid_argument(shard_file + " exists: this shard is done (remove it to run the shard again)");
   }
-  if (uq::runs_on_leja_points(options)) {
+  if (!uq::runs_in_blocks(uq::resolve_algorithm(options, scenario.dimension()))) {
     if (sharded || args.resume) {
-      throw std::invalid_argument(std::string(sharded ? "--shard" : "--resume") +
-                                  ": not available for gPC on Leja points (--tolerance or rule = \"leja\"), which "
-                                  "runs in one process");
-    }
-  } else if (uq::runs_split_at_kinks(options)) {
-    if (sharded || args.resume) {
-      throw std::invalid_argument(std::string(sharded ? "--shard" : "--resume") +
-                                  ": not available for gPC split at kinks (--kinks), which runs in one process");
+      throw std::invalid_argument(std::string(sharded ? "--shard" : "--resume") + ": not available for " +
+                                  uq::one_process_study(options) + ", which runs in one process");
     }
   } else {
     options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};

@@ -19,8 +19,22 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
                      "gPC: refine a dimension-adaptive sparse grid (Leja points) until every estimated mean and "
                      "variance error is below TOL x the quantity's largest std / variance (replaces the grid)")
       ->check(tolerance_in_unit_interval());
-  command.add_option("--max-runs", max_runs, "gPC with --tolerance: at most this many closed loops (default 200)")
+  command.add_option("--max-runs", max_runs,
+                     "gPC: at most this many closed loops (--tolerance: the budget, default 200; --regression: the "
+                     "runs); alone, hps chooses the algorithm within it")
       ->check(integer_in(1LL, 100000LL));
+  command.add_flag("--regression", regression,
+                   "gPC: sparse regression (least squares on terms chosen by the corrected leave-one-out error) on "
+                   "--max-runs closed loops at a --design (replaces the grid)");
+  command.add_option("--algorithm", algorithm, "gPC algorithm: grid, adaptive, kinks, regression or auto")
+      ->transform(named(uq::parse_algorithm, uq::algorithm_name,
+                        {uq::GpcAlgorithm::Grid, uq::GpcAlgorithm::Adaptive, uq::GpcAlgorithm::KinkSplit,
+                         uq::GpcAlgorithm::Regression, uq::GpcAlgorithm::Automatic}));
+  command.add_option("--design", design, "gPC with --regression: the closed loops' design, random, lhs or sobol")
+      ->transform(named(uq::parse_sampling, uq::sampling_name,
+                        {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol}));
+  command.add_option("--max-degree", max_degree, "sparse expansions: the largest total degree of the candidates")
+      ->check(integer_in(1, 20));
   command.add_flag("--kinks", kinks,
                    "gPC: split the (normal) germ where an input bound switches at a theta-dependent step, found by a "
                    "pilot grid (replaces the grid; README, \"Kinks\")");
@@ -32,6 +46,9 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
     command.add_option("--method", method, "gpc or mc (default: the scenario's)")
         ->transform(named(uq::parse_method, uq::method_name, {Method::Gpc, Method::MonteCarlo}));
     command.add_option("--samples", samples, "Monte Carlo samples")->check(integer_in(1LL));
+    command.add_flag("--control-variate", control_variate,
+                     "Monte Carlo: a sparse polynomial chaos of the samples as control variate (unbiased, smaller "
+                     "standard errors)");
   }
   command.add_option("--seed", seed, "Monte Carlo seed")->check(integer_in<std::uint64_t>(0));
   command.add_option("--sampling", sampling, "Monte Carlo sampling: random, lhs or sobol")
@@ -51,7 +68,25 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (level) o.gpc.level = *level;
   if (tolerance) o.gpc.tolerance = *tolerance;
   if (max_runs) o.gpc.max_runs = *max_runs;
-  if (kinks) o.gpc.kinks = true;
+  if (design) o.gpc.design = *design;
+  if (max_degree) o.gpc.max_degree = *max_degree;
+  if (control_variate) o.mc.control_variate = true;
+  // The algorithm, chosen here once: named, or implied by its own option, or
+  // left to hps when only a budget is given.
+  const bool grid_given = grid || !points.empty() || level || order;
+  if (algorithm) {
+    o.gpc.algorithm = *algorithm;
+  } else if (kinks) {
+    o.gpc.algorithm = uq::GpcAlgorithm::KinkSplit;
+  } else if (regression) {
+    o.gpc.algorithm = uq::GpcAlgorithm::Regression;
+  } else if (tolerance) {
+    o.gpc.algorithm = *tolerance > 0 ? uq::GpcAlgorithm::Adaptive : uq::GpcAlgorithm::Grid;
+  } else if (max_runs && !grid_given) {
+    o.gpc.algorithm = uq::GpcAlgorithm::Automatic;
+  } else if (grid_given) {
+    o.gpc.algorithm = uq::GpcAlgorithm::Grid;
+  }
   if (points_along) o.gpc.points_along = *points_along;
   if (points_across) o.gpc.points_across = *points_across;
   if (samples) o.mc.samples = *samples;

@@ -17,7 +17,12 @@ namespace hps::cli {
 struct StudyArguments {
   std::optional<uq::Method> method;
   std::optional<int> order, level, threads, points_along, points_across;
-  bool kinks = false;  // --kinks sets it; unset keeps the scenario's
+  // --kinks, --regression and --tolerance choose an algorithm, --max-runs
+  // alone the automatic choice; none of them keeps the scenario's.
+  bool kinks = false, regression = false, control_variate = false;
+  std::optional<uq::GpcAlgorithm> algorithm;
+  std::optional<uq::Sampling> design;
+  std::optional<int> max_degree;
   std::optional<uq::GridKind> grid;
   std::vector<int> points;
   std::optional<long long> samples, max_runs;
