@@ -15,7 +15,7 @@ namespace hps::models {
 // R. V. Florian (2007), "Correct equations for the dynamics of the cart-pole
 // system" (Center for Cognitive and Neural Studies, Romania): the cart's
 // Coulomb friction is μ_c times the normal force N_c of the track, not μ_c
-// alone. Time unit: s. See README, "A third system: the cart–pole".
+// alone. Time unit: s. See docs/scenarios.md, "Scenario 3: cart–pole".
 //
 // hps's two readings, both because the SQP needs smooth dynamics:
 //  - Florian's sgn(N_c ẋ) is taken with N_c > 0 (the cart presses on its

@@ -1,4 +1,4 @@
-# The hps program's MPI ranks (README "MPI ranks"): uq::BlockExchange over
+# The hps program's MPI ranks (docs/distributed.md, "MPI ranks"): uq::BlockExchange over
 # Open MPI and the session that initializes it. Only the program links it;
 # the engine and hps_cli know nothing of MPI.
 add_library(hps_mpi STATIC mpi_exchange.cpp mpi_session.cpp)
