@@ -25,8 +25,8 @@
 // Accuracy: a map from a bounded germ onto an unbounded support is singular
 // at the germ's end, so Gauss rules converge only algebraically on it. For
 // weibull(1, 0.1) with the Legendre germ, n-point Gauss–Legendre gets the
-// mean to ≈ 0.06/n² and the variance to ≈ 0.04/n^1.76 (n = 20: 0.15 % and
-// 2 % relative); with the Hermite germ 60 points reach rounding, and with the
+// mean to ≈ 0.06/n² and the variance to ≈ 0.04/n^1.76 (relative); with the
+// Hermite germ 60 points reach rounding, and with the
 // Laguerre germ 2 points are exact. Hence the defaults: the exact Laguerre map
 // for k = 1; for other shapes ξ^{1/k} is singular at ξ = 0 and the Hermite
 // germ's map, smooth on the whole line, is the one that converges fast.

@@ -94,8 +94,7 @@ MomentErrors element_moment_errors(const ElementGrid& g, const Eigen::MatrixXd& 
     // that with 3 or more points the linear term is never charged: every
     // Gauss rule of 2 or more points integrates it exactly, and with the few
     // points per direction of a split grid the upper half would start at
-    // degree 1 and charge the whole spread of a smooth output as its error
-    // (on the CSTR: 0.7 of the largest std of T where the gap is ~1e-4 of it).
+    // degree 1 and charge the whole spread of a smooth output as its error.
     std::vector<int> half_shell, top_shell;
     for (int k = 0; k < resolved.size(); ++k) {
       bool half = false, top = false;

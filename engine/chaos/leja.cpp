@@ -33,8 +33,8 @@ double log_leja_weight(const Germ& germ, double xi) {
 }
 
 // The search interval: the support, or for unbounded germs far enough out
-// that √ρ has killed every product up to leja_max_points points (measured:
-// the 100th Hermite point is at 19.7, the 100th Laguerre one at 361). Fixed,
+// that √ρ has killed every product up to leja_max_points points (the 100th
+// Hermite point is at 19.7, the 100th Laguerre one at 361). Fixed,
 // so that the first n points do not depend on how many are asked for.
 std::pair<double, double> search_interval(const Germ& germ) {
   switch (germ.family) {

@@ -30,12 +30,12 @@
 // upper half is dominated by its lowest degree and overstates a geometrically
 // small error by orders of magnitude: K times the top two degrees caps it
 // there, and K = 10 still lets the upper half through for algebraic spectra
-// (it is at most 16 times the top two at kinks up to n = 30). Measured on closed forms
-// (|ξ − c|, max(0, ξ − c), -ln(1 − b), smooth functions; Legendre and Hermite,
-// n = 4..30) the estimate is 1.6–90 times the true error wherever the spectrum
-// has begun to decay; it cannot see a function the grid does not resolve at all
-// (cos 2ξ on 4 Hermite points). The tests (tests/chaos/test_moment_error.cpp)
-// and BENCHMARKS.md ("gPC error estimate") hold the numbers.
+// (it is at most 16 times the top two at kinks up to n = 30). On closed forms
+// (|ξ − c|, max(0, ξ − c), -ln(1 − b), smooth functions; Legendre and Hermite)
+// it stays above the true error wherever the spectrum has begun to decay; it
+// cannot see a function the grid does not resolve at all (cos 2ξ on 4 Hermite
+// points). The tests (tests/chaos/test_moment_error.cpp) and
+// docs/gpc-error-and-kinks.md hold the numbers.
 
 #include <Eigen/Core>
 

@@ -5,7 +5,8 @@ target_sources(hps_engine PRIVATE
     steady_state.cpp expression.cpp expression_program.cpp equation_model.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
     model.hpp autodiff_model.hpp second_order_scalar.hpp invalid_setting.hpp mpc_problem.hpp linear_control.hpp terminal.hpp
-    lgl_transcription.hpp mpc_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_multipliers.hpp
+    lgl_transcription.hpp mpc_options.hpp sqp_options.hpp slsqp_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_backends.hpp
+    nlp_multipliers.hpp
     plant.hpp
     mpc_controller.hpp closed_loop.hpp model_registry.hpp validate_mpc_options.hpp steady_state.hpp expression.hpp expression_program.hpp
     equation_model.hpp)

@@ -7,8 +7,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/mpc/slsqp/slsqp_backend.hpp"
-#include "hps/mpc/sqp/sqp_backend.hpp"
+#include "hps/mpc/nlp_backends.hpp"
 #include "hps/mpc/validate_mpc_options.hpp"
 #include "hps/spectral/barycentric.hpp"
 
@@ -16,22 +15,23 @@ namespace hps::mpc {
 namespace {
 
 // RK4 steps per tail node of the shifted guess (a span of at most one sample
-// time). A guess only: more steps cost more than the SQP iterations they save
-// (with 8 the tail was a tenth of a CSTR closed loop's work; 2 instead of 1
-// saved 2 SQP iterations in 36,300 CSTR solves and none on the Van der Pol
-// system, for 2.5 % more time a loop).
+// time). A guess only: more steps cost more time than the SQP iterations
+// they save (docs/performance-history.md, "The warm start's tail").
 constexpr int kTailSubsteps = 1;
-
-std::unique_ptr<NlpBackend> make_backend(const LglTranscription& nlp, const MpcOptions& options) {
-  if (options.solver == SolverKind::Sqp) return std::make_unique<SqpBackend>(nlp, options);
-  return std::make_unique<SlsqpBackend>(nlp, options);
-}
 
 }  // namespace
 
 MpcController::MpcController(std::shared_ptr<const Model> model, const MpcProblem& problem,
                              const MpcOptions& options)
-    : nlp_(std::move(model), problem), options_(validated(options)), backend_(make_backend(nlp_, options)) {
+    : nlp_(std::move(model), problem), options_(validated(options)) {
+  const SolverPlan plan = solver_plan(options_);
+  if (plan == SolverPlan::Slsqp) {
+    first_ = make_slsqp_backend(nlp_, slsqp_options(options_));
+  } else {
+    first_ = make_sqp_backend(nlp_, options_.sqp);
+    if (plan == SolverPlan::SqpThenSlsqp) fallback_ = make_slsqp_backend(nlp_, slsqp_options(options_));
+  }
+  plan_start_.resize(nlp_.variable_count());
   const int n = nlp_.nodes();
   const double delta = 2.0 * problem.sample_time / problem.horizon;
   const Eigen::VectorXd& tau = nlp_.tau();
@@ -80,7 +80,7 @@ Eigen::Ref<const Eigen::VectorXd> MpcController::first_input() const { return in
 void MpcController::cold_start(const Eigen::VectorXd& x) {
   // States held at the measured state, inputs at the steady input (clipped to
   // the bounds). A start that already meets the terminal constraint (e.g. a
-  // straight line to the target) made SLSQP stall on the Van der Pol system.
+  // straight line to the target) can make SLSQP stall.
   const MpcProblem& p = nlp_.problem();
   const Eigen::VectorXd u = nlp_.terminal().steady_input.cwiseMax(p.input_lower).cwiseMin(p.input_upper);
   for (int k = 0; k < nlp_.nodes(); ++k) {
@@ -182,9 +182,24 @@ void MpcController::shifted_start() {
   shift_multipliers();
 }
 
+BackendResult MpcController::solve_by_plan() {
+  plan_start_ = z_;
+  BackendResult result = first_->solve(nlp_, z_, multipliers_);
+  if (result.stopped_normally || !fallback_) return result;
+  // This attempt is SLSQP's: from the same start, as SLSQP alone would have
+  // solved it. SLSQP gives no multipliers: the next step's duals start from
+  // zero.
+  z_ = plan_start_;
+  BackendResult slsqp = fallback_->solve(nlp_, z_, multipliers_);
+  slsqp.iterations += result.iterations;
+  slsqp.qp_iterations = result.qp_iterations;
+  slsqp.fell_back = true;
+  return slsqp;
+}
+
 bool MpcController::attempt(MpcStepStats& stats) {
   z_ = z_.cwiseMax(nlp_.lower_bounds()).cwiseMin(nlp_.upper_bounds());  // SLSQP rejects starts outside the bounds
-  BackendResult result = backend_->solve(nlp_, z_, multipliers_);
+  BackendResult result = solve_by_plan();
   const auto count = [&](const BackendResult& r) {
     stats.iterations += r.iterations;
     stats.qp_iterations += r.qp_iterations;
@@ -194,7 +209,7 @@ bool MpcController::attempt(MpcStepStats& stats) {
   if (!result.stopped_normally && nlp_.violation(z_).max() > options_.constraint_tolerance) {
     // SLSQP often stalls (roundoff limited) with its quasi-Newton matrix worn
     // out; a restart from where it stopped, with a fresh one, usually finishes.
-    result = backend_->solve(nlp_, z_, multipliers_);
+    result = solve_by_plan();
     count(result);
   }
   stats.message = result.message;

@@ -18,7 +18,10 @@ namespace hps::mpc {
 // by Δt (the part beyond the old horizon filled in by the terminal controller)
 // and, for backends that use them, from the previous multipliers shifted the
 // same way; it checks the returned point itself and retries a failure from a
-// cold start (zero multipliers). One per worker; reset() per sample. Its
+// cold start (zero multipliers). Each attempt follows the options' plan
+// (solver_plan(): the SQP with SLSQP as its fallback, the SQP alone, or
+// SLSQP alone); the controller builds the plan's backends, each from its own
+// settings. One per worker; reset() per sample. Its
 // results depend only on the sample's θ and the states measured so far.
 // No allocation inside solve() with the SQP backend (SLSQP's NLopt allocates).
 class MpcController {
@@ -50,7 +53,6 @@ class MpcController {
   // previous solution, or the cold start), within the bounds: for comparing
   // solvers from the same start.
   const Eigen::VectorXd& last_start() const { return start_z_; }
-  NlpBackend& backend() { return *backend_; }
 
   const LglTranscription& transcription() const { return nlp_; }
   LglTranscription& transcription() { return nlp_; }
@@ -64,10 +66,15 @@ class MpcController {
   void shift_nodes(const Eigen::MatrixXd& values, Eigen::MatrixXd& shifted) const;
   // One attempt from z_; true when the result is feasible.
   bool attempt(MpcStepStats& stats);
+  // One solve from z_ by the plan: the first backend, then the fallback
+  // from the same start if the first failed.
+  BackendResult solve_by_plan();
 
   LglTranscription nlp_;
   MpcOptions options_;
-  std::unique_ptr<NlpBackend> backend_;
+  std::unique_ptr<NlpBackend> first_;     // the SQP, or SLSQP alone
+  std::unique_ptr<NlpBackend> fallback_;  // SLSQP after a failed SQP solve; null without one
+  Eigen::VectorXd plan_start_;            // where the first backend started
 
   // The shift of the warm start: node i of the new horizon sits at τ_i + δ on
   // the old one (δ = 2Δt/Tp). Nodes with τ_i + δ ≤ 1 are interpolated, the

@@ -3,7 +3,8 @@
 #include <optional>
 #include <string_view>
 
-#include "hps/mpc/sqp/sqp_options.hpp"
+#include "hps/mpc/slsqp_options.hpp"
+#include "hps/mpc/sqp_options.hpp"
 
 namespace hps::mpc {
 
@@ -14,25 +15,26 @@ enum class SolverKind { Slsqp, Sqp };
 // notes").
 struct MpcOptions {
   // The SQP converges to 1e-10 scaled KKT residuals; SLSQP (the paper's
-  // solver) stays selectable and is the SQP's per-step fallback.
+  // solver) stays selectable and is the SQP's per-step fallback
+  // (solver_plan()).
   SolverKind solver = SolverKind::Sqp;
 
-  // SLSQP's stopping settings are tied to what hps prints: with these, the
-  // gPC moments of both paper scenarios equal the SQP's to 5e-5 of each
-  // moment's range (measured 8e-6 mean, 1.5e-5 variance on the CSTR; 14 %
-  // more iterations than the earlier 1e-10 / 1e-8 / 1e-7; BENCHMARKS.md).
+  // SLSQP's settings (SlsqpOptions), for solver = Slsqp and for the SQP's
+  // fallback. Its stopping settings are tied to what hps prints: with these,
+  // the gPC moments of both paper scenarios equal the SQP's to 5e-5 of each
+  // moment's range (docs/performance-history.md, "SLSQP stopping settings").
   //
   // SLSQP stops when the cost changes by less than this, relatively (NLopt
   // ftol_rel; ftol_abs is avoided: in 2.7.1 it can stop at infeasible
-  // iterates). At 1e-10 it stopped ~1e-3 short in scaled z along the CSTR's
-  // weakly curved directions (u1 mean off 2.2e-4 of its range).
+  // iterates). Looser, it stops short along weakly curved directions of
+  // the NLP.
   double relative_cost_tolerance = 1e-12;
   // NLopt xtol_rel; 0 disables it.
   double relative_step_tolerance = 0.0;
   // The per-row feasibility tolerance SLSQP works to, in scaled units. Must be
-  // > 0 in NLopt 2.7.1; the returned point sits at about this violation
-  // (1e-8 put a floor of 6e-5 of its range under the CSTR's T variance at the
-  // first step). Below ~1e-9 a Van der Pol cold start ends "roundoff limited".
+  // > 0 in NLopt 2.7.1; the returned point sits at about this violation, so
+  // it bounds how well SLSQP resolves a small spread between samples, and
+  // much smaller values make cold starts end "roundoff limited".
   double constraint_tolerance = 3e-9;
   // A feasible SLSQP iterate whose cost changed, since the previous feasible
   // one, by less than what a scaled step of this size costs near the optimum
@@ -43,8 +45,8 @@ struct MpcOptions {
   // Cap on SLSQP evaluations (each with a gradient) per solve.
   int max_iterations = 500;
 
-  // The SQP backend's settings (solver = Sqp). Its fallback to SLSQP uses the
-  // SLSQP settings above.
+  // The SQP backend's settings (solver = Sqp), with fall_back_to_slsqp, the
+  // plan's choice of an SLSQP fallback.
   SqpOptions sqp;
 
   // After every solve hps checks the point itself: a solution violating a
@@ -60,6 +62,18 @@ struct MpcOptions {
   // per sample interval.
   double plant_tolerance = 1e-12;
 };
+
+// How the controller solves an attempt of an MPC step. The controller builds
+// the backends of its plan; no backend builds another.
+enum class SolverPlan {
+  SqpThenSlsqp,  // hps's SQP; a failed SQP solve is solved again by SLSQP from the same start
+  Sqp,           // the SQP alone: its failures are the attempt's
+  Slsqp,         // NLopt's SLSQP alone
+};
+SolverPlan solver_plan(const MpcOptions& options);
+
+// The SLSQP backend's settings out of MpcOptions.
+SlsqpOptions slsqp_options(const MpcOptions& options);
 
 // The names used in scenario files and on the command line, both ways.
 const char* solver_name(SolverKind kind);

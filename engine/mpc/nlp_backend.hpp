@@ -15,10 +15,10 @@ struct BackendResult {
   // iteration cap (SLSQP) or any failed SQP solve.
   bool accept_if_feasible = false;
   // SLSQP: evaluations with gradient. SQP: SQP iterations (QP subproblems
-  // solved), plus the SLSQP evaluations of a fallback.
+  // solved). The controller adds a fallback's SLSQP evaluations to the SQP's.
   int iterations = 0;
-  int qp_iterations = 0;          // SQP: interior-point iterations, all QPs summed
-  bool fell_back = false;         // SQP: the step failed and was solved by SLSQP
+  int qp_iterations = 0;          // SQP: QP solver iterations, all QPs summed
+  bool fell_back = false;         // set by the controller: the SQP failed and SLSQP solved the attempt
   double cost = 0.0;               // J at the final z
   const char* message = "";       // static string
 };

@@ -108,6 +108,10 @@ void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   y_ = v_.head(me);
   for (int j = 0; j < mi; ++j) lambda_(j) = row_active_(j) ? v_(me + j) : 0.0;
   iterate_moved();
+  recover_bound_multipliers(p);
+}
+
+void ActiveSetSolver::recover_bound_multipliers(const QpProblem& p) {
   iterate_stationarity(p, stat_);
   stat_ += p.g;
   // A fixed variable's bound multiplier is what its stationarity row leaves.
@@ -340,13 +344,7 @@ void ActiveSetSolver::refine(const QpProblem& p) {
   for (int j = 0; j < mi; ++j)
     if (row_active_(j)) lambda_(j) += v_(me + j);
   iterate_moved();
-  iterate_stationarity(p, stat_);
-  stat_ += p.g;
-  for (Eigen::Index i = 0; i < fixed_.size(); ++i) {
-    const int f = fixed_(i);
-    nu_lower_(i) = f == -1 ? stat_(i) : (f == 2 ? std::max(stat_(i), 0.0) : 0.0);
-    nu_upper_(i) = f == 1 ? -stat_(i) : (f == 2 ? std::max(-stat_(i), 0.0) : 0.0);
-  }
+  recover_bound_multipliers(p);
 }
 
 void ActiveSetSolver::measure(const QpProblem& p, QpSummary& summary) {

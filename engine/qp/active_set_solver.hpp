@@ -78,6 +78,8 @@ class ActiveSetSolver {
   // changed: the end of most solves measures the point it just solved for.
   void iterate_stationarity(const QpProblem& problem, Eigen::VectorXd& out);
   void iterate_moved() { products_current_ = false; }
+  // ν of the fixed variables from the stationarity rows at the iterate.
+  void recover_bound_multipliers(const QpProblem& problem);
   void update_iterate_products(const QpProblem& problem);
   // Multipliers of the fixed variables from the stationarity rows of v.
   void stationarity(const QpProblem& problem, const Eigen::VectorXd& z, const Eigen::VectorXd& y,

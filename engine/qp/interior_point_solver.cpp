@@ -31,42 +31,39 @@ void shift_to_interior(Eigen::VectorXd& v, int size) {
 InteriorPointSolver::InteriorPointSolver(const QpDimensions& dims)
     : dims_(dims), rows_(dims.num_variables, dims.num_inequalities), kkt_(dims) {
   const int n = dims.num_variables, me = dims.num_equalities, p = dims.num_inequalities + 2 * n;
-  best_x_.setZero(n);
-  best_y_.setZero(me);
-  best_w_.setZero(p);
-  best_s_.setZero(p);
-  for (Eigen::VectorXd* v : {&x_, &hx_, &aty_, &gtw_, &rx_, &x1_, &x2_, &bx_, &dx_}) v->setZero(n);
-  for (Eigen::VectorXd* v : {&y_, &ax_, &ry_, &y1_, &y2_, &by_, &dy_}) v->setZero(me);
-  for (Eigen::VectorXd* v : {&w_, &s_, &h_, &gx_, &rw_, &w1_, &w2_, &bw_, &D_, &dw_, &ds_,
+  for (Eigen::VectorXd* v : {&it_.x, &hx_, &aty_, &gtw_, &rx_, &x1_, &x2_, &bx_, &dx_}) v->setZero(n);
+  for (Eigen::VectorXd* v : {&it_.y, &ax_, &ry_, &y1_, &y2_, &by_, &dy_}) v->setZero(me);
+  for (Eigen::VectorXd* v : {&it_.w, &it_.s, &h_, &gx_, &rw_, &w1_, &w2_, &bw_, &D_, &dw_, &ds_,
                              &ds_comp_, &ds_aff_, &dw_aff_})
     v->setZero(p);
+  best_ = it_;
 }
 
 void InteriorPointSolver::compute_residuals(const QpProblem& problem) {
   const int p = p_;
-  kkt_.multiply_hessian(problem, use_blocks_, x_, hx_);
+  kkt_.multiply_hessian(problem, use_blocks_, it_.x, hx_);
   if (dims_.num_equalities > 0) {
-    aty_.noalias() = problem.A.transpose() * y_;
-    ax_.noalias() = problem.A * x_;
+    aty_.noalias() = problem.A.transpose() * it_.y;
+    ax_.noalias() = problem.A * it_.x;
   } else {
     aty_.setZero();
   }
   gtw_.setZero();
-  rows_.multiply_transpose_add(problem, w_, gtw_);
-  rows_.multiply(problem, x_, gx_);
+  rows_.multiply_transpose_add(problem, it_.w, gtw_);
+  rows_.multiply(problem, it_.x, gx_);
 
-  rx_ = hx_ + aty_ + gtw_ + tau_ * problem.g;
-  if (dims_.num_equalities > 0) ry_ = ax_ - tau_ * problem.b;
-  if (p > 0) rw_.head(p) = gx_.head(p) + s_.head(p) - tau_ * h_.head(p);
-  xhx_ = x_.dot(hx_);
-  rtau_ = kappa_ + problem.g.dot(x_) + dot(problem.b, y_, dims_.num_equalities) + dot(h_, w_, p) +
-          xhx_ / tau_;
-  mu_ = (dot(s_, w_, p) + tau_ * kappa_) / (p + 1);
+  rx_ = hx_ + aty_ + gtw_ + it_.tau * problem.g;
+  if (dims_.num_equalities > 0) ry_ = ax_ - it_.tau * problem.b;
+  if (p > 0) rw_.head(p) = gx_.head(p) + it_.s.head(p) - it_.tau * h_.head(p);
+  xhx_ = it_.x.dot(hx_);
+  rtau_ = it_.kappa + problem.g.dot(it_.x) + dot(problem.b, it_.y, dims_.num_equalities) + dot(h_, it_.w, p) +
+          xhx_ / it_.tau;
+  mu_ = (dot(it_.s, it_.w, p) + it_.tau * it_.kappa) / (p + 1);
 }
 
 void InteriorPointSolver::measure(const QpProblem& problem, QpSummary& summary) const {
   const int me = dims_.num_equalities, mi = dims_.num_inequalities, p = p_;
-  const double inv = 1.0 / tau_;
+  const double inv = 1.0 / it_.tau;
   double primal = 0.0;
   if (me > 0)
     primal = max_abs(ry_, me) * inv /
@@ -79,10 +76,10 @@ void InteriorPointSolver::measure(const QpProblem& problem, QpSummary& summary) 
   const double dual_scale =
       std::max({1.0, max_abs(problem.g, dims_.num_variables), max_abs(hx_, dims_.num_variables) * inv,
                 max_abs(aty_, dims_.num_variables) * inv, max_abs(gtw_, dims_.num_variables) * inv});
-  const double objective = 0.5 * xhx_ * inv * inv + problem.g.dot(x_) * inv;
+  const double objective = 0.5 * xhx_ * inv * inv + problem.g.dot(it_.x) * inv;
   summary.primal_residual = primal;
   summary.dual_residual = max_abs(rx_, dims_.num_variables) * inv / dual_scale;
-  summary.gap = dot(s_, w_, p) * inv * inv / std::max(1.0, std::abs(objective));
+  summary.gap = dot(it_.s, it_.w, p) * inv * inv / std::max(1.0, std::abs(objective));
   summary.objective = objective;
 }
 
@@ -106,23 +103,23 @@ bool InteriorPointSolver::cold_start(const QpProblem& problem, const QpOptions& 
   // s = h − Gz and w = Gz − h, both then shifted into the interior.
   const int p = p_;
   if (p > 0) D_.head(p).setOnes();
-  tau_ = kappa_ = 1.0;
+  it_.tau = it_.kappa = 1.0;
   if (!factor(problem, options, summary)) return false;
   bx_ = -problem.g;
   if (dims_.num_equalities > 0) by_ = problem.b;
   if (p > 0) bw_.head(p) = h_.head(p);
   summary.refinement_steps +=
-      kkt_.solve(bx_, by_, bw_, x1_, y_, w_, options.max_refinement_steps);
-  if (!keep_primal) x_ = x1_;
+      kkt_.solve(bx_, by_, bw_, x1_, it_.y, it_.w, options.max_refinement_steps);
+  if (!keep_primal) it_.x = x1_;
   if (p > 0) {
-    s_.head(p) = -w_.head(p);
+    it_.s.head(p) = -it_.w.head(p);
     if (keep_primal) {
-      rows_.multiply(problem, x_, gx_);
-      s_.head(p) = (h_.head(p) - gx_.head(p)).cwiseMax(options.warm_start_margin);
+      rows_.multiply(problem, it_.x, gx_);
+      it_.s.head(p) = (h_.head(p) - gx_.head(p)).cwiseMax(options.warm_start_margin);
     } else {
-      shift_to_interior(s_, p);
+      shift_to_interior(it_.s, p);
     }
-    shift_to_interior(w_, p);
+    shift_to_interior(it_.w, p);
   }
   return true;
 }
@@ -134,26 +131,26 @@ void InteriorPointSolver::warm_start(const QpProblem& problem, const QpOptions& 
   // to it only costs short steps.
   const int p = p_, mi = dims_.num_inequalities;
   const double margin = options.warm_start_margin;
-  x_ = guess.z;
-  if (dims_.num_equalities > 0) y_ = guess.y;
+  it_.x = guess.z;
+  if (dims_.num_equalities > 0) it_.y = guess.y;
   if (p > 0) {
-    rows_.multiply(problem, x_, gx_);
-    s_.head(p) = (h_.head(p) - gx_.head(p)).cwiseMax(margin);
-    if (mi > 0) w_.head(mi) = guess.lambda;
+    rows_.multiply(problem, it_.x, gx_);
+    it_.s.head(p) = (h_.head(p) - gx_.head(p)).cwiseMax(margin);
+    if (mi > 0) it_.w.head(mi) = guess.lambda;
     for (int k = 0; k < rows_.num_lower(); ++k)
-      w_[rows_.lower_offset() + k] = guess.bound_lower[rows_.lower_variable(k)];
+      it_.w[rows_.lower_offset() + k] = guess.bound_lower[rows_.lower_variable(k)];
     for (int k = 0; k < rows_.num_upper(); ++k)
-      w_[rows_.upper_offset() + k] = guess.bound_upper[rows_.upper_variable(k)];
-    w_.head(p) = w_.head(p).cwiseMax(margin);
+      it_.w[rows_.upper_offset() + k] = guess.bound_upper[rows_.upper_variable(k)];
+    it_.w.head(p) = it_.w.head(p).cwiseMax(margin);
   }
-  tau_ = 1.0;
-  kappa_ = p > 0 ? dot(s_, w_, p) / p : 1.0;
+  it_.tau = 1.0;
+  it_.kappa = p > 0 ? dot(it_.s, it_.w, p) / p : 1.0;
 }
 
 double InteriorPointSolver::tau_coupling(const QpProblem& problem, const Eigen::VectorXd& x,
                                          const Eigen::VectorXd& y, const Eigen::VectorXd& w) const {
   // (g + 2Hx/τ)ᵀx' + bᵀy' + hᵀw': the τ row of the embedding applied to a KKT solution.
-  return problem.g.dot(x) + 2.0 * hx_.dot(x) / tau_ + dot(problem.b, y, dims_.num_equalities) +
+  return problem.g.dot(x) + 2.0 * hx_.dot(x) / it_.tau + dot(problem.b, y, dims_.num_equalities) +
          dot(h_, w, p_);
 }
 
@@ -162,46 +159,46 @@ void InteriorPointSolver::direction(const QpProblem& problem, QpSummary& summary
   const int p = p_, me = dims_.num_equalities;
   bx_ = -eta * rx_;
   if (me > 0) by_ = -eta * ry_;
-  if (p > 0) bw_.head(p) = -eta * rw_.head(p) + ds_comp_.head(p).cwiseQuotient(w_.head(p));
+  if (p > 0) bw_.head(p) = -eta * rw_.head(p) + ds_comp_.head(p).cwiseQuotient(it_.w.head(p));
   summary.refinement_steps += kkt_.solve(bx_, by_, bw_, x2_, y2_, w2_, refinement);
   // The τ row, linearized: dκ + (g + 2Hx/τ)ᵀdx + bᵀdy + hᵀdw − (xᵀHx/τ²)dτ = −η r_τ,
   // with (dx, dy, dw) = sol2 + dτ·sol1 and τ dκ = −dk_comp − κ dτ.
   const double numerator =
-      -eta * rtau_ + dk_comp / tau_ - tau_coupling(problem, x2_, y2_, w2_);
+      -eta * rtau_ + dk_comp / it_.tau - tau_coupling(problem, x2_, y2_, w2_);
   dtau_ = numerator / den_;
-  dkappa_ = -(dk_comp + kappa_ * dtau_) / tau_;
+  dkappa_ = -(dk_comp + it_.kappa * dtau_) / it_.tau;
   dx_ = x2_ + dtau_ * x1_;
   if (me > 0) dy_ = y2_ + dtau_ * y1_;
   if (p > 0) {
     dw_.head(p) = w2_.head(p) + dtau_ * w1_.head(p);
     // w∘ds + s∘dw = −ds_comp.
-    ds_.head(p) = -(ds_comp_.head(p) + s_.head(p).cwiseProduct(dw_.head(p))).cwiseQuotient(w_.head(p));
+    ds_.head(p) = -(ds_comp_.head(p) + it_.s.head(p).cwiseProduct(dw_.head(p))).cwiseQuotient(it_.w.head(p));
   }
 }
 
 double InteriorPointSolver::step_to_boundary() const {
   double alpha = std::numeric_limits<double>::infinity();
   for (int j = 0; j < p_; ++j) {
-    if (ds_[j] < 0.0) alpha = std::min(alpha, -s_[j] / ds_[j]);
-    if (dw_[j] < 0.0) alpha = std::min(alpha, -w_[j] / dw_[j]);
+    if (ds_[j] < 0.0) alpha = std::min(alpha, -it_.s[j] / ds_[j]);
+    if (dw_[j] < 0.0) alpha = std::min(alpha, -it_.w[j] / dw_[j]);
   }
-  if (dtau_ < 0.0) alpha = std::min(alpha, -tau_ / dtau_);
-  if (dkappa_ < 0.0) alpha = std::min(alpha, -kappa_ / dkappa_);
+  if (dtau_ < 0.0) alpha = std::min(alpha, -it_.tau / dtau_);
+  if (dkappa_ < 0.0) alpha = std::min(alpha, -it_.kappa / dkappa_);
   return alpha;
 }
 
 void InteriorPointSolver::write_solution(const QpProblem& problem, QpSolution& solution) const {
   (void)problem;
-  const double inv = 1.0 / tau_;
-  solution.z = x_ * inv;
-  if (dims_.num_equalities > 0) solution.y = y_ * inv;
-  if (dims_.num_inequalities > 0) solution.lambda = w_.head(dims_.num_inequalities) * inv;
+  const double inv = 1.0 / it_.tau;
+  solution.z = it_.x * inv;
+  if (dims_.num_equalities > 0) solution.y = it_.y * inv;
+  if (dims_.num_inequalities > 0) solution.lambda = it_.w.head(dims_.num_inequalities) * inv;
   solution.bound_lower.setZero();
   solution.bound_upper.setZero();
   for (int k = 0; k < rows_.num_lower(); ++k)
-    solution.bound_lower[rows_.lower_variable(k)] = w_[rows_.lower_offset() + k] * inv;
+    solution.bound_lower[rows_.lower_variable(k)] = it_.w[rows_.lower_offset() + k] * inv;
   for (int k = 0; k < rows_.num_upper(); ++k)
-    solution.bound_upper[rows_.upper_variable(k)] = w_[rows_.upper_offset() + k] * inv;
+    solution.bound_upper[rows_.upper_variable(k)] = it_.w[rows_.upper_offset() + k] * inv;
 }
 
 QpSummary InteriorPointSolver::finish(QpSummary& summary, QpStatus status, const char* message,
@@ -211,15 +208,15 @@ QpSummary InteriorPointSolver::finish(QpSummary& summary, QpStatus status, const
   summary.message = message;
   if (status == QpStatus::Infeasible) {
     // The certificate: the dual part of the iterate, scaled to max-norm 1.
-    const double scale = std::max(max_abs(y_, dims_.num_equalities), max_abs(w_, p_));
+    const double scale = std::max(max_abs(it_.y, dims_.num_equalities), max_abs(it_.w, p_));
     write_solution(problem, solution);
-    const double to_unit = tau_ / scale;
+    const double to_unit = it_.tau / scale;
     solution.y *= to_unit;
     solution.lambda *= to_unit;
     solution.bound_lower *= to_unit;
     solution.bound_upper *= to_unit;
   } else if (status == QpStatus::Unbounded) {
-    solution.z = x_ / max_abs(x_, dims_.num_variables);
+    solution.z = it_.x / max_abs(it_.x, dims_.num_variables);
     solution.y.setZero();
     solution.lambda.setZero();
     solution.bound_lower.setZero();
@@ -288,7 +285,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     summary.warm_started = true;
   } else {
     const bool keep_primal = options.warm_start == WarmStart::Primal && finite_guess;
-    if (keep_primal) x_ = solution.z;
+    if (keep_primal) it_.x = solution.z;
     summary.warm_started = keep_primal;
     if (!cold_start(problem, options, summary, keep_primal))
       return finish(summary, QpStatus::NumericalError,
@@ -303,12 +300,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
   QpSummary best = summary;
   auto stop_with_best = [&](QpStatus status, const char* message) {
     if (std::isfinite(best_merit)) {
-      x_ = best_x_;
-      y_ = best_y_;
-      w_ = best_w_;
-      s_ = best_s_;
-      tau_ = best_tau_;
-      kappa_ = best_kappa_;
+      it_ = best_;
       summary.primal_residual = best.primal_residual;
       summary.dual_residual = best.dual_residual;
       summary.gap = best.gap;
@@ -326,7 +318,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     compute_residuals(problem);
     measure(problem, summary);
     if (!std::isfinite(summary.primal_residual + summary.dual_residual + summary.gap) ||
-        !std::isfinite(tau_ + kappa_))
+        !std::isfinite(it_.tau + it_.kappa))
       return stop_with_best(QpStatus::NumericalError, "non-finite iterate");
     if (summary.primal_residual <= options.tol_primal &&
         summary.dual_residual <= options.tol_dual && summary.gap <= options.tol_gap)
@@ -338,12 +330,7 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
       best_merit = merit;
       best_iteration = iteration;
       best = summary;
-      best_x_ = x_;
-      best_y_ = y_;
-      best_w_ = w_;
-      best_s_ = s_;
-      best_tau_ = tau_;
-      best_kappa_ = kappa_;
+      best_ = it_;
     } else if (iteration - best_iteration >= options.stall_iterations &&
                std::max({best.primal_residual, best.dual_residual, best.gap}) <=
                    options.tol_reduced) {
@@ -354,16 +341,16 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
 
     // Certificates, on the unnormalized iterate (their tests are scale-free).
     const double eps = options.tol_infeasibility;
-    const double dual_norm = std::max(max_abs(y_, me), max_abs(w_, p));
+    const double dual_norm = std::max(max_abs(it_.y, me), max_abs(it_.w, p));
     if (dual_norm > 0.0) {
-      const double cert = (dot(problem.b, y_, me) + dot(h_, w_, p)) / dual_norm;
+      const double cert = (dot(problem.b, it_.y, me) + dot(h_, it_.w, p)) / dual_norm;
       if (cert < -eps && (aty_ + gtw_).lpNorm<Eigen::Infinity>() / dual_norm <= -eps * cert)
         return finish(summary, QpStatus::Infeasible, "primal infeasible (Farkas certificate)",
                       problem, solution, start);
     }
-    const double primal_norm = max_abs(x_, n);
+    const double primal_norm = max_abs(it_.x, n);
     if (primal_norm > 0.0) {
-      const double descent = problem.g.dot(x_) / primal_norm;
+      const double descent = problem.g.dot(it_.x) / primal_norm;
       if (descent < -eps) {
         double ray = std::max(max_abs(hx_, n), max_abs(ax_, me));
         if (p > 0) ray = std::max(ray, gx_.head(p).maxCoeff());
@@ -377,9 +364,9 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     summary.iterations = iteration + 1;
 
     // Newton system for this iterate (refining every iteration: skipping it
-    // while μ is large saves ~4 % and loses robustness).
+    // while μ is large saves little and loses robustness).
     const int refinement = options.max_refinement_steps;
-    if (p > 0) D_.head(p) = s_.head(p).cwiseQuotient(w_.head(p));
+    if (p > 0) D_.head(p) = it_.s.head(p).cwiseQuotient(it_.w.head(p));
     if (!factor(problem, options, summary))
       return finish(summary, QpStatus::NumericalError,
                     "KKT matrix not quasi-definite (H not positive semidefinite?)", problem,
@@ -392,18 +379,18 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     // The τ-row coefficient −κ/τ + (g + 2Hx/τ)ᵀx1 + bᵀy1 + hᵀw1 − xᵀHx/τ² equals,
     // by the KKT equations of sol1, −κ/τ − (x/τ − x1)ᵀH(x/τ − x1) − w1ᵀD w1 < 0.
     // Evaluated in this form it keeps its sign however inexact the solve.
-    dx_ = x_ / tau_ - x1_;
+    dx_ = it_.x / it_.tau - x1_;
     kkt_.multiply_hessian(problem, use_blocks_, dx_, x2_);
-    den_ = -kappa_ / tau_ - dx_.dot(x2_);
+    den_ = -it_.kappa / it_.tau - dx_.dot(x2_);
     if (p > 0) den_ -= w1_.head(p).cwiseAbs2().dot(D_.head(p));
     if (!(den_ < 0.0))
       return finish(summary, QpStatus::NumericalError, "embedding step undefined", problem,
                     solution, start);
 
     // Predictor (affine scaling).
-    if (p > 0) ds_comp_.head(p) = s_.head(p).cwiseProduct(w_.head(p));
+    if (p > 0) ds_comp_.head(p) = it_.s.head(p).cwiseProduct(it_.w.head(p));
     // The predictor only serves to choose σ and the second-order term: no refinement.
-    direction(problem, summary, 1.0, tau_ * kappa_, 0);
+    direction(problem, summary, 1.0, it_.tau * it_.kappa, 0);
     const double alpha_affine = std::min(1.0, step_to_boundary());
     const double sigma = std::pow(1.0 - alpha_affine, 3);
     const double dtau_affine = dtau_, dkappa_affine = dkappa_;
@@ -415,32 +402,32 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     // Corrector: centring σμ plus Mehrotra's second-order term.
     const double target = sigma * mu_;
     if (p > 0)
-      ds_comp_.head(p) = (s_.head(p).cwiseProduct(w_.head(p)) +
+      ds_comp_.head(p) = (it_.s.head(p).cwiseProduct(it_.w.head(p)) +
                           ds_aff_.head(p).cwiseProduct(dw_aff_.head(p)))
                              .array() -
                          target;
-    direction(problem, summary, 1.0 - sigma, tau_ * kappa_ + dtau_affine * dkappa_affine - target,
+    direction(problem, summary, 1.0 - sigma, it_.tau * it_.kappa + dtau_affine * dkappa_affine - target,
               refinement);
     // Close to the solution, going nearer the boundary is safe and turns the
     // 1/(1 − fraction) residual reduction per step into a much larger one.
     // (Capped, so that no slack or multiplier lands exactly on zero.)
     const double fraction =
-        std::max(options.step_fraction, 1.0 - std::max(mu_ / (tau_ * tau_), 1e-8));
+        std::max(options.step_fraction, 1.0 - std::max(mu_ / (it_.tau * it_.tau), 1e-8));
     const double alpha = std::min(1.0, fraction * step_to_boundary());
 
-    x_ += alpha * dx_;
-    if (me > 0) y_ += alpha * dy_;
+    it_.x += alpha * dx_;
+    if (me > 0) it_.y += alpha * dy_;
     if (p > 0) {
-      w_.head(p) += alpha * dw_.head(p);
-      s_.head(p) += alpha * ds_.head(p);
+      it_.w.head(p) += alpha * dw_.head(p);
+      it_.s.head(p) += alpha * ds_.head(p);
     }
-    tau_ += alpha * dtau_;
-    kappa_ += alpha * dkappa_;
+    it_.tau += alpha * dtau_;
+    it_.kappa += alpha * dkappa_;
 
     if (options.verbose) {
       engine_log()->trace("qp {:3d}  primal {:.2e}  dual {:.2e}  gap {:.2e}  mu {:.2e}  tau {:.2e}  kappa {:.2e}  "
                           "sigma {:.2e}  alpha {:.3f}",
-                          iteration, summary.primal_residual, summary.dual_residual, summary.gap, mu_, tau_, kappa_,
+                          iteration, summary.primal_residual, summary.dual_residual, summary.gap, mu_, it_.tau, it_.kappa,
                           sigma, alpha);
     }
     short_steps = alpha < 1e-8 ? short_steps + 1 : 0;
@@ -449,17 +436,17 @@ QpSummary InteriorPointSolver::solve(const QpOptions& options, const QpProblem& 
     // The embedding is homogeneous: rescaling the whole iterate changes
     // neither the normalized point nor the next direction, and keeps a
     // drifting τ (seen when an accuracy floor is hit) from overflowing.
-    const double scale = std::max(tau_, kappa_);
+    const double scale = std::max(it_.tau, it_.kappa);
     if (scale > 1e3 || scale < 1e-3) {
       const double c = 1.0 / scale;
-      x_ *= c;
-      if (me > 0) y_ *= c;
+      it_.x *= c;
+      if (me > 0) it_.y *= c;
       if (p > 0) {
-        w_.head(p) *= c;
-        s_.head(p) *= c;
+        it_.w.head(p) *= c;
+        it_.s.head(p) *= c;
       }
-      tau_ *= c;
-      kappa_ *= c;
+      it_.tau *= c;
+      it_.kappa *= c;
     }
   }
 }

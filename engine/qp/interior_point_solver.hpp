@@ -41,6 +41,13 @@ class InteriorPointSolver {
   QpSummary solve(const QpOptions& options, const QpProblem& problem, QpSolution* solution);
 
  private:
+  // An iterate of the homogeneous embedding (as HPIPM's qp_sol): primal x,
+  // equality multipliers y, inequality multipliers w and slacks s of the
+  // stacked rows, and the embedding's τ and κ.
+  struct Iterate {
+    Eigen::VectorXd x, y, w, s;
+    double tau = 1.0, kappa = 1.0;
+  };
   void compute_residuals(const QpProblem& problem);
   bool cold_start(const QpProblem& problem, const QpOptions& options, QpSummary& summary,
                   bool keep_primal);
@@ -65,9 +72,9 @@ class InteriorPointSolver {
   bool use_blocks_ = false;
   int p_ = 0;  // number of stacked inequality rows in this solve
 
-  // Iterate of the embedding.
-  Eigen::VectorXd x_, y_, w_, s_;
-  double tau_ = 1.0, kappa_ = 1.0;
+  // The iterate, and the best one so far (what a stalled or capped run
+  // returns).
+  Iterate it_, best_;
   // Data and products.
   Eigen::VectorXd h_, hx_, aty_, gtw_, ax_, gx_;
   double xhx_ = 0.0;
@@ -83,9 +90,6 @@ class InteriorPointSolver {
   double dtau_ = 0.0, dkappa_ = 0.0;
   double den_ = 0.0;  // τ-equation coefficient, fixed per factorization
   double rho_ = 0.0;
-  // Best iterate so far.
-  Eigen::VectorXd best_x_, best_y_, best_w_, best_s_;
-  double best_tau_ = 1.0, best_kappa_ = 1.0;
 };
 
 }  // namespace hps::qp

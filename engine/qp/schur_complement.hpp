@@ -16,8 +16,8 @@ namespace hps::qp::detail {
 /// (register tiles of up to eight rows, as many doubles a register as the
 /// CPU holds: SSE2, AVX2 or AVX-512 clones), ordered so that no sum is
 /// reordered and nothing is fused: every entry sees its operations in one
-/// fixed order on every machine. The products with W stay Eigen's
-/// (hand-written ones measured no faster).
+/// fixed order on every machine. The products with W stay Eigen's: a
+/// hand-written one gained nothing there.
 ///
 /// Sizes are fixed by the constructor; nothing allocates afterwards.
 class SchurComplement {

@@ -82,7 +82,7 @@ TEST_P(SqpAllocation, ColdBackendSolvesAllocateNothing) {
   LglTranscription nlp(model, problem);
   nlp.set_parameters(theta, design_terminal(*model, theta, problem));
   nlp.set_initial_state(problem.initial_state);
-  SqpBackend backend(nlp, sqp_options());
+  SqpBackend backend(nlp, sqp_options().sqp);
   Eigen::VectorXd z = 0.5 * (nlp.lower_bounds() + nlp.upper_bounds()), start = z;
   NlpMultipliers multipliers(nlp.defect_count(), nlp.variable_count());
   BackendResult result;

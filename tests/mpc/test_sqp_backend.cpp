@@ -44,14 +44,14 @@ MpcOptions sqp_options() {
 // SLSQP as tight as it gets on NLopt 2.7.1: its cost test at 1e-14, rows at
 // 1e-11, no stall stop. (A whole closed loop at these settings fails near the
 // target, where ftol_rel meets rounding; here every step starts afresh.)
-MpcOptions slsqp_options() {
+MpcOptions slsqp_mpc_options() {
   MpcOptions o;
   o.solver = SolverKind::Slsqp;
   return o;
 }
 
 MpcOptions tight_slsqp_options() {
-  MpcOptions o = slsqp_options();
+  MpcOptions o = slsqp_mpc_options();
   o.relative_cost_tolerance = 1e-14;
   o.constraint_tolerance = 1e-11;
   o.stall_step_tolerance = 0.0;
@@ -99,7 +99,7 @@ TEST_P(SqpLoops, EveryStepEqualsTightSlsqpAndIsAKktPoint) {
   sqp.reset(c.theta, terminal);
   LglTranscription nlp(c.model, c.problem);
   nlp.set_parameters(c.theta, terminal);
-  SlsqpBackend slsqp(nlp, tight_slsqp_options());
+  SlsqpBackend slsqp(nlp, slsqp_options(tight_slsqp_options()));
   NlpMultipliers unused(nlp.defect_count(), nlp.variable_count());
   Plant plant(c.model, 1e-12);
   Eigen::VectorXd x = c.problem.initial_state, z(nlp.variable_count()), previous(nlp.variable_count());
@@ -151,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(NominalAndThreeSigma, SqpLoops,
 
 TEST(SqpBackend, MultipliersAreKeptPerSampleAndZeroFromSlsqp) {
   const Loop c = loop_case(true, 0);
-  MpcController sqp(c.model, c.problem, sqp_options()), slsqp(c.model, c.problem, slsqp_options());
+  MpcController sqp(c.model, c.problem, sqp_options()), slsqp(c.model, c.problem, slsqp_mpc_options());
   const TerminalIngredients terminal = design_terminal(*c.model, c.theta, c.problem);
   for (MpcController* controller : {&sqp, &slsqp}) {
     controller->reset(c.theta, terminal);
@@ -191,6 +191,32 @@ TEST(SqpBackend, FailedStepsFallBackToSlsqpAndAreCounted) {
   EXPECT_EQ(f.failed_step, 0);
   EXPECT_TRUE(f.summary.steps.back().retried || !f.summary.steps.back().warm_started);
   EXPECT_NE(f.failure.find("SQP iteration cap reached"), std::string::npos) << f.failure;
+}
+
+TEST(SolverPlan, FollowsTheSolverAndTheFallbackSetting) {
+  MpcOptions options;
+  EXPECT_EQ(solver_plan(options), SolverPlan::SqpThenSlsqp);
+  options.sqp.fall_back_to_slsqp = false;
+  EXPECT_EQ(solver_plan(options), SolverPlan::Sqp);
+  options.solver = SolverKind::Slsqp;
+  EXPECT_EQ(solver_plan(options), SolverPlan::Slsqp);
+  options.sqp.fall_back_to_slsqp = true;
+  EXPECT_EQ(solver_plan(options), SolverPlan::Slsqp);
+}
+
+TEST(SolverPlan, SlsqpSettingsAreTheControllersOwn) {
+  MpcOptions options;
+  options.relative_cost_tolerance = 1e-11;
+  options.relative_step_tolerance = 1e-6;
+  options.constraint_tolerance = 1e-8;
+  options.stall_step_tolerance = 2e-8;
+  options.max_iterations = 77;
+  const SlsqpOptions s = slsqp_options(options);
+  EXPECT_EQ(s.relative_cost_tolerance, 1e-11);
+  EXPECT_EQ(s.relative_step_tolerance, 1e-6);
+  EXPECT_EQ(s.constraint_tolerance, 1e-8);
+  EXPECT_EQ(s.stall_step_tolerance, 2e-8);
+  EXPECT_EQ(s.max_iterations, 77);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -20,43 +22,79 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
-TEST(Terminal, CstrNominalMatchesScenarioValues) {
+// What defines the terminal ingredients (docs/nlp.md, "Terminal
+// ingredients"): A − BK has the requested poles, and P solves
+// (A − BK)ᵀP + P(A − BK) + 2(Q + KᵀRK) = 0.
+void expect_defining_properties(const TerminalIngredients& t, const MpcProblem& problem, Eigen::VectorXd poles) {
+  Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(t.a - t.b * t.k).eigenvalues();
+  std::vector<double> re;
+  for (int i = 0; i < eig.size(); ++i) {
+    EXPECT_LT(std::abs(eig(i).imag()), 1e-9);
+    re.push_back(eig(i).real());
+  }
+  std::sort(re.begin(), re.end());
+  std::sort(poles.data(), poles.data() + poles.size());
+  for (int i = 0; i < poles.size(); ++i) EXPECT_NEAR(re[i], poles(i), 1e-9 * std::abs(poles(i)));
+  const Eigen::MatrixXd ak = t.a - t.b * t.k;
+  const Eigen::MatrixXd q_star = problem.state_weight + t.k.transpose() * problem.input_weight * t.k;
+  const Eigen::MatrixXd residual = ak.transpose() * t.p + t.p * ak + 2.0 * q_star;
+  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-11 * (q_star.norm() + ak.norm() * t.p.norm()));
+  EXPECT_LT((t.p - t.p.transpose()).cwiseAbs().maxCoeff(), 1e-12 * t.p.norm());
+  EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(t.p).info(), Eigen::Success);  // positive definite
+}
+
+// The reference values below were computed independently with numpy/scipy
+// (Debian's python3-scipy) from the equations of docs/scenarios.md:
+//   A = ∂F/∂x at the target, analytically: with e = k0·exp(−E/(R·T_s)),
+//       r_CA = e, r_T = e·CA_s·E/(R·T_s²), A = [[−F/V − r_CA, −r_T],
+//       [−ΔH/(ρcp)·r_CA, −F/V − ΔH/(ρcp)·r_T]]; B = diag(F/V, 60/(ρ·cp·V));
+//   K = B⁻¹(A − diag(−15, −5)) (numpy.linalg.solve);
+//   P = scipy.linalg.solve_continuous_lyapunov((A − BK)ᵀ, −2(Q + KᵀRK));
+//   a_max = min over the bounds' halfspaces cᵀx ≤ b of b² / (2 cᵀP⁻¹c);
+// printed with 13 significant digits.
+TEST(Terminal, CstrNominalIsWhatItsDefinitionGives) {
   const auto model = testing::cstr_model();
-  const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, testing::cstr_problem());
+  const MpcProblem problem = testing::cstr_problem();
+  const TerminalIngredients t = design_terminal(*model, model->info().nominal_parameters, problem);
+  expect_defining_properties(t, problem, Eigen::Vector2d(-15.0, -5.0));
   Eigen::Matrix2d a, b, k, p;
-  a << -1.74409, -0.027299, 148.817, 4.45975;
-  b << 1.0, 0.0, 0.0, 2.51046;
-  k << 13.2559, -0.027299, 59.2788, 3.76813;
-  p << 24.6647, 2.23009, 2.23009, 0.483992;
-  EXPECT_LT(relative_error(t.a, a), 1e-5);
-  EXPECT_LT(relative_error(t.b, b), 1e-5);
-  EXPECT_LT(relative_error(t.k, k), 1e-5);
-  EXPECT_LT(relative_error(t.p, p), 1e-5);
-  EXPECT_NEAR(t.max_level, 0.0402, 5e-5);
+  a << -1.744085954688, -2.729875319044e-02, 1.488171909376e+02, 4.459750638087;
+  b << 1.0, 0.0, 0.0, 2.510460251046;
+  k << 13.25591404531, -2.729875319044e-02, 59.27884772348, 3.768134004171;
+  p << 24.664673630669, 2.230087719091, 2.230087719091, 0.483991581906;
+  EXPECT_LT(relative_error(t.a, a), 1e-9);
+  EXPECT_LT(relative_error(t.b, b), 1e-9);
+  EXPECT_LT(relative_error(t.k, k), 1e-9);
+  EXPECT_LT(relative_error(t.p, p), 1e-9);
+  EXPECT_NEAR(t.max_level, 0.0401723666812, 1e-9 * 0.04);  // set by |u1| ≤ 1
   EXPECT_LT(t.steady_input.norm(), 1e-7);  // the target is the nominal steady state at u = 0
   EXPECT_DOUBLE_EQ(t.level, 10.0);
   EXPECT_TRUE(t.level_exceeds_max());
-  // Open-loop eigenvalues −1 and +3.7157.
   Eigen::VectorXd open = Eigen::EigenSolver<Eigen::MatrixXd>(t.a).eigenvalues().real();
   std::sort(open.data(), open.data() + 2);
-  EXPECT_NEAR(open(0), -1.0, 1e-4);
-  EXPECT_NEAR(open(1), 3.7157, 1e-4);
-  // Vf(x(0)) ≈ 9.96, just inside a = 10.
+  EXPECT_NEAR(open(0), -1.0, 1e-9);
+  EXPECT_NEAR(open(1), 3.715664683399, 1e-9);
   const Eigen::Vector2d x0(0.27, 5.0);
-  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 9.96, 0.01);
+  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 9.95954054844, 1e-8);  // just inside a = 10
 }
 
-TEST(Terminal, VanDerPolNominalMatchesScenarioValues) {
+// At θ = (0, 0): A = [[0, 1], [−1, 1]], B = (0, 1) from the equations by
+// hand; K = (1, 4) by Ackermann's formula for s² + 3s + 2; P and a_max by
+// scipy as above (Q = 1000·I, R = 1e-4).
+TEST(Terminal, VanDerPolNominalIsWhatItsDefinitionGives) {
   const auto model = testing::vdp_model();
-  const TerminalIngredients t = design_terminal(*model, Eigen::Vector2d::Zero(), testing::vdp_problem());
+  const MpcProblem problem = testing::vdp_problem();
+  const TerminalIngredients t = design_terminal(*model, Eigen::Vector2d::Zero(), problem);
+  expect_defining_properties(t, problem, Eigen::Vector2d(-2.0, -1.0));
+  EXPECT_LT(relative_error(t.a, (Eigen::Matrix2d() << 0.0, 1.0, -1.0, 1.0).finished()), 1e-12);
+  EXPECT_LT(relative_error(t.b, Eigen::Vector2d(0.0, 1.0)), 1e-12);
   EXPECT_LT(relative_error(t.k, Eigen::RowVector2d(1.0, 4.0)), 1e-12);
   Eigen::Matrix2d p;
-  p << 2500.0, 500.0, 500.0, 500.0;
-  EXPECT_LT(relative_error(t.p, p), 1e-6);  // the scenario rounds off R = 1e-4's share of Q*
+  p << 2500.00045, 500.00005, 500.00005, 500.00055;
+  EXPECT_LT(relative_error(t.p, p), 1e-12);
+  EXPECT_NEAR(t.max_level, 136986.48611371, 1e-9 * 136986.0);  // set by |u| ≤ 100
   const Eigen::Vector2d x0(3.0, 3.0);
-  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 18000.0, 0.01);
-  EXPECT_GT(t.max_level, 1.1e5);
-  EXPECT_LT(t.max_level, 1.4e5);
+  EXPECT_NEAR(0.5 * x0.dot(t.p * x0), 18000.00495, 1e-8);
   EXPECT_FALSE(t.level_exceeds_max());
 }
 

@@ -7,7 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
+#include <string>
+
+#include "hps/formatted.hpp"
 
 namespace hps::qp {
 namespace {
@@ -253,6 +257,26 @@ TEST(QpStatus, ManyRandomInfeasibleProblemsAreDetected) {
     ASSERT_EQ(r.summary.status, QpStatus::Infeasible) << trial << r.summary.full_report();
     expect_farkas_certificate(p, r.solution);
   }
+}
+
+TEST(QpSummary, ReportsAreFormattedWithoutAFixedBuffer) {
+  // formatted() is printf into a string of the length the text needs: the
+  // same text as snprintf into a large buffer, at any length.
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "%s %d %.3e", "QP", 42, 1.5e-7);
+  EXPECT_EQ(formatted("%s %d %.3e", "QP", 42, 1.5e-7), expected);
+  const std::string long_text(5000, 'x');
+  EXPECT_EQ(formatted("[%s]", long_text.c_str()), "[" + long_text + "]");
+  EXPECT_EQ(formatted("%s", ""), "");
+  QpSummary summary;
+  summary.status = QpStatus::Solved;
+  summary.message = "converged";
+  summary.iterations = 7;
+  const std::string report = summary.full_report();
+  EXPECT_NE(report.find("status            Solved\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("message           converged\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("iterations        7\n"), std::string::npos) << report;
+  EXPECT_EQ(summary.brief_report().rfind("QP Solved after 7 iterations", 0), 0u) << summary.brief_report();
 }
 
 }  // namespace

@@ -68,12 +68,47 @@ nlohmann::json read_json(const fs::path& path) {
 
 std::string scenario(const char* name) { return std::string(HPS_SOURCE_DIR) + "/models/" + name; }
 
-TEST(Cli, ModelsListsBothModelsWithUnits) {
+TEST(Cli, ModelsListsEveryBuiltInModelWithUnitsAndBounds) {
   const Command c = hps_plain("models");
   EXPECT_EQ(c.exit_code, 0) << c.output;
-  EXPECT_NE(c.output.find("cstr"), std::string::npos);
-  EXPECT_NE(c.output.find("van_der_pol"), std::string::npos);
+  for (const char* name : {"cstr:", "van_der_pol:", "cart_pole:"}) EXPECT_NE(c.output.find(name), std::string::npos) << name;
   EXPECT_NE(c.output.find("kJ/s"), std::string::npos);
+  // The models' default bounds (models/cstr.hpp, models/cart_pole.hpp).
+  EXPECT_NE(c.output.find("CA - target in [-1, 1], T - target in [-100, 100]"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("u1 in [-1, 1], u2 in [-92, 92]"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("F in [-10, 10]"), std::string::npos) << c.output;
+}
+
+TEST(Cli, ModelsOfAFileShowsTheBoundsTheFileSets) {
+  // The paper's CSTR file with its input bounds narrowed: the description
+  // shows the file's bounds, not the model's defaults.
+  const TestFolder folder;
+  std::string text = file_text(scenario("cstr_paper.toml"));
+  const std::string bound = "input_upper = [1.0, 92.0]";
+  ASSERT_NE(text.find(bound), std::string::npos);
+  text.replace(text.find(bound), bound.size(), "input_upper = [0.5, 80.0]");
+  const fs::path file = folder / "narrow.toml";
+  std::ofstream(file) << text;
+  const Command c = hps_plain("models " + file.string());
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("CA - target in [-1, 1], T - target in [-100, 100]"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("u1 in [-1, 0.5], u2 in [-92, 80]"), std::string::npos) << c.output;
+}
+
+TEST(Cli, ProgramOptionsAreAcceptedAfterTheSubcommand) {
+  // --log-level belongs to the program; before or after the subcommand it
+  // shows the engine's info messages (the study's start) on stderr.
+  const TestFolder folder;
+  for (const std::string& arguments :
+       {"--log-level info run " + scenario("cstr_paper.toml"), "run " + scenario("cstr_paper.toml") + " --log-level info"}) {
+    const Command c = hps(arguments + " --order 1 --points 2 --surrogate-samples 0 --out " + (folder / "out").string());
+    EXPECT_EQ(c.exit_code, 0) << arguments << "\n" << c.output;
+    EXPECT_NE(c.output.find("hps info:"), std::string::npos) << arguments << "\n" << c.output;
+  }
+  const Command quiet = hps("run " + scenario("cstr_paper.toml") + " --order 1 --points 2 --surrogate-samples 0 --out " +
+                            (folder / "quiet").string());
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("hps info:"), std::string::npos) << quiet.output;
 }
 
 TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {

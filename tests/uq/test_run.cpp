@@ -246,9 +246,9 @@ TEST(Run, TellsTheObserverOfEverySampleInOrderAndPrintsNothing) {
   EXPECT_LE(observer.finishes[0].elapsed_seconds, summary.wall_seconds);
 }
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-TEST(Run, DISABLED_MonteCarloMemoryDoesNotGrowWithSamples) {}
-#else
+// Peak RSS says nothing under a sanitizer, whose allocator keeps freed
+// memory in quarantine: the test exists in the plain builds only.
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 long peak_rss_kb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

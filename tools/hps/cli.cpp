@@ -60,6 +60,10 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
+  // The program's own options (--log-level) are accepted after the
+  // subcommand too (`hps run FILE --log-level info`): the subcommands,
+  // created below, inherit this.
+  app.fallthrough();
   int exit_code = kSuccess;
   add_simulate_command(app, registry, exit_code);
   add_check_command(app, registry, exit_code);

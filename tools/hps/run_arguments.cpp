@@ -23,7 +23,7 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
       ->check(integer_in(1LL, 100000LL));
   command.add_flag("--kinks", kinks,
                    "gPC: split the (normal) germ where an input bound switches at a theta-dependent step, found by a "
-                   "pilot grid (replaces the grid; README, \"Kinks\")");
+                   "pilot grid (replaces the grid; docs/gpc-error-and-kinks.md)");
   command.add_option("--points-along", points_along, "gPC with --kinks: Gauss points along the kinks, over all slabs")
       ->check(integer_in(1, 200));
   command.add_option("--points-across", points_across, "gPC with --kinks: Gauss-Hermite points across, per direction")

@@ -1,12 +1,19 @@
 #include "hps/mpc/slsqp/slsqp_backend.hpp"
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string_view>
 
+#include "hps/mpc/nlp_backends.hpp"
+
 namespace hps::mpc {
 
-SlsqpBackend::SlsqpBackend(const LglTranscription& nlp, const MpcOptions& options)
+std::unique_ptr<NlpBackend> make_slsqp_backend(const LglTranscription& nlp, const SlsqpOptions& options) {
+  return std::make_unique<SlsqpBackend>(nlp, options);
+}
+
+SlsqpBackend::SlsqpBackend(const LglTranscription& nlp, const SlsqpOptions& options)
     : opt_(nlopt::LD_SLSQP, static_cast<unsigned>(nlp.variable_count())),
       x_(nlp.variable_count()),
       gradient_(nlp.variable_count()),
@@ -16,7 +23,7 @@ SlsqpBackend::SlsqpBackend(const LglTranscription& nlp, const MpcOptions& option
       feasibility_tolerance_(options.constraint_tolerance),
       stop_point_(nlp.variable_count()) {
   if (!(options.constraint_tolerance > 0.0)) {
-    throw std::invalid_argument("MpcOptions.constraint_tolerance must be > 0 for NLopt's SLSQP");
+    throw std::invalid_argument("SlsqpOptions.constraint_tolerance must be > 0 for NLopt's SLSQP");
   }
   opt_.set_lower_bounds(std::vector<double>(nlp.lower_bounds().begin(), nlp.lower_bounds().end()));
   opt_.set_upper_bounds(std::vector<double>(nlp.upper_bounds().begin(), nlp.upper_bounds().end()));

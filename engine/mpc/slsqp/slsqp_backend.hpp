@@ -5,17 +5,18 @@
 
 #include <nlopt.hpp>
 
-#include "hps/mpc/mpc_options.hpp"
 #include "hps/mpc/nlp_backend.hpp"
+#include "hps/mpc/slsqp_options.hpp"
 
 namespace hps::mpc {
 
 // The paper's solver: NLopt's LD_SLSQP on the LGL transcription, with the
 // analytic gradient and Jacobians. One nlopt::opt per backend, reused across
-// solves (an nlopt::opt is not thread-safe; reuse is also ~10 % faster).
+// solves (an nlopt::opt is not thread-safe, and building one costs more than
+// resetting it).
 class SlsqpBackend final : public NlpBackend {
  public:
-  SlsqpBackend(const LglTranscription& nlp, const MpcOptions& options);
+  SlsqpBackend(const LglTranscription& nlp, const SlsqpOptions& options);
   // The multipliers are neither read nor computed: they come back zero.
   BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) override;
 

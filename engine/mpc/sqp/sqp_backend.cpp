@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <utility>
+
+#include "hps/mpc/nlp_backends.hpp"
 
 namespace hps::mpc {
 namespace {
@@ -18,9 +21,13 @@ bool is_zero(const NlpMultipliers& m) {
 
 }  // namespace
 
-SqpBackend::SqpBackend(const LglTranscription& nlp, const MpcOptions& options)
-    : options_(options.sqp),
-      qp_options_(options.sqp.qp),
+std::unique_ptr<NlpBackend> make_sqp_backend(const LglTranscription& nlp, const SqpOptions& options) {
+  return std::make_unique<SqpBackend>(nlp, options);
+}
+
+SqpBackend::SqpBackend(const LglTranscription& nlp, const SqpOptions& options)
+    : options_(options),
+      qp_options_(options.qp),
       qp_(qp_dimensions(nlp)),
       qp_solution_(qp_dimensions(nlp)),
       qp_solver_(qp_dimensions(nlp)),
@@ -31,9 +38,7 @@ SqpBackend::SqpBackend(const LglTranscription& nlp, const MpcOptions& options)
       trial_(nlp),
       start_(nlp.variable_count()),
       step_(nlp.variable_count()),
-      work_(nlp.variable_count()) {
-  if (options_.fall_back_to_slsqp) fallback_ = std::make_unique<SlsqpBackend>(nlp, options);
-}
+      work_(nlp.variable_count()) {}
 
 BackendResult SqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) {
   convexified_blocks_ = 0;
@@ -52,21 +57,10 @@ BackendResult SqpBackend::solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMu
     return result;
   }
   failure_ = result.message;
-  if (!fallback_) {
-    // The last iterate, for the record; the controller will not accept it.
-    if (current_.z.allFinite()) z = current_.z;
-    result.cost = current_.cost;
-    return result;
-  }
-  // This step is SLSQP's: from the same start, as the SLSQP backend would
-  // have solved it. SLSQP gives no multipliers: the next step's duals start
-  // from zero.
-  z = start_;
-  BackendResult slsqp = fallback_->solve(nlp, z, multipliers);
-  slsqp.iterations += result.iterations;
-  slsqp.qp_iterations = result.qp_iterations;
-  slsqp.fell_back = true;
-  return slsqp;
+  // The last iterate, for the record; the controller will not accept it.
+  if (current_.z.allFinite()) z = current_.z;
+  result.cost = current_.cost;
+  return result;
 }
 
 void SqpBackend::build_qp(LglTranscription& nlp, const NlpMultipliers& m) {

@@ -1,21 +1,17 @@
 #pragma once
 
-#include <memory>
-
 #include <Eigen/Dense>
 
-#include "hps/mpc/mpc_options.hpp"
 #include "hps/mpc/nlp_backend.hpp"
-#include "hps/qp/qp.hpp"
-#include "hps/mpc/slsqp/slsqp_backend.hpp"
 #include "hps/mpc/sqp/sqp_convexification.hpp"
 #include "hps/mpc/sqp/sqp_kkt.hpp"
-#include "hps/mpc/sqp/sqp_options.hpp"
 #include "hps/mpc/sqp/sqp_qp_polish.hpp"
+#include "hps/mpc/sqp_options.hpp"
+#include "hps/qp/qp.hpp"
 
 namespace hps::mpc {
 
-// A structure-aware SQP for the LGL transcription (MpcOptions::sqp):
+// A structure-aware SQP for the LGL transcription (SqpOptions):
 // - the exact Hessian of the Lagrangian (LglTranscription::
 //   lagrangian_hessian: second-order forward AD of the model), block
 //   diagonal by node,
@@ -30,14 +26,15 @@ namespace hps::mpc {
 //   polished on its guessed active set when it stops short of its
 //   tolerances (QpPolish);
 // - globalization by a backtracking line search on the ℓ1 merit function;
-// - termination on the scaled KKT residuals (SqpOptions tolerances);
-// - a failed solve falls back to SLSQP from the same start.
+// - termination on the scaled KKT residuals (SqpOptions tolerances).
+// A failed solve leaves its last iterate in z and says why; whether SLSQP
+// then solves the step is the controller's plan (SolverPlan).
 // The multipliers passed in are the warm start of the duals (the controller
 // shifts them in time like z); they come back as the solution's.
-// One per worker; solve() allocates nothing unless it falls back.
+// One per worker; solve() allocates nothing.
 class SqpBackend final : public NlpBackend {
  public:
-  SqpBackend(const LglTranscription& nlp, const MpcOptions& options);
+  SqpBackend(const LglTranscription& nlp, const SqpOptions& options);
   BackendResult solve(LglTranscription& nlp, Eigen::VectorXd& z, NlpMultipliers& multipliers) override;
 
   // Of the last solve: blocks changed by the convexification (summed over
@@ -49,8 +46,7 @@ class SqpBackend final : public NlpBackend {
   // QPs of the last solve that the active-set method solved (the others
   // went to the interior-point method).
   int active_set_qps() const { return active_set_qps_; }
-  // Why the last solve's SQP failed ("" if it did not): with a fallback, the
-  // step's message is SLSQP's.
+  // Why the last solve failed ("" if it did not).
   const char* failure() const { return failure_; }
 
  private:
@@ -70,7 +66,6 @@ class SqpBackend final : public NlpBackend {
   QpPolish polish_;
   NlpPoint current_, trial_;
   Eigen::VectorXd start_, step_, work_;
-  std::unique_ptr<SlsqpBackend> fallback_;
   int convexified_blocks_ = 0;
   int backtracks_ = 0;
   int polished_qps_ = 0;

@@ -8,8 +8,8 @@ namespace hps::mpc {
 
 // Active-set polishing of an interior-point QP solution (as OSQP polishes
 // ADMM's). An interior-point method converges like √μ on degenerate QPs —
-// a bound that is active with a multiplier near zero, as when u1 leaves its
-// saturation in the CSTR — and can stall at an accuracy floor (~1e-6 in z)
+// a bound that is active with a multiplier near zero, as when an input
+// leaves its saturation — and can stall at an accuracy floor (~1e-6 in z)
 // far above what the SQP needs for its last steps. Given the IPM's point, the
 // polish guesses the active set (a bound or row whose multiplier exceeds its
 // slack), solves the equality-constrained QP on it exactly (one dense LU of

@@ -21,24 +21,30 @@ inline const char* sqp_qp_solver_name(SqpQpSolver s) {
   return s == SqpQpSolver::ActiveSet ? "active_set" : "interior_point";
 }
 inline std::optional<SqpQpSolver> parse_sqp_qp_solver(std::string_view text) {
-  if (text == "active_set") return SqpQpSolver::ActiveSet;
-  if (text == "interior_point") return SqpQpSolver::InteriorPoint;
+  for (const SqpQpSolver s : {SqpQpSolver::ActiveSet, SqpQpSolver::InteriorPoint}) {
+    if (text == sqp_qp_solver_name(s)) return s;
+  }
   return std::nullopt;
 }
 
-// Settings of the SQP backend (MpcOptions::sqp), with documented defaults.
-// All measures are in the NLP's scaled units (LglTranscription).
+// Settings of the SQP backend (engine/mpc/sqp), with documented defaults.
+// All measures are in the NLP's scaled units (LglTranscription). The type
+// lives beside MpcOptions rather than in sqp/ because the controller's
+// options hold every backend's settings, and engine/mpc does not include
+// its backend rooms.
 struct SqpOptions {
-  // Cap on SQP iterations (QP subproblems) per solve. From a warm start the
-  // CSTR and Van der Pol steps take 1–4; a cold start ~6–10.
+  // Cap on SQP iterations (QP subproblems) per solve: far above what a
+  // warm-started step needs, so that only a solve that is going nowhere
+  // reaches it.
   int max_iterations = 40;
 
   // Termination, on the KKT conditions at the iterate with its multipliers
   // (see KktResiduals): stationarity ‖∇L‖∞ / max(1, ‖∇J‖∞), feasibility (max
   // scaled defect, terminal row, bound violation) and complementarity (max
-  // |multiplier × slack|). Tight, so that z is accurate to ~1e-8 even along
-  // the weakly curved directions of the CSTR (curvature ~1e-3 in scaled z);
-  // the quadratic convergence makes the last digits nearly free.
+  // |multiplier × slack|). Tight, so that z is accurate even along weakly
+  // curved directions of the NLP, where a small residual still leaves a
+  // large error in z; the quadratic convergence makes the last digits
+  // nearly free.
   double stationarity_tolerance = 1e-10;
   double feasibility_tolerance = 1e-10;
   double complementarity_tolerance = 1e-10;
@@ -58,7 +64,8 @@ struct SqpOptions {
   double min_step = 1e-6;
   double penalty_margin = 2.0;
 
-  // A solve that fails (iteration cap, QP failure, line search failure,
+  // Part of the controller's plan (SolverPlan), not read by the backend: a
+  // solve that fails (iteration cap, QP failure, line search failure,
   // non-finite values) is solved again by SLSQP from the same start, and
   // the step counts as a fallback (MpcStepStats::fell_back).
   bool fall_back_to_slsqp = true;
@@ -71,7 +78,7 @@ struct SqpOptions {
 
   // The QP solver. The active-set method is the default: between MPC steps
   // and SQP iterations the active set rarely changes, so most of its solves
-  // are one factorization (BENCHMARKS.md, "The QP subproblem").
+  // are one factorization.
   SqpQpSolver qp_solver = SqpQpSolver::ActiveSet;
 
   // The QP subproblem (engine/qp). warm_start is set by the backend:
@@ -81,8 +88,7 @@ struct SqpOptions {
   // The QP solver's defaults, with the primal tolerance tightened from 1e-10
   // to 1e-13: near convergence the SQP's violation is ~1e-11, and a step that
   // meets its linearized constraints only to 1e-10 makes it larger, so the
-  // ℓ1 line search rejects it and the SQP stalls (seen on the CSTR; ~0.1 QP
-  // iterations more per solve).
+  // ℓ1 line search rejects it and the SQP stalls.
   static qp::QpOptions default_qp_options() {
     qp::QpOptions o;
     o.tol_primal = 1e-13;
