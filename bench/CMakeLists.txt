@@ -30,5 +30,5 @@ hps_add_bench(bench_gpc_finish bench_gpc_finish.cpp)
 # Closed-loop time against the LGL nodes N and the states nx (a chain of m
 # oscillators, bench/oscillator_chain.hpp), with the fitted exponents.
 hps_add_bench(bench_cost_growth bench_cost_growth.cpp)
-# The block reduction's merge tree and its checkpoints (issue 14).
+# The block reduction's merge tree and its checkpoints.
 hps_add_bench(bench_block_reduction bench_block_reduction.cpp)

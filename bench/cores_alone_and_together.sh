@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Is a sample dearer on 2 threads because of hps, or because of the machine?
-# (BENCHMARKS.md, "The 2-thread speed-up and this VM's two cores".) A study
+# (docs/performance-history.md, "The 2-thread speed-up and this VM's two cores".) A study
 # (STUDY: `hps run` arguments, default the CSTR Monte Carlo of 400 draws),
 # REPEAT rounds of four runs, each round:
 #   alone on cpu 0; alone on cpu 1 (1 thread, pinned with taskset);

@@ -9,8 +9,8 @@ Jacobians, warm-started from the previous solution shifted by one sample
 time; between instants the plant integrated by scipy's Dormand-Prince 5(4)
 (`solve_ivp`, method RK45) under a zero-order hold.
 
-It is the reference hps's speed is measured against (BENCHMARKS.md, "Against
-an independent scipy implementation"; bench/versus_scipy.sh), and a check
+It is the reference hps's speed is measured against (BENCHMARKS.md, "Closed
+loops against an independent scipy implementation"; bench/versus_scipy.sh), and a check
 that hps solves the NLP it says it does: `--compare-with DIR` compares the
 trajectory with `hps simulate SCENARIO --out DIR`.
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # hps's nominal closed loops against an independent scipy implementation of
 # the same NLP (bench/scipy_reference.py), measured side by side in one
-# invocation (issue 13; BENCHMARKS.md, "Against an independent scipy
+# invocation (BENCHMARKS.md, "Closed loops against an independent scipy
 # implementation").
 #
 #   bench/versus_scipy.sh [HPS_BUILD_DIR]      # default: build/release
@@ -14,7 +14,7 @@
 #    trajectories (exit 1 if they differ by more than 1e-3 of a range);
 # then a table per round and the medians over the rounds of the times and
 # of the rounds' ratios. On a shared VM a core's speed can change by 30 %
-# from one minute to the next (BENCHMARKS.md, "the 2-thread speed-up and
+# from one minute to the next (docs/performance-history.md, "The 2-thread speed-up and
 # this VM's two cores"): the two programs are timed on the same core within
 # seconds of each other, and the ratio is taken per round. Builds nothing.
 set -euo pipefail
@@ -103,7 +103,7 @@ for r in range(1, rounds + 1):
         rows[name].append((b["real_time"] * units[b["time_unit"]], scipy[name]["median_ms"],
                            b["cpu_time"] * units[b["time_unit"]], scipy[name]["cpu_median_ms"],
                            bool(scipy[name].get("agrees"))))
-# Wall time is what issue 13 asks for; CPU time beside it, because on a shared
+# Wall time is what the targets are set in; CPU time beside it, because on a shared
 # machine a loaded core stretches wall times more than CPU times.
 header = (f"{'scenario':10s} {'round':>6s} {'hps ms':>10s} {'scipy ms':>10s} {'ratio':>8s}   "
           f"{'hps CPU ms':>10s} {'scipy CPU ms':>12s} {'CPU ratio':>9s}   trajectory")

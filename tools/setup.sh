@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib
-  # bench only: bench/scipy_reference.py, the independent scipy reference (issue 13)
+  # bench only: bench/scipy_reference.py, the independent scipy reference
   python3-numpy python3-scipy
 )
 

@@ -22,7 +22,7 @@ uq::Result gpc_run(uq::Scenario s, const MpcOptions& solver, const uq::RunOption
 
 // The largest difference over time of the mean and of the variance, each as
 // a fraction of that moment's range over time in `reference` (the measure
-// by which hps's defaults are tied to what it prints: BENCHMARKS.md, "SLSQP
+// by which hps's defaults are tied to what it prints: BENCHMARKS.md, "SLSQP's default
 // stopping settings").
 double moment_gap(const uq::Result& reference, const uq::Result& other, const char* what) {
   double worst = 0.0;
