@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "hps/chaos/detail/checks.hpp"
 #include "hps/chaos/orthonormal_polynomials.hpp"
@@ -76,6 +77,13 @@ QuadratureRule gauss_rule(const Germ& germ, int points) {
   // The Christoffel numbers sum to 1 only to rounding; make it exact so that
   // a constant integrates to itself.
   rule.weights /= rule.weights.sum();
+  for (int i = 0; i < n; ++i) {
+    if (!(std::isfinite(rule.weights[i]) && rule.weights[i] > 0.0 && std::isfinite(rule.nodes[i]))) {
+      throw std::domain_error("gauss_rule: the " + std::to_string(n) + "-point rule has a weight of " +
+                              std::to_string(rule.weights[i]) + " at node " + std::to_string(rule.nodes[i]) +
+                              ": too many points for double precision");
+    }
+  }
   return rule;
 }
 

@@ -26,6 +26,11 @@ struct QuadratureRule {
 // For symmetric measures (Hermite, Legendre, Jacobi with α = β) the rule is
 // made exactly symmetric, with the middle node exactly 0 for odd n, so that
 // sparse grids can merge the shared origin by exact comparison.
+// A rule whose weights are not all finite and positive (at a few hundred
+// points the outer Christoffel numbers of the Hermite and Laguerre germs
+// under- or overflow) is a std::domain_error, never a grid. Studies use at
+// most kMaxGaussRulePoints per parameter, where every germ's rule is accurate.
+inline constexpr int kMaxGaussRulePoints = 100;
 QuadratureRule gauss_rule(const Germ& germ, int points);
 
 }  // namespace hps::chaos

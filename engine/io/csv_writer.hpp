@@ -16,7 +16,9 @@ class CsvWriter {
   CsvWriter& field(double value);
   CsvWriter& field(long long value);
   void end_row();
-  // Flushes and throws std::runtime_error naming the file if writing failed.
+  // Flushes and throws std::runtime_error naming the file if writing failed
+  // (a full disk, a file size limit); then passes the fault point
+  // `written:<file name>` (fault_point.hpp).
   void close();
 
  private:

@@ -1,11 +1,10 @@
 #include "hps/io/result_files.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <stdexcept>
 
 #include "hps/io/csv_writer.hpp"
 #include "hps/io/scenario_json.hpp"
+#include "hps/io/text_file.hpp"
 #include "hps/uq/gpc_error_summary.hpp"
 #include "hps/version.hpp"
 
@@ -106,6 +105,11 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
   j["threads"] = s.threads;
   j["wall_seconds"] = s.wall_seconds;
   j["cpu_seconds"] = s.cpu_seconds;
+  if (s.parts > 1) {  // resumed: the times above are the last part's
+    j["parts"] = s.parts;
+    j["wall_seconds_all_parts"] = s.all_parts_wall_seconds;
+    j["cpu_seconds_all_parts"] = s.all_parts_cpu_seconds;
+  }
   j["samples_per_second"] = s.samples_per_second();
   j["mpc_solves"] = s.solves;
   j["mpc_retries"] = s.retries;
@@ -213,10 +217,10 @@ void write_result_files(const std::string& folder, const uq::Scenario& scenario,
     write_mc_errors(folder + "/mc_errors.csv", result);
   }
   if (options.keep_samples) write_samples(folder + "/samples.csv", result);
-  std::ofstream out(folder + "/summary.json");
-  out << summary_json(scenario, options, result, summary).dump(2) << '\n';
-  out.close();
-  if (out.fail()) throw std::runtime_error("writing " + folder + "/summary.json failed");
+  // A path with bytes that are not UTF-8 (the scenario's, in the echo) is
+  // written with U+FFFD in their place rather than failing after the study.
+  const nlohmann::json j = summary_json(scenario, options, result, summary);
+  write_text_file(folder + "/summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace hps::io

@@ -6,6 +6,7 @@
 #include "hps/io/equation_model_file.hpp"
 #include "hps/io/toml_section.hpp"
 #include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/bounded_file.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::io {
@@ -274,11 +275,13 @@ uq::Scenario parse_scenario(std::string_view text, const std::string& name, cons
 }
 
 uq::Scenario load_scenario(const std::string& path, const mpc::ModelRegistry& models) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(path, 0, "", "cannot open the file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_scenario(text.str(), path, models);
+  std::string text;
+  try {
+    text = uq::read_bounded_file(path, kMaxScenarioFileBytes);
+  } catch (const uq::BoundedFileError& e) {
+    throw ScenarioError(path, 0, "", std::string("the scenario file ") + e.what());
+  }
+  return parse_scenario(text, path, models);
 }
 
 }  // namespace hps::io

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -12,7 +13,9 @@ namespace hps::io {
 // Reads and validates a scenario file (TOML; the format is documented in the
 // README). Throws ScenarioError naming file, line, key and expectation for
 // any problem: syntax, unknown key, wrong type, missing value, values the
-// model or the method cannot use.
+// model or the method cannot use. The file must be a regular file of at most
+// kMaxScenarioFileBytes (a device such as /dev/zero is refused unread).
+inline constexpr std::uint64_t kMaxScenarioFileBytes = std::uint64_t{16} << 20;
 uq::Scenario load_scenario(const std::string& path, const mpc::ModelRegistry& models);
 
 // The same from text in memory; `name` stands for the file in messages.

@@ -1,5 +1,6 @@
 #include "hps/mpc/mpc_problem.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -33,10 +34,15 @@ void require_positive_definite(const Eigen::MatrixXd& m, int size, const std::st
 int MpcProblem::steps() const { return static_cast<int>(std::lround(final_time / sample_time)); }
 
 double MpcProblem::time_of_step(int k) const {
+  // k·Δt to 12 significant digits as the double nearest that decimal (a
+  // multiple of an inexact power of ten is not): 115 prints as 115, 0.1 as
+  // 0.1, in every file, and reads back as the same double.
   const double t = k * sample_time;
-  if (t == 0.0) return 0.0;
-  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(t))) - 11.0);
-  return std::round(t / unit) * unit;
+  char text[32];
+  const char* end = std::to_chars(text, text + sizeof text, t, std::chars_format::general, 12).ptr;
+  double rounded = t;
+  std::from_chars(text, end, rounded);
+  return rounded;
 }
 
 void MpcProblem::validate(const ModelInfo& model) const {

@@ -1,10 +1,12 @@
 #include "hps/mpc/terminal.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -14,8 +16,45 @@
 
 namespace hps::mpc {
 
+namespace {
+
+std::string values_text(const std::vector<std::string>& names, const Eigen::VectorXd& values) {
+  std::string text;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.9g", values(i));
+    text += (i > 0 ? ", " : "") + (static_cast<std::size_t>(i) < names.size() ? names[i] : "?") + " = " + number;
+  }
+  return text;
+}
+
+// A closed form is the model writer's claim: F(target, u_s(θ), θ) = 0 is
+// checked as Newton's root is, to a tolerance relative to the size of F's
+// terms at the target (|F_x|·|x*| + |F_u|·|u_s|), so that rounding passes
+// and a wrong formula does not.
+void check_closed_form(const Model& model, const Eigen::VectorXd& u, const Eigen::VectorXd& theta) {
+  const ModelInfo& info = model.info();
+  const int nx = info.nx(), nu = info.nu();
+  Eigen::VectorXd f(nx);
+  Eigen::MatrixXd fx(nx, nx), fu(nx, nu);
+  model.linearize(info.target_state, u, theta, f, fx, fu);
+  const double size = 1.0 + fx.norm() * info.target_state.norm() + fu.norm() * u.norm();
+  if (u.allFinite() && f.allFinite() && f.norm() <= 1e-8 * size) return;
+  char residual[64];
+  std::snprintf(residual, sizeof residual, "%.3g (tolerance %.3g)", f.norm(), 1e-8 * size);
+  throw InvalidSetting("model.steady_input", "the steady input u_s(θ) (" + values_text(info.input_names, u) +
+                                                 ") does not hold model '" + info.name + "' at its target for " +
+                                                 values_text(info.parameter_names, theta) +
+                                                 ": |F(target, u_s, θ)| = " + residual);
+}
+
+}  // namespace
+
 Eigen::VectorXd find_steady_input(const Model& model, const Eigen::VectorXd& theta) {
-  if (auto closed_form = model.closed_form_steady_input(theta)) return *closed_form;
+  if (auto closed_form = model.closed_form_steady_input(theta)) {
+    check_closed_form(model, *closed_form, theta);
+    return *closed_form;
+  }
   const ModelInfo& info = model.info();
   const int nx = info.nx(), nu = info.nu();
   Eigen::MatrixXd fx(nx, nx);
@@ -70,6 +109,17 @@ TerminalIngredients design_terminal(const Model& model, const Eigen::VectorXd& t
   const int nx = info.nx(), nu = info.nu();
   TerminalIngredients t;
   t.steady_input = find_steady_input(model, theta);
+  for (int i = 0; i < nu; ++i) {
+    if (!(t.steady_input(i) >= problem.input_lower(i) && t.steady_input(i) <= problem.input_upper(i))) {
+      char bounds[96];
+      std::snprintf(bounds, sizeof bounds, "%.9g outside its bounds [%.9g, %.9g]", t.steady_input(i),
+                    problem.input_lower(i), problem.input_upper(i));
+      throw InvalidSetting("model.steady_input", "the steady input of " + info.input_names[i] + " is " + bounds +
+                                                     " (mpc.input_lower / mpc.input_upper) for " +
+                                                     values_text(info.parameter_names, theta) +
+                                                     ": no terminal set exists around the target");
+    }
+  }
   Eigen::VectorXd f(nx);
   t.a.resize(nx, nx);
   t.b.resize(nx, nu);

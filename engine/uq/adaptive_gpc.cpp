@@ -10,6 +10,7 @@
 #include "hps/log.hpp"
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/batch_study.hpp"
+#include "hps/uq/threads_used.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
@@ -58,7 +59,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   RunSummary s;
   s.method = Method::Gpc;
   s.solver = mpc::solver_name(scenario.mpc.solver);
-  s.threads = threads;
+  s.threads = threads_used(threads);
   s.tolerance = options.gpc.tolerance;
   s.min_max_level = std::numeric_limits<double>::infinity();
   s.max_max_level = -std::numeric_limits<double>::infinity();

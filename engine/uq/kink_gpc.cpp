@@ -13,6 +13,7 @@
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/batch_study.hpp"
 #include "hps/uq/kink_detection.hpp"
+#include "hps/uq/threads_used.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
@@ -77,7 +78,7 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
   RunSummary s;
   s.method = Method::Gpc;
   s.solver = mpc::solver_name(scenario.mpc.solver);
-  s.threads = threads;
+  s.threads = threads_used(threads);
   log->info("study: gpc split at kinks, pilot {}, {} along, {} across, on {} threads, solver {}",
             g.pilot == PilotKind::Gauss ? std::to_string(g.pilot_points) + " Gauss points per parameter" : "corners",
             g.points_along, g.points_across, threads, s.solver);

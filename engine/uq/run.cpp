@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -27,6 +29,7 @@
 #include "hps/uq/noise_floor.hpp"
 #include "hps/uq/run_sample.hpp"
 #include "hps/uq/sample_plan.hpp"
+#include "hps/uq/threads_used.hpp"
 #include "hps/uq/validate_run_options.hpp"
 
 namespace hps::uq {
@@ -75,6 +78,39 @@ StudyState start_state(const RunOptions& options, const SamplePlan& plan, int qu
   return saved;
 }
 
+struct EarlierParts {
+  int parts = 0;
+  double wall_seconds = 0.0, cpu_seconds = 0.0;
+};
+
+constexpr const char* kPartsKey = "parts";
+constexpr const char* kPartsWallKey = "parts_wall_seconds";
+constexpr const char* kPartsCpuKey = "parts_cpu_seconds";
+
+// The times of the parts a checkpoint records (none in a fresh state).
+EarlierParts earlier_parts(const StudyState& state) {
+  EarlierParts e;
+  for (const auto& [key, value] : state.context) {
+    const double number = std::strtod(value.c_str(), nullptr);
+    if (!std::isfinite(number) || number < 0) continue;
+    if (key == kPartsKey) e.parts = static_cast<int>(std::min(number, 1e9));
+    if (key == kPartsWallKey) e.wall_seconds = number;
+    if (key == kPartsCpuKey) e.cpu_seconds = number;
+  }
+  return e;
+}
+
+void record_parts(StudyState& state, const EarlierParts& parts) {
+  StudyIdentity context;
+  for (auto& entry : state.context) {
+    if (entry.first != kPartsKey && entry.first != kPartsWallKey && entry.first != kPartsCpuKey) context.push_back(entry);
+  }
+  context.push_back({kPartsKey, std::to_string(parts.parts)});
+  context.push_back({kPartsWallKey, fmt::format("{}", parts.wall_seconds)});
+  context.push_back({kPartsCpuKey, fmt::format("{}", parts.cpu_seconds)});
+  state.context = std::move(context);
+}
+
 std::int64_t samples_before(std::int64_t block, const StudyState& state) {
   return std::min(block * state.options.block_samples, state.total_samples);
 }
@@ -118,7 +154,7 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
   s.method = options.method;
   s.solver = mpc::solver_name(scenario.mpc.solver);
   s.samples = total;
-  s.threads = threads;
+  s.threads = threads_used(threads);
   const int probe_count = static_cast<int>(std::min<std::int64_t>(options.noise_probes, plan.size()));
   const mpc::MpcOptions reference_options = noise_reference_options(scenario.mpc);
   log->info("study: {}, {} samples{} on {} threads, solver {}, model {}{}", method_name(options.method), total,
@@ -131,10 +167,17 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
   BlockState block(options.method, quantities, instants);
   std::int64_t failed_so_far = failed_before;
   auto last_checkpoint = std::chrono::steady_clock::now();
+  // The parts of a resumed study before this one, as its checkpoint carries
+  // them: the report counts the whole study's time, and this part's.
+  const EarlierParts earlier = earlier_parts(state);
+  const auto part_start = std::chrono::steady_clock::now();
+  const double part_cpu_start = process_cpu_seconds();
   const auto checkpoint = [&](bool force) {
     if (options.checkpoint.path.empty()) return;
     const auto now = std::chrono::steady_clock::now();
     if (!force && std::chrono::duration<double>(now - last_checkpoint).count() < options.checkpoint.seconds) return;
+    record_parts(state, {earlier.parts + 1, earlier.wall_seconds + std::chrono::duration<double>(now - part_start).count(),
+                         earlier.cpu_seconds + process_cpu_seconds() - part_cpu_start});
     write_state_file(options.checkpoint.path, state);
     last_checkpoint = std::chrono::steady_clock::now();
     log->debug("checkpoint: {} of {} blocks in {}", state.tree.next_block() - state.first_block,
@@ -239,6 +282,9 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
   std::optional<BlockTree> whole = exchange ? exchange->finish() : std::nullopt;
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   s.cpu_seconds = process_cpu_seconds() - cpu_start;
+  s.parts = earlier.parts + 1;
+  s.all_parts_wall_seconds = earlier.wall_seconds + s.wall_seconds;
+  s.all_parts_cpu_seconds = earlier.cpu_seconds + s.cpu_seconds;
   s.failed_samples = failed_so_far;
   if (exchange) {
     if (!whole) return std::nullopt;

@@ -9,7 +9,13 @@ std::string RunSummary::brief_report() const {
   std::snprintf(line, sizeof line, "%s: %lld samples (%lld failed) on %d threads in %.2f s wall, %.2f s CPU (%.1f samples/s)",
                 method == Method::Gpc ? "gPC" : "Monte Carlo", static_cast<long long>(samples),
                 static_cast<long long>(failed_samples), threads, wall_seconds, cpu_seconds, samples_per_second());
-  return line;
+  std::string text = line;
+  if (parts > 1) {
+    std::snprintf(line, sizeof line, "\n  resumed: this part %.2f s wall, %.2f s CPU; all %d parts %.2f s wall, %.2f s CPU",
+                  wall_seconds, cpu_seconds, parts, all_parts_wall_seconds, all_parts_cpu_seconds);
+    text += line;
+  }
+  return text;
 }
 
 std::string RunSummary::full_report() const {

@@ -17,6 +17,11 @@ struct RunSummary {
   int threads = 0;
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;
+  // A resumed study ran in parts (1: in one go); the times above are this
+  // part's, these of all parts (the checkpoint carries the earlier ones).
+  int parts = 1;
+  double all_parts_wall_seconds = 0.0;
+  double all_parts_cpu_seconds = 0.0;
   // MPC solves over all samples.
   std::int64_t solves = 0;
   std::int64_t retries = 0;
@@ -65,7 +70,10 @@ struct RunSummary {
   };
   KinkReport kinks;
 
-  double samples_per_second() const { return wall_seconds > 0 ? samples / wall_seconds : 0.0; }
+  double samples_per_second() const {
+    const double wall = parts > 1 ? all_parts_wall_seconds : wall_seconds;
+    return wall > 0 ? samples / wall : 0.0;
+  }
   std::string brief_report() const;
   std::string full_report() const;
 };

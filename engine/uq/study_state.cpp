@@ -14,6 +14,7 @@
 
 #include <boost/crc.hpp>
 
+#include "hps/uq/bounded_file.hpp"
 #include "hps/version.hpp"
 
 namespace hps::uq {
@@ -359,11 +360,13 @@ void write_state_file(const std::string& path, const StudyState& state) {
 }
 
 StudyState read_state_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StateFileError(path + ": cannot be read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return decode_state(bytes.str(), path);
+  std::string bytes;
+  try {
+    bytes = read_bounded_file(path, kMaxStateFileBytes);
+  } catch (const BoundedFileError& e) {
+    throw StateFileError(path + ": " + e.what());
+  }
+  return decode_state(bytes, path);
 }
 
 }  // namespace hps::uq

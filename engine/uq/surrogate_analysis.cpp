@@ -13,6 +13,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "hps/chaos/basis_samples.hpp"
+#include "hps/uq/memory_budget.hpp"
 #include "hps/chaos/germ.hpp"
 #include "hps/simd_clones.hpp"
 #include "hps/uq/order_statistics.hpp"
@@ -111,6 +112,9 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   const chaos::PolynomialBasis& basis = expansion.basis();
   const int nq = result.quantity_count(), nt = result.instant_count(), dim = basis.dim();
   const auto samples = static_cast<Eigen::Index>(options.samples);
+  int basis_rows = 0;
+  for (int d = 0; d < dim; ++d) basis_rows += basis.indices().max_degree(d) + 1;
+  check_surrogate_memory("surrogate.samples", dim, basis_rows, nq, options.samples);
   const mpc::MpcProblem& p = scenario.problem;
 
   SurrogateAnalysis a;

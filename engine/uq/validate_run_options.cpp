@@ -1,6 +1,9 @@
 #include "hps/uq/validate_run_options.hpp"
 
+#include <cstdint>
 #include <string>
+
+#include "hps/chaos/quadrature.hpp"
 
 #include "hps/mpc/invalid_setting.hpp"
 
@@ -12,6 +15,16 @@ namespace {
 // the split could save.
 constexpr int kMaxCornerPilotDimension = 12;
 
+// A million closed loops a day is a large machine's pace: 10^12 samples is
+// beyond any study, and keeps every count of samples and blocks far from
+// overflowing.
+constexpr std::int64_t kMaxSamples = 1000000000000;
+
+// The largest Gauss rule per parameter: the weights of larger rules lose
+// their accuracy in double precision (the Christoffel numbers at the outer
+// Hermite nodes underflow), and a tensor grid beyond it is no study.
+constexpr int kMaxGaussPoints = chaos::kMaxGaussRulePoints;
+
 }  // namespace
 
 void validate_run_options(const RunOptions& options, int dimension) {
@@ -22,6 +35,7 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
     throw InvalidSetting("shard", "expected shard i of K with 0 <= i < K");
   }
+  if (options.block_samples > kMaxSamples) throw InvalidSetting("block_samples", "expected at most 10^12 samples per block");
   if (!(options.checkpoint.seconds >= 0.0)) {
     throw InvalidSetting("checkpoint.seconds", "expected a non-negative interval in seconds");
   }
@@ -42,6 +56,9 @@ void validate_run_options(const RunOptions& options, int dimension) {
   // Both methods' settings are checked whatever the method: a scenario file
   // is valid or not as a whole, and `hps compare` runs both.
   if (options.mc.samples < 2) throw InvalidSetting("study.mc.samples", "expected at least 2 samples");
+  if (options.mc.samples > kMaxSamples) {
+    throw InvalidSetting("study.mc.samples", "expected at most 10^12 samples, got " + std::to_string(options.mc.samples));
+  }
   if (dimension < 1) {
     if (options.method == Method::Gpc) throw InvalidSetting("parameters", "gPC needs at least one uncertain parameter");
     return;  // the gPC grid has nothing to be checked against
@@ -102,6 +119,11 @@ void validate_run_options(const RunOptions& options, int dimension) {
     }
     for (int i = 0; i < dimension; ++i) {
       const int points = g.points.size() == 1 ? g.points[0] : g.points[i];
+      if (points > kMaxGaussPoints) {
+        throw InvalidSetting("study.gpc.points", "expected at most " + std::to_string(kMaxGaussPoints) +
+                                                     " Gauss points per parameter (larger rules lose their weights' "
+                                                     "accuracy), got " + std::to_string(points));
+      }
       if (points < g.order + 1) {
         throw InvalidSetting("study.gpc.points", "too few nodes for order " + std::to_string(g.order) + ": need at least " +
                                                      std::to_string(g.order + 1) + " per parameter, got " +

@@ -52,7 +52,7 @@ inline std::map<std::string, std::string> study_files(const std::filesystem::pat
   std::ifstream in(folder / "summary.json");
   nlohmann::json summary = nlohmann::json::parse(in);
   for (const char* key : {"wall_seconds", "cpu_seconds", "samples_per_second", "mean_closed_loop_seconds", "threads",
-                          "run_options"}) {
+                          "run_options", "parts", "wall_seconds_all_parts", "cpu_seconds_all_parts"}) {
     summary.erase(key);
   }
   files["summary.json"] = summary.dump(1);

@@ -20,3 +20,9 @@ hps_add_test(test_mpi test_mpi.cpp)
 target_compile_definitions(test_mpi PRIVATE HPS_BINARY="$<TARGET_FILE:hps>" HPS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
   $<$<BOOL:${HPS_MPI_FOUND}>:HPS_MPI_FOUND>)
 add_dependencies(test_mpi hps)
+
+# Kills, write failures, a full disk (a file size limit), two studies in one
+# folder and inputs that are devices, done to the hps program.
+hps_add_test(test_fault_injection test_fault_injection.cpp)
+target_compile_definitions(test_fault_injection PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
+add_dependencies(test_fault_injection hps)

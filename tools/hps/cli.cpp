@@ -13,6 +13,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "hps/io/folder_lock.hpp"
 #include "hps/io/scenario_error.hpp"
 #include "hps/log.hpp"
 #include "hps/mpc/invalid_setting.hpp"
@@ -97,6 +98,8 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
   } catch (const uq::StateFileError& e) {  // a checkpoint or shard file that cannot be used
     return report(distribution, kBadInput, "", e.what());
   } catch (const std::invalid_argument& e) {
+    return report(distribution, kBadInput, "", e.what());
+  } catch (const io::FolderBusy& e) {  // another study writes the same output folder
     return report(distribution, kBadInput, "", e.what());
   } catch (const std::exception& e) {
     return report(distribution, kInternalError, "error: ", e.what());

@@ -8,7 +8,10 @@
 
 #include "hps/io/scenario_file.hpp"
 #include "hps/io/surrogate_files.hpp"
+#include "hps/io/text_file.hpp"
 #include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/terminal.hpp"
+#include "hps/uq/memory_budget.hpp"
 #include "hps/uq/validate_run_options.hpp"
 #include "tools/hps/option_checks.hpp"
 
@@ -57,8 +60,28 @@ void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver)
 void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options) {
   try {
     uq::validate_run_options(options, scenario.dimension());
+    uq::check_study_memory(scenario, options);
   } catch (const mpc::InvalidSetting& e) {
     throw std::invalid_argument(scenario.source + " with the command line's study options: " + e.what());
+  }
+  // A closed-form steady input that does not hold is the file's error, said
+  // before a study runs on it (each sample checks its own θ again).
+  try {
+    mpc::find_steady_input(*scenario.model, scenario.nominal_theta);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(scenario.source + ": at the nominal parameters: " + e.what());
+  }
+}
+
+void check_surrogate_samples(const uq::Scenario& scenario, const uq::RunOptions& options, std::int64_t samples) {
+  // The basis' largest degree per parameter is the order for the usual
+  // bases; what the run chooses beyond it analyze_surrogate checks again.
+  const int dimension = scenario.dimension();
+  try {
+    uq::check_surrogate_memory("--surrogate-samples", dimension, dimension * (options.gpc.order + 1),
+                               static_cast<int>(scenario.quantity_names().size()), samples);
+  } catch (const mpc::InvalidSetting& e) {
+    throw std::invalid_argument(e.what());
   }
 }
 
@@ -66,15 +89,11 @@ std::string output_folder(const std::string& requested, const std::string& scena
   const std::filesystem::path folder =
       requested.empty() ? std::filesystem::path("out") / std::filesystem::path(scenario_path).stem() / command
                         : std::filesystem::path(requested);
-  std::filesystem::create_directories(folder);
   return folder.string();
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text << '\n';
-  out.close();
-  if (out.fail()) throw std::runtime_error("writing " + path + " failed");
+  io::write_text_file(path, text + "\n");
 }
 
 uq::SurrogateAnalysis write_surrogate_analysis(const std::string& folder, const uq::Scenario& scenario,

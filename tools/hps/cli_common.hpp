@@ -50,7 +50,12 @@ void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver)
 // the setting's key and what was expected.
 void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options);
 
-// The output folder: --out, or out/<scenario file stem>/<command>; created.
+// Refuses --surrogate-samples whose memory would exceed the study's budget
+// (uq/memory_budget.hpp), before the study runs; std::invalid_argument.
+void check_surrogate_samples(const uq::Scenario& scenario, const uq::RunOptions& options, std::int64_t samples);
+
+// The output folder: --out, or out/<scenario file stem>/<command>; not
+// created (io::PublishedFolder writes beside it and publishes it).
 std::string output_folder(const std::string& requested, const std::string& scenario_path, const std::string& command);
 
 // Writes a JSON document (pretty) to a file; throws on failure.

@@ -27,6 +27,13 @@ int check(const std::string& path, const mpc::ModelRegistry& registry) {
   const uq::Scenario s = load(path, registry);
   const mpc::ModelInfo& info = s.model->info();
   const mpc::MpcProblem& p = s.problem;
+  // Everything that can fail before "valid" is printed.
+  mpc::TerminalIngredients t;
+  try {
+    t = mpc::design_terminal(*s.model, s.nominal_theta, p);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path + ": at the nominal parameters: " + e.what());
+  }
   std::printf("%s: valid\n", path.c_str());
   std::printf("  model %s (%s), time unit %s\n", info.name.c_str(), info.description.c_str(), info.time_unit.c_str());
   for (const auto& u : s.uncertain) {
@@ -41,7 +48,6 @@ int check(const std::string& path, const mpc::ModelRegistry& registry) {
   }
   std::printf("  MPC: N = %d LGL nodes, Tp = %g, dt = %g, T = %g (%d solves), solver %s\n", p.nodes, p.horizon,
               p.sample_time, p.final_time, p.steps() + 1, mpc::solver_name(s.mpc.solver));
-  const mpc::TerminalIngredients t = mpc::design_terminal(*s.model, s.nominal_theta, p);
   std::printf("  terminal set at the nominal parameters: a = %g, a_max = %g%s\n", t.level, t.max_level,
               t.level_exceeds_max() ? " (a > a_max: K*Xf leaves the input box)" : "");
   const uq::RunOptions& r = s.study;

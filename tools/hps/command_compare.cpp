@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hps/io/published_folder.hpp"
 #include "hps/io/result_files.hpp"
 #include "hps/io/scenario_json.hpp"
 #include "hps/io/surrogate_files.hpp"
@@ -41,9 +42,11 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   validate_study(scenario, gpc);
   validate_study(scenario, mc);
   const std::string folder = output_folder(args.out, args.scenario, "compare");
+  io::PublishedFolder published(folder);
+  const std::string staging = published.staging().string();
+  std::filesystem::create_directory(staging + "/gpc");
+  std::filesystem::create_directory(staging + "/mc");
   const std::string gpc_folder = folder + "/gpc", mc_folder = folder + "/mc";
-  std::filesystem::create_directories(gpc_folder);
-  std::filesystem::create_directories(mc_folder);
 
   uq::RunSummary gs, ms;
   if (gpc.gpc.tolerance > 0) {
@@ -53,11 +56,11 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
     std::fprintf(stderr, "hps compare: gPC (%s grid, order %d)\n", uq::grid_name(gpc.gpc.grid), gpc.gpc.order);
   }
   const uq::Result g = uq::run(scenario, gpc, &gs);
-  io::write_result_files(gpc_folder, scenario, gpc, g, gs);
-  const uq::SurrogateAnalysis surrogate = write_surrogate_analysis(gpc_folder, scenario, g, 100000, gpc.threads);
+  io::write_result_files(staging + "/gpc", scenario, gpc, g, gs);
+  const uq::SurrogateAnalysis surrogate = write_surrogate_analysis(staging + "/gpc", scenario, g, 100000, gpc.threads);
   std::fprintf(stderr, "hps compare: Monte Carlo (%lld samples)\n", static_cast<long long>(mc.mc.samples));
   const uq::Result m = uq::run(scenario, mc, &ms);
-  io::write_result_files(mc_folder, scenario, mc, m, ms);
+  io::write_result_files(staging + "/mc", scenario, mc, m, ms);
 
   const std::vector<uq::QuantityGap> gaps = uq::compare_moments(g, m);
   const double speedup = gs.wall_seconds > 0 ? ms.wall_seconds / gs.wall_seconds : 0.0;
@@ -134,7 +137,8 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
                                     {"p_touch_any", number_or_null(surrogate.p_touch_any(q))}};
   }
   j["settings"] = io::scenario_json(scenario);
-  write_text(folder + "/compare.json", j.dump(2));
+  write_text(published.file("compare.json"), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+  published.publish();
   std::printf("\n  wrote %s/compare.json, %s/ and %s/\n", folder.c_str(), gpc_folder.c_str(), mc_folder.c_str());
   if (args.plot) run_plot_script(folder);
   return gs.failed_samples > 0 ? kStudyIncomplete : kSuccess;

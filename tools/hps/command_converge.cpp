@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hps/io/csv_writer.hpp"
+#include "hps/io/published_folder.hpp"
 #include "hps/io/scenario_json.hpp"
 #include "hps/uq/moment_comparison.hpp"
 #include "hps/uq/run.hpp"
@@ -66,6 +67,7 @@ int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) 
   }
   for (const uq::RunOptions& o : options) validate_study(scenario, o);
   const std::string folder = output_folder(args.out, args.scenario, "converge");
+  io::PublishedFolder published(folder);
   for (std::size_t i = 0; i < levels.size(); ++i) {
     std::fprintf(stderr, "hps converge: %s, %s\n", levels[i].method == "gpc" ? "gPC" : "Monte Carlo",
                  levels[i].setting.c_str());
@@ -73,7 +75,7 @@ int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) 
   }
   // The reference: the highest gPC order.
   const uq::Result& reference = levels[orders.size() - 1].result;
-  io::CsvWriter csv(folder + "/converge.csv", {"method", "setting", "samples", "wall_seconds", "quantity",
+  io::CsvWriter csv(published.file("converge.csv"), {"method", "setting", "samples", "wall_seconds", "quantity",
                                                "max_mean_diff", "max_var_diff", "relative_mean_diff",
                                                "relative_var_diff"});
   std::printf("hps converge: %s — differences from gPC order %d (largest over time, relative to the largest std / variance)\n\n",
@@ -101,7 +103,8 @@ int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) 
   j["scenario"] = args.scenario;
   j["reference"] = {{"method", "gpc"}, {"order", orders.back()}, {"samples", levels[orders.size() - 1].summary.samples}};
   j["settings"] = io::scenario_json(scenario);
-  write_text(folder + "/converge.json", j.dump(2));
+  write_text(published.file("converge.json"), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+  published.publish();
   std::printf("\n  wrote %s/converge.csv and converge.json\n", folder.c_str());
   if (args.plot) run_plot_script(folder);
   return kSuccess;

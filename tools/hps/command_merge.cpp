@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hps/io/published_folder.hpp"
 #include "hps/io/result_files.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/run.hpp"
@@ -66,10 +67,13 @@ int merge(const MergeArguments& args, const mpc::ModelRegistry& registry) {
   uq::RunSummary summary;
   const uq::Result result = uq::finish_study(scenario, options, std::move(whole), &summary);
   const std::string folder = output_folder(args.out, scenario_file, "merge");
-  io::write_result_files(folder, scenario, options, result, summary);
+  io::PublishedFolder published(folder);
+  const std::string staging = published.staging().string();
+  io::write_result_files(staging, scenario, options, result, summary);
   if (options.method == uq::Method::Gpc && surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, result, surrogate_samples, /*threads: all cores*/ 0);
+    write_surrogate_analysis(staging, scenario, result, surrogate_samples, /*threads: all cores*/ 0);
   }
+  published.publish();
   std::printf("hps: merged %zu shards\n", args.shards.size());
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;

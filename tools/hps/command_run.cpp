@@ -1,3 +1,4 @@
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -7,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hps/io/published_folder.hpp"
 #include "hps/io/result_files.hpp"
 #include "hps/uq/gpc_error_summary.hpp"
 #include "hps/uq/run.hpp"
@@ -71,17 +73,19 @@ void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
 // The study spread over the ranks of `distribution`: every rank runs
 // blocks, rank 0 writes the files one run writes and prints the report.
 int run_on_ranks(const RunArguments& args, const uq::Scenario& scenario, uq::RunOptions options,
-                 const std::string& folder, Distribution& distribution) {
+                 io::PublishedFolder* published, Distribution& distribution) {
   std::unique_ptr<uq::BlockExchange> exchange = distribution.exchange();
   uq::RunSummary summary;
   const std::optional<uq::Result> result = uq::run_distributed(scenario, options, *exchange, &summary);
   if (!result) return kSuccess;  // rank 0 writes and reports
-  io::write_result_files(folder, scenario, options, *result, summary);
+  const std::string staging = published->staging().string();
+  io::write_result_files(staging, scenario, options, *result, summary);
   if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, *result, args.surrogate_samples, options.threads);
+    write_surrogate_analysis(staging, scenario, *result, args.surrogate_samples, options.threads);
   }
+  published->publish();
   std::printf("hps: %d MPI ranks\n", distribution.ranks());
-  print_study_report(scenario, *result, summary, folder);
+  print_study_report(scenario, *result, summary, output_folder(args.out, args.scenario, uq::method_name(options.method)));
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
 }
 
@@ -92,6 +96,7 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   StudyObserver observer(args.study.progress && writer ? &bar : nullptr, args.kill_after_checkpoint);
   uq::Scenario scenario;
   uq::RunOptions options;
+  std::unique_ptr<io::PublishedFolder> published;  // on the writer only
   std::string folder;
   // Everything that reads input and checks it, before any rank starts: with
   // several ranks they agree first that every one of them can.
@@ -105,9 +110,16 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     if (!args.shard.empty()) options.shard = parse_shard(args.shard);
     options.observer = &observer;
     validate_study(scenario, options);
+    if (std::isnan(args.checkpoint_seconds)) {
+      throw std::invalid_argument("--checkpoint-seconds: expected a non-negative number of seconds, got nan");
+    }
+    if (options.method == uq::Method::Gpc) check_surrogate_samples(scenario, options, args.surrogate_samples);
     if (ranked) check_ranks(args, options);
     options.identity = scenario_identity(scenario);
-    if (writer) folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
+    if (writer) {
+      folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
+      published = std::make_unique<io::PublishedFolder>(folder);
+    }
   } catch (...) {
     if (!ranked) throw;
     error = std::current_exception();
@@ -129,7 +141,7 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     throw std::invalid_argument(checkpoint + " holds an unfinished study: pass --resume to continue it, or remove it "
                                 "to start again");
   }
-  if (ranked) return run_on_ranks(args, scenario, options, folder, *distribution);
+  if (ranked) return run_on_ranks(args, scenario, options, published.get(), *distribution);
 
   const std::string shard_file = (fs::path(folder) / kShardFile).string();
   const bool sharded = !args.shard.empty();
@@ -148,6 +160,10 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
                                   ": not available for gPC split at kinks (--kinks), which runs in one process");
     }
   } else {
+    // The checkpoint lives in the target, which publishing replaces: it
+    // survives every failure before the result is complete, and goes with
+    // the previous result when the new one is in place.
+    published->create_target();
     options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
   }
   uq::RunSummary summary;
@@ -156,8 +172,8 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     state.context = {{"scenario_file", fs::absolute(args.scenario).string()},
                      {"solver", mpc::solver_name(scenario.mpc.solver)},
                      {"surrogate_samples", std::to_string(args.surrogate_samples)}};
-    uq::write_state_file(shard_file, state);
-    fs::remove(checkpoint);
+    uq::write_state_file(published->file(kShardFile), state);
+    published->publish();
     std::printf("hps: shard %d of %d: blocks %lld..%lld of %lld (%lld samples) in %.2f s\n  wrote %s\n",
                 options.shard.index, options.shard.count, static_cast<long long>(state.first_block),
                 static_cast<long long>(state.end_block) - 1, static_cast<long long>(state.block_count),
@@ -165,12 +181,13 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     return kSuccess;
   }
   const uq::Result result = uq::run(scenario, options, &summary);
-  io::write_result_files(folder, scenario, options, result, summary);
+  const std::string staging = published->staging().string();
+  io::write_result_files(staging, scenario, options, result, summary);
   if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, result, args.surrogate_samples, options.threads);
+    write_surrogate_analysis(staging, scenario, result, args.surrogate_samples, options.threads);
   }
-  // The results are on disk: the checkpoint has served.
-  fs::remove(checkpoint);
+  // The previous folder, and with it the checkpoint that has served, goes.
+  published->publish();
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
 }

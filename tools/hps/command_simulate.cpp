@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hps/io/published_folder.hpp"
 #include "hps/io/scenario_json.hpp"
 #include "hps/io/trajectory_csv.hpp"
 #include "hps/mpc/closed_loop.hpp"
@@ -36,13 +37,14 @@ int simulate(const SimulateArguments& args, const mpc::ModelRegistry& registry) 
   const Eigen::VectorXd theta = apply_theta_overrides(scenario, scenario.nominal_theta, args.theta);
   const mpc::ModelInfo& info = scenario.model->info();
   const std::string folder = output_folder(args.out, args.scenario, "simulate");
+  io::PublishedFolder published(folder);
 
   const auto start = std::chrono::steady_clock::now();
   mpc::ClosedLoop loop(scenario.model, scenario.problem, scenario.mpc);
   const mpc::ClosedLoopResult result = loop.run(theta);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  io::write_trajectory_csv(folder + "/trajectory.csv", result, scenario.quantity_names());
+  io::write_trajectory_csv(published.file("trajectory.csv"), result, scenario.quantity_names());
   nlohmann::json summary;
   summary["theta"] = nlohmann::json::object();
   for (int i = 0; i < info.ntheta(); ++i) summary["theta"][info.parameter_names[i]] = theta(i);
@@ -57,7 +59,8 @@ int simulate(const SimulateArguments& args, const mpc::ModelRegistry& registry) 
   summary["fallbacks"] = result.summary.fallbacks();
   summary["wall_seconds"] = wall;
   summary["scenario"] = io::scenario_json(scenario);
-  write_text(folder + "/simulate.json", summary.dump(2));
+  write_text(published.file("simulate.json"), summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+  published.publish();
 
   std::printf("hps simulate: %s, one closed loop at", info.name.c_str());
   for (int i = 0; i < info.ntheta(); ++i) std::printf(" %s=%g", info.parameter_names[i].c_str(), theta(i));
