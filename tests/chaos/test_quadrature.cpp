@@ -233,5 +233,22 @@ TEST(GaussRule, BadArgumentsThrow) {
   }
 }
 
+// Up to kMaxGaussRulePoints every germ's rule has finite positive weights
+// and integrates ξ² to the variance (1 for the Hermite and Laguerre(0)
+// germs, 1/3 for Legendre on [-1, 1]); far beyond, the outer Christoffel
+// numbers of the unbounded germs under- or overflow and the rule is refused.
+TEST(GaussRule, IsAccurateUpToItsLimitAndRefusedWhereTheWeightsFail) {
+  const std::vector<std::pair<Germ, double>> germs = {
+      {Germ::hermite(), 1.0}, {Germ::legendre(), 1.0 / 3.0}, {Germ::laguerre(0), 2.0}};
+  for (const auto& [germ, second_moment] : germs) {
+    const QuadratureRule rule = gauss_rule(germ, kMaxGaussRulePoints);
+    EXPECT_TRUE(rule.weights.allFinite());
+    EXPECT_GT(rule.weights.minCoeff(), 0.0);
+    EXPECT_NEAR(rule.weights.dot(rule.nodes.cwiseAbs2()), second_moment, 1e-10 * second_moment);
+  }
+  EXPECT_THROW(gauss_rule(Germ::hermite(), 1000), std::domain_error);
+  EXPECT_THROW(gauss_rule(Germ::laguerre(0), 1000), std::domain_error);
+}
+
 }  // namespace
 }  // namespace hps::chaos

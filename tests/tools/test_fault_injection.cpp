@@ -145,7 +145,9 @@ TEST(FaultInjection, AWriteErrorKeepsTheCheckpointAndTheStudyResumes) {
   const std::string run = vdp + kMc + " --checkpoint-seconds 0 --out " + out.string();
   for (const char* point : {"written:moments.csv", "before-publish"}) {
     SCOPED_TRACE(point);
-    const Command c = hps(run, std::string("HPS_FAULT_POINT=fail:") + point);
+    // The second time the checkpoint is there: a run continues it.
+    const bool resume = fs::exists(out / "checkpoint.hpsstate");
+    const Command c = hps(run + (resume ? " --resume" : ""), std::string("HPS_FAULT_POINT=fail:") + point);
     EXPECT_EQ(c.exit_code, 3) << c.output;
     EXPECT_NE(c.output.find("injected write failure"), std::string::npos) << c.output;
     EXPECT_TRUE(fs::exists(out / "checkpoint.hpsstate"));
@@ -201,7 +203,7 @@ TEST(FaultInjection, ASecondStudyIntoTheSameFolderIsRefusedAtOnce) {
   for (const std::string& command : {"run " + vdp + kMc + " --seed 3", "simulate " + vdp, "converge " + vdp +
                                      " --orders 1 --mc-samples 4", "compare " + vdp + " --mc-samples 4"}) {
     SCOPED_TRACE(command);
-    const Command second = hps(command + " --out " + out.string());
+    const Command second = hps::testing::run_command(std::string(HPS_BINARY) + " " + command + " --out " + out.string());
     EXPECT_EQ(second.exit_code, 2) << second.output;
     EXPECT_NE(second.output.find("is in use by another hps study"), std::string::npos) << second.output;
     EXPECT_FALSE(fs::exists(out / "summary.json"));  // the first one's result is not there yet
