@@ -102,10 +102,16 @@ PublishedFolder::PublishedFolder(const fs::path& target)
   // Under the lock, a staging folder left by a killed study is nobody's.
   fs::remove_all(staging_);
   fs::create_directory(staging_);
-  write_text_file(file(kMarker),
-                  "hps is writing a result here, or was and did not finish (killed, or the machine stopped).\n"
-                  "The finished result appears as " + target_.filename().string() +
-                  "; this folder can be removed.\n");
+  try {
+    write_text_file(file(kMarker),
+                    "hps is writing a result here, or was and did not finish (killed, or the machine stopped).\n"
+                    "The finished result appears as " + target_.filename().string() +
+                    "; this folder can be removed.\n");
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging_, ignored);
+    throw;
+  }
 }
 
 PublishedFolder::~PublishedFolder() {
@@ -149,7 +155,12 @@ void PublishedFolder::publish() {
       std::error_code ignored;
       fs::remove_all(previous, ignored);
       if (::rename(target_.c_str(), previous.c_str()) != 0) fail("rename");
-      if (::rename(staging_.c_str(), target_.c_str()) != 0) fail("rename");
+      if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+        const int error = errno;
+        ::rename(previous.c_str(), target_.c_str());  // the previous result back in place
+        errno = error;
+        fail("rename");
+      }
       fs::remove_all(previous, ignored);
     } else {
       fail("rename");

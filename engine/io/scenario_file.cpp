@@ -279,7 +279,8 @@ uq::Scenario load_scenario(const std::string& path, const mpc::ModelRegistry& mo
   try {
     text = uq::read_bounded_file(path, kMaxScenarioFileBytes);
   } catch (const uq::BoundedFileError& e) {
-    throw ScenarioError(path, 0, "", std::string("the scenario file ") + e.what());
+    const std::string why = e.what();
+    throw ScenarioError(path, 0, "", why.rfind("cannot open", 0) == 0 ? why : "the scenario file " + why);
   }
   return parse_scenario(text, path, models);
 }

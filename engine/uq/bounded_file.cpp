@@ -26,7 +26,7 @@ std::string byte_size_text(double bytes) {
 std::string read_bounded_file(const std::string& path, std::uint64_t limit) {
   // Non-blocking, so that opening a pipe with no writer does not wait.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) throw BoundedFileError(std::string("cannot be opened: ") + std::strerror(errno));
+  if (fd < 0) throw BoundedFileError(std::string("cannot open the file: ") + std::strerror(errno));
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
     ::close(fd);

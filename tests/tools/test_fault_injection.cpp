@@ -120,6 +120,43 @@ TEST(FaultInjection, ARerunReplacesEveryFileOfThePreviousRun) {
   expect_nothing_beside(out);
 }
 
+// simulate, converge, compare and merge publish the same way as run.
+TEST(FaultInjection, EveryCommandPublishesItsFolderWholeOrNotAtAll) {
+  const TestFolder dir;
+  const std::string vdp = scenario("vdp_paper.toml");
+  const std::string shard = (dir / "shard").string();
+  ASSERT_EQ(hps("run " + vdp + " --method mc --samples 4 --shard 0/1 --out " + shard).exit_code, 0);
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"simulate " + vdp, "simulate.json"},
+      {"converge " + vdp + " --orders 1 --mc-samples 4 --no-progress", "converge.json"},
+      {"compare " + vdp + " --points 2 --order 1 --mc-samples 4 --no-progress", "compare.json"},
+  };
+  for (const auto& [command, last_file] : commands) {
+    SCOPED_TRACE(command);
+    const fs::path out = dir / "out";
+    fs::remove_all(out);
+    for (const std::string& point : {"written:" + last_file, std::string("before-publish")}) {
+      const Command c = hps::testing::run_command("HPS_FAULT_POINT=kill:" + point + " " + HPS_BINARY + " " + command +
+                                                  " --out " + out.string());
+      ASSERT_TRUE(killed(c)) << point << "\n" << c.output;
+      EXPECT_FALSE(fs::exists(out)) << point;
+      EXPECT_TRUE(fs::exists(out.string() + ".unfinished")) << point;
+    }
+    const Command c = hps::testing::run_command(std::string(HPS_BINARY) + " " + command + " --out " + out.string());
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    EXPECT_TRUE(fs::exists(out / last_file));
+    expect_nothing_beside(out);
+  }
+  const fs::path merged = dir / "merged";
+  const Command m = hps::testing::run_command("HPS_FAULT_POINT=kill:written:summary.json " + std::string(HPS_BINARY) +
+                                              " merge " + merged.string() + " " + shard);
+  ASSERT_TRUE(killed(m)) << m.output;
+  EXPECT_FALSE(fs::exists(merged));
+  ASSERT_EQ(hps::testing::run_command(std::string(HPS_BINARY) + " merge " + merged.string() + " " + shard).exit_code, 0);
+  EXPECT_TRUE(fs::exists(merged / "summary.json"));
+  expect_nothing_beside(merged);
+}
+
 TEST(FaultInjection, AFullDiskFailsNamingTheFileAndLeavesNothingHalfWritten) {
   const TestFolder dir;
   const std::string vdp = "run " + scenario("vdp_paper.toml");
