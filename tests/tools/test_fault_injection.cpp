@@ -383,6 +383,21 @@ TEST(FaultInjection, AWrongClosedFormSteadyInputIsAnErrorNamingTheKey) {
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("model.steady_input"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(out));
+  // A steady input that holds but lies outside the input bounds.
+  std::string bounded = file_text(scenario("cstr_equations.toml"));
+  const std::string lower = "input_lower = [-1.0, -92.0]";
+  const auto where = bounded.find(lower);
+  ASSERT_NE(where, std::string::npos);
+  bounded.replace(where, lower.size(), "input_lower = [0.5, -92.0]");
+  const fs::path outside = dir / "outside.toml";
+  std::ofstream(outside) << bounded;
+  const Command out_of_bounds = hps::testing::run_command(std::string(HPS_BINARY) + " check " + outside.string());
+  EXPECT_EQ(out_of_bounds.exit_code, 2) << out_of_bounds.output;
+  EXPECT_EQ(out_of_bounds.output.find("valid"), std::string::npos) << out_of_bounds.output;
+  EXPECT_NE(out_of_bounds.output.find(outside.string() + ": at the nominal parameters: model.steady_input: the steady "
+                                      "input of u1 is"),
+            std::string::npos)
+      << out_of_bounds.output;
   // The shipped closed form holds.
   EXPECT_EQ(hps::testing::run_command(std::string(HPS_BINARY) + " check " + scenario("cstr_equations.toml")).exit_code, 0);
 }
