@@ -7,9 +7,15 @@
 namespace hps::uq {
 
 std::string RunSummary::brief_report() const {
-  return formatted("%s: %lld samples (%lld failed) on %d threads in %.2f s wall, %.2f s CPU (%.1f samples/s)",
-                   method == Method::Gpc ? "gPC" : "Monte Carlo", static_cast<long long>(samples),
-                   static_cast<long long>(failed_samples), threads, wall_seconds, cpu_seconds, samples_per_second());
+  std::string text =
+      formatted("%s: %lld samples (%lld failed) on %d threads in %.2f s wall, %.2f s CPU (%.1f samples/s)",
+                method == Method::Gpc ? "gPC" : "Monte Carlo", static_cast<long long>(samples),
+                static_cast<long long>(failed_samples), threads, wall_seconds, cpu_seconds, samples_per_second());
+  if (parts > 1) {
+    text += formatted("\n  resumed: this part %.2f s wall, %.2f s CPU; all %d parts %.2f s wall, %.2f s CPU", wall_seconds,
+                      cpu_seconds, parts, all_parts_wall_seconds, all_parts_cpu_seconds);
+  }
+  return text;
 }
 
 std::string RunSummary::full_report() const {
