@@ -27,13 +27,20 @@ void check_study_memory(const Scenario& scenario, const RunOptions& options) {
             "a Latin hypercube design of " + std::to_string(options.mc.samples) + " samples",
             "choose fewer samples or sampling \"random\" or \"sobol\", which need no design");
   }
-  if (options.method == Method::MonteCarlo && options.keep_samples) {
-    require_memory("keep_samples", mc_samples * trajectory,
-            "keeping every trajectory of " + std::to_string(options.mc.samples) + " samples",
-            "keep fewer samples (--dump-samples with a smaller --samples)");
+  if (options.method == Method::MonteCarlo && (options.keep_samples || options.mc.control_variate)) {
+    // A control variate holds the trajectories twice while it fits them.
+    require_memory(options.keep_samples ? "keep_samples" : "study.mc.control_variate",
+                   (options.mc.control_variate ? 2.0 : 1.0) * mc_samples * trajectory,
+                   "keeping every trajectory of " + std::to_string(options.mc.samples) + " samples",
+                   "keep fewer samples (a smaller --samples)");
   }
-  const GpcOptions& g = options.gpc;
-  if (options.method == Method::Gpc && g.grid == GridKind::Tensor && g.tolerance == 0.0 && !g.kinks &&
+  const GpcOptions g = resolve_algorithm(options, scenario.dimension()).gpc;
+  if (options.method == Method::Gpc && g.algorithm == GpcAlgorithm::Regression) {
+    require_memory("study.gpc.max_runs", 3.0 * static_cast<double>(g.max_runs) * trajectory,
+                   "a sparse regression on " + std::to_string(g.max_runs) + " closed loops",
+                   "choose fewer runs (--max-runs)");
+  }
+  if (options.method == Method::Gpc && g.algorithm == GpcAlgorithm::Grid && g.grid == GridKind::Tensor &&
       scenario.dimension() > 0) {
     // The root of the reduction holds every node's trajectory, and the
     // checkpoint encodes a copy of it.
