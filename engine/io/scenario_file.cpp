@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "hps/io/equation_model_file.hpp"
+#include "hps/io/event_reader.hpp"
 #include "hps/io/toml_section.hpp"
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/validate_run_options.hpp"
@@ -263,6 +264,7 @@ uq::Scenario parse_scenario(std::string_view text, const std::string& name, cons
   read_mpc(top, scenario);
   read_solver(top, scenario);
   read_study(top, scenario);
+  scenario.events = read_events(top, scenario);
   top.finish();
   try {
     scenario.validate();

@@ -22,3 +22,4 @@ target_sources(hps_engine PRIVATE
 # (parallel_for) instantiate them.
 set_source_files_properties(run.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 set_source_files_properties(batch_study.cpp TARGET_DIRECTORY hps_engine PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+add_subdirectory(reliability)

@@ -10,6 +10,7 @@
 #include "hps/mpc/model.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/mpc/mpc_problem.hpp"
+#include "hps/uq/reliability/event.hpp"
 #include "hps/uq/run_options.hpp"
 
 namespace hps::uq {
@@ -33,6 +34,8 @@ struct Scenario {
   Eigen::VectorXd nominal_theta;
   std::vector<UncertainParameter> uncertain;
   RunOptions study;
+  // The [[events]] whose probabilities `hps risk` estimates.
+  std::vector<reliability::Event> events;
   // Things the reader accepted but the user should know (e.g. a non-smooth
   // function in an equation model); the library prints nothing, the program
   // shows them.

@@ -6,3 +6,5 @@ hps_add_test(test_equations test_expression_parser.cpp test_equation_model_file.
 # Each file keeps its own helpers (error_of, compiled(), equations()) in an
 # anonymous namespace; a unity batch would put them in one translation unit.
 set_target_properties(test_equations PROPERTIES UNITY_BUILD OFF)
+# [[events]] in scenario files.
+hps_add_test(test_io_events test_event_reader.cpp)

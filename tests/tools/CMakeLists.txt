@@ -20,3 +20,8 @@ hps_add_test(test_mpi test_mpi.cpp)
 target_compile_definitions(test_mpi PRIVATE HPS_BINARY="$<TARGET_FILE:hps>" HPS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
   $<$<BOOL:${HPS_MPI_FOUND}>:HPS_MPI_FOUND>)
 add_dependencies(test_mpi hps)
+
+# `hps risk` end to end.
+hps_add_test(test_cli_risk test_cli_risk.cpp)
+target_compile_definitions(test_cli_risk PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
+add_dependencies(test_cli_risk hps)

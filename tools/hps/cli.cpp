@@ -68,6 +68,7 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
   add_compare_command(app, registry, exit_code);
   add_converge_command(app, registry, exit_code);
   add_merge_command(app, registry, exit_code);
+  add_risk_command(app, registry, exit_code);
   app.parse_complete_callback([&] {
     // The engine logs to the logger registered under its name (engine/log.hpp);
     // the program shows it on stderr, beside its own messages.

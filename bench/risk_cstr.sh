@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The event probabilities of models/cstr_risk.toml (BENCHMARKS.md, "Event
+# probabilities: hps risk on the paper's CSTR"):
+#   reference  a 100,000-loop Monte Carlo of the 1e-3 event "overheat";
+#   estimates  subset simulation and importance sampling of it, ≤ 3,000 loops each;
+#   rare       both on the rare event "cooling_demand", ≤ 10,000 loops each;
+#   coverage   REPEAT (50) subset estimates of "overheat" with other seeds:
+#              how often the 95 % interval holds the reference.
+# Each stage prints its numbers; STAGES picks some (default all).
+#
+#   nice -n 5 bench/risk_cstr.sh
+#   STAGES="coverage" REFERENCE=1.23e-3 REPEAT=20 bench/risk_cstr.sh
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+hps=${HPS:-build/release/tools/hps}
+scenario=models/cstr_risk.toml
+stages=${STAGES:-reference estimates rare coverage}
+repeat=${REPEAT:-50}
+threads=${THREADS:-2}
+[[ -x "$hps" ]] || { echo "risk_cstr: no $hps (build the release preset first)" >&2; exit 2; }
+out=$(mktemp -d "${TMPDIR:-/tmp}/hps_risk.XXXXXX")
+trap 'rm -rf "$out"' EXIT
+echo "commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), $(nproc) cpus, load $(cut -d' ' -f1-3 /proc/loadavg)"
+
+risk() {  # name, hps risk arguments...: prints one line per event, from risk.json
+  local name=$1
+  shift
+  local start=$SECONDS
+  "$hps" risk "$scenario" --threads "$threads" --out "$out/$name" "$@" >"$out/$name.log"
+  /usr/bin/python3 - "$out/$name/risk.json" "$name" $((SECONDS - start)) <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for e in j["events"]:
+    cov = e["cov"] if e["cov"] is not None else float("inf")
+    print(f'{sys.argv[2]:>22} {e["name"]:>15} {e["method"]:>10}  P = {e["probability"]:.4g}  '
+          f'[{e["interval"][0]:.4g}, {e["interval"][1]:.4g}]  CoV {cov:.3f}  loops {e["runs"]}  hits {e["hits"]}  '
+          f'{sys.argv[3]} s')
+PY
+}
+
+reference=${REFERENCE:-}
+for stage in $stages; do
+  case $stage in
+    reference)
+      risk reference --event overheat --method mc --max-runs 100000 --seed 1
+      reference=$(/usr/bin/python3 -c "import json; print(json.load(open('$out/reference/risk.json'))['events'][0]['probability'])")
+      ;;
+    estimates)
+      risk subset_3000 --event overheat --method subset --level-runs 800 --max-runs 3000 --seed 2
+      risk importance_3000 --event overheat --method importance --max-runs 3000 --seed 2
+      risk auto --event overheat --method auto --max-runs 3000 --seed 2
+      ;;
+    rare)
+      risk rare_subset --event cooling_demand --method subset --level-runs 2000 --max-runs 10000 --seed 2
+      risk rare_importance --event cooling_demand --method importance --max-runs 3000 --seed 2
+      ;;
+    coverage)
+      [[ -n "$reference" ]] || { echo "risk_cstr: coverage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
+      for ((r = 0; r < repeat; r++)); do
+        "$hps" risk "$scenario" --event overheat --method subset --level-runs 800 --max-runs 3000 \
+          --seed $((1000 + r)) --threads "$threads" --out "$out/coverage_$r" >/dev/null
+      done
+      /usr/bin/python3 - "$out" "$repeat" "$reference" <<'PY'
+import json, sys, statistics
+out, repeat, ref = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+est = [json.load(open(f"{out}/coverage_{r}/risk.json"))["events"][0] for r in range(repeat)]
+inside = sum(e["interval"][0] <= ref <= e["interval"][1] for e in est)
+p = [e["probability"] for e in est]
+covs = [e["cov"] for e in est if e["cov"] is not None]
+print(f"coverage: {inside}/{repeat} subset intervals hold the reference {ref:.4g}; "
+      f"estimates mean {statistics.mean(p):.4g}, observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
+      f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
+PY
+      ;;
+    *) echo "risk_cstr: unknown stage $stage" >&2; exit 2 ;;
+  esac
+done

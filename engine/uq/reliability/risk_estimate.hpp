@@ -1,0 +1,58 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace hps::uq::reliability {
+
+enum class RiskMethod { MonteCarlo, Subset, Importance, Auto };
+const char* risk_method_name(RiskMethod method);  // "mc", "subset", "importance", "auto"
+// Throws std::invalid_argument for another name.
+RiskMethod parse_risk_method(const std::string& name);
+
+// One evaluated point where the event happened.
+struct EventHit {
+  Eigen::VectorXd z;      // standard-normal coordinates
+  Eigen::VectorXd theta;  // the model's parameters there
+  double time = 0.0;      // the instant of the worst margin
+  double margin = 0.0;    // > 0
+};
+
+// One conditional level of a subset simulation.
+struct SubsetLevel {
+  double threshold = 0.0;    // b_j: the level's samples have g > b_j (−∞ for level 0)
+  double probability = 0.0;  // P(g > b_{j+1} | g > b_j), or P(g > 0 | g > b_j) at the last
+  double gamma = 0.0;        // Au & Beck's chain-correlation factor γ_j (0 for the iid level 0)
+  double acceptance = 0.0;   // share of the chains' candidates accepted (NaN for level 0)
+  std::int64_t runs = 0;     // closed loops evaluated at this level
+};
+
+// What an estimator says about P(event), and what it cost.
+struct RiskEstimate {
+  RiskMethod method = RiskMethod::MonteCarlo;
+  double probability = 0.0;
+  double lower = 0.0, upper = 1.0;  // the interval at `confidence`
+  double confidence = 0.95;
+  double cov = 0.0;  // the estimator's coefficient of variation (∞ with no hit)
+  std::int64_t runs = 0;   // closed loops (limit-state evaluations) used, surrogate fit included
+  std::int64_t hits = 0;   // of those, where the event happened
+  std::int64_t failed_runs = 0;
+  // False when a run budget or level limit stopped subset simulation before
+  // any point of its last level hit: the estimate 0 says nothing then.
+  bool complete = true;
+  // Monte Carlo with no hit: the zero-failure bound (also the interval's upper end).
+  bool zero_failure = false;
+  std::vector<SubsetLevel> levels;  // subset simulation only
+  // The surrogate's own estimate and the runs of its fit (importance sampling, auto).
+  double surrogate_probability = -1.0;  // < 0: none
+  std::int64_t surrogate_runs = 0;
+  // auto: the method chosen and the loops each was predicted to need.
+  std::string choice;
+  std::vector<EventHit> hit_samples;  // the first max_recorded_hits
+  std::string interval_kind;          // "clopper-pearson", "zero-failure", "lognormal"
+};
+
+}  // namespace hps::uq::reliability

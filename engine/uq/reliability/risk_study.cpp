@@ -1,0 +1,175 @@
+#include "hps/uq/reliability/risk_study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/reliability/closed_loop_limit_state.hpp"
+#include "hps/uq/reliability/importance_sampling.hpp"
+#include "hps/uq/reliability/monte_carlo_risk.hpp"
+#include "hps/uq/reliability/subset_simulation.hpp"
+#include "hps/uq/reliability/surrogate_limit_state.hpp"
+#include "hps/uq/run.hpp"
+
+namespace hps::uq::reliability {
+namespace {
+
+constexpr double kSubsetP0 = 0.1;
+constexpr double kTypicalChainCorrelation = 2.0;
+
+void validate_risk_options(const Scenario& scenario, const Event& event, const RiskOptions& o) {
+  if (scenario.dimension() < 1) throw mpc::InvalidSetting("parameters", "at least one uncertain parameter");
+  const auto quantities = static_cast<int>(scenario.quantity_names().size());
+  if (event.quantity_index < 0 || event.quantity_index >= quantities) {
+    throw mpc::InvalidSetting("events.quantity", "a state or input of the model");
+  }
+  if (o.max_runs < 2) throw mpc::InvalidSetting("risk.max_runs", "at least 2");
+  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
+    throw mpc::InvalidSetting("risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)");
+  }
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw mpc::InvalidSetting("risk.confidence", "in (0, 1)");
+  if (!(o.target_cov > 0.0)) throw mpc::InvalidSetting("risk.target_cov", "positive");
+  if (o.threads < 0) throw mpc::InvalidSetting("risk.threads", "0 (all cores) or a positive count");
+}
+
+struct Surrogate {
+  BiasingFit fit;
+  std::int64_t runs = 0;
+};
+
+Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const RiskOptions& o, int threads) {
+  RunOptions study = scenario.study;
+  study.method = Method::Gpc;
+  study.threads = threads;
+  study.noise_probes = 0;
+  study.observer = nullptr;
+  RunSummary summary;
+  const Result result = run(scenario, study, &summary);
+  if (!result.expansion) throw std::runtime_error("the gPC study gave no expansion to build a surrogate on");
+  std::vector<chaos::Germ> germs;
+  for (const UncertainParameter& p : scenario.uncertain) germs.push_back(p.distribution.germ());
+  SurrogateLimitState cheap(*result.expansion, germs, event, static_cast<int>(result.quantities.size()), result.times);
+  BiasingOptions biasing;
+  biasing.seed = o.seed;
+  Surrogate s;
+  s.fit = fit_biasing_density(cheap, biasing);
+  s.runs = summary.samples;
+  return s;
+}
+
+std::int64_t subset_level_size(double p, double target_cov, int* levels) {
+  *levels = std::max(1, static_cast<int>(std::ceil(std::log(p) / std::log(kSubsetP0) - 1e-9)));
+  const double n = *levels * (1.0 - kSubsetP0) * (1.0 + kTypicalChainCorrelation) / (kSubsetP0 * target_cov * target_cov);
+  return std::max<std::int64_t>(100, 10 * static_cast<std::int64_t>(std::ceil(n / 10.0)));
+}
+
+std::int64_t subset_runs(std::int64_t per_level, int levels) {
+  return per_level + static_cast<std::int64_t>(std::ceil((levels - 1) * (1.0 - kSubsetP0) * static_cast<double>(per_level)));
+}
+
+}  // namespace
+
+RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
+  validate_risk_options(scenario, event, o);
+  const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
+  ClosedLoopLimitState g(scenario, event, threads);
+
+  RiskMethod method = o.method;
+  std::int64_t budget = o.max_runs;
+  std::int64_t per_level = o.samples_per_level;
+  std::optional<Surrogate> surrogate;
+  std::string choice;
+  if (method == RiskMethod::Importance || method == RiskMethod::Auto) {
+    surrogate = fit_surrogate(scenario, event, o, threads);
+    budget = std::max<std::int64_t>(2, o.max_runs - surrogate->runs);
+  }
+  if (method == RiskMethod::Auto) {
+    const double p = surrogate->fit.probability, d2 = o.target_cov * o.target_cov;
+    if (!(p > 0.0)) {
+      method = RiskMethod::Subset;
+      choice = "subset (the surrogate sees no event)";
+    } else {
+      const double mc = (1.0 - p) / (p * d2);
+      int levels = 1;
+      per_level = subset_level_size(p, o.target_cov, &levels);
+      const auto subset = static_cast<double>(subset_runs(per_level, levels));
+      const double importance = surrogate->fit.reached_event ? surrogate->fit.unit_cov2 / d2 : std::numeric_limits<double>::infinity();
+      char text[256];
+      if (importance <= subset && importance <= mc) {
+        method = RiskMethod::Importance;
+        budget = std::min<std::int64_t>(budget, std::max<std::int64_t>(100, static_cast<std::int64_t>(std::ceil(importance))));
+      } else if (subset <= mc) {
+        method = RiskMethod::Subset;
+      } else {
+        method = RiskMethod::MonteCarlo;
+        budget = std::min<std::int64_t>(budget, std::max<std::int64_t>(100, static_cast<std::int64_t>(std::ceil(mc))));
+      }
+      std::snprintf(text, sizeof text, "%s (predicted loops for CoV %.3g: mc %.3g, subset %.3g, importance %.3g)",
+                    risk_method_name(method), o.target_cov, mc, subset, importance);
+      choice = text;
+    }
+  }
+
+  RiskEstimate e;
+  switch (method) {
+    case RiskMethod::MonteCarlo: {
+      MonteCarloRiskOptions mc;
+      mc.runs = budget;
+      mc.confidence = o.confidence;
+      mc.seed = o.seed;
+      mc.max_recorded_hits = o.max_recorded_hits;
+      e = estimate_monte_carlo(g, mc);
+      break;
+    }
+    case RiskMethod::Subset: {
+      SubsetOptions subset;
+      subset.samples_per_level = per_level;
+      subset.p0 = kSubsetP0;
+      subset.max_runs = budget;
+      subset.confidence = o.confidence;
+      subset.seed = o.seed;
+      subset.max_recorded_hits = o.max_recorded_hits;
+      e = estimate_subset(g, subset);
+      break;
+    }
+    default: {
+      ImportanceOptions importance;
+      importance.runs = budget;
+      importance.confidence = o.confidence;
+      importance.seed = o.seed;
+      importance.max_recorded_hits = o.max_recorded_hits;
+      e = estimate_importance(g, surrogate->fit.density, importance);
+      break;
+    }
+  }
+  if (surrogate) {
+    e.surrogate_probability = surrogate->fit.probability;
+    e.surrogate_runs = surrogate->runs;
+    e.runs += surrogate->runs;
+  }
+  e.choice = choice;
+  return e;
+}
+
+const char* risk_method_name(RiskMethod method) {
+  switch (method) {
+    case RiskMethod::MonteCarlo: return "mc";
+    case RiskMethod::Subset: return "subset";
+    case RiskMethod::Importance: return "importance";
+    case RiskMethod::Auto: return "auto";
+  }
+  return "auto";
+}
+
+RiskMethod parse_risk_method(const std::string& name) {
+  if (name == "mc") return RiskMethod::MonteCarlo;
+  if (name == "subset") return RiskMethod::Subset;
+  if (name == "importance") return RiskMethod::Importance;
+  if (name == "auto") return RiskMethod::Auto;
+  throw std::invalid_argument("expected mc, subset, importance or auto, got \"" + name + "\"");
+}
+
+}  // namespace hps::uq::reliability

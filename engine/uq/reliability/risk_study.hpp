@@ -1,0 +1,40 @@
+#pragma once
+
+#include <cstdint>
+
+#include "hps/uq/reliability/event.hpp"
+#include "hps/uq/reliability/risk_estimate.hpp"
+#include "hps/uq/scenario.hpp"
+
+namespace hps::uq::reliability {
+
+struct RiskOptions {
+  RiskMethod method = RiskMethod::Auto;
+  // Closed loops at most (the surrogate's fit included): Monte Carlo and
+  // importance sampling use exactly this many; subset simulation stops before
+  // a level that would pass it; auto uses what its choice needs, up to it.
+  std::int64_t max_runs = 10000;
+  std::int64_t samples_per_level = 1000;  // subset simulation's N
+  double target_cov = 0.1;                // what auto sizes its choice for
+  double confidence = 0.95;
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores; the estimate does not depend on it
+  std::int64_t max_recorded_hits = 1000;
+};
+
+// The event's probability on the scenario's closed loops by options.method.
+// Importance sampling and auto first fit the gPC surrogate by the scenario's
+// [study.gpc] settings (its closed loops count), find a Gaussian biasing
+// density on the surrogate's failure region by cross-entropy, then weight
+// true closed loops. auto: with the surrogate's estimate p̃ and the weight
+// spread it predicts, the loops each method needs for target_cov are
+//   Monte Carlo (1 − p̃)/(p̃ δ²);
+//   subset m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
+//     (γ̄ = 2: a typical chain correlation);
+//   importance sampling unit_cov2/δ² (fit_biasing_density);
+// it runs the cheapest (subset simulation when the surrogate sees no event),
+// with at most the runs left under max_runs. Throws mpc::InvalidSetting for
+// bad options (key "risk.<field>").
+RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
+
+}  // namespace hps::uq::reliability

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+
+#include "hps/uq/reliability/limit_state.hpp"
+#include "hps/uq/reliability/risk_estimate.hpp"
+
+namespace hps::uq::reliability {
+
+struct SubsetOptions {
+  // N: points per level, a multiple of 1/p0 (p0 N chains of 1/p0 states).
+  std::int64_t samples_per_level = 1000;
+  double p0 = 0.1;  // the conditional probability of each intermediate level; 1/p0 an integer
+  // The modified Metropolis proposal: per component, ẑ_k = z_k + spread·N(0, 1),
+  // kept with probability min(1, φ(ẑ_k)/φ(z_k)).
+  double proposal_spread = 1.0;
+  int max_levels = 12;             // ends at p0^max_levels at the least
+  std::int64_t max_runs = 100000;  // a level that would pass it is not started
+  double confidence = 0.95;
+  std::uint64_t seed = 1;
+  std::int64_t max_recorded_hits = 1000;
+};
+
+// Subset simulation (Au & Beck 2001): P = p0^m · P(g > 0 | g > b_m), with the
+// thresholds b_j the (1 − p0) quantiles of each level's g and the
+// conditional levels sampled by p0 N Markov chains started at the previous
+// level's points beyond b_j. A chain's stream is a function of (seed, level,
+// chain) and the chains' closed loops of one step are one batch, so the
+// estimate does not depend on the thread count. CoV² = Σ_j (1 − p_j)/(p_j N)
+// (1 + γ_j), γ_j from the chains' indicator correlation; the interval is
+// lognormal from the CoV (binomial_interval.hpp). When max_runs or max_levels
+// stops it before p0 N points of a level hit, the last level's share of hits
+// is the conditional estimate (with its larger CoV); with none, the estimate
+// is 0 and incomplete.
+RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& options);
+
+}  // namespace hps::uq::reliability

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <vector>
+
+#include "hps/chaos/expansion.hpp"
+#include "hps/chaos/germ.hpp"
+#include "hps/uq/reliability/event.hpp"
+#include "hps/uq/reliability/limit_state.hpp"
+
+namespace hps::uq::reliability {
+
+// g̃(z): the event's worst margin on the gPC surrogate's trajectory at ξ(z)
+// (a polynomial per point: cheap enough to sample by the hundred thousand).
+class SurrogateLimitState final : public LimitState {
+ public:
+  // `expansion`'s outputs: quantity q at instant k in output q + quantities·k.
+  SurrogateLimitState(chaos::Expansion expansion, std::vector<chaos::Germ> germs, const Event& event,
+                      int quantities, Eigen::VectorXd times);
+  int dimension() const override { return static_cast<int>(germs_.size()); }
+  LimitStateValues evaluate(const Eigen::MatrixXd& z) override;
+
+ private:
+  chaos::Expansion expansion_;
+  std::vector<chaos::Germ> germs_;
+  Event event_;
+  int quantities_;
+  Eigen::VectorXd times_;
+};
+
+}  // namespace hps::uq::reliability

@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <boost/math/distributions/normal.hpp>
+
+#include "hps/uq/reliability/importance_sampling.hpp"
+#include "hps/uq/reliability/monte_carlo_risk.hpp"
+#include "hps/uq/reliability/subset_simulation.hpp"
+
+// The estimators on analytic limit states whose probabilities are known in
+// closed form, and the coverage of their intervals over repetitions.
+
+namespace {
+
+namespace rel = hps::uq::reliability;
+
+double phi_upper(double beta) { return boost::math::cdf(boost::math::complement(boost::math::normal_distribution<double>(), beta)); }
+
+// g = ξ1 + ξ2 − β√2: P(g > 0) = Φ(−β), the event a half-plane at distance β.
+rel::FunctionLimitState plane(double beta) {
+  return rel::FunctionLimitState(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    return z(0) + z(1) - beta * std::sqrt(2.0);
+  });
+}
+
+// A union: |ξ1| > β, P = 2Φ(−β) (two failure regions).
+rel::FunctionLimitState two_sided(double beta) {
+  return rel::FunctionLimitState(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    return std::abs(z(0)) - beta;
+  });
+}
+
+// Whether the truth is inside, and whether the estimate is within 4 of its
+// own standard deviations (on the log scale) of the truth.
+void expect_consistent(const rel::RiskEstimate& e, double truth) {
+  ASSERT_GT(e.probability, 0.0);
+  const double sigma = std::sqrt(std::log1p(e.cov * e.cov));
+  EXPECT_LT(std::abs(std::log(e.probability / truth)), 4.0 * sigma)
+      << "P = " << e.probability << " truth " << truth << " CoV " << e.cov;
+}
+
+TEST(MonteCarloRisk, CountsAndClopperPearson) {
+  auto g = plane(2.0);
+  rel::MonteCarloRiskOptions o;
+  o.runs = 20000;
+  o.seed = 7;
+  const rel::RiskEstimate e = rel::estimate_monte_carlo(g, o);
+  EXPECT_EQ(e.runs, 20000);
+  EXPECT_DOUBLE_EQ(e.probability, static_cast<double>(e.hits) / 20000.0);
+  EXPECT_LE(e.lower, phi_upper(2.0));
+  EXPECT_GE(e.upper, phi_upper(2.0));
+  EXPECT_EQ(e.interval_kind, "clopper-pearson");
+  EXPECT_NEAR(e.cov, std::sqrt((1 - e.probability) / (20000 * e.probability)), 1e-15);
+}
+
+TEST(MonteCarloRisk, ZeroFailureCertificate) {
+  auto g = plane(6.0);  // P = 1e-9: no hit in 3000
+  rel::MonteCarloRiskOptions o;
+  o.runs = 3000;
+  const rel::RiskEstimate e = rel::estimate_monte_carlo(g, o);
+  EXPECT_EQ(e.hits, 0);
+  EXPECT_TRUE(e.zero_failure);
+  EXPECT_NEAR(e.upper, 1.0 - std::pow(0.05, 1.0 / 3000.0), 1e-15);
+}
+
+TEST(MonteCarloRisk, ClopperPearsonCoversAtLeastItsConfidence) {
+  auto g = plane(2.326);  // P ≈ 0.01
+  const double truth = phi_upper(2.326);
+  int covered = 0;
+  const int repetitions = 300;
+  for (int r = 0; r < repetitions; ++r) {
+    rel::MonteCarloRiskOptions o;
+    o.runs = 1000;
+    o.seed = 1000 + static_cast<std::uint64_t>(r);
+    const rel::RiskEstimate e = rel::estimate_monte_carlo(g, o);
+    covered += e.lower <= truth && truth <= e.upper;
+  }
+  // Clopper–Pearson is conservative: ≥ 95 % by construction; 93 % leaves room
+  // for 300 repetitions' own spread (σ ≈ 1.3 %).
+  EXPECT_GE(covered, static_cast<int>(0.93 * repetitions));
+}
+
+TEST(SubsetSimulation, PlaneAtOneInAMillion) {
+  const double beta = 4.753424308822899;  // Φ(−β) = 1e-6 (scipy.stats.norm.ppf(1e-6))
+  auto g = plane(beta);
+  rel::SubsetOptions o;
+  o.samples_per_level = 1000;
+  o.seed = 11;
+  const rel::RiskEstimate e = rel::estimate_subset(g, o);
+  expect_consistent(e, 1e-6);
+  EXPECT_LE(e.lower, 1e-6);
+  EXPECT_GE(e.upper, 1e-6);
+  EXPECT_TRUE(e.complete);
+  // Six levels: 1000 + 5 · 900 at most (candidates that did not move are not run).
+  EXPECT_EQ(e.levels.size(), 6u);
+  EXPECT_LE(e.runs, 5500);
+  EXPECT_LT(e.cov, 0.5);
+  for (const rel::EventHit& h : e.hit_samples) EXPECT_GT(h.z(0) + h.z(1) - beta * std::sqrt(2.0), 0.0);
+}
+
+TEST(SubsetSimulation, UnionOfTwoRegions) {
+  const double beta = 3.5;
+  auto g = two_sided(beta);
+  rel::SubsetOptions o;
+  o.samples_per_level = 2000;
+  o.seed = 5;
+  const rel::RiskEstimate e = rel::estimate_subset(g, o);
+  expect_consistent(e, 2.0 * phi_upper(beta));
+}
+
+TEST(SubsetSimulation, IntervalCoverage) {
+  const double beta = 3.090232306167813;  // P = 1e-3
+  auto g = plane(beta);
+  int covered = 0;
+  const int repetitions = 200;
+  for (int r = 0; r < repetitions; ++r) {
+    rel::SubsetOptions o;
+    o.samples_per_level = 500;
+    o.seed = 100 + static_cast<std::uint64_t>(r);
+    const rel::RiskEstimate e = rel::estimate_subset(g, o);
+    covered += e.lower <= 1e-3 && 1e-3 <= e.upper;
+  }
+  // Nominal 95 %; a σ of the coverage over 200 repetitions is 1.5 %.
+  EXPECT_GE(covered, static_cast<int>(0.90 * repetitions));
+  EXPECT_LE(covered, static_cast<int>(0.99 * repetitions));
+}
+
+TEST(SubsetSimulation, RejectsLevelSizesThatAreNoChains) {
+  auto g = plane(2.0);
+  rel::SubsetOptions o;
+  o.samples_per_level = 105;
+  EXPECT_THROW(rel::estimate_subset(g, o), std::invalid_argument);
+}
+
+TEST(ImportanceSampling, CrossEntropyFindsTheDesignPoint) {
+  const double beta = 4.753424308822899;
+  auto g = plane(beta);
+  rel::BiasingOptions b;
+  b.seed = 3;
+  const rel::BiasingFit fit = rel::fit_biasing_density(g, b);
+  EXPECT_TRUE(fit.reached_event);
+  // The design point of the plane is (β/√2, β/√2); the optimal density's
+  // mean lies just beyond it.
+  EXPECT_GT(fit.density.mean()(0), beta / std::sqrt(2.0) - 0.2);
+  EXPECT_NEAR(fit.density.mean()(0), fit.density.mean()(1), 0.2);
+  EXPECT_NEAR(fit.probability, 1e-6, 0.1e-6);
+}
+
+TEST(ImportanceSampling, UnbiasedWithAWrongSurrogate) {
+  const double beta = 4.753424308822899;
+  auto truth = plane(beta);
+  // A surrogate with the wrong slope and offset: its density is off, the
+  // estimate on the true limit state still right (only less efficient).
+  rel::FunctionLimitState surrogate(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    return 1.2 * z(0) + 0.8 * z(1) - 0.9 * beta * std::sqrt(2.0);
+  });
+  rel::BiasingOptions b;
+  const rel::BiasingFit fit = rel::fit_biasing_density(surrogate, b);
+  rel::ImportanceOptions o;
+  o.runs = 2000;
+  o.seed = 9;
+  const rel::RiskEstimate e = rel::estimate_importance(truth, fit.density, o);
+  expect_consistent(e, 1e-6);
+  EXPECT_LE(e.lower, 1e-6);
+  EXPECT_GE(e.upper, 1e-6);
+  EXPECT_LT(e.cov, 0.3);
+}
+
+TEST(ImportanceSampling, IntervalCoverage) {
+  const double beta = 3.090232306167813;
+  auto g = plane(beta);
+  rel::FunctionLimitState surrogate(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    return z(0) + 0.9 * z(1) - beta * std::sqrt(2.0);
+  });
+  const rel::BiasingFit fit = rel::fit_biasing_density(surrogate, rel::BiasingOptions{});
+  int covered = 0;
+  const int repetitions = 200;
+  for (int r = 0; r < repetitions; ++r) {
+    rel::ImportanceOptions o;
+    o.runs = 300;
+    o.seed = 500 + static_cast<std::uint64_t>(r);
+    const rel::RiskEstimate e = rel::estimate_importance(g, fit.density, o);
+    covered += e.lower <= 1e-3 && 1e-3 <= e.upper;
+  }
+  EXPECT_GE(covered, static_cast<int>(0.90 * repetitions));
+  EXPECT_LE(covered, static_cast<int>(0.99 * repetitions));
+}
+
+}  // namespace
