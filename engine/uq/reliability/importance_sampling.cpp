@@ -7,6 +7,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "hps/uq/reliability/binomial_interval.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
 
@@ -87,6 +89,15 @@ BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
     covariance += 1e-6 * Eigen::MatrixXd::Identity(d, d);
     fit.density = BiasingDensity(mean, covariance);
     fit.iterations = it + 1;
+  }
+  // A density narrower than φ across the limit surface gives the points deep
+  // inside the event weights φ/h that grow without bound; with no
+  // eigenvalue below 1 the weights stay bounded where the event is convex.
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(fit.density.covariance());
+    const Eigen::VectorXd floored = eigen.eigenvalues().cwiseMax(1.0);
+    fit.density = BiasingDensity(fit.density.mean(),
+                                 eigen.eigenvectors() * floored.asDiagonal() * eigen.eigenvectors().transpose());
   }
   // The cheap limit state's P and the spread of the weights, on fresh points.
   const Eigen::MatrixXd z = draw_points(fit.density, o.seed, StreamFamily::Surrogate, 1000, 0, o.samples);

@@ -59,7 +59,8 @@ TEST(ClopperPearson, RejectsImpossibleCounts) {
 
 TEST(ZeroFailure, BoundIsOneMinusAlphaToTheOneOverN) {
   for (long long n : {1LL, 10LL, 2996LL, 1000000LL}) {
-    const double expected = 1.0 - std::pow(0.05, 1.0 / static_cast<double>(n));
+    // In long double, so that the reference's own cancellation stays below the tolerance.
+    const auto expected = static_cast<double>(1.0L - std::pow(0.05L, 1.0L / static_cast<long double>(n)));
     EXPECT_NEAR(zero_failure_bound(n, 0.95), expected, 1e-12 * expected) << n;
   }
   // The "rule of three": about 3/n at 95 %.

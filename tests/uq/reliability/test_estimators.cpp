@@ -92,9 +92,11 @@ TEST(SubsetSimulation, PlaneAtOneInAMillion) {
   EXPECT_LE(e.lower, 1e-6);
   EXPECT_GE(e.upper, 1e-6);
   EXPECT_TRUE(e.complete);
-  // Six levels: 1000 + 5 · 900 at most (candidates that did not move are not run).
-  EXPECT_EQ(e.levels.size(), 6u);
-  EXPECT_LE(e.runs, 5500);
+  // 1e-6 = p0⁶: six or seven levels, 1000 + 900 per level after the first at
+  // most (candidates that did not move are not run).
+  EXPECT_GE(e.levels.size(), 6u);
+  EXPECT_LE(e.levels.size(), 7u);
+  EXPECT_LE(e.runs, 1000 + 900 * static_cast<long long>(e.levels.size() - 1));
   EXPECT_LT(e.cov, 0.5);
   for (const rel::EventHit& h : e.hit_samples) EXPECT_GT(h.z(0) + h.z(1) - beta * std::sqrt(2.0), 0.0);
 }
@@ -141,10 +143,12 @@ TEST(ImportanceSampling, CrossEntropyFindsTheDesignPoint) {
   const rel::BiasingFit fit = rel::fit_biasing_density(g, b);
   EXPECT_TRUE(fit.reached_event);
   // The design point of the plane is (β/√2, β/√2); the optimal density's
-  // mean lies just beyond it.
+  // mean lies just beyond it. The surrogate's estimate has its own CoV of
+  // √(unit_cov2 / samples).
   EXPECT_GT(fit.density.mean()(0), beta / std::sqrt(2.0) - 0.2);
   EXPECT_NEAR(fit.density.mean()(0), fit.density.mean()(1), 0.2);
-  EXPECT_NEAR(fit.probability, 1e-6, 0.1e-6);
+  EXPECT_NEAR(fit.probability, 1e-6, 4.0 * std::sqrt(fit.unit_cov2 / 20000.0) * 1e-6);
+  EXPECT_LT(fit.unit_cov2, 10.0);
 }
 
 TEST(ImportanceSampling, UnbiasedWithAWrongSurrogate) {
