@@ -46,6 +46,10 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const rel::Event& eve
   j["interval_kind"] = e.interval_kind;
   j["confidence"] = e.confidence;
   j["cov"] = finite_or_null(e.cov);
+  if (e.method == rel::RiskMethod::Subset) {
+    j["cov_uncorrelated_levels"] = finite_or_null(e.cov_uncorrelated);
+    j["cov_correlated_levels"] = finite_or_null(e.cov_correlated);
+  }
   j["runs"] = e.runs;
   j["hits"] = e.hits;
   j["failed_runs"] = e.failed_runs;

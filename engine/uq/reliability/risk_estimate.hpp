@@ -37,6 +37,10 @@ struct RiskEstimate {
   double lower = 0.0, upper = 1.0;  // the interval at `confidence`
   double confidence = 0.95;
   double cov = 0.0;  // the estimator's coefficient of variation (∞ with no hit)
+  // Subset simulation: Au & Beck's CoV with the levels taken as uncorrelated,
+  // √Σ_j δ_j² (= cov), and their bound for fully correlated levels, Σ_j δ_j,
+  // which its interval comes from (subset_simulation.hpp says why).
+  double cov_uncorrelated = 0.0, cov_correlated = 0.0;
   std::int64_t runs = 0;   // closed loops (limit-state evaluations) used, surrogate fit included
   std::int64_t hits = 0;   // of those, where the event happened
   std::int64_t failed_runs = 0;

@@ -80,7 +80,7 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
   }
   Eigen::VectorXd values = v.g;
   double threshold = -std::numeric_limits<double>::infinity();
-  double log_probability = 0.0, cov2 = 0.0;
+  double log_probability = 0.0, cov2 = 0.0, cov_sum = 0.0;
   // What sampling the current level took.
   std::int64_t level_runs = n;
   double acceptance = std::numeric_limits<double>::quiet_NaN();
@@ -111,11 +111,15 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     e.levels.push_back(record);
     if (p > 0.0) {
       log_probability += std::log(p);
-      cov2 += (1.0 - p) / (p * static_cast<double>(n)) * (1.0 + record.gamma);
+      const double level_cov2 = (1.0 - p) / (p * static_cast<double>(n)) * (1.0 + record.gamma);
+      cov2 += level_cov2;
+      cov_sum += std::sqrt(level_cov2);
     }
     if (last) {
       e.probability = p > 0.0 ? std::exp(log_probability) : 0.0;
-      e.cov = p > 0.0 ? std::sqrt(cov2) : std::numeric_limits<double>::infinity();
+      e.cov_uncorrelated = p > 0.0 ? std::sqrt(cov2) : std::numeric_limits<double>::infinity();
+      e.cov_correlated = p > 0.0 ? cov_sum : std::numeric_limits<double>::infinity();
+      e.cov = e.cov_uncorrelated;
       e.complete = beyond_zero > 0;
       break;
     }
@@ -185,7 +189,7 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     z = std::move(states);
     values = std::move(state_values);
   }
-  const ProbabilityInterval interval = lognormal_interval(e.probability, e.cov, o.confidence);
+  const ProbabilityInterval interval = lognormal_interval(e.probability, e.cov_correlated, o.confidence);
   e.lower = interval.lower;
   e.upper = interval.upper;
   return e;

@@ -26,12 +26,16 @@ struct SubsetOptions {
 // conditional levels sampled by p0 N Markov chains started at the previous
 // level's points beyond b_j. A chain's stream is a function of (seed, level,
 // chain) and the chains' closed loops of one step are one batch, so the
-// estimate does not depend on the thread count. CoV² = Σ_j (1 − p_j)/(p_j N)
-// (1 + γ_j), γ_j from the chains' indicator correlation; the interval is
-// lognormal from the CoV (binomial_interval.hpp). When max_runs or max_levels
-// stops it before p0 N points of a level hit, the last level's share of hits
-// is the conditional estimate (with its larger CoV); with none, the estimate
-// is 0 and incomplete.
+// estimate does not depend on the thread count. Per level δ_j² = (1 − p_j)/
+// (p_j N)(1 + γ_j), γ_j from the chains' indicator correlation. Au & Beck's
+// CoV √Σ δ_j² (RiskEstimate::cov) takes the levels as uncorrelated, which
+// they are not (each level's chains start at the previous level's points):
+// its intervals are too narrow (BENCHMARKS.md). The interval is lognormal
+// (binomial_interval.hpp) from their bound for fully correlated levels,
+// Σ δ_j (RiskEstimate::cov_correlated), which is conservative.
+// When max_runs or max_levels stops it before p0 N points of a level hit,
+// the last level's share of hits is the conditional estimate (with its
+// larger CoV); with none, the estimate is 0 and incomplete.
 RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& options);
 
 }  // namespace hps::uq::reliability

@@ -74,6 +74,24 @@ TEST(ClosedLoopRisk, ImportanceSameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(one.surrogate_probability, two.surrogate_probability);
 }
 
+TEST(ClosedLoopRisk, AutoRunsTheCheapestWithinTheBudget) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  rel::RiskOptions o;
+  o.method = rel::RiskMethod::Auto;
+  o.max_runs = 200;
+  o.target_cov = 0.2;
+  o.seed = 4;
+  o.threads = 2;
+  const rel::RiskEstimate e = rel::estimate_risk(s, warm_after_start(s), o);
+  EXPECT_NE(e.method, rel::RiskMethod::Auto);
+  EXPECT_NE(e.choice.find("predicted loops for CoV 0.2"), std::string::npos) << e.choice;
+  EXPECT_LE(e.runs, 200);
+  EXPECT_GT(e.surrogate_probability, 0.0);
+  // P ≈ 0.1 with the fit's weights alike: importance sampling is predicted cheapest.
+  EXPECT_EQ(e.method, rel::RiskMethod::Importance) << e.choice;
+  EXPECT_GT(e.probability, 0.0);
+}
+
 TEST(ClosedLoopRisk, MarginIsTheLoopsWorstExcess) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
   const rel::Event e = warm_after_start(s);

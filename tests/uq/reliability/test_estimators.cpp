@@ -4,6 +4,7 @@
 
 #include <boost/math/distributions/normal.hpp>
 
+#include "hps/uq/reliability/binomial_interval.hpp"
 #include "hps/uq/reliability/importance_sampling.hpp"
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
@@ -114,7 +115,7 @@ TEST(SubsetSimulation, UnionOfTwoRegions) {
 TEST(SubsetSimulation, IntervalCoverage) {
   const double beta = 3.090232306167813;  // P = 1e-3
   auto g = plane(beta);
-  int covered = 0;
+  int covered = 0, covered_uncorrelated = 0;
   const int repetitions = 200;
   for (int r = 0; r < repetitions; ++r) {
     rel::SubsetOptions o;
@@ -122,10 +123,17 @@ TEST(SubsetSimulation, IntervalCoverage) {
     o.seed = 100 + static_cast<std::uint64_t>(r);
     const rel::RiskEstimate e = rel::estimate_subset(g, o);
     covered += e.lower <= 1e-3 && 1e-3 <= e.upper;
+    const auto narrow = rel::lognormal_interval(e.probability, e.cov, 0.95);
+    covered_uncorrelated += narrow.lower <= 1e-3 && 1e-3 <= narrow.upper;
+    EXPECT_GE(e.cov_correlated, e.cov);
   }
-  // Nominal 95 %; a σ of the coverage over 200 repetitions is 1.5 %.
-  EXPECT_GE(covered, static_cast<int>(0.90 * repetitions));
-  EXPECT_LE(covered, static_cast<int>(0.99 * repetitions));
+  // The interval (from the bound for fully correlated levels) is
+  // conservative: at least its 95 %, with room for 200 repetitions' own
+  // spread (σ ≈ 1.5 %).
+  EXPECT_GE(covered, static_cast<int>(0.93 * repetitions));
+  // The uncorrelated-levels CoV alone would give narrower intervals: the
+  // bound is the wider of the two.
+  EXPECT_GE(covered, covered_uncorrelated);
 }
 
 TEST(SubsetSimulation, RejectsLevelSizesThatAreNoChains) {
