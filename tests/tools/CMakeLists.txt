@@ -26,3 +26,7 @@ add_dependencies(test_mpi hps)
 hps_add_test(test_fault_injection test_fault_injection.cpp)
 target_compile_definitions(test_fault_injection PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
 add_dependencies(test_fault_injection hps)
+# `hps risk` end to end.
+hps_add_test(test_cli_risk test_cli_risk.cpp)
+target_compile_definitions(test_cli_risk PRIVATE HPS_BINARY="$<TARGET_FILE:hps>")
+add_dependencies(test_cli_risk hps)
