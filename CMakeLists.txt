@@ -28,6 +28,11 @@ find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# NetCDF-4 for large results (libnetcdf-dev). Found by name: Debian's
+# netCDFConfig.cmake links static archives (libpthread.a, libdl.a) into
+# whatever uses it, which a shared library must not take.
+find_path(HPS_NETCDF_INCLUDE_DIR netcdf.h REQUIRED)
+find_library(HPS_NETCDF_LIBRARY netcdf REQUIRED)
 # The MPI C API, called from C++: FindMPI's CXX component (its C component
 # needs the C language, which this project does not enable) without the
 # long-removed C++ bindings.

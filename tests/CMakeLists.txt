@@ -20,3 +20,7 @@ foreach(module IN ITEMS spectral chaos qp mpc uq io models tools package)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+if(HPS_PYTHON_BUILT)
+  add_subdirectory(python)
+endif()

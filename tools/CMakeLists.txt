@@ -4,7 +4,7 @@
 add_library(hps_cli SHARED
   hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
   hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp
-  hps/command_merge.cpp hps/study_files.cpp)
+  hps/command_merge.cpp hps/study_files.cpp hps/study_outputs.cpp)
 add_library(hps::cli ALIAS hps_cli)
 set_target_properties(hps_cli PROPERTIES EXPORT_NAME cli
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} INSTALL_RPATH "$ORIGIN")
@@ -27,3 +27,29 @@ endif()
 set_target_properties(hps PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS hps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hps)
+
+# The Python module (tools/python/): AUTO builds it where pybind11 and
+# Debian's interpreter (/usr/bin/python3, which has numpy and xarray; not a
+# pyenv one on PATH) are found.
+set(HPS_BUILD_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
+set_property(CACHE HPS_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+set(HPS_PYTHON_BUILT OFF)
+if(NOT HPS_BUILD_PYTHON STREQUAL "OFF" AND TARGET hps_models)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the hps module")
+  set(PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE FILEPATH "Python interpreter of the hps module (pybind11)")
+  if(HPS_BUILD_PYTHON STREQUAL "ON")
+    find_package(pybind11 CONFIG REQUIRED)
+  else()
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+    set(HPS_PYTHON_BUILT ON)
+    message(STATUS "hps: Python module built (${PYTHON_EXECUTABLE}) into ${HPS_PYTHON_DIR}")
+  endif()
+endif()
+if(NOT HPS_PYTHON_BUILT)
+  message(STATUS "hps: Python module not built (HPS_BUILD_PYTHON=${HPS_BUILD_PYTHON}; no pybind11 or not asked for)")
+endif()
+set(HPS_PYTHON_BUILT ${HPS_PYTHON_BUILT} PARENT_SCOPE)
+set(HPS_PYTHON_DIR ${HPS_PYTHON_DIR} PARENT_SCOPE)

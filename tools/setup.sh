@@ -14,6 +14,11 @@ packages=(
   python3 python3-matplotlib
   # bench only: bench/scipy_reference.py, the independent scipy reference (issue 13)
   python3-numpy python3-scipy
+  # NetCDF-4 result files (engine/io/netcdf_file.cpp)
+  libnetcdf-dev
+  # the Python module (tools/python/), its tests and the example notebook
+  pybind11-dev python3-dev python3-xarray python3-netcdf4 python3-sympy python3-tqdm
+  python3-pytest python3-nbclient python3-nbformat python3-ipykernel
 )
 
 missing=()

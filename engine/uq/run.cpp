@@ -178,6 +178,7 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
     return RunProgress{done, total, failed_so_far,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()};
   };
+  bool stopped = false;  // the observer asked to stop (written by the source only)
   tbb::task_arena arena(threads);
   arena.execute([&] {
     namespace flow = tbb::flow;
@@ -189,6 +190,11 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
     std::size_t ordinal = 0;
     using Job = std::pair<std::size_t, std::int64_t>;  // (ordinal, sample index)
     flow::input_node<Job> source(g, [&](tbb::flow_control& control) -> Job {
+      if (options.observer && options.observer->stop_requested()) {
+        stopped = true;
+        control.stop();
+        return {};
+      }
       if (next >= range_end && exchange) {
         const std::int64_t b = exchange->next_block();
         if (b >= 0) {
@@ -234,6 +240,12 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
     g.wait_for_all();
     if (options.observer) options.observer->on_finish(progress(done));
   });
+  if (stopped) {
+    if (!exchange) checkpoint(true);
+    throw StudyStopped("study stopped by its observer after " + std::to_string(samples_before(state.tree.next_block(), state) - shard_first) +
+                       " of " + std::to_string(total) + " samples" +
+                       (options.checkpoint.path.empty() ? "" : " (checkpoint: " + options.checkpoint.path + ")"));
+  }
   // The process that finishes the study waits here for the others' blocks:
   // its wall time is the study's.
   std::optional<BlockTree> whole = exchange ? exchange->finish() : std::nullopt;

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace hps::uq {
 
@@ -26,6 +28,21 @@ class RunObserver {
   // After a checkpoint has been written (and synced): `blocks_done` of the
   // study's blocks are in it.
   virtual void on_checkpoint(std::int64_t /*blocks_done*/, std::int64_t /*blocks*/) {}
+  // Asked before each sample is started, from the thread that hands out the
+  // samples (which may run beside the other calls): true stops the study
+  // cooperatively (a caller that was interrupted, e.g. Ctrl-C in Python).
+  // The samples under way are finished, the checkpoint is written (when
+  // RunOptions::checkpoint names one) and the run throws StudyStopped; a
+  // resume continues to the same bits as an uninterrupted run. Studies that
+  // run outside the block runner (gPC on Leja points, split at kinks) do not
+  // ask.
+  virtual bool stop_requested() { return false; }
+};
+
+// Thrown by a run whose observer asked it to stop.
+class StudyStopped : public std::runtime_error {
+ public:
+  explicit StudyStopped(const std::string& what) : std::runtime_error(what) {}
 };
 
 }  // namespace hps::uq

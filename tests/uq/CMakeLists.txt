@@ -1,4 +1,4 @@
 hps_add_test(test_uq test_gpc_error.cpp test_streaming_moments.cpp test_block_reduction.cpp test_sample_plan.cpp test_run.cpp test_gpc_vs_mc.cpp
-  test_surrogate_analysis.cpp test_order_statistics.cpp test_validation.cpp test_run_distributed.cpp)
+  test_surrogate_analysis.cpp test_order_statistics.cpp test_validation.cpp test_run_distributed.cpp test_run_stop.cpp)
 hps_add_test(test_uq_adaptive_gpc test_adaptive_gpc.cpp)
 hps_add_test(test_uq_kinks test_kink_detection.cpp)

@@ -9,11 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "hps/io/result_files.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/run_arguments.hpp"
 #include "tools/hps/study_files.hpp"
+#include "tools/hps/study_outputs.hpp"
 
 namespace hps::cli {
 namespace {
@@ -21,6 +22,7 @@ namespace {
 struct MergeArguments {
   std::string out;
   std::vector<std::string> shards;
+  OutputFormat format = OutputFormat::Csv;
 };
 
 std::string context_value(const uq::StudyState& state, const std::string& key, const std::string& file) {
@@ -66,10 +68,13 @@ int merge(const MergeArguments& args, const mpc::ModelRegistry& registry) {
   uq::RunSummary summary;
   const uq::Result result = uq::finish_study(scenario, options, std::move(whole), &summary);
   const std::string folder = output_folder(args.out, scenario_file, "merge");
-  io::write_result_files(folder, scenario, options, result, summary);
-  if (options.method == uq::Method::Gpc && surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, result, surrogate_samples, /*threads: all cores*/ 0);
-  }
+  RunArguments outputs;
+  outputs.scenario = scenario_file;
+  outputs.format = args.format;
+  outputs.surrogate_samples = surrogate_samples;
+  const std::optional<uq::SurrogateAnalysis> surrogate = surrogate_analysis(outputs, scenario, options, result);
+  const std::string text = args.format == OutputFormat::NetCdf ? read_text(scenario_file) : std::string();
+  write_study_outputs(outputs, folder, scenario, text, options, result, summary, surrogate ? &*surrogate : nullptr);
   std::printf("hps: merged %zu shards\n", args.shards.size());
   print_study_report(scenario, result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
@@ -82,6 +87,7 @@ void add_merge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& e
   CLI::App* cmd = app.add_subcommand("merge", "Merge the shards of one study (hps run --shard i/K) into its results");
   cmd->add_option("out", args->out, "Output folder (new or empty)")->required();
   cmd->add_option("shards", args->shards, "The shards' output folders")->required();
+  add_format_option(*cmd, args->format);
   cmd->callback([args, &registry, &exit_code] { exit_code = merge(*args, registry); });
 }
 

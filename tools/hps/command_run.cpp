@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "hps/io/result_files.hpp"
 #include "hps/uq/gpc_error_summary.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
@@ -15,22 +14,10 @@
 #include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
 #include "tools/hps/study_files.hpp"
+#include "tools/hps/study_outputs.hpp"
 
 namespace hps::cli {
 namespace {
-
-struct RunArguments {
-  std::string scenario, out;
-  bool dump_samples = false;
-  long long surrogate_samples = 100000;
-  StudyArguments study;
-  std::string shard;
-  bool resume = false;
-  double checkpoint_seconds = 5.0;
-  long long block_samples = 16;
-  bool checkpoint_seconds_given = false;
-  long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
-};
 
 // Forwards progress to the bar; for the kill-and-resume tests, kills the
 // process after the n-th checkpoint, a point that depends on no timing.
@@ -52,6 +39,14 @@ class StudyObserver : public uq::RunObserver {
   long long kill_after_;
   long long checkpoints_ = 0;
 };
+
+// The outputs of a finished study.
+void write_outputs(const RunArguments& args, const std::string& folder, const uq::Scenario& scenario,
+                   const uq::RunOptions& options, const uq::Result& result, const uq::RunSummary& summary) {
+  const std::optional<uq::SurrogateAnalysis> surrogate = surrogate_analysis(args, scenario, options, result);
+  const std::string text = args.format == OutputFormat::NetCdf ? read_text(args.scenario) : std::string();
+  write_study_outputs(args, folder, scenario, text, options, result, summary, surrogate ? &*surrogate : nullptr);
+}
 
 // What is refused under mpirun with several ranks, and why.
 void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
@@ -76,10 +71,7 @@ int run_on_ranks(const RunArguments& args, const uq::Scenario& scenario, uq::Run
   uq::RunSummary summary;
   const std::optional<uq::Result> result = uq::run_distributed(scenario, options, *exchange, &summary);
   if (!result) return kSuccess;  // rank 0 writes and reports
-  io::write_result_files(folder, scenario, options, *result, summary);
-  if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, *result, args.surrogate_samples, options.threads);
-  }
+  write_outputs(args, folder, scenario, options, *result, summary);
   std::printf("hps: %d MPI ranks\n", distribution.ranks());
   print_study_report(scenario, *result, summary, folder);
   return summary.failed_samples > 0 && options.method == uq::Method::Gpc ? kStudyIncomplete : kSuccess;
@@ -98,15 +90,9 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   std::exception_ptr error;
   try {
     scenario = load(args.scenario, registry);
-    apply_solver(scenario, args.study.solver);
-    options = args.study.apply(scenario);
-    options.keep_samples = args.dump_samples;
-    options.block_samples = args.block_samples;
-    if (!args.shard.empty()) options.shard = parse_shard(args.shard);
+    options = study_options(args, scenario);
     options.observer = &observer;
-    validate_study(scenario, options);
     if (ranked) check_ranks(args, options);
-    options.identity = scenario_identity(scenario);
     if (writer) folder = output_folder(args.out, args.scenario, uq::method_name(options.method));
   } catch (...) {
     if (!ranked) throw;
@@ -165,10 +151,7 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     return kSuccess;
   }
   const uq::Result result = uq::run(scenario, options, &summary);
-  io::write_result_files(folder, scenario, options, result, summary);
-  if (options.method == uq::Method::Gpc && args.surrogate_samples > 0) {
-    write_surrogate_analysis(folder, scenario, result, args.surrogate_samples, options.threads);
-  }
+  write_outputs(args, folder, scenario, options, result, summary);
   // The results are on disk: the checkpoint has served.
   fs::remove(checkpoint);
   print_study_report(scenario, result, summary, folder);
@@ -201,25 +184,7 @@ void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribu
   auto args = std::make_shared<RunArguments>();
   CLI::App* cmd = app.add_subcommand("run", "Run a gPC or Monte Carlo study and write its moments");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/<method>)");
-  cmd->add_flag("--dump-samples", args->dump_samples, "Also write every sample's trajectory (samples.csv)");
-  cmd->add_option("--surrogate-samples", args->surrogate_samples,
-                  "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
-      ->check(integer_in(0LL))
-      ->capture_default_str();
-  cmd->add_option("--shard", args->shard,
-                  "Run share i of K of the study's blocks (0 <= i < K) and write shard.hpsstate for `hps merge`");
-  cmd->add_flag("--resume", args->resume, "Continue the study from the checkpoint in the output folder");
-  cmd->add_option("--checkpoint-seconds", args->checkpoint_seconds,
-                  "Write the reduced state to the output folder at most this often (0: after every block)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--block-samples", args->block_samples,
-                  "Samples per reduction block (part of the study: changes the last bits of MC moments)")
-      ->check(integer_in(1LL))
-      ->capture_default_str();
-  cmd->add_option("--kill-after-checkpoint", args->kill_after_checkpoint)->group("");  // tests only
-  args->study.add_to(*cmd, true);
+  args->add_to(*cmd);
   cmd->callback([args, cmd, &registry, distribution, &exit_code] {
     args->checkpoint_seconds_given = cmd->count("--checkpoint-seconds") > 0;
     exit_code = run_study(*args, registry, distribution);

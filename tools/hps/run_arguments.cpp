@@ -1,5 +1,11 @@
 #include "tools/hps/run_arguments.hpp"
 
+#include <sstream>
+#include <stdexcept>
+
+#include "hps/mpc/invalid_setting.hpp"
+#include "tools/hps/study_files.hpp"
+
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
 
@@ -59,6 +65,96 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (sampling) o.mc.sampling = *sampling;
   if (threads) o.threads = *threads;
   return o;
+}
+
+void add_format_option(CLI::App& command, OutputFormat& format) {
+  command.add_option("--format", format, "Tables as csv files, or netcdf: one NetCDF-4 file result.nc")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, OutputFormat>{{"csv", OutputFormat::Csv},
+                                                                               {"netcdf", OutputFormat::NetCdf}}))
+      ->default_str("csv");
+}
+
+void RunArguments::add_to(CLI::App& cmd) {
+  cmd.add_option("--out", out, "Output folder (default out/<scenario>/<method>)");
+  cmd.add_flag("--dump-samples", dump_samples, "Also write every sample's trajectory (samples.csv)");
+  cmd.add_option("--surrogate-samples", surrogate_samples,
+                 "gPC: samples of the surrogate for quantiles, bound risk and sizing (0: none)")
+      ->check(integer_in(0LL))
+      ->capture_default_str();
+  add_format_option(cmd, format);
+  cmd.add_option("--shard", shard,
+                 "Run share i of K of the study's blocks (0 <= i < K) and write shard.hpsstate for `hps merge`");
+  cmd.add_flag("--resume", resume, "Continue the study from the checkpoint in the output folder");
+  cmd.add_option("--checkpoint-seconds", checkpoint_seconds,
+                 "Write the reduced state to the output folder at most this often (0: after every block)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--block-samples", block_samples,
+                 "Samples per reduction block (part of the study: changes the last bits of MC moments)")
+      ->check(integer_in(1LL))
+      ->capture_default_str();
+  cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
+  study.add_to(cmd, true);
+}
+
+uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario) {
+  apply_solver(scenario, args.study.solver);
+  uq::RunOptions options = args.study.apply(scenario);
+  options.keep_samples = args.dump_samples;
+  options.block_samples = args.block_samples;
+  if (!args.shard.empty()) options.shard = parse_shard(args.shard);
+  validate_study(scenario, options);
+  options.identity = scenario_identity(scenario);
+  return options;
+}
+
+RunArguments parse_named_run_arguments(const std::vector<std::pair<std::string, std::string>>& named) {
+  RunArguments args;
+  CLI::App app("hps run's options by name");
+  args.add_to(app);
+  std::vector<std::string> known;
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->get_group().empty() || o->get_lnames().empty() || o->get_lnames()[0] == "help") continue;
+    std::string name = o->get_lnames()[0];
+    for (char& c : name) c = c == '-' ? '_' : c;
+    known.push_back(name);
+  }
+  std::vector<std::string> words;
+  for (const auto& [name, value] : named) {
+    std::string option = name;
+    for (char& c : option) c = c == '_' ? '-' : c;
+    CLI::Option* o = app.get_option_no_throw("--" + option);
+    if (!o || o->get_group().empty() || name == "help") {
+      throw std::invalid_argument("unknown option '" + name + "' (known: " + CLI::detail::join(known, ", ") + ")");
+    }
+    if (o->get_expected_max() == 0) {  // a flag
+      if (value == "true") {
+        words.push_back("--" + option);
+      } else if (value != "false") {
+        throw std::invalid_argument(name + ": expected True or False, got '" + value + "'");
+      }
+      continue;
+    }
+    words.push_back("--" + option);
+    std::istringstream values(value);
+    for (std::string v; values >> v;) words.push_back(v);
+  }
+  try {
+    std::vector<std::string> reversed(words.rbegin(), words.rend());  // CLI11 takes them last first
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    for (const auto& [name, value] : named) {
+      std::string option = name;
+      for (char& c : option) c = c == '_' ? '-' : c;
+      for (auto at = message.find("--" + option); at != std::string::npos; at = message.find("--" + option)) {
+        message.replace(at, option.size() + 2, name);
+      }
+    }
+    throw std::invalid_argument(message);
+  }
+  args.checkpoint_seconds_given = app.count("--checkpoint-seconds") > 0;
+  return args;
 }
 
 }  // namespace hps::cli

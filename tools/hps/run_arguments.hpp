@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -31,5 +33,47 @@ struct StudyArguments {
   // The scenario's study settings with these overrides applied.
   uq::RunOptions apply(const uq::Scenario& scenario) const;
 };
+
+// How `hps run` writes its tables: CSV files, or one NetCDF-4 file
+// (result.nc, engine/io/netcdf_file.hpp) beside summary.json.
+enum class OutputFormat { Csv, NetCdf };
+// --format csv|netcdf (hps run, hps merge).
+void add_format_option(CLI::App& command, OutputFormat& format);
+
+// Everything `hps run` takes besides the scenario's path. The Python module
+// fills the same struct from keyword arguments (parse_named_run_arguments),
+// so both share the options' names, checks and defaults.
+struct RunArguments {
+  std::string scenario;  // the scenario file (the command's positional argument)
+  std::string out;
+  bool dump_samples = false;
+  long long surrogate_samples = 100000;
+  StudyArguments study;
+  std::string shard;
+  bool resume = false;
+  double checkpoint_seconds = 5.0;
+  long long block_samples = 16;
+  bool checkpoint_seconds_given = false;
+  OutputFormat format = OutputFormat::Csv;
+  long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
+
+  void add_to(CLI::App& command);
+};
+
+// The study's options from the scenario and the arguments, checked as
+// `hps run` checks them: the solver override is applied to the scenario, the
+// study overrides, samples kept, blocks and shard, then validated (throws
+// std::invalid_argument naming the scenario file and the setting) and the
+// scenario's settings added to the study's identity. No observer, no
+// checkpoint (those depend on the caller's output folder).
+uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario);
+
+// Arguments given by name, as Python's keyword arguments: ("max_runs", "40")
+// is --max-runs 40, ("kinks", "true") is --kinks ("false": left out), a
+// list is several values separated by spaces. Parsed by the options of
+// `hps run`, so a bad value gets the program's message, with the keyword's
+// name; throws std::invalid_argument (also for an unknown name, listing the
+// known ones).
+RunArguments parse_named_run_arguments(const std::vector<std::pair<std::string, std::string>>& named);
 
 }  // namespace hps::cli

@@ -1,0 +1,18 @@
+"""hps from Python: uncertainty quantification of nonlinear MPC closed loops.
+
+    import hps
+    result = hps.run("models/cstr_paper.toml", method="gpc")
+    result.moments          # xarray Dataset (time, quantity)
+
+See docs/python.md.
+"""
+
+from . import _hps
+from ._datasets import Comparison, Result
+from ._errors import ScenarioError
+from ._scenario import Scenario, expression_text, load, loads
+from ._study import compare, run, simulate
+
+__version__ = _hps.__version__
+__all__ = ["Comparison", "Result", "Scenario", "ScenarioError", "compare", "expression_text", "load", "loads",
+           "run", "simulate"]

@@ -1,0 +1,195 @@
+// Studies from Python. The keyword arguments go through the program's own
+// option definitions (tools/hps/run_arguments.hpp), so names, checks,
+// defaults and therefore bits are those of `hps run`. The study runs on a
+// thread of its own with the GIL released; the calling thread wakes every
+// tenth of a second to let Python handle signals (Ctrl-C) and to report
+// progress, and asks the study to stop when Python raised.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "hps/io/number_format.hpp"
+#include "hps/mpc/closed_loop.hpp"
+#include "hps/uq/run.hpp"
+#include "tools/hps/cli_common.hpp"
+#include "tools/hps/run_arguments.hpp"
+#include "tools/hps/study_files.hpp"
+#include "tools/hps/study_outputs.hpp"
+#include "tools/python/bindings.hpp"
+
+namespace hps::python {
+namespace {
+
+// Progress for the waiting thread, and its request to stop.
+class PythonObserver : public uq::RunObserver {
+ public:
+  void on_sample(const uq::RunProgress& p) override {
+    done_.store(p.done);
+    total_.store(p.total);
+    failed_.store(p.failed);
+  }
+  bool stop_requested() override { return stop_.load(); }
+  void stop() { stop_.store(true); }
+  py::tuple progress() const { return py::make_tuple(done_.load(), total_.load(), failed_.load()); }
+  std::int64_t done() const { return done_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> done_{0}, total_{0}, failed_{0};
+};
+
+// A Python exception taken while the study winds down, raised again after.
+class PendingError {
+ public:
+  ~PendingError() {
+    Py_XDECREF(type_);
+    Py_XDECREF(value_);
+    Py_XDECREF(trace_);
+  }
+  bool set() const { return type_ != nullptr; }
+  void take() { PyErr_Fetch(&type_, &value_, &trace_); }
+  [[noreturn]] void raise() {
+    PyErr_Restore(type_, value_, trace_);
+    type_ = value_ = trace_ = nullptr;
+    throw py::error_already_set();
+  }
+
+ private:
+  PyObject *type_ = nullptr, *value_ = nullptr, *trace_ = nullptr;
+};
+
+std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
+                                       const std::vector<std::pair<std::string, std::string>>& named,
+                                       const py::object& progress, double poll_seconds) {
+  namespace fs = std::filesystem;
+  auto study = std::make_shared<StudyResult>();
+  cli::RunArguments args = cli::parse_named_run_arguments(named);
+  args.scenario = scenario.source;
+  if (!args.shard.empty()) throw std::invalid_argument("shard: run shards with the hps program (hps run --shard)");
+  study->scenario = scenario.scenario;
+  study->scenario_text = scenario.text;
+  study->options = cli::study_options(args, study->scenario);
+  uq::RunOptions& options = study->options;
+  std::string checkpoint;
+  if (!args.out.empty()) {
+    study->folder = cli::output_folder(args.out, scenario.source, uq::method_name(options.method));
+    checkpoint = (fs::path(study->folder) / cli::kCheckpointFile).string();
+    if (!args.resume && fs::exists(checkpoint)) {
+      throw std::invalid_argument(checkpoint + " holds an unfinished study: pass resume=True to continue it, or "
+                                  "remove it to start again");
+    }
+    if (!uq::runs_on_leja_points(options) && !uq::runs_split_at_kinks(options)) {
+      options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
+    }
+  } else if (args.resume) {
+    throw std::invalid_argument("resume: needs out=FOLDER (the checkpoint is kept in the output folder)");
+  }
+  PythonObserver observer;
+  options.observer = &observer;
+
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::exception_ptr failure;
+  PendingError pending;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        study->result = uq::run(study->scenario, options, &study->summary);
+        study->surrogate = cli::surrogate_analysis(args, study->scenario, options, study->result);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_all();
+    });
+    const auto poll = std::chrono::duration<double>(poll_seconds);
+    std::int64_t reported = -1;
+    for (;;) {
+      {
+        std::unique_lock lock(mutex);
+        if (finished.wait_for(lock, poll, [&] { return done; })) break;
+      }
+      py::gil_scoped_acquire acquire;
+      if (pending.set()) continue;
+      if (PyErr_CheckSignals() != 0) {
+        pending.take();
+        observer.stop();
+        continue;
+      }
+      if (!progress.is_none() && observer.done() != reported) {
+        reported = observer.done();
+        try {
+          progress(observer.progress());
+        } catch (py::error_already_set& e) {
+          e.restore();
+          pending.take();
+          observer.stop();
+        }
+      }
+    }
+    worker.join();
+  }
+  options.observer = nullptr;
+  if (pending.set()) pending.raise();  // the study stopped (StudyStopped) or had finished: Python's error wins
+  if (failure) std::rethrow_exception(failure);
+  if (!progress.is_none()) progress(observer.progress());
+  if (!study->folder.empty()) {
+    cli::write_study_outputs(args, study->folder, study->scenario, study->scenario_text, options, study->result,
+                             study->summary, study->surrogate ? &*study->surrogate : nullptr);
+    fs::remove(checkpoint);
+  }
+  return study;
+}
+
+py::dict simulate(const Scenario& scenario, const std::map<std::string, double>& theta_overrides,
+                  const std::string& solver) {
+  uq::Scenario s = scenario.scenario;
+  if (!solver.empty()) {
+    const std::optional<mpc::SolverKind> kind = mpc::parse_solver(solver);
+    if (!kind) throw std::invalid_argument("solver: expected slsqp or sqp, got '" + solver + "'");
+    s.mpc.solver = *kind;
+  }
+  std::vector<std::string> overrides;
+  for (const auto& [name, value] : theta_overrides) overrides.push_back(name + "=" + io::format_number(value));
+  const Eigen::VectorXd theta = cli::apply_theta_overrides(s, s.nominal_theta, overrides);
+  mpc::ClosedLoopResult r;
+  {
+    py::gil_scoped_release release;
+    mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
+    r = loop.run(theta);
+  }
+  py::dict out;
+  out["times"] = r.times;
+  out["states"] = r.states;
+  out["inputs"] = r.inputs;
+  out["theta"] = theta;
+  out["failed"] = r.failed;
+  out["failed_step"] = r.failed_step;
+  out["failure"] = r.failure;
+  out["solves"] = r.summary.solves();
+  out["mean_sqp_iterations"] = r.summary.mean_iterations();
+  return out;
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  m.def("run", &run_study, py::arg("scenario"), py::arg("options"), py::arg("progress") = py::none(),
+        py::arg("poll_seconds") = 0.1,
+        "Runs a study; options are (name, value text) pairs of `hps run`'s options.");
+  m.def("simulate", &simulate, py::arg("scenario"), py::arg("theta"), py::arg("solver") = "");
+}
+
+}  // namespace hps::python
