@@ -11,8 +11,8 @@ from . import _hps
 from ._datasets import Comparison, Result
 from ._errors import ScenarioError
 from ._scenario import Scenario, expression_text, load, loads
-from ._study import compare, run, simulate
+from ._study import compare, moment_gaps, run, simulate
 
 __version__ = _hps.__version__
 __all__ = ["Comparison", "Result", "Scenario", "ScenarioError", "compare", "expression_text", "load", "loads",
-           "run", "simulate"]
+           "moment_gaps", "run", "simulate"]

@@ -87,4 +87,13 @@ def compare(scenario, mc_samples=None, progress=None, **options):
     if mc_samples is not None:
         mc_options["samples"] = mc_samples
     mc = run(scenario, progress=progress, method="mc", **mc_options)
-    return Comparison(gpc, mc, _hps.compare_moments(gpc._native, mc._native))
+    return Comparison(gpc, mc, moment_gaps(gpc, mc))
+
+
+def moment_gaps(reference, other):
+    """How far two studies' moments are apart, per quantity, as `hps
+    compare` reports it (engine/uq/moment_comparison.hpp): the largest gap
+    of mean and variance over time and when, the Monte Carlo standard error
+    there, the largest gap in standard errors (max_mean_z, max_variance_z;
+    instants below the noise floor skipped) and gPC's estimated errors."""
+    return _hps.compare_moments(reference._native, other._native)
