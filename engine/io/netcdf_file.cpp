@@ -48,7 +48,8 @@ class NetCdfFile {
   }
   void chunk_and_compress(int var, const std::vector<std::size_t>& chunks, const char* name) {
     check(nc_def_var_chunking(id_, var, NC_CHUNKED, chunks.data()), name);
-    check(nc_def_var_deflate(id_, var, 1, 1, 1), name);  // shuffle, deflate level 1
+    // Deflate level 1 without the byte shuffle, which measured larger and slower on trajectories.
+    check(nc_def_var_deflate(id_, var, 0, 1, 1), name);
   }
   void text_attribute(int var, const char* name, const std::string& value) {
     check(nc_put_att_text(id_, var, name, value.size(), value.c_str()), name);
@@ -224,12 +225,18 @@ void write_file(const std::string& path, const uq::Scenario& scenario, const std
       nc.put(weight_var, column.data());
     }
     if (trajectories) {
-      const std::size_t q = r.quantity_count();
-      // A failed sample's trajectory may be shorter: the rest stays NaN.
-      for (std::size_t s = 0; s < samples; ++s) {
-        const Eigen::MatrixXd& v = r.samples[s].values;
-        if (v.size() == 0) continue;
-        nc.put_slab(trajectory_var, {s, 0, 0}, {1, static_cast<std::size_t>(v.cols()), q}, v.data());
+      // One write per chunk: HDF5's cost per call is far above a sample's.
+      const std::size_t k = r.instant_count(), q = r.quantity_count();
+      std::vector<double> buffer(kSamplesPerChunk * k * q);
+      for (std::size_t first = 0; first < samples; first += kSamplesPerChunk) {
+        const std::size_t n = std::min(kSamplesPerChunk, samples - first);
+        // A failed sample's trajectory may be shorter: the rest stays NaN.
+        std::fill(buffer.begin(), buffer.end(), std::nan(""));
+        for (std::size_t i = 0; i < n; ++i) {
+          const Eigen::MatrixXd& v = r.samples[first + i].values;  // quantities × instants: (time, quantity)
+          std::copy(v.data(), v.data() + v.size(), buffer.begin() + static_cast<std::ptrdiff_t>(i * k * q));
+        }
+        nc.put_slab(trajectory_var, {first, 0, 0}, {n, k, q}, buffer.data());
       }
     }
   }

@@ -190,7 +190,7 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
     std::size_t ordinal = 0;
     using Job = std::pair<std::size_t, std::int64_t>;  // (ordinal, sample index)
     flow::input_node<Job> source(g, [&](tbb::flow_control& control) -> Job {
-      if (options.observer && options.observer->stop_requested()) {
+      if (!exchange && options.observer && options.observer->stop_requested()) {
         stopped = true;
         control.stop();
         return {};
@@ -241,10 +241,11 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
     if (options.observer) options.observer->on_finish(progress(done));
   });
   if (stopped) {
-    if (!exchange) checkpoint(true);
-    throw StudyStopped("study stopped by its observer after " + std::to_string(samples_before(state.tree.next_block(), state) - shard_first) +
-                       " of " + std::to_string(total) + " samples" +
-                       (options.checkpoint.path.empty() ? "" : " (checkpoint: " + options.checkpoint.path + ")"));
+    checkpoint(true);
+    const std::int64_t kept = samples_before(state.tree.next_block(), state) - shard_first;
+    throw StudyStopped("study stopped by its observer; " + std::to_string(kept) + " of " + std::to_string(total) +
+                       " samples kept" +
+                       (options.checkpoint.path.empty() ? "" : " in the checkpoint " + options.checkpoint.path));
   }
   // The process that finishes the study waits here for the others' blocks:
   // its wall time is the study's.

@@ -34,8 +34,9 @@ class RunObserver {
   // The samples under way are finished, the checkpoint is written (when
   // RunOptions::checkpoint names one) and the run throws StudyStopped; a
   // resume continues to the same bits as an uninterrupted run. Studies that
-  // run outside the block runner (gPC on Leja points, split at kinks) do not
-  // ask.
+  // run outside the block runner (gPC on Leja points, split at kinks) and
+  // distributed runs (whose other processes wait for this one's blocks) do
+  // not ask.
   virtual bool stop_requested() { return false; }
 };
 

@@ -61,7 +61,7 @@ def test_trajectories_are_chunked_by_samples_and_compressed(mc_files):
     with netCDF4.Dataset(nc / "result.nc") as f:
         v = f.variables["trajectory"]
         assert v.chunking() == [40, 121, 4]
-        assert v.filters()["zlib"] and v.filters()["shuffle"]
+        assert v.filters()["zlib"] and v.filters()["complevel"] == 1
 
 
 def test_gpc_file_holds_moments_errors_sobol_and_quantiles(tmp_path):

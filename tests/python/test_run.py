@@ -165,3 +165,24 @@ def test_compare_runs_both_methods(cstr_paper_path):
     assert c.gpc.method == "gpc" and c.mc.method == "mc"
     assert c.mc.summary["samples"] == 64
     assert [g["quantity"] for g in c.gaps] == ["CA", "T", "u1", "u2"]
+
+
+def test_progress_true_draws_a_tqdm_bar(cstr_paper_path, capsys):
+    pytest.importorskip("tqdm")
+    hps.run(cstr_paper_path, method="mc", samples=16, progress=True)
+    assert "16/16" in capsys.readouterr().err
+
+
+def test_out_with_netcdf_writes_result_nc(tmp_path, cstr_paper_path):
+    import xarray as xr
+    result = hps.run(cstr_paper_path, method="mc", samples=16, out=tmp_path, format="netcdf")
+    assert not (tmp_path / "moments.csv").exists()
+    with xr.open_dataset(tmp_path / "result.nc") as ds:
+        assert ds["var"].values.tobytes() == result.moments["var"].values.tobytes()
+
+
+def test_scenario_from_text_runs_like_its_file(cstr_paper_path):
+    text = open(cstr_paper_path).read()
+    a = hps.run(hps.loads(text, source=cstr_paper_path), method="mc", samples=16)
+    b = hps.run(cstr_paper_path, method="mc", samples=16)
+    assert a.moments["mean"].values.tobytes() == b.moments["mean"].values.tobytes()
