@@ -27,15 +27,24 @@ def timed(f):
 
 
 with tempfile.TemporaryDirectory() as folder:
-    cli, call, process = [], [], []
+    cli, call, process, first_call, imports = [], [], [], [], []
     for i in range(repeats):  # interleaved, so that the machine's load falls on both alike
         cli.append(timed(lambda: subprocess.run([binary, "run", scenario, "--method", "gpc", "--no-progress",
                                                  "--out", f"{folder}/cli{i}"], check=True, capture_output=True)))
         call.append(timed(lambda: hps.run(scenario, method="gpc", out=f"{folder}/py{i}")))
-        process.append(timed(lambda: subprocess.run(
-            [sys.executable, "-c", f"import hps; hps.run({scenario!r}, method='gpc', out='{folder}/pp{i}')"],
-            check=True, capture_output=True)))
-    for name, t in (("hps run (process)", cli), ("hps.run() call", call), ("python -c 'import hps; hps.run()'", process)):
+        child = ("import time; t0 = time.perf_counter(); import hps; t1 = time.perf_counter(); "
+                 f"hps.run({scenario!r}, method='gpc', out='{folder}/pp{i}'); "
+                 "print(t1 - t0, time.perf_counter() - t1)")
+        done = []
+        process.append(timed(lambda: done.append(subprocess.run([sys.executable, "-c", child], check=True,
+                                                                capture_output=True, text=True).stdout)))
+        imported, called = map(float, done[0].split())
+        imports.append(imported)
+        first_call.append(called)
+    for name, t in (("hps run (process)", cli), ("hps.run() call, warm process", call),
+                    ("hps.run() call, first in its process", first_call), ("import hps", imports),
+                    ("python -c 'import hps; hps.run()'", process)):
         print(f"{name:36s} median {statistics.median(t):.3f} s  (min {min(t):.3f}, max {max(t):.3f})")
-    print(f"call over program: {100 * (statistics.median(call) / statistics.median(cli) - 1):+.1f} %; "
+    print(f"call over program: {100 * (statistics.median(call) / statistics.median(cli) - 1):+.1f} % (warm), "
+          f"{100 * (statistics.median(first_call) / statistics.median(cli) - 1):+.1f} % (first call); "
           f"whole Python process over program: {100 * (statistics.median(process) / statistics.median(cli) - 1):+.1f} %")

@@ -4,9 +4,15 @@
 import json
 
 import numpy as np
-import xarray as xr
 
 from . import _hps
+
+
+def _xarray():
+    # xarray (with pandas) takes seconds to import: only results that are
+    # looked at as datasets pay for it.
+    import xarray
+    return xarray
 
 
 class Result:
@@ -70,7 +76,7 @@ class Result:
         elif n.has_table("mean_se"):
             data["mean_error"] = self._table("mean_se")
             data["var_error"] = self._table("var_se")
-        return xr.Dataset(data, coords=self._coords(), attrs=self._attrs())
+        return _xarray().Dataset(data, coords=self._coords(), attrs=self._attrs())
 
     @property
     def mc_errors(self):
@@ -78,7 +84,7 @@ class Result:
         n = self._native
         if not n.has_table("mean_se"):
             raise ValueError("a gPC study has no Monte Carlo standard errors (see moments' mean_error, var_error)")
-        return xr.Dataset({name: self._table(name) for name in ("mean_se", "var_se", "min", "max")},
+        return _xarray().Dataset({name: self._table(name) for name in ("mean_se", "var_se", "min", "max")},
                           coords=self._coords(), attrs=self._attrs())
 
     @property
@@ -88,14 +94,14 @@ class Result:
         if not n.parameters or n.method != "gpc":
             raise ValueError("Sobol indices come from a gPC study")
         dims = ("time", "quantity", "parameter")
-        return xr.Dataset({"first_order": (dims, n.sobol("first_order")), "total": (dims, n.sobol("total"))},
+        return _xarray().Dataset({"first_order": (dims, n.sobol("first_order")), "total": (dims, n.sobol("total"))},
                           coords={**self._coords(), "parameter": list(n.parameters)}, attrs=self._attrs())
 
     @property
     def quantiles(self):
         """gPC (time, quantity, level): the surrogate's quantiles."""
         n = self._native
-        return xr.Dataset({"quantile": (("time", "quantity", "level"), n.quantiles())},
+        return _xarray().Dataset({"quantile": (("time", "quantity", "level"), n.quantiles())},
                           coords={**self._coords(), "level": list(n.quantile_levels)}, attrs=self._attrs())
 
     @property
@@ -113,14 +119,14 @@ class Result:
             data["trajectory"] = (("sample", "time", "quantity"), n.sample_values())
         if n.method == "gpc":
             data["weight"] = ("sample", n.sample_weight())
-        return xr.Dataset(data, coords=coords, attrs=self._attrs())
+        return _xarray().Dataset(data, coords=coords, attrs=self._attrs())
 
     def dataset(self):
         """Everything in one dataset, as the NetCDF file holds it."""
         n = self._native
         parts = [self.moments.drop_vars(["mean_error", "var_error"], errors="ignore")]
         if n.has_table("mean_error"):
-            parts.append(xr.Dataset({k: self._table(k) for k in ("mean_error", "var_error")}))
+            parts.append(_xarray().Dataset({k: self._table(k) for k in ("mean_error", "var_error")}))
         if n.has_table("mean_se"):
             parts.append(self.mc_errors)
         if n.method == "gpc" and n.parameters:
@@ -129,7 +135,7 @@ class Result:
             parts.append(self.quantiles)
         if n.sample_count:
             parts.append(self.samples)
-        ds = xr.merge(parts, combine_attrs="override")
+        ds = _xarray().merge(parts, combine_attrs="override")
         ds.attrs = self._attrs()
         return ds
 

@@ -1,7 +1,6 @@
 """Studies from Python: hps.run, hps.simulate, hps.compare."""
 
 import numpy as np
-import xarray as xr
 
 from . import _hps
 from ._datasets import Comparison, Result
@@ -67,6 +66,7 @@ def simulate(scenario, theta=None, solver=None):
     of name to value), as `hps simulate`: a dataset of the states
     (deviation coordinates) and inputs over time."""
     s = as_scenario(scenario)
+    import xarray as xr
     r = _hps.simulate(s._native, dict(theta or {}), solver or "")
     values = np.vstack([r["states"], r["inputs"]]).T
     ds = xr.Dataset({"value": (("time", "quantity"), values)},
