@@ -115,6 +115,7 @@ void write_file(const std::string& path, const uq::Scenario& scenario, const std
     if (!has_shape(m, r)) return;
     const int var = nc.variable(name, NC_DOUBLE, {time, quantity});
     nc.text_attribute(var, "long_name", long_name);
+    nc.text_attribute(var, "coordinates", "units");  // xarray: units become a coordinate, as in hps's datasets
     tables.emplace_back(var, &m);
   };
   table("mean", r.mean, "mean");
@@ -165,12 +166,12 @@ void write_file(const std::string& path, const uq::Scenario& scenario, const std
     for (int p = 0; p < info.ntheta(); ++p) {
       theta_vars.push_back(nc.variable(info.parameter_names[p], NC_DOUBLE, {sample}));
       nc.text_attribute(theta_vars.back(), "units", info.parameter_units[p]);
-      coordinates += (p ? " " : "") + info.parameter_names[p];
+      coordinates += info.parameter_names[p] + " ";
     }
     if (r.method == uq::Method::Gpc) weight_var = nc.variable("weight", NC_DOUBLE, {sample});
     if (trajectories) {
       trajectory_var = nc.variable("trajectory", NC_DOUBLE, {sample, time, quantity});
-      nc.text_attribute(trajectory_var, "coordinates", coordinates);
+      nc.text_attribute(trajectory_var, "coordinates", coordinates + "units");
       nc.text_attribute(trajectory_var, "long_name", "closed-loop trajectory of each kept sample");
       nc.chunk_and_compress(trajectory_var,
                             {std::min(samples, kSamplesPerChunk), static_cast<std::size_t>(r.instant_count()),

@@ -53,6 +53,7 @@ def test_monte_carlo_file_holds_the_csvs_numbers(mc_files):
         assert json.loads(ds.attrs["summary"])["samples"] == 40
         assert ds.attrs["hps_version"] == hps.__version__
         assert list(ds["units"].values) == ["kmol/m^3", "K", "kmol/m^3", "kJ/s"]
+        assert "units" in ds.coords  # as in hps's own datasets
 
 
 def test_trajectories_are_chunked_by_samples_and_compressed(mc_files):
