@@ -160,8 +160,9 @@ def test_simulate_is_one_closed_loop(cstr_paper_path):
     assert abs(float(ds["value"].sel(quantity="CA").values[-1])) < abs(float(ds["value"].sel(quantity="CA").values[0]))
 
 
-def test_compare_runs_both_methods(cstr_paper_path):
-    c = hps.compare(cstr_paper_path, mc_samples=64, surrogate_samples=0)
+def test_compare_runs_both_methods(cstr_paper_path, tmp_path):
+    c = hps.compare(cstr_paper_path, mc_samples=64, surrogate_samples=0, out=tmp_path)
+    assert (tmp_path / "gpc" / "moments.csv").exists() and (tmp_path / "mc" / "mc_errors.csv").exists()
     assert c.gpc.method == "gpc" and c.mc.method == "mc"
     assert c.mc.summary["samples"] == 64
     assert [g["quantity"] for g in c.gaps] == ["CA", "T", "u1", "u2"]

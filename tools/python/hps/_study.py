@@ -82,8 +82,11 @@ def compare(scenario, mc_samples=None, progress=None, **options):
     scenario's) with the same other options, as `hps compare`; returns a
     Comparison with both Results and the moments' largest gaps."""
     options.pop("method", None)
-    gpc = run(scenario, progress=progress, method="gpc", **options)
-    mc_options = dict(options)
+    out = options.pop("out", None)
+    gpc_options, mc_options = dict(options), dict(options)
+    if out is not None:  # as `hps compare --out DIR`: DIR/gpc and DIR/mc
+        gpc_options["out"], mc_options["out"] = f"{out}/gpc", f"{out}/mc"
+    gpc = run(scenario, progress=progress, method="gpc", **gpc_options)
     if mc_samples is not None:
         mc_options["samples"] = mc_samples
     mc = run(scenario, progress=progress, method="mc", **mc_options)
