@@ -22,8 +22,8 @@ constexpr const char* kMarker = "UNFINISHED";
 // The files that say "an hps command wrote this folder": only such a folder
 // (or an empty one) is replaced as a whole.
 bool written_by_hps(const fs::path& folder) {
-  for (const char* name : {"summary.json", "simulate.json", "compare.json", "converge.json", "checkpoint.hpsstate",
-                           "shard.hpsstate"}) {
+  for (const char* name : {"summary.json", "simulate.json", "compare.json", "converge.json", "risk.json",
+                           "checkpoint.hpsstate", "shard.hpsstate"}) {
     if (fs::exists(folder / name)) return true;
   }
   return false;

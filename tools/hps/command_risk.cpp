@@ -1,6 +1,5 @@
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -8,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hps/io/published_folder.hpp"
 #include "hps/io/scenario_json.hpp"
+#include "hps/io/text_file.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
 #include "tools/hps/cli_common.hpp"
 
@@ -108,6 +109,7 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
   options.seed = args.seed.value_or(scenario.study.mc.seed);
   options.threads = args.threads.value_or(scenario.study.threads);
   const std::string folder = output_folder(args.out, args.scenario, "risk");
+  io::PublishedFolder published(folder);  // locked now, published whole at the end
 
   nlohmann::json out;
   out["scenario"] = io::scenario_json(scenario);
@@ -136,11 +138,9 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
     if (e.zero_failure) std::printf("  no loop hit: P <= %.4g with %g %% confidence\n", e.upper, 100.0 * e.confidence);
     if (!e.complete) std::printf("  incomplete: the run budget ended before a level hit the event\n");
   }
-  // Written beside and renamed, so that risk.json is complete or absent.
-  const std::string path = folder + "/risk.json";
-  write_text(path + ".tmp", out.dump(2));
-  std::filesystem::rename(path + ".tmp", path);
-  std::printf("wrote %s\n", path.c_str());
+  io::write_text_file(published.file("risk.json"), out.dump(2));
+  published.publish();
+  std::printf("wrote %s/risk.json\n", folder.c_str());
   return kSuccess;
 }
 

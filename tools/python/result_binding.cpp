@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include "hps/io/netcdf_file.hpp"
+#include "hps/io/published_folder.hpp"
 #include "hps/io/result_files.hpp"
 #include "hps/uq/moment_comparison.hpp"
 #include "tools/hps/cli_common.hpp"
@@ -170,8 +171,10 @@ void bind_result(py::module_& m) {
             args.scenario = s.scenario.source;
             const std::string out = cli::output_folder(folder, s.scenario.source, uq::method_name(s.result.method));
             py::gil_scoped_release release;
-            cli::write_study_outputs(args, out, s.scenario, s.scenario_text, s.options, s.result, s.summary,
-                                     s.surrogate ? &*s.surrogate : nullptr);
+            io::PublishedFolder published(out);
+            cli::write_study_outputs(args, published.staging().string(), s.scenario, s.scenario_text, s.options,
+                                     s.result, s.summary, s.surrogate ? &*s.surrogate : nullptr);
+            published.publish();
           },
           py::arg("folder"), py::arg("format") = "csv", "Writes the files `hps run --out FOLDER` writes.");
 

@@ -18,6 +18,7 @@
 #include <pybind11/stl.h>
 
 #include "hps/io/number_format.hpp"
+#include "hps/io/published_folder.hpp"
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
@@ -80,14 +81,17 @@ std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
   study->options = cli::study_options(args, study->scenario);
   uq::RunOptions& options = study->options;
   std::string checkpoint;
+  std::unique_ptr<io::PublishedFolder> published;  // with out=: the folder, locked, published when complete
   if (!args.out.empty()) {
     study->folder = cli::output_folder(args.out, scenario.source, uq::method_name(options.method));
+    published = std::make_unique<io::PublishedFolder>(study->folder);
     checkpoint = (fs::path(study->folder) / cli::kCheckpointFile).string();
     if (!args.resume && fs::exists(checkpoint)) {
       throw std::invalid_argument(checkpoint + " holds an unfinished study: pass resume=True to continue it, or "
                                   "remove it to start again");
     }
-    if (!uq::runs_on_leja_points(options) && !uq::runs_split_at_kinks(options)) {
+    if (uq::runs_in_blocks(uq::resolve_algorithm(options, study->scenario.dimension()))) {
+      published->create_target();
       options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
     }
   } else if (args.resume) {
@@ -145,10 +149,11 @@ std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
   if (pending.set()) pending.raise();  // the study stopped (StudyStopped) or had finished: Python's error wins
   if (failure) std::rethrow_exception(failure);
   if (!progress.is_none()) progress(observer.progress());
-  if (!study->folder.empty()) {
-    cli::write_study_outputs(args, study->folder, study->scenario, study->scenario_text, options, study->result,
-                             study->summary, study->surrogate ? &*study->surrogate : nullptr);
-    fs::remove(checkpoint);
+  if (published) {
+    cli::write_study_outputs(args, published->staging().string(), study->scenario, study->scenario_text, options,
+                             study->result, study->summary, study->surrogate ? &*study->surrogate : nullptr);
+    // The previous folder, and with it the checkpoint that has served, goes.
+    published->publish();
   }
   return study;
 }
