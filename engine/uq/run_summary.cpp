@@ -1,7 +1,5 @@
 #include "hps/uq/run_summary.hpp"
 
-#include <cstdio>
-
 #include "hps/formatted.hpp"
 
 namespace hps::uq {
@@ -12,8 +10,8 @@ std::string RunSummary::brief_report() const {
                 method == Method::Gpc ? "gPC" : "Monte Carlo", static_cast<long long>(samples),
                 static_cast<long long>(failed_samples), threads, wall_seconds, cpu_seconds, samples_per_second());
   if (parts > 1) {
-    text += formatted("\n  resumed: this part %.2f s wall, %.2f s CPU; all %d parts %.2f s wall, %.2f s CPU", wall_seconds,
-                      cpu_seconds, parts, all_parts_wall_seconds, all_parts_cpu_seconds);
+    text += formatted("\n  resumed: this part %.2f s wall, %.2f s CPU; all %d parts %.2f s wall, %.2f s CPU",
+                      wall_seconds, cpu_seconds, parts, all_parts_wall_seconds, all_parts_cpu_seconds);
   }
   return text;
 }
@@ -31,17 +29,13 @@ std::string RunSummary::full_report() const {
       moments_valid ? "valid" : "INVALID from the first failed instant on (failed gPC nodes)");
   report += "\n  solver noise floor (" + noise_floor_source + "):";
   for (std::size_t q = 0; q < noise_floor.size() && q < quantities.size(); ++q) {
-    char entry[96];
-    std::snprintf(entry, sizeof entry, " %s %.2g", quantities[q].c_str(), noise_floor[q]);
-    report += entry;
+    report += formatted(" %s %.2g", quantities[q].c_str(), noise_floor[q]);
   }
   std::string unresolved;
   for (std::size_t q = 0; q < unresolved_instants.size() && q < quantities.size(); ++q) {
     if (unresolved_instants[q] == 0) continue;
-    char entry[96];
-    std::snprintf(entry, sizeof entry, "%s %s at %d of %d instants", unresolved.empty() ? "" : ",",
-                  quantities[q].c_str(), unresolved_instants[q], instants);
-    unresolved += entry;
+    unresolved += formatted("%s %s at %d of %d instants", unresolved.empty() ? "" : ",",
+                            quantities[q].c_str(), unresolved_instants[q], instants);
   }
   if (!unresolved.empty()) {
     report += "\n  spread below the noise floor (variance there is solver noise; skewness, kurtosis, Sobol nan):" +
@@ -51,53 +45,41 @@ std::string RunSummary::full_report() const {
     std::string cuts_text, points_text;
     for (const double c : kinks.cuts) cuts_text += (cuts_text.empty() ? "" : " ") + std::to_string(c).substr(0, 6);
     for (const int p : kinks.points_along) points_text += (points_text.empty() ? "" : "+") + std::to_string(p);
-    char entry[400];
     if (kinks.found) {
-      std::snprintf(entry, sizeof entry,
-                    "\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
-                    "%s x %d Gauss points, after %lld pilot runs",
-                    kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(), cuts_text.c_str(),
-                    points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
+      report += formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
+                          "%s x %d Gauss points, after %lld pilot runs",
+                          kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(),
+                          cuts_text.c_str(), points_text.c_str(), kinks.points_across,
+                          static_cast<long long>(kinks.pilot_runs));
     } else {
-      std::snprintf(entry, sizeof entry,
-                    "\n  split at kinks: no input bound switches in every pilot run; a plain %s x %d Gauss grid "
-                    "after %lld pilot runs",
-                    points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
+      report += formatted("\n  split at kinks: no input bound switches in every pilot run; a plain %s x %d Gauss grid "
+                          "after %lld pilot runs",
+                          points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
     }
-    report += entry;
   }
   if (!refinement_stop.empty() && !refinement.empty()) {
     const RefinementStep& last = refinement.back();
-    char entry[320];
-    std::snprintf(entry, sizeof entry,
-                  "\n  adaptive sparse grid: stopped by %s after %zu steps, %lld closed loops; estimated error %.2g of the "
-                  "largest std (mean), %.2g of the largest variance (variance); tolerance %.2g",
-                  refinement_stop == "tolerance" ? "the tolerance (met)"
-                  : refinement_stop == "budget"  ? "the run budget (tolerance NOT met)"
-                                                 : (refinement_stop + " (tolerance NOT met)").c_str(),
-                  refinement.size(), static_cast<long long>(last.runs), last.mean_estimate, last.variance_estimate,
-                  tolerance);
-    report += entry;
+    report += formatted("\n  adaptive sparse grid: stopped by %s after %zu steps, %lld closed loops; estimated error "
+                        "%.2g of the largest std (mean), %.2g of the largest variance (variance); tolerance %.2g",
+                        refinement_stop == "tolerance" ? "the tolerance (met)"
+                        : refinement_stop == "budget"  ? "the run budget (tolerance NOT met)"
+                        : (refinement_stop + " (tolerance NOT met)").c_str(),
+                        refinement.size(), static_cast<long long>(last.runs), last.mean_estimate, last.variance_estimate,
+                        tolerance);
   }
   if (!algorithm.empty()) {
     report += "\n  gPC algorithm: " + algorithm;
     if (!algorithm_reason.empty()) report += " (chosen: " + algorithm_reason + ")";
   }
   for (const SparseFit& f : sparse_fits) {
-    char entry[200];
-    std::snprintf(entry, sizeof entry,
-                  "\n  sparse expansion of %s: %d terms of degree <= %d on %d principal components, "
-                  "leave-one-out error %.2g",
-                  f.quantity.c_str(), f.terms, f.degree, f.components, f.loo_error);
-    report += entry;
+    report += formatted("\n  sparse expansion of %s: %d terms of degree <= %d on %d principal components, "
+                        "leave-one-out error %.2g",
+                        f.quantity.c_str(), f.terms, f.degree, f.components, f.loo_error);
   }
   if (mean_variance_reduction > 0.0) {
-    char entry[200];
-    std::snprintf(entry, sizeof entry,
-                  "\n  control variate: the estimators' variance %.1fx (mean) and %.1fx (variance) smaller than plain "
-                  "Monte Carlo's on the same samples (median over instants)",
-                  mean_variance_reduction, variance_variance_reduction);
-    report += entry;
+    report += formatted("\n  control variate: the estimators' variance %.1fx (mean) and %.1fx (variance) smaller than "
+                        "plain Monte Carlo's on the same samples (median over instants)",
+                        mean_variance_reduction, variance_variance_reduction);
   }
   return report;
 }

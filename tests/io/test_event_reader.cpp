@@ -6,6 +6,7 @@
 
 #include "hps/io/scenario_file.hpp"
 #include "hps/models/registry.hpp"
+#include "tests/support/minimal_scenario.hpp"
 
 // [[events]] in a scenario file: what is read, and the errors (file, line,
 // key, what was expected) for what is not.
@@ -16,28 +17,7 @@ namespace {
 namespace rel = uq::reliability;
 
 // A minimal valid scenario (Van der Pol: states x1, x2; input u; final time 1).
-const std::string base = R"(
-[model]
-name = "van_der_pol"
-[parameters.A]
-distribution = "uniform"
-lower = -0.01
-upper = 0.01
-[mpc]
-nodes = 4
-horizon = 0.6
-sample_time = 0.1
-final_time = 1.0
-Q = [1000.0, 1000.0]
-R = [1e-4]
-x0 = [3.0, 3.0]
-[mpc.terminal]
-poles = [-2.0, -1.0]
-level = 10.0
-[study.gpc]
-points = 4
-order = 3
-)";
+const std::string base = hps::testing::kMinimalScenario;
 
 uq::Scenario parse(const std::string& events) { return parse_scenario(base + events, "e.toml", models::builtin_models()); }
 

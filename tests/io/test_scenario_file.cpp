@@ -4,6 +4,7 @@
 
 #include "hps/io/scenario_file.hpp"
 #include "hps/models/registry.hpp"
+#include "tests/support/minimal_scenario.hpp"
 #include "tests/support/paper_problems.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -58,28 +59,7 @@ TEST(ScenarioFile, PaperVanDerPolFileIsTheScenarioOfScenariosMd) {
 }
 
 // A minimal valid scenario, edited by each bad-input case below.
-const std::string valid = R"(
-[model]
-name = "van_der_pol"
-[parameters.A]
-distribution = "uniform"
-lower = -0.01
-upper = 0.01
-[mpc]
-nodes = 4
-horizon = 0.6
-sample_time = 0.1
-final_time = 1.0
-Q = [1000.0, 1000.0]
-R = [1e-4]
-x0 = [3.0, 3.0]
-[mpc.terminal]
-poles = [-2.0, -1.0]
-level = 10.0
-[study.gpc]
-points = 4
-order = 3
-)";
+const std::string valid = hps::testing::kMinimalScenario;
 
 std::string edited(const std::string& from, const std::string& to) {
   std::string text = valid;
