@@ -58,6 +58,11 @@ bool BlockConvexification::Workspace<Matrix>::project(Eigen::Ref<Eigen::MatrixXd
 }
 
 BlockConvexification::BlockConvexification(const std::vector<int>& block_sizes) : block_sizes_(block_sizes) {
+  // Room for every workspace up front, so that none is ever moved: Eigen's
+  // SelfAdjointEigenSolver(n) leaves its `info` member unset, and moving it
+  // reads that indeterminate value (UndefinedBehaviorSanitizer stops there).
+  inline_workspaces_.reserve(block_sizes_.size());
+  heap_workspaces_.reserve(block_sizes_.size());
   for (const int size : block_sizes_) {
     if (size <= 0) throw std::invalid_argument("BlockConvexification: block sizes must be positive");
     if (size <= kInlineSize) {
