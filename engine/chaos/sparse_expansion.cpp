@@ -130,7 +130,6 @@ SparseExpansionFit fit_sparse_expansion(const std::vector<Germ>& germs, const Ei
       const SparseSelection selection = select_terms(candidates, scores, options.regression);
       if (fit.degree == 0 || selection.loo_error < fit.loo_error) {
         fit.degree = p;
-        fit.candidates = static_cast<int>(columns.size());
         fit.loo_error = selection.loo_error;
         top_terms[g].clear();
         for (const int t : selection.terms) top_terms[g].push_back(columns[static_cast<std::size_t>(t)]);

@@ -52,7 +52,6 @@ struct SparseExpansionOptions {
 
 struct SparseGroupFit {
   int degree = 0;             // the p whose candidates won
-  int candidates = 0;         // their number
   int components = 0;         // principal components the choice used
   double loo_error = 1.0;     // corrected leave-one-out error (relative)
   std::vector<int> terms;     // rows of the expansion's basis this group uses

@@ -54,8 +54,7 @@ Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, Run
   const int threads = thread_count(options);
   const int quantities = static_cast<int>(scenario.quantity_names().size());
   const int instants = scenario.problem.steps() + 1;
-  std::vector<chaos::Germ> germs;
-  for (const auto& u : scenario.uncertain) germs.push_back(u.distribution.germ());
+  const std::vector<chaos::Germ> germs = scenario.germs();
   const chaos::LejaInterpolation leja(germs);
 
   RunSummary s;

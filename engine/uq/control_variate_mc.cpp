@@ -39,8 +39,7 @@ Result run_control_variate_mc(const Scenario& scenario, const RunOptions& option
   }
   const auto n = static_cast<Eigen::Index>(good.size());
   Eigen::MatrixXd xi(dim, n), values(static_cast<Eigen::Index>(quantities) * instants, n);
-  std::vector<chaos::Germ> germs;
-  for (const auto& u : scenario.uncertain) germs.push_back(u.distribution.germ());
+  const std::vector<chaos::Germ> germs = scenario.germs();
   for (Eigen::Index j = 0; j < n; ++j) {
     const SampleRecord& r = *good[static_cast<std::size_t>(j)];
     for (int i = 0; i < dim; ++i) xi(i, j) = chaos::germ_from_unit(germs[static_cast<std::size_t>(i)], r.xi(i));

@@ -62,8 +62,7 @@ Result run_regression_gpc(const Scenario& scenario, const RunOptions& options, R
   }
   Result result = study.result_frame();
   const int quantities = study.quantities();
-  std::vector<chaos::Germ> germs;
-  for (const auto& u : scenario.uncertain) germs.push_back(u.distribution.germ());
+  const std::vector<chaos::Germ> germs = scenario.germs();
   if (static_cast<Eigen::Index>(good.size()) < kMinimumRuns) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     const Eigen::MatrixXd none = Eigen::MatrixXd::Constant(quantities, study.instants(), nan);

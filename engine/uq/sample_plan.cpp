@@ -39,8 +39,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 SamplePlan SamplePlan::gpc(const Scenario& scenario, const GpcOptions& options) {
   SamplePlan plan(scenario, Method::Gpc);
   const int dim = scenario.dimension();
-  std::vector<chaos::Germ> germs;
-  for (const auto& u : scenario.uncertain) germs.push_back(u.distribution.germ());
+  const std::vector<chaos::Germ> germs = scenario.germs();
   if (options.grid == GridKind::Tensor) {
     std::vector<int> points(dim);
     for (int i = 0; i < dim; ++i) points[i] = options.points.size() == 1 ? options.points[0] : options.points[i];

@@ -26,6 +26,12 @@ void Scenario::validate() const {
   mpc::validate_mpc_options(mpc);
 }
 
+std::vector<chaos::Germ> Scenario::germs() const {
+  std::vector<chaos::Germ> out;
+  for (const auto& u : uncertain) out.push_back(u.distribution.germ());
+  return out;
+}
+
 Eigen::VectorXd Scenario::theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
   Eigen::VectorXd theta = nominal_theta;
   for (int i = 0; i < dimension(); ++i) theta(uncertain[i].index) = uncertain[i].distribution.from_germ(xi(i));

@@ -42,6 +42,8 @@ struct Scenario {
   std::vector<std::string> warnings;
 
   int dimension() const { return static_cast<int>(uncertain.size()); }
+  // The germs of the uncertain parameters, in their order.
+  std::vector<chaos::Germ> germs() const;
   // θ for a point of the germs (one coordinate per uncertain parameter).
   Eigen::VectorXd theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const;
   // θ for a point of the unit cube (quantiles; Monte Carlo and LHS).
