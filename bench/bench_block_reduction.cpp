@@ -1,5 +1,5 @@
-// The cost of the block reduction (engine/uq/block_tree.hpp) and of its
-// checkpoints (engine/uq/study_state.hpp), at the paper CSTR's shape: 4
+// The cost of the block reduction (engine/uq/reduce/block_tree.hpp) and of its
+// checkpoints (engine/uq/distribution/study_state.hpp), at the paper CSTR's shape: 4
 // quantities (2 states, 2 inputs) × 121 instants.
 
 #include <benchmark/benchmark.h>
@@ -10,8 +10,8 @@
 
 #include <unistd.h>
 
-#include "hps/uq/block_tree.hpp"
-#include "hps/uq/study_state.hpp"
+#include "hps/uq/reduce/block_tree.hpp"
+#include "hps/uq/distribution/study_state.hpp"
 
 namespace {
 

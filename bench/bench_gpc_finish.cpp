@@ -1,4 +1,4 @@
-// The gPC finish (engine/uq/gpc_reducer.hpp): from the node values of a
+// The gPC finish (engine/uq/reduce/gpc_reducer.hpp): from the node values of a
 // whole study to the coefficients, skewness, kurtosis and error estimate of
 // every output. The Van der Pol file's 20 × 20 study (400 nodes, order 19:
 // 210 terms, a 400-term resolved set, a 39 × 39 fourth-power rule; 3
@@ -9,9 +9,9 @@
 #include <string>
 
 #include "bench/bench_support.hpp"
-#include "hps/uq/gpc_reducer.hpp"
+#include "hps/uq/reduce/gpc_reducer.hpp"
 #include "hps/uq/run.hpp"
-#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/study/sample_plan.hpp"
 
 namespace {
 

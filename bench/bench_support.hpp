@@ -12,7 +12,7 @@
 #include "hps/io/scenario_file.hpp"
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/mpc_options.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 #include "hps/models/registry.hpp"
 
 namespace hps::bench {

@@ -12,7 +12,7 @@
 
 #include "bench/bench_support.hpp"
 #include "hps/uq/run.hpp"
-#include "hps/uq/surrogate_analysis.hpp"
+#include "hps/uq/analysis/surrogate_analysis.hpp"
 
 namespace {
 

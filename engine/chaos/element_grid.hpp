@@ -3,7 +3,7 @@
 // A multi-element grid of a standard normal germ ξ ~ N(0, I_d), cut along
 // one direction n into slabs a_e ≤ n·ξ < a_{e+1}: where a closed loop's
 // input leaves (or reaches) its bound at a θ-dependent step, its response
-// has kinks along lines of constant n·ξ (engine/uq/kink_detection.hpp).
+// has kinks along lines of constant n·ξ (engine/uq/methods/kink_detection.hpp).
 // Inside a slab the response is smooth, so a Gauss rule converges there as
 // it does on a smooth function. The rotation ξ = R η, with the first column
 // of R equal to n, keeps N(0, I) (the reason it is limited to normal germs):

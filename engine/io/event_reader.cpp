@@ -4,8 +4,8 @@
 
 namespace hps::io {
 
-std::vector<uq::reliability::Event> read_events(TomlSection& top, const uq::Scenario& scenario) {
-  std::vector<uq::reliability::Event> events;
+std::vector<uq::Event> read_events(TomlSection& top, const uq::Scenario& scenario) {
+  std::vector<uq::Event> events;
   if (!top.has("events")) return events;
   const toml::node& node = top.node("events");
   const toml::array* array = node.as_array();
@@ -19,7 +19,7 @@ std::vector<uq::reliability::Event> read_events(TomlSection& top, const uq::Scen
   std::set<std::string> seen;
   for (std::size_t i = 0; i < array->size(); ++i) {
     TomlSection s(*array->get(i)->as_table(), "events[" + std::to_string(i) + "]", top.file());
-    uq::reliability::Event e;
+    uq::Event e;
     e.name = s.string("name");
     if (e.name.empty()) s.fail("name", "expected a non-empty name");
     if (!seen.insert(e.name).second) s.fail("name", "expected a name no other event has, got \"" + e.name + "\" twice");
@@ -32,7 +32,7 @@ std::vector<uq::reliability::Event> read_events(TomlSection& top, const uq::Scen
     }
     const bool above = s.has("above"), below = s.has("below");
     if (above == below) s.fail(above ? "below" : "", "expected exactly one of above = LEVEL or below = LEVEL");
-    e.direction = above ? uq::reliability::EventDirection::Above : uq::reliability::EventDirection::Below;
+    e.direction = above ? uq::EventDirection::Above : uq::EventDirection::Below;
     e.level = s.number(above ? "above" : "below");
     if (s.has("window")) {
       const Eigen::VectorXd w = s.vector("window");

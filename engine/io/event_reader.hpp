@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "hps/io/toml_section.hpp"
-#include "hps/uq/reliability/event.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/event.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::io {
 
@@ -13,6 +13,6 @@ namespace hps::io {
 // one of above = / below = (a finite level), and window = [t0, t1] (optional,
 // 0 ≤ t0 ≤ t1 ≤ the loop's final time). Throws ScenarioError naming the
 // file, line and key (events[i].key) on anything else.
-std::vector<uq::reliability::Event> read_events(TomlSection& top, const uq::Scenario& scenario);
+std::vector<uq::Event> read_events(TomlSection& top, const uq::Scenario& scenario);
 
 }  // namespace hps::io

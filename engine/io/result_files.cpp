@@ -5,7 +5,7 @@
 #include "hps/io/csv_writer.hpp"
 #include "hps/io/scenario_json.hpp"
 #include "hps/io/text_file.hpp"
-#include "hps/uq/gpc_error_summary.hpp"
+#include "hps/uq/analysis/gpc_error_summary.hpp"
 #include "hps/version.hpp"
 
 namespace hps::io {
@@ -175,7 +175,7 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     peaks[result.quantities[q]] = {{"min_mean_minus_3std", number_or_null(low)}, {"max_mean_plus_3std", number_or_null(high)}};
   }
   j["band_3std"] = peaks;
-  // The measured accuracy of the closed loops (engine/uq/noise_floor.hpp):
+  // The measured accuracy of the closed loops (engine/uq/study/noise_floor.hpp):
   // below `resolution` a standard deviation is solver noise.
   nlohmann::json floor = {{"source", s.noise_floor_source}, {"noise_probes", options.noise_probes}};
   for (std::size_t q = 0; q < s.quantities.size() && q < s.noise_floor.size(); ++q) {

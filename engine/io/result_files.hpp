@@ -4,10 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hps/uq/result.hpp"
-#include "hps/uq/run_options.hpp"
-#include "hps/uq/run_summary.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/result.hpp"
+#include "hps/uq/study/run_options.hpp"
+#include "hps/uq/study/run_summary.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::io {
 

@@ -7,8 +7,8 @@
 #include "hps/io/event_reader.hpp"
 #include "hps/io/toml_section.hpp"
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/uq/bounded_file.hpp"
-#include "hps/uq/validate_run_options.hpp"
+#include "hps/uq/study/bounded_file.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 
 namespace hps::io {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "hps/io/scenario_error.hpp"
 #include "hps/mpc/model_registry.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::io {
 

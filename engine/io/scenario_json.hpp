@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hps/mpc/terminal.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::io {
 

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "hps/uq/result.hpp"
-#include "hps/uq/surrogate_analysis.hpp"
+#include "hps/uq/study/result.hpp"
+#include "hps/uq/analysis/surrogate_analysis.hpp"
 
 namespace hps::io {
 

@@ -22,17 +22,17 @@
 #include "hps/log.hpp"
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/uq/gpc_reducer.hpp"
-#include "hps/uq/mc_reducer.hpp"
-#include "hps/uq/adaptive_gpc.hpp"
-#include "hps/uq/control_variate_mc.hpp"
-#include "hps/uq/kink_gpc.hpp"
-#include "hps/uq/regression_gpc.hpp"
-#include "hps/uq/noise_floor.hpp"
-#include "hps/uq/run_sample.hpp"
-#include "hps/uq/sample_plan.hpp"
-#include "hps/uq/threads_used.hpp"
-#include "hps/uq/validate_run_options.hpp"
+#include "hps/uq/reduce/gpc_reducer.hpp"
+#include "hps/uq/reduce/mc_reducer.hpp"
+#include "hps/uq/methods/adaptive_gpc.hpp"
+#include "hps/uq/methods/control_variate_mc.hpp"
+#include "hps/uq/methods/kink_gpc.hpp"
+#include "hps/uq/methods/regression_gpc.hpp"
+#include "hps/uq/study/noise_floor.hpp"
+#include "hps/uq/study/run_sample.hpp"
+#include "hps/uq/study/sample_plan.hpp"
+#include "hps/uq/study/threads_used.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 
 namespace hps::uq {
 namespace {
@@ -319,7 +319,9 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   RunSummary s;
   Result result;
   if (resolved.method == Method::MonteCarlo && resolved.mc.control_variate) {
-    result = run_control_variate_mc(scenario, resolved, &s);
+    const RunOptions plain = control_variate_plain_study(resolved);
+    StudyState state = *run_blocks(scenario, plain, s, nullptr);
+    result = apply_control_variate(scenario, resolved, finish_study(scenario, plain, std::move(state), &s), s);
   } else if (runs_in_blocks(resolved)) {
     StudyState state = *run_blocks(scenario, resolved, s, nullptr);
     result = finish_study(scenario, resolved, std::move(state), &s);

@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "hps/uq/block_exchange.hpp"
-#include "hps/uq/result.hpp"
-#include "hps/uq/run_options.hpp"
-#include "hps/uq/run_summary.hpp"
-#include "hps/uq/scenario.hpp"
-#include "hps/uq/study_state.hpp"
+#include "hps/uq/distribution/block_exchange.hpp"
+#include "hps/uq/study/result.hpp"
+#include "hps/uq/study/run_options.hpp"
+#include "hps/uq/study/run_summary.hpp"
+#include "hps/uq/study/scenario.hpp"
+#include "hps/uq/distribution/study_state.hpp"
 
 namespace hps::uq {
 

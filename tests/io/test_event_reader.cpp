@@ -14,7 +14,6 @@
 namespace hps::io {
 namespace {
 
-namespace rel = uq::reliability;
 
 // A minimal valid scenario (Van der Pol: states x1, x2; input u; final time 1).
 const std::string base = hps::testing::kMinimalScenario;
@@ -37,16 +36,16 @@ quantity = "u"
 below = -1.5
 )");
   ASSERT_EQ(s.events.size(), 2u);
-  const rel::Event& a = s.events[0];
+  const hps::uq::Event& a = s.events[0];
   EXPECT_EQ(a.name, "high");
   EXPECT_EQ(a.quantity_index, 1);
-  EXPECT_EQ(a.direction, rel::EventDirection::Above);
+  EXPECT_EQ(a.direction, hps::uq::EventDirection::Above);
   EXPECT_EQ(a.level, 4.0);
   EXPECT_EQ(a.window_start, 0.2);
   EXPECT_EQ(a.window_end, 0.5);
-  const rel::Event& b = s.events[1];
+  const hps::uq::Event& b = s.events[1];
   EXPECT_EQ(b.quantity_index, 2);  // states, then inputs
-  EXPECT_EQ(b.direction, rel::EventDirection::Below);
+  EXPECT_EQ(b.direction, hps::uq::EventDirection::Below);
   EXPECT_EQ(b.level, -1.5);
   EXPECT_TRUE(std::isinf(b.window_start) && std::isinf(b.window_end));
 }

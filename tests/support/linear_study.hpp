@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "hps/mpc/autodiff_model.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 #include "tests/support/test_models.hpp"
 
 namespace hps::testing {

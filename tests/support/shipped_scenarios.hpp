@@ -6,7 +6,7 @@
 #include <string>
 
 #include "hps/io/scenario_file.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 #include "hps/models/registry.hpp"
 
 namespace hps::testing {

@@ -8,8 +8,8 @@
 
 #include <boost/crc.hpp>
 
-#include "hps/uq/block_tree.hpp"
-#include "hps/uq/study_state.hpp"
+#include "hps/uq/reduce/block_tree.hpp"
+#include "hps/uq/distribution/study_state.hpp"
 #include "tests/support/test_folder.hpp"
 
 // The block reduction (engine/uq/block_state, block_tree, study_state): the

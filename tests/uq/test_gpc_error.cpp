@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "hps/uq/gpc_error_summary.hpp"
-#include "hps/uq/moment_comparison.hpp"
-#include "hps/uq/result.hpp"
+#include "hps/uq/analysis/gpc_error_summary.hpp"
+#include "hps/uq/analysis/moment_comparison.hpp"
+#include "hps/uq/study/result.hpp"
 
 namespace hps::uq {
 namespace {

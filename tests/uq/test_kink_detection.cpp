@@ -1,5 +1,5 @@
-// Finding the kinks from what the solver did (engine/uq/kink_detection.hpp)
-// and sharing the points over the slabs (engine/uq/kink_gpc.hpp), on
+// Finding the kinks from what the solver did (engine/uq/methods/kink_detection.hpp)
+// and sharing the points over the slabs (engine/uq/methods/kink_gpc.hpp), on
 // synthetic closed loops whose input is max(bound, v_k(ξ)) with a known
 // switch time τ(ξ): the fit must return τ's gradient direction and cut at
 // every step τ passes.
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "hps/chaos/grid.hpp"
-#include "hps/uq/kink_detection.hpp"
-#include "hps/uq/kink_gpc.hpp"
+#include "hps/uq/methods/kink_detection.hpp"
+#include "hps/uq/methods/kink_gpc.hpp"
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
-#include "hps/uq/validate_run_options.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "hps/uq/order_statistics.hpp"
+#include "hps/uq/analysis/order_statistics.hpp"
 
 namespace hps::uq {
 namespace {

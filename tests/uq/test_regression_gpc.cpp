@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "hps/uq/regression_gpc.hpp"
+#include "hps/uq/methods/regression_gpc.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/linear_study.hpp"
 #include "tests/support/shipped_scenarios.hpp"

@@ -14,7 +14,7 @@
 
 #include "hps/io/result_files.hpp"
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/uq/block_order.hpp"
+#include "hps/uq/distribution/block_order.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 #include "tests/support/test_folder.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/study/sample_plan.hpp"
 #include "tests/support/paper_problems.hpp"
 
 namespace hps::uq {

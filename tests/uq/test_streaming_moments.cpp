@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "hps/uq/streaming_moments.hpp"
+#include "hps/uq/reduce/streaming_moments.hpp"
 
 namespace hps::uq {
 namespace {

@@ -7,8 +7,8 @@
 
 #include "hps/uq/run.hpp"
 #include "hps/chaos/germ.hpp"
-#include "hps/uq/sample_plan.hpp"
-#include "hps/uq/surrogate_analysis.hpp"
+#include "hps/uq/study/sample_plan.hpp"
+#include "hps/uq/analysis/surrogate_analysis.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {

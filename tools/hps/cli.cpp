@@ -17,7 +17,7 @@
 #include "hps/io/scenario_error.hpp"
 #include "hps/log.hpp"
 #include "hps/mpc/invalid_setting.hpp"
-#include "hps/uq/binary_codec.hpp"
+#include "hps/uq/distribution/binary_codec.hpp"
 #include "hps/version.hpp"
 #include "tools/hps/cli_common.hpp"
 

@@ -13,7 +13,7 @@
 #include <memory>
 
 #include "hps/mpc/model_registry.hpp"
-#include "hps/uq/block_exchange.hpp"
+#include "hps/uq/distribution/block_exchange.hpp"
 
 namespace hps::cli {
 

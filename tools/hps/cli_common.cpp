@@ -11,8 +11,8 @@
 #include "hps/io/text_file.hpp"
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/mpc/terminal.hpp"
-#include "hps/uq/memory_budget.hpp"
-#include "hps/uq/validate_run_options.hpp"
+#include "hps/uq/study/memory_budget.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 #include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {

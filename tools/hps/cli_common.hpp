@@ -9,10 +9,10 @@
 #include "hps/cli.hpp"
 #include "hps/mpc/model_registry.hpp"
 #include "hps/mpc/mpc_options.hpp"
-#include "hps/uq/result.hpp"
-#include "hps/uq/run_summary.hpp"
-#include "hps/uq/scenario.hpp"
-#include "hps/uq/surrogate_analysis.hpp"
+#include "hps/uq/study/result.hpp"
+#include "hps/uq/study/run_summary.hpp"
+#include "hps/uq/study/scenario.hpp"
+#include "hps/uq/analysis/surrogate_analysis.hpp"
 
 namespace hps::cli {
 

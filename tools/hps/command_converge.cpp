@@ -10,7 +10,7 @@
 #include "hps/io/csv_writer.hpp"
 #include "hps/io/published_folder.hpp"
 #include "hps/io/scenario_json.hpp"
-#include "hps/uq/moment_comparison.hpp"
+#include "hps/uq/analysis/moment_comparison.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"

@@ -34,11 +34,11 @@ struct RiskArguments {
 // JSON has no infinity: an unbounded CoV is written as null.
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json estimate_json(const uq::Scenario& scenario, const rel::Event& event, const rel::RiskEstimate& e) {
+nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& event, const rel::RiskEstimate& e) {
   nlohmann::json j;
   j["name"] = event.name;
   j["quantity"] = event.quantity;
-  j[rel::direction_name(event.direction)] = event.level;
+  j[hps::uq::direction_name(event.direction)] = event.level;
   if (std::isfinite(event.window_start)) j["window"] = {event.window_start, event.window_end};
   j["method"] = rel::risk_method_name(e.method);
   if (!e.choice.empty()) j["choice"] = e.choice;
@@ -84,21 +84,21 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
   if (scenario.events.empty()) {
     throw std::invalid_argument(args.scenario + ": the scenario defines no [[events]] (see docs/risk.md)");
   }
-  std::vector<const rel::Event*> chosen;
+  std::vector<const uq::Event*> chosen;
   for (const std::string& name : args.events) {
-    const rel::Event* found = nullptr;
-    for (const rel::Event& e : scenario.events) {
+    const uq::Event* found = nullptr;
+    for (const uq::Event& e : scenario.events) {
       if (e.name == name) found = &e;
     }
     if (!found) {
       std::string known;
-      for (const rel::Event& e : scenario.events) known += " " + e.name;
+      for (const uq::Event& e : scenario.events) known += " " + e.name;
       throw std::invalid_argument("--event: " + args.scenario + " has no event \"" + name + "\" (its events:" + known + ")");
     }
     chosen.push_back(found);
   }
   if (chosen.empty()) {
-    for (const rel::Event& e : scenario.events) chosen.push_back(&e);
+    for (const uq::Event& e : scenario.events) chosen.push_back(&e);
   }
   rel::RiskOptions options;
   options.method = rel::parse_risk_method(args.method);
@@ -119,10 +119,10 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
   out["events"] = nlohmann::json::array();
   std::printf("hps risk: %s, %zu event(s), method %s, confidence %g, seed %llu\n", scenario.source.c_str(),
               chosen.size(), args.method.c_str(), options.confidence, static_cast<unsigned long long>(options.seed));
-  for (const rel::Event* event : chosen) {
+  for (const uq::Event* event : chosen) {
     const rel::RiskEstimate e = rel::estimate_risk(scenario, *event, options);
     out["events"].push_back(estimate_json(scenario, *event, e));
-    std::printf("%s (%s %s %g", event->name.c_str(), event->quantity.c_str(), rel::direction_name(event->direction),
+    std::printf("%s (%s %s %g", event->name.c_str(), event->quantity.c_str(), hps::uq::direction_name(event->direction),
                 event->level);
     if (std::isfinite(event->window_start)) std::printf(", t in [%g, %g]", event->window_start, event->window_end);
     std::printf("): P = %.4g, %g %% interval [%.4g, %.4g] (%s), CoV %.3g, %lld closed loops (%lld hit",

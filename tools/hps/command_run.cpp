@@ -9,7 +9,7 @@
 #include <string>
 
 #include "hps/io/published_folder.hpp"
-#include "hps/uq/gpc_error_summary.hpp"
+#include "hps/uq/analysis/gpc_error_summary.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "hps/uq/run_observer.hpp"
+#include "hps/uq/study/run_observer.hpp"
 
 namespace hps::cli {
 

@@ -9,8 +9,8 @@
 #include <CLI/CLI.hpp>
 
 #include "hps/mpc/mpc_options.hpp"
-#include "hps/uq/run_options.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/run_options.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::cli {
 

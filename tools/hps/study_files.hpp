@@ -2,12 +2,12 @@
 
 // The files through which a study outlives one process: the checkpoint a
 // running study keeps in its output folder, and the state a shard leaves for
-// `hps merge` (both engine/uq/study_state.hpp's format).
+// `hps merge` (both engine/uq/distribution/study_state.hpp's format).
 
 #include <string>
 
-#include "hps/uq/scenario.hpp"
-#include "hps/uq/study_state.hpp"
+#include "hps/uq/study/scenario.hpp"
+#include "hps/uq/distribution/study_state.hpp"
 
 namespace hps::cli {
 

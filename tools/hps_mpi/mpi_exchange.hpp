@@ -9,9 +9,9 @@
 #include <optional>
 #include <thread>
 
-#include "hps/uq/block_exchange.hpp"
-#include "hps/uq/block_order.hpp"
-#include "hps/uq/study_state.hpp"
+#include "hps/uq/distribution/block_exchange.hpp"
+#include "hps/uq/distribution/block_order.hpp"
+#include "hps/uq/distribution/study_state.hpp"
 
 namespace hps::mpi {
 

@@ -9,11 +9,11 @@
 
 #include <pybind11/pybind11.h>
 
-#include "hps/uq/result.hpp"
-#include "hps/uq/run_options.hpp"
-#include "hps/uq/run_summary.hpp"
-#include "hps/uq/scenario.hpp"
-#include "hps/uq/surrogate_analysis.hpp"
+#include "hps/uq/study/result.hpp"
+#include "hps/uq/study/run_options.hpp"
+#include "hps/uq/study/run_summary.hpp"
+#include "hps/uq/study/scenario.hpp"
+#include "hps/uq/analysis/surrogate_analysis.hpp"
 
 namespace hps::python {
 

@@ -13,7 +13,7 @@
 #include "hps/io/netcdf_file.hpp"
 #include "hps/io/published_folder.hpp"
 #include "hps/io/result_files.hpp"
-#include "hps/uq/moment_comparison.hpp"
+#include "hps/uq/analysis/moment_comparison.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/run_arguments.hpp"
 #include "tools/hps/study_outputs.hpp"

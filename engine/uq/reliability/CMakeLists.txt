@@ -1,9 +1,9 @@
 # Probabilities of closed-loop events: events, limit states, estimators.
 target_sources(hps_engine PRIVATE
-    event.cpp binomial_interval.cpp standard_normal_space.cpp closed_loop_limit_state.cpp
+    binomial_interval.cpp standard_normal_space.cpp closed_loop_limit_state.cpp
     monte_carlo_risk.cpp subset_simulation.cpp surrogate_limit_state.cpp importance_sampling.cpp risk_study.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
-    event.hpp binomial_interval.hpp standard_normal_space.hpp limit_state.hpp closed_loop_limit_state.hpp
+    binomial_interval.hpp standard_normal_space.hpp limit_state.hpp closed_loop_limit_state.hpp
     risk_estimate.hpp monte_carlo_risk.hpp subset_simulation.hpp surrogate_limit_state.hpp importance_sampling.hpp
     risk_study.hpp)
 # closed_loop_limit_state.cpp instantiates TBB's parallel_for (see ../CMakeLists.txt).

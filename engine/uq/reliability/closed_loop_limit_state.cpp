@@ -6,7 +6,7 @@
 
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
-#include "hps/uq/run_sample.hpp"
+#include "hps/uq/study/run_sample.hpp"
 
 namespace hps::uq::reliability {
 

@@ -4,9 +4,9 @@
 #include <vector>
 
 #include "hps/chaos/germ.hpp"
-#include "hps/uq/reliability/event.hpp"
+#include "hps/uq/study/event.hpp"
 #include "hps/uq/reliability/limit_state.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
 

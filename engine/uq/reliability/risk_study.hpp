@@ -2,9 +2,9 @@
 
 #include <cstdint>
 
-#include "hps/uq/reliability/event.hpp"
+#include "hps/uq/study/event.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
-#include "hps/uq/scenario.hpp"
+#include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
 

@@ -5,7 +5,7 @@
 
 #include <boost/math/distributions/normal.hpp>
 
-#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/study/sample_plan.hpp"
 
 namespace hps::uq::reliability {
 

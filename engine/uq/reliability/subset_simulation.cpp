@@ -8,7 +8,7 @@
 
 #include "hps/uq/reliability/binomial_interval.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
-#include "hps/uq/sample_plan.hpp"
+#include "hps/uq/study/sample_plan.hpp"
 
 namespace hps::uq::reliability {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "hps/chaos/expansion.hpp"
 #include "hps/chaos/germ.hpp"
-#include "hps/uq/reliability/event.hpp"
+#include "hps/uq/study/event.hpp"
 #include "hps/uq/reliability/limit_state.hpp"
 
 namespace hps::uq::reliability {

@@ -15,8 +15,8 @@ namespace rel = hps::uq::reliability;
 
 // T above 3.7 K after the initial instant: P ≈ 0.1, so a few hundred loops
 // see hits.
-rel::Event warm_after_start(const hps::uq::Scenario& s) {
-  rel::Event e;
+hps::uq::Event warm_after_start(const hps::uq::Scenario& s) {
+  hps::uq::Event e;
   e.name = "warm";
   e.quantity = "T";
   e.quantity_index = 1;
@@ -94,7 +94,7 @@ TEST(ClosedLoopRisk, AutoRunsTheCheapestWithinTheBudget) {
 
 TEST(ClosedLoopRisk, MarginIsTheLoopsWorstExcess) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
-  const rel::Event e = warm_after_start(s);
+  const hps::uq::Event e = warm_after_start(s);
   rel::ClosedLoopLimitState g(s, e, 2);
   Eigen::MatrixXd z(2, 2);
   z << 0.0, 1.5,  //

@@ -95,7 +95,7 @@ def compare(scenario, mc_samples=None, progress=None, **options):
 
 def moment_gaps(reference, other):
     """How far two studies' moments are apart, per quantity, as `hps
-    compare` reports it (engine/uq/moment_comparison.hpp): the largest gap
+    compare` reports it (engine/uq/analysis/moment_comparison.hpp): the largest gap
     of mean and variance over time and when, the Monte Carlo standard error
     there, the largest gap in standard errors (max_mean_z, max_variance_z;
     instants below the noise floor skipped) and gPC's estimated errors."""

@@ -1,0 +1,50 @@
+#pragma once
+
+// Where a closed loop's response is not smooth in θ, from what the solver
+// did on a few pilot runs. An input that sits on a bound for the first steps
+// and then leaves it (or reaches one) does so at a θ-dependent step; at step
+// k the applied input is, to first order, max(bound, v_k(θ)) with v_k smooth,
+// so it has a kink where v_k(θ) crosses the bound, and every state after
+// inherits it. Each pilot run gives its switch time τ (in steps, with the
+// fraction from extrapolating the input's distance to the bound linearly to
+// zero); τ(ξ) fitted linearly over the pilot runs gives the direction n of
+// its gradient, along which all those kinks lie one after another, and the
+// kink of step k sits where the fit crosses τ = k. The multi-element grid
+// (engine/chaos/element_grid.hpp) cuts the germ there.
+//
+// It sees what the pilot runs show: an input whose switch is in every pilot
+// run (at a bound at step 0 in all of them, off it later, or the other way
+// round). The switch whose time varies most over the pilot wins; other
+// switches are not cut (the report says which one was used).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hps/uq/study/sample_result.hpp"
+
+namespace hps::uq {
+
+struct KinkSplit {
+  bool found = false;
+  int input = -1;          // index among the inputs
+  bool upper = false;      // the upper bound (else the lower)
+  Eigen::VectorXd offset_and_gradient;  // τ ≈ τ_0 + g·ξ: (τ_0, g)
+  Eigen::VectorXd direction;            // g/|g|
+  std::vector<double> cuts;             // n·ξ where τ crosses an integer, |n·ξ| < reach
+};
+
+// pilot: closed loops at germ points (non-failed; their values rows are the
+// states then the inputs); states: how many rows are states; input_lower,
+// input_upper: the bounds. Cuts are kept within |n·ξ| < reach.
+KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const Eigen::VectorXd& input_lower,
+                       const Eigen::VectorXd& input_upper, double reach);
+
+// The switch time of one input trajectory (distance d_k ≥ 0 to the bound at
+// step k): the first step whose activity (d_k ≤ tolerance) differs from step
+// 0's, moved back by the fraction at which d, extrapolated linearly, is zero;
+// NaN if the activity never changes.
+double switch_time(const Eigen::VectorXd& distance, double tolerance);
+
+}  // namespace hps::uq

@@ -1,0 +1,87 @@
+#include "hps/uq/study/run_summary.hpp"
+
+#include "hps/formatted.hpp"
+
+namespace hps::uq {
+
+std::string RunSummary::brief_report() const {
+  std::string text =
+      formatted("%s: %lld samples (%lld failed) on %d threads in %.2f s wall, %.2f s CPU (%.1f samples/s)",
+                method == Method::Gpc ? "gPC" : "Monte Carlo", static_cast<long long>(samples),
+                static_cast<long long>(failed_samples), threads, wall_seconds, cpu_seconds, samples_per_second());
+  if (parts > 1) {
+    text += formatted("\n  resumed: this part %.2f s wall, %.2f s CPU; all %d parts %.2f s wall, %.2f s CPU",
+                      wall_seconds, cpu_seconds, parts, all_parts_wall_seconds, all_parts_cpu_seconds);
+  }
+  return text;
+}
+
+std::string RunSummary::full_report() const {
+  std::string report = formatted(
+      "%s\n"
+      "  MPC solver %s: %lld solves, %.1f iterations per solve (max %d), %lld retried cold, %lld fell back to SLSQP\n"
+      "  one closed loop: %.1f ms on one worker (mean)\n"
+      "  terminal level headroom: a_max(theta) in [%.4g, %.4g]; a > a_max for %lld samples\n"
+      "  moments %s",
+      brief_report().c_str(), solver.c_str(), static_cast<long long>(solves), mean_sqp_iterations,
+      max_sqp_iterations, static_cast<long long>(retries), static_cast<long long>(fallbacks), 1e3 * mean_sample_seconds, min_max_level,
+      max_max_level, static_cast<long long>(samples_level_exceeds_max),
+      moments_valid ? "valid" : "INVALID from the first failed instant on (failed gPC nodes)");
+  report += "\n  solver noise floor (" + noise_floor_source + "):";
+  for (std::size_t q = 0; q < noise_floor.size() && q < quantities.size(); ++q) {
+    report += formatted(" %s %.2g", quantities[q].c_str(), noise_floor[q]);
+  }
+  std::string unresolved;
+  for (std::size_t q = 0; q < unresolved_instants.size() && q < quantities.size(); ++q) {
+    if (unresolved_instants[q] == 0) continue;
+    unresolved += formatted("%s %s at %d of %d instants", unresolved.empty() ? "" : ",",
+                            quantities[q].c_str(), unresolved_instants[q], instants);
+  }
+  if (!unresolved.empty()) {
+    report += "\n  spread below the noise floor (variance there is solver noise; skewness, kurtosis, Sobol nan):" +
+              unresolved;
+  }
+  if (kinks.used) {
+    std::string cuts_text, points_text;
+    for (const double c : kinks.cuts) cuts_text += (cuts_text.empty() ? "" : " ") + std::to_string(c).substr(0, 6);
+    for (const int p : kinks.points_along) points_text += (points_text.empty() ? "" : "+") + std::to_string(p);
+    if (kinks.found) {
+      report += formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
+                          "%s x %d Gauss points, after %lld pilot runs",
+                          kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(),
+                          cuts_text.c_str(), points_text.c_str(), kinks.points_across,
+                          static_cast<long long>(kinks.pilot_runs));
+    } else {
+      report += formatted("\n  split at kinks: no input bound switches in every pilot run; a plain %s x %d Gauss grid "
+                          "after %lld pilot runs",
+                          points_text.c_str(), kinks.points_across, static_cast<long long>(kinks.pilot_runs));
+    }
+  }
+  if (!refinement_stop.empty() && !refinement.empty()) {
+    const RefinementStep& last = refinement.back();
+    report += formatted("\n  adaptive sparse grid: stopped by %s after %zu steps, %lld closed loops; estimated error "
+                        "%.2g of the largest std (mean), %.2g of the largest variance (variance); tolerance %.2g",
+                        refinement_stop == "tolerance" ? "the tolerance (met)"
+                        : refinement_stop == "budget"  ? "the run budget (tolerance NOT met)"
+                        : (refinement_stop + " (tolerance NOT met)").c_str(),
+                        refinement.size(), static_cast<long long>(last.runs), last.mean_estimate, last.variance_estimate,
+                        tolerance);
+  }
+  if (!algorithm.empty()) {
+    report += "\n  gPC algorithm: " + algorithm;
+    if (!algorithm_reason.empty()) report += " (chosen: " + algorithm_reason + ")";
+  }
+  for (const SparseFit& f : sparse_fits) {
+    report += formatted("\n  sparse expansion of %s: %d terms of degree <= %d on %d principal components, "
+                        "leave-one-out error %.2g",
+                        f.quantity.c_str(), f.terms, f.degree, f.components, f.loo_error);
+  }
+  if (mean_variance_reduction > 0.0) {
+    report += formatted("\n  control variate: the estimators' variance %.1fx (mean) and %.1fx (variance) smaller than "
+                        "plain Monte Carlo's on the same samples (median over instants)",
+                        mean_variance_reduction, variance_variance_reduction);
+  }
+  return report;
+}
+
+}  // namespace hps::uq

@@ -1,0 +1,54 @@
+#include "hps/uq/study/scenario.hpp"
+
+#include <set>
+
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/mpc/validate_mpc_options.hpp"
+
+namespace hps::uq {
+
+void Scenario::validate() const {
+  using mpc::InvalidSetting;
+  if (!model) throw InvalidSetting("model", "expected a model, got none");
+  const mpc::ModelInfo& info = model->info();
+  if (nominal_theta.size() != info.ntheta() || !nominal_theta.allFinite()) {
+    throw InvalidSetting("parameters", "expected " + std::to_string(info.ntheta()) +
+                                           " finite nominal parameter values (one per model parameter)");
+  }
+  std::set<int> seen;
+  for (const UncertainParameter& u : uncertain) {
+    if (u.index < 0 || u.index >= info.ntheta()) {
+      throw InvalidSetting("parameters." + u.name, "expected a parameter of model '" + info.name + "'");
+    }
+    if (!seen.insert(u.index).second) throw InvalidSetting("parameters." + u.name, "expected each parameter once");
+  }
+  problem.validate(info);
+  mpc::validate_mpc_options(mpc);
+}
+
+std::vector<chaos::Germ> Scenario::germs() const {
+  std::vector<chaos::Germ> out;
+  for (const auto& u : uncertain) out.push_back(u.distribution.germ());
+  return out;
+}
+
+Eigen::VectorXd Scenario::theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
+  Eigen::VectorXd theta = nominal_theta;
+  for (int i = 0; i < dimension(); ++i) theta(uncertain[i].index) = uncertain[i].distribution.from_germ(xi(i));
+  return theta;
+}
+
+Eigen::VectorXd Scenario::theta_from_unit(const Eigen::Ref<const Eigen::VectorXd>& u) const {
+  Eigen::VectorXd theta = nominal_theta;
+  for (int i = 0; i < dimension(); ++i) theta(uncertain[i].index) = uncertain[i].distribution.from_unit(u(i));
+  return theta;
+}
+
+std::vector<std::string> Scenario::quantity_names() const {
+  std::vector<std::string> names = model->info().state_names;
+  const auto& inputs = model->info().input_names;
+  names.insert(names.end(), inputs.begin(), inputs.end());
+  return names;
+}
+
+}  // namespace hps::uq
