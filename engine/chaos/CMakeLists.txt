@@ -23,6 +23,7 @@ target_sources(hps_engine
     sparse_expansion.cpp
     sampled_moments.cpp
     control_variate.cpp
+    pick_freeze_sobol.cpp
     # Private helpers: included by the .cpp files only.
     detail/boost_policy.hpp
     detail/checks.hpp
@@ -49,7 +50,8 @@ target_sources(hps_engine
     sparse_regression.hpp
     sparse_expansion.hpp
     sampled_moments.hpp
-    control_variate.hpp)
+    control_variate.hpp
+    pick_freeze_sobol.hpp)
 
 # The surrogate's product sums with a separate multiply and add on every CPU
 # (basis_samples.hpp): no contraction into fused multiply-adds. Its own

@@ -33,12 +33,21 @@ void write_moments(const std::string& path, const uq::Result& r) {
 }
 
 void write_sobol(const std::string& path, const uq::Result& r) {
-  CsvWriter csv(path, {"time", "quantity", "parameter", "first_order", "total"});
+  // Monte Carlo estimates come with their confidence intervals.
+  const bool intervals = !r.first_order_sobol_low.empty();
+  std::vector<std::string> header = {"time", "quantity", "parameter", "first_order", "total"};
+  if (intervals) header.insert(header.end(), {"first_order_low", "first_order_high", "total_low", "total_high"});
+  CsvWriter csv(path, header);
   for (int k = 0; k < r.instant_count(); ++k) {
     for (int q = 0; q < r.quantity_count(); ++q) {
       for (std::size_t p = 0; p < r.parameters.size(); ++p) {
         csv.field(r.times(k)).field(r.quantities[q]).field(r.parameters[p]);
-        csv.field(r.first_order_sobol[p](q, k)).field(r.total_sobol[p](q, k)).end_row();
+        csv.field(r.first_order_sobol[p](q, k)).field(r.total_sobol[p](q, k));
+        if (intervals) {
+          csv.field(r.first_order_sobol_low[p](q, k)).field(r.first_order_sobol_high[p](q, k));
+          csv.field(r.total_sobol_low[p](q, k)).field(r.total_sobol_high[p](q, k));
+        }
+        csv.end_row();
       }
     }
   }
@@ -154,6 +163,13 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     j["mc"] = {{"sampling", uq::sampling_name(options.mc.sampling)},
                {"seed", options.mc.seed},
                {"control_variate", options.mc.control_variate}};
+    if (options.mc.sobol) {
+      j["mc"]["sobol"] = {{"base_samples", options.mc.samples},
+                          {"closed_loops", s.samples},
+                          {"rows_used", s.sobol_rows_used},
+                          {"bootstrap_resamples", options.mc.sobol_bootstrap},
+                          {"confidence", options.mc.sobol_confidence}};
+    }
     if (options.mc.control_variate) {
       j["mc"]["variance_reduction"] = {{"mean", s.mean_variance_reduction}, {"variance", s.variance_variance_reduction}};
     }
@@ -244,6 +260,7 @@ void write_result_files(const std::string& folder, const uq::Scenario& scenario,
     write_nodes(folder + "/nodes.csv", scenario, result);
   } else {
     write_mc_errors(folder + "/mc_errors.csv", result);
+    if (!result.first_order_sobol.empty()) write_sobol(folder + "/sobol.csv", result);
   }
   if (options.keep_samples) write_samples(folder + "/samples.csv", result);
   // A path with bytes that are not UTF-8 (the scenario's, in the echo) is

@@ -236,6 +236,12 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
     }
     r.mc.sampling = read_choice(*m, "sampling", r.mc.sampling, uq::parse_sampling, "\"random\", \"lhs\" or \"sobol\"");
     r.mc.control_variate = m->optional_boolean("control_variate").value_or(r.mc.control_variate);
+    r.mc.sobol = m->optional_boolean("sobol").value_or(r.mc.sobol);
+    if (const auto v = m->optional_integer("sobol_bootstrap")) {
+      if (*v < 10 || *v > 100000) m->fail("sobol_bootstrap", "expected 10 to 100000 bootstrap resamples");
+      r.mc.sobol_bootstrap = static_cast<int>(*v);
+    }
+    r.mc.sobol_confidence = m->optional_number("sobol_confidence").value_or(r.mc.sobol_confidence);
     m->finish();
   }
   s.finish();

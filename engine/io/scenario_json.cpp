@@ -112,6 +112,11 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                   {"seed", r.mc.seed},
                   {"sampling", uq::sampling_name(r.mc.sampling)},
                   {"control_variate", r.mc.control_variate}}}};
+  if (r.mc.sobol) {
+    j["mc"]["sobol"] = true;
+    j["mc"]["sobol_bootstrap"] = r.mc.sobol_bootstrap;
+    j["mc"]["sobol_confidence"] = r.mc.sobol_confidence;
+  }
   return j;
 }
 

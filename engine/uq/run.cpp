@@ -26,6 +26,7 @@
 #include "hps/uq/reduce/mc_reducer.hpp"
 #include "hps/uq/methods/adaptive_gpc.hpp"
 #include "hps/uq/methods/control_variate_mc.hpp"
+#include "hps/uq/methods/sobol_mc.hpp"
 #include "hps/uq/methods/kink_gpc.hpp"
 #include "hps/uq/methods/regression_gpc.hpp"
 #include "hps/uq/study/noise_floor.hpp"
@@ -318,7 +319,9 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   const RunOptions resolved = resolve_algorithm(options, scenario.dimension(), &why);
   RunSummary s;
   Result result;
-  if (resolved.method == Method::MonteCarlo && resolved.mc.control_variate) {
+  if (resolved.method == Method::MonteCarlo && resolved.mc.sobol) {
+    result = run_sobol_mc(scenario, resolved, &s);
+  } else if (resolved.method == Method::MonteCarlo && resolved.mc.control_variate) {
     const RunOptions plain = control_variate_plain_study(resolved);
     StudyState state = *run_blocks(scenario, plain, s, nullptr);
     result = apply_control_variate(scenario, resolved, finish_study(scenario, plain, std::move(state), &s), s);

@@ -55,6 +55,11 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
     command.add_flag("--control-variate", control_variate,
                      "Monte Carlo: a sparse polynomial chaos of the samples as control variate (unbiased, smaller "
                      "standard errors)");
+    command.add_flag("--sobol", sobol,
+                     "Monte Carlo: Sobol indices with bootstrap intervals by the pick-freeze design, samples x "
+                     "(parameters + 2) closed loops (docs/many-parameters.md)");
+    command.add_option("--bootstrap", bootstrap, "Monte Carlo with --sobol: bootstrap resamples of the intervals")
+        ->check(integer_in(10, 100000));
   }
   command.add_option("--seed", seed, "Monte Carlo seed")->check(integer_in<std::uint64_t>(0));
   command.add_option("--sampling", sampling, "Monte Carlo sampling: random, lhs or sobol")
@@ -77,6 +82,8 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   if (design) o.gpc.design = *design;
   if (max_degree) o.gpc.max_degree = *max_degree;
   if (control_variate) o.mc.control_variate = true;
+  if (sobol) o.mc.sobol = true;
+  if (bootstrap) o.mc.sobol_bootstrap = *bootstrap;
   // The algorithm, chosen here once: named, or implied by its own option, or
   // left to hps when only a budget is given.
   const bool grid_given = grid || !points.empty() || level || order;

@@ -21,7 +21,8 @@ struct StudyArguments {
   std::optional<int> order, level, threads, points_along, points_across;
   // --kinks, --regression and --tolerance choose an algorithm, --max-runs
   // alone the automatic choice; none of them keeps the scenario's.
-  bool kinks = false, regression = false, control_variate = false;
+  bool kinks = false, regression = false, control_variate = false, sobol = false;
+  std::optional<int> bootstrap;
   std::optional<uq::GpcAlgorithm> algorithm;
   std::optional<uq::Sampling> design;
   std::optional<int> max_degree;

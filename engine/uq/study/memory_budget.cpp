@@ -34,6 +34,11 @@ void check_study_memory(const Scenario& scenario, const RunOptions& options) {
                    "keeping every trajectory of " + std::to_string(options.mc.samples) + " samples",
                    "keep fewer samples (a smaller --samples)");
   }
+  if (options.method == Method::MonteCarlo && options.mc.sobol) {
+    require_memory("study.mc.samples", (dimension + 2.0) * mc_samples * trajectory,
+                   "the trajectories of " + std::to_string(options.mc.samples) + " rows of the pick-freeze design",
+                   "choose fewer samples (--samples)");
+  }
   const GpcOptions g = resolve_algorithm(options, scenario.dimension()).gpc;
   if (options.method == Method::Gpc && g.algorithm == GpcAlgorithm::Regression) {
     require_memory("study.gpc.max_runs", 3.0 * static_cast<double>(g.max_runs) * trajectory,

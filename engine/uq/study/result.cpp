@@ -33,6 +33,9 @@ std::vector<int> Result::mask_unresolved() {
       skewness(q, k) = kurtosis(q, k) = nan;
       for (auto& s : first_order_sobol) s(q, k) = nan;
       for (auto& s : total_sobol) s(q, k) = nan;
+      for (auto* bounds : {&first_order_sobol_low, &first_order_sobol_high, &total_sobol_low, &total_sobol_high}) {
+        for (auto& s : *bounds) s(q, k) = nan;
+      }
     }
   }
   return masked;

@@ -53,6 +53,9 @@ struct Result {
   // first instant from which failed nodes make the moments invalid (NaN), or -1.
   std::optional<chaos::Expansion> expansion;
   std::vector<Eigen::MatrixXd> first_order_sobol, total_sobol;
+  // Monte Carlo Sobol indices (McOptions::sobol) come with the bounds of
+  // their bootstrap intervals, laid out as the indices; empty otherwise.
+  std::vector<Eigen::MatrixXd> first_order_sobol_low, first_order_sobol_high, total_sobol_low, total_sobol_high;
   int first_invalid_instant = -1;
   // gPC: the estimated error of mean and variance (engine/chaos/moment_error.hpp),
   // plus what the closed loops' own accuracy allows (include_resolution_in_errors);

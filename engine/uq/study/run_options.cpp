@@ -7,12 +7,14 @@
 namespace hps::uq {
 
 bool runs_in_blocks(const RunOptions& options) {
-  return options.method == Method::MonteCarlo ||
+  return (options.method == Method::MonteCarlo && !options.mc.sobol) ||
          (options.gpc.algorithm == GpcAlgorithm::Grid && options.gpc.rule == RuleKind::Gauss);
 }
 
 std::string one_process_study(const RunOptions& options) {
-  if (options.method == Method::MonteCarlo) return "Monte Carlo with a control variate (--control-variate)";
+  if (options.method == Method::MonteCarlo) {
+    return options.mc.sobol ? "Monte Carlo Sobol indices (--sobol)" : "Monte Carlo with a control variate (--control-variate)";
+  }
   switch (options.gpc.algorithm) {
     case GpcAlgorithm::KinkSplit: return "gPC split at kinks (--kinks)";
     case GpcAlgorithm::Regression: return "gPC by sparse regression (--regression)";

@@ -88,6 +88,14 @@ struct McOptions {
   // (engine/chaos/control_variate.hpp). Keeps every sample's trajectory in
   // memory while the study runs.
   bool control_variate = false;
+  // Sobol indices by Monte Carlo, assuming nothing of the closed loop
+  // (engine/chaos/pick_freeze_sobol.hpp): `samples` rows of the pick-freeze
+  // design, samples × (d + 2) closed loops; the moments from the
+  // 2 × samples independent ones; every index with a bootstrap interval of
+  // this confidence from this many resamples. Random sampling only.
+  bool sobol = false;
+  int sobol_bootstrap = 200;
+  double sobol_confidence = 0.95;
 };
 
 // Which share of a study's blocks this process runs (`hps run --shard i/K`):

@@ -81,6 +81,12 @@ std::string RunSummary::full_report() const {
                         "plain Monte Carlo's on the same samples (median over instants)",
                         mean_variance_reduction, variance_variance_reduction);
   }
+  if (sobol_rows > 0) {
+    report += formatted("\n  Sobol indices by Monte Carlo: %lld of %lld rows of the pick-freeze design (%lld closed loops), "
+                        "%.0f %% bootstrap intervals from %d resamples in sobol.csv",
+                        static_cast<long long>(sobol_rows_used), static_cast<long long>(sobol_rows),
+                        static_cast<long long>(samples), 100.0 * sobol_confidence, sobol_bootstrap);
+  }
   return report;
 }
 

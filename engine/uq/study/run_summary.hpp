@@ -84,6 +84,12 @@ struct RunSummary {
   // the quantity varies) of plain Monte Carlo's variance of the estimator
   // over the control variate's, for the mean and for the variance.
   double mean_variance_reduction = 0.0, variance_variance_reduction = 0.0;
+  // Monte Carlo Sobol indices (engine/uq/methods/sobol_mc.hpp): the rows of
+  // the pick-freeze design, those whose closed loops all succeeded, and the
+  // intervals' bootstrap resamples and confidence.
+  std::int64_t sobol_rows = 0, sobol_rows_used = 0;
+  int sobol_bootstrap = 0;
+  double sobol_confidence = 0.0;
 
   double samples_per_second() const {
     const double wall = parts > 1 ? all_parts_wall_seconds : wall_seconds;

@@ -48,6 +48,20 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (options.mc.control_variate && options.shard.count != 1) {
     throw InvalidSetting("shard", "not available for " + one_process_study(options) + ", which needs every sample");
   }
+  if (options.mc.sobol) {
+    if (options.mc.control_variate) {
+      throw InvalidSetting("study.mc.sobol", "expected either Sobol indices or a control variate, not both");
+    }
+    if (options.mc.sampling != Sampling::Random) {
+      throw InvalidSetting("study.mc.sampling", "expected \"random\" sampling for Sobol indices (A and B independent)");
+    }
+    if (options.mc.sobol_bootstrap < 10 || options.mc.sobol_bootstrap > 100000) {
+      throw InvalidSetting("study.mc.sobol_bootstrap", "expected 10 to 100000 bootstrap resamples");
+    }
+    if (!(options.mc.sobol_confidence > 0.0 && options.mc.sobol_confidence < 1.0)) {
+      throw InvalidSetting("study.mc.sobol_confidence", "expected a confidence level in (0, 1)");
+    }
+  }
   if (options.noise_probes < 0 || options.noise_probes > 100) {
     throw InvalidSetting("noise_probes", "expected a number of probe samples in [0, 100]");
   }
