@@ -18,7 +18,7 @@ packages=(
   libnetcdf-dev
   # the Python module (tools/python/), its tests and the example notebook
   pybind11-dev python3-dev python3-xarray python3-netcdf4 python3-sympy python3-tqdm
-  python3-pytest python3-nbclient python3-nbformat python3-ipykernel
+  python3-pytest python3-nbclient python3-nbformat python3-ipykernel python3-openturns
 )
 
 missing=()
