@@ -187,3 +187,15 @@ def test_scenario_from_text_runs_like_its_file(cstr_paper_path):
     a = hps.run(hps.loads(text, source=cstr_paper_path), method="mc", samples=16)
     b = hps.run(cstr_paper_path, method="mc", samples=16)
     assert a.moments["mean"].values.tobytes() == b.moments["mean"].values.tobytes()
+
+
+def test_monte_carlo_sobol_indices_carry_the_programs_intervals(tmp_path, cstr_paper_path):
+    folder = tmp_path / "cli_sobol"
+    run_cli("run", cstr_paper_path, "--method", "mc", "--samples", "30", "--sobol", "--out", folder)
+    sobol = hps.run(cstr_paper_path, method="mc", samples=30, sobol=True).sobol
+    kinds = ["first_order", "total", "first_order_low", "first_order_high", "total_low", "total_high"]
+    table = read_table(folder / "sobol.csv", kinds, keys=("time", "quantity", "parameter"))
+    assert len(table) == sobol.sizes["time"] * sobol.sizes["quantity"] * sobol.sizes["parameter"]
+    for (t, q, p), row in table.items():
+        for kind, value in zip(kinds, row):
+            assert same_double(float(sobol[kind].sel(time=t, quantity=q, parameter=p)), value), (kind, t, q, p)

@@ -227,6 +227,28 @@ TEST(Cli, RunMonteCarloDumpsSamples) {
   EXPECT_EQ(read_csv(out / "samples.csv").size(), 1u + 4 * 121 * 4);
 }
 
+TEST(Cli, RunSobolWritesTheIndicesWithTheirIntervals) {
+  const TestFolder folder;
+  const fs::path out = folder / "run_sobol";
+  const Command c = hps("run " + scenario("cstr_paper.toml") + " --method mc --samples 20 --sobol --bootstrap 50 --out " +
+                        out.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("Sobol indices by Monte Carlo: 20 of 20 rows"), std::string::npos) << c.output;
+  EXPECT_EQ(header_of(out / "sobol.csv"),
+            "time,quantity,parameter,first_order,total,first_order_low,first_order_high,total_low,total_high");
+  EXPECT_EQ(read_csv(out / "sobol.csv").size(), 1u + 121 * 4 * 2);
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["samples"], 80);
+  EXPECT_EQ(summary["mc"]["sobol"]["bootstrap_resamples"], 50);
+  EXPECT_EQ(summary["mc"]["sobol"]["rows_used"], 20);
+  // Sobol points would make A and B dependent: refused, naming the key.
+  const Command refused =
+      hps("run " + scenario("cstr_paper.toml") + " --method mc --samples 20 --sobol --sampling sobol --out " +
+          (folder / "refused").string());
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.output.find("study.mc.sampling"), std::string::npos) << refused.output;
+}
+
 TEST(Cli, CompareAndConvergeWriteTheirTables) {
   const TestFolder folder;
   const fs::path out = folder / "compare";

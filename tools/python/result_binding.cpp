@@ -5,7 +5,10 @@
 // are put together into new arrays.
 
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -95,10 +98,21 @@ void bind_result(py::module_& m) {
       .def("table", [](const Owner& s, const std::string& name) { return view(s, table(*s, name)); },
            "A (time, quantity) table over the Result's memory: mean, var, skewness, kurtosis, mean_error, var_error, "
            "mean_se, var_se, min, max.")
+      .def_property_readonly("has_sobol", [](const StudyResult& s) { return !s.result.first_order_sobol.empty(); })
+      .def_property_readonly("has_sobol_intervals",
+                             [](const StudyResult& s) { return !s.result.first_order_sobol_low.empty(); })
       .def("sobol",
            [](const StudyResult& s, const std::string& kind) {
-             if (kind != "first_order" && kind != "total") throw std::invalid_argument("first_order or total");
-             return stack(kind == "total" ? s.result.total_sobol : s.result.first_order_sobol, s.result);
+             const uq::Result& r = s.result;
+             const std::map<std::string, const std::vector<Eigen::MatrixXd>*> kinds = {
+                 {"first_order", &r.first_order_sobol},     {"total", &r.total_sobol},
+                 {"first_order_low", &r.first_order_sobol_low}, {"first_order_high", &r.first_order_sobol_high},
+                 {"total_low", &r.total_sobol_low},         {"total_high", &r.total_sobol_high}};
+             const auto found = kinds.find(kind);
+             if (found == kinds.end() || found->second->empty()) {
+               throw std::invalid_argument("no Sobol indices '" + kind + "' in this result");
+             }
+             return stack(*found->second, r);
            })
       .def_property_readonly("quantile_levels",
                              [](const StudyResult& s) {

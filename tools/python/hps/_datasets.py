@@ -89,13 +89,18 @@ class Result:
 
     @property
     def sobol(self):
-        """gPC (time, quantity, parameter): first_order, total."""
+        """(time, quantity, parameter): first_order, total; a Monte Carlo
+        study with sobol=True adds the bounds of their bootstrap intervals,
+        first_order_low, first_order_high, total_low, total_high."""
         n = self._native
-        if not n.parameters or n.method != "gpc":
-            raise ValueError("Sobol indices come from a gPC study")
+        if not n.parameters or not n.has_sobol:
+            raise ValueError("Sobol indices come from a gPC study or a Monte Carlo study with sobol=True")
         dims = ("time", "quantity", "parameter")
-        return _xarray().Dataset({"first_order": (dims, n.sobol("first_order")), "total": (dims, n.sobol("total"))},
-                          coords={**self._coords(), "parameter": list(n.parameters)}, attrs=self._attrs())
+        kinds = ["first_order", "total"]
+        if n.has_sobol_intervals:
+            kinds += ["first_order_low", "first_order_high", "total_low", "total_high"]
+        return _xarray().Dataset({k: (dims, n.sobol(k)) for k in kinds},
+                                 coords={**self._coords(), "parameter": list(n.parameters)}, attrs=self._attrs())
 
     @property
     def quantiles(self):
@@ -129,8 +134,8 @@ class Result:
             parts.append(_xarray().Dataset({k: self._table(k) for k in ("mean_error", "var_error")}))
         if n.has_table("mean_se"):
             parts.append(self.mc_errors)
-        if n.method == "gpc" and n.parameters:
-            parts.append(self.sobol)
+        if n.parameters and n.has_sobol:
+            parts.append(self.sobol[["first_order", "total"]])
         if n.quantile_levels:
             parts.append(self.quantiles)
         if n.sample_count:
