@@ -28,6 +28,7 @@
 #include "hps/uq/methods/control_variate_mc.hpp"
 #include "hps/uq/methods/sobol_mc.hpp"
 #include "hps/uq/methods/kink_gpc.hpp"
+#include "hps/uq/methods/kink_regression.hpp"
 #include "hps/uq/methods/regression_gpc.hpp"
 #include "hps/uq/study/noise_floor.hpp"
 #include "hps/uq/study/run_sample.hpp"
@@ -330,7 +331,10 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
     result = finish_study(scenario, resolved, std::move(state), &s);
   } else {
     switch (resolved.gpc.algorithm) {
-      case GpcAlgorithm::KinkSplit: result = run_kink_gpc(scenario, resolved, &s); break;
+      case GpcAlgorithm::KinkSplit:
+        result = scenario.dimension() >= kKinkRegressionDimension ? run_kink_regression_gpc(scenario, resolved, &s)
+                                                                  : run_kink_gpc(scenario, resolved, &s);
+        break;
       case GpcAlgorithm::Regression: result = run_regression_gpc(scenario, resolved, &s); break;
       default: result = run_adaptive_gpc(scenario, resolved, &s); break;  // adaptive, or a grid of Leja points
     }

@@ -2,6 +2,7 @@ hps_add_test(test_uq test_gpc_error.cpp test_streaming_moments.cpp test_block_re
   test_surrogate_analysis.cpp test_order_statistics.cpp test_validation.cpp test_run_distributed.cpp test_run_stop.cpp)
 hps_add_test(test_uq_adaptive_gpc test_adaptive_gpc.cpp)
 hps_add_test(test_uq_kinks test_kink_detection.cpp)
+hps_add_test(test_uq_kink_regression test_kink_regression.cpp)
 hps_add_test(test_uq_regression_gpc test_regression_gpc.cpp)
 hps_add_test(test_uq_sobol_mc test_sobol_mc.cpp)
 hps_add_test(test_uq_reliability reliability/test_binomial_interval.cpp reliability/test_estimators.cpp

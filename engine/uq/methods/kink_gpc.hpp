@@ -1,7 +1,8 @@
 #pragma once
 
 // The gPC study that splits the germ where the closed loop has kinks
-// (`[study.gpc] kinks = true`, `hps run --kinks`). Normal germs only.
+// (`[study.gpc] kinks = true`, `hps run --kinks`) with one or two parameters,
+// normal germs only; with more, engine/uq/methods/kink_regression.hpp.
 //
 //  1. A pilot (pilot_grid below): by default the 2^d corners ξ_i = ±√2.
 //  2. From the pilot's inputs, the switch of an input bound whose step

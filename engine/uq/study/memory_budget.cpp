@@ -40,7 +40,8 @@ void check_study_memory(const Scenario& scenario, const RunOptions& options) {
                    "choose fewer samples (--samples)");
   }
   const GpcOptions g = resolve_algorithm(options, scenario.dimension()).gpc;
-  if (options.method == Method::Gpc && g.algorithm == GpcAlgorithm::Regression) {
+  if (options.method == Method::Gpc && (g.algorithm == GpcAlgorithm::Regression ||
+                                        (g.algorithm == GpcAlgorithm::KinkSplit && dimension >= kKinkRegressionDimension))) {
     require_memory("study.gpc.max_runs", 3.0 * static_cast<double>(g.max_runs) * trajectory,
                    "a sparse regression on " + std::to_string(g.max_runs) + " closed loops",
                    "choose fewer runs (--max-runs)");

@@ -114,6 +114,13 @@ struct CheckpointOptions {
   bool resume = false;
 };
 
+// The split at kinks with this many parameters or more runs an axial pilot
+// and a sparse regression per slab (engine/uq/methods/kink_regression.hpp),
+// at least kMinimumSlabRuns closed loops in each; with fewer, the Gauss
+// element grid (engine/uq/methods/kink_gpc.hpp).
+inline constexpr int kKinkRegressionDimension = 3;
+inline constexpr int kMinimumSlabRuns = 20;
+
 // One uncertainty study: options in (Ceres style), a RunSummary out.
 struct RunOptions {
   Method method = Method::Gpc;

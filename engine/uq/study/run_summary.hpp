@@ -67,6 +67,9 @@ struct RunSummary {
     std::vector<int> points_along;
     int points_across = 0;
     std::int64_t pilot_runs = 0;
+    // Many parameters: an axial pilot, and points_along are the closed loops
+    // of each slab's sparse regression (engine/uq/methods/kink_regression.hpp).
+    bool per_slab_regression = false;
   };
   KinkReport kinks;
   // gPC: the algorithm that ran, and why where hps chose it (Automatic).

@@ -85,8 +85,9 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (g.algorithm == GpcAlgorithm::Adaptive && !(g.tolerance > 0.0)) {
     throw InvalidSetting("study.gpc.tolerance", "expected a relative tolerance in (0, 1) for the adaptive grid");
   }
+  const bool kinks_by_regression = g.algorithm == GpcAlgorithm::KinkSplit && dimension >= kKinkRegressionDimension;
   if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic ||
-      options.mc.control_variate) {
+      options.mc.control_variate || kinks_by_regression) {
     if (g.max_degree < 1 || g.max_degree > 20) {
       throw InvalidSetting("study.gpc.max_degree", "expected a largest degree in [1, 20]");
     }
@@ -98,7 +99,14 @@ void validate_run_options(const RunOptions& options, int dimension) {
   if (g.algorithm == GpcAlgorithm::Regression && g.max_runs < 10) {
     throw InvalidSetting("study.gpc.max_runs", "expected at least 10 closed loops for a sparse regression");
   }
-  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic) return;
+  if (kinks_by_regression && g.max_runs < 2 * dimension + 1 + kMinimumSlabRuns) {
+    throw InvalidSetting("study.gpc.max_runs", "expected at least " + std::to_string(2 * dimension + 1 + kMinimumSlabRuns) +
+                                                   " closed loops for the split at kinks in " +
+                                                   std::to_string(dimension) + " parameters (an axial pilot of " +
+                                                   std::to_string(2 * dimension + 1) + ", then at least " +
+                                                   std::to_string(kMinimumSlabRuns) + " per slab)");
+  }
+  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic || kinks_by_regression) return;
   if (g.algorithm == GpcAlgorithm::KinkSplit) {
     // The pilot is a tensor design: 2^d corners, or pilot_points^d.
     if (g.pilot == PilotKind::Corners && dimension > kMaxCornerPilotDimension) {

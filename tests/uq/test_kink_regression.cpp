@@ -1,0 +1,94 @@
+// The split at kinks in many dimensions: the axial pilot, the switch it
+// finds on the eight-parameter CSTR (uniform germs among its normal ones),
+// moments against a Monte Carlo of the same scenario within the estimated
+// errors, the budget, the same bits on 1 and 2 threads, and the settings
+// refused.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "hps/mpc/invalid_setting.hpp"
+#include "hps/uq/methods/kink_regression.hpp"
+#include "hps/uq/run.hpp"
+#include "tests/support/shipped_scenarios.hpp"
+
+namespace hps::uq {
+namespace {
+
+RunOptions kink_split(std::int64_t runs, int threads) {
+  RunOptions o;
+  o.gpc.algorithm = GpcAlgorithm::KinkSplit;
+  o.gpc.max_runs = runs;
+  o.threads = threads;
+  o.mc.seed = 11;
+  return o;
+}
+
+TEST(KinkRegression, AxialPilotIsTheCentreAndTwoPointsPerAxis) {
+  const Eigen::MatrixXd z = axial_pilot(8);
+  ASSERT_EQ(z.rows(), 8);
+  ASSERT_EQ(z.cols(), 17);
+  EXPECT_EQ(z.col(0).norm(), 0.0);
+  for (int j = 1; j < 17; ++j) {
+    EXPECT_NEAR(z.col(j).norm(), std::sqrt(2.0), 1e-15);
+    EXPECT_EQ((z.col(j).array() != 0.0).count(), 1);
+  }
+  EXPECT_LT(z.rowwise().sum().norm(), 1e-15);  // symmetric: the fit's slope is unbiased by the design
+}
+
+TEST(KinkRegression, FindsTheSwitchOnTheEightParameterCstrAndAgreesWithMonteCarlo) {
+  const Scenario scenario = testing::shipped_scenario("cstr8_equations.toml");
+  RunSummary summary;
+  const Result split = run(scenario, kink_split(300, 2), &summary);
+  EXPECT_TRUE(summary.kinks.used && summary.kinks.per_slab_regression);
+  ASSERT_TRUE(summary.kinks.found);
+  EXPECT_EQ(summary.kinks.input, "u1");
+  EXPECT_EQ(summary.kinks.pilot_runs, 17);
+  EXPECT_GE(summary.kinks.cuts.size(), 1u);
+  EXPECT_LE(summary.samples, 300);
+  for (const int runs : summary.kinks.points_along) EXPECT_GE(runs, kMinimumSlabRuns);
+  ASSERT_TRUE(split.mean.allFinite());
+
+  RunOptions mc;
+  mc.method = Method::MonteCarlo;
+  mc.mc.samples = 2000;
+  mc.mc.seed = 4;
+  mc.threads = 2;
+  const Result reference = run(scenario, mc);
+  int checked = 0, covered = 0;
+  for (int q = 0; q < split.quantity_count(); ++q) {
+    for (int k = 0; k < split.instant_count(); ++k) {
+      if (!(std::sqrt(reference.variance(q, k)) > reference.resolution(q))) continue;
+      ++checked;
+      covered += std::abs(split.mean(q, k) - reference.mean(q, k)) <=
+                 split.mean_error(q, k) + 3.0 * reference.mean_standard_error(q, k);
+    }
+  }
+  ASSERT_GT(checked, 100);
+  EXPECT_GE(covered, checked * 95 / 100) << "of " << checked;
+}
+
+TEST(KinkRegression, SameBitsOnOneAndTwoThreads) {
+  const Scenario scenario = testing::shipped_scenario("cstr8_equations.toml");
+  const Result one = run(scenario, kink_split(80, 1));
+  const Result two = run(scenario, kink_split(80, 2));
+  EXPECT_TRUE(one.mean.cwiseEqual(two.mean).all());
+  EXPECT_TRUE(one.variance.cwiseEqual(two.variance).all());
+  EXPECT_TRUE(one.variance_error.cwiseEqual(two.variance_error).all());
+}
+
+TEST(KinkRegression, RefusesABudgetBelowThePilotAndOneSlab) {
+  const Scenario scenario = testing::shipped_scenario("cstr8_equations.toml");
+  try {
+    run(scenario, kink_split(30, 1));
+    FAIL() << "30 closed loops accepted";
+  } catch (const mpc::InvalidSetting& e) {
+    EXPECT_NE(std::string(e.what()).find("study.gpc.max_runs"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("37"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hps::uq
