@@ -94,20 +94,24 @@ TEST(KinkGpc, PilotGrids) {
   EXPECT_NEAR(pilot_grid(options, 2).row(0).cwiseAbs().maxCoeff(), std::sqrt(3.0), 1e-14);
 }
 
-TEST(KinkGpc, CornerPilotRefusesTooManyParameters) {
+TEST(KinkGpc, ManyParametersNeedNoCornerPilot) {
+  // 13 parameters: 2^13 corners would be refused; the axial pilot needs 27.
   RunOptions options;
   options.method = Method::Gpc;
   options.gpc.algorithm = GpcAlgorithm::KinkSplit;
-  EXPECT_NO_THROW(validate_run_options(options, 12));
+  options.gpc.max_runs = 2 * 13 + 1 + kMinimumSlabRuns;
+  EXPECT_NO_THROW(validate_run_options(options, 13));
+  options.gpc.max_runs -= 1;
   try {
     validate_run_options(options, 13);
-    ADD_FAILURE() << "13 parameters: 8192 corner runs were accepted";
+    ADD_FAILURE() << "a budget below the axial pilot and one slab was accepted";
   } catch (const mpc::InvalidSetting& e) {
-    EXPECT_EQ(e.key(), "study.gpc.pilot");
+    EXPECT_EQ(e.key(), "study.gpc.max_runs");
   }
+  options.gpc.max_runs = 200;
   options.gpc.pilot = PilotKind::Gauss;
-  options.gpc.pilot_points = 2;
-  EXPECT_NO_THROW(validate_run_options(options, 13));
+  options.gpc.pilot_points = 11;
+  EXPECT_THROW(validate_run_options(options, 13), mpc::InvalidSetting);  // checked whatever the dimension
 }
 
 TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {

@@ -13,7 +13,6 @@ namespace {
 
 // 2^12 = 4096 pilot runs: beyond that the pilot alone outweighs any grid
 // the split could save.
-constexpr int kMaxCornerPilotDimension = 12;
 
 // A million closed loops a day is a large machine's pace: 10^12 samples is
 // beyond any study, and keeps every count of samples and blocks far from
@@ -106,14 +105,10 @@ void validate_run_options(const RunOptions& options, int dimension) {
                                                    std::to_string(2 * dimension + 1) + ", then at least " +
                                                    std::to_string(kMinimumSlabRuns) + " per slab)");
   }
-  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic || kinks_by_regression) return;
+  if (g.algorithm == GpcAlgorithm::Regression || g.algorithm == GpcAlgorithm::Automatic) return;
   if (g.algorithm == GpcAlgorithm::KinkSplit) {
-    // The pilot is a tensor design: 2^d corners, or pilot_points^d.
-    if (g.pilot == PilotKind::Corners && dimension > kMaxCornerPilotDimension) {
-      throw InvalidSetting("study.gpc.pilot", "expected at most " + std::to_string(kMaxCornerPilotDimension) +
-                                                  " parameters for the corner pilot (2^d closed loops; this study has " +
-                                                  std::to_string(dimension) + ")");
-    }
+    // With one or two parameters the pilot is a tensor design (4 corners at
+    // most, or pilot_points^d); with more, the axial one of 2d + 1 runs.
     if (g.pilot == PilotKind::Gauss && (g.pilot_points < 2 || g.pilot_points > 10)) {
       throw InvalidSetting("study.gpc.pilot_points", "expected 2 to 10 pilot points per parameter");
     }
