@@ -117,7 +117,7 @@ TEST(ControlVariateMc, ConsistentWithPlainMonteCarloAndMoreAccurate) {
   EXPECT_TRUE(cv.variance_standard_error.cwiseEqual(cv_one_thread.variance_standard_error).all());
 }
 
-TEST(AutomaticGpc, ATensorGridWhileItFitsTheBudgetElseRegression) {
+TEST(AutomaticGpc, ATensorGridWhileItFitsTheBudgetElseTheSplitAtKinksOrRegression) {
   RunOptions o;
   o.gpc.algorithm = GpcAlgorithm::Automatic;
   o.gpc.max_runs = 500;
@@ -130,9 +130,13 @@ TEST(AutomaticGpc, ATensorGridWhileItFitsTheBudgetElseRegression) {
   const RunOptions three = resolve_algorithm(o, 3);
   EXPECT_EQ(three.gpc.points, std::vector<int>{7});  // 7^3 = 343 <= 500 < 8^3
   const RunOptions eight = resolve_algorithm(o, 8, &why);
-  EXPECT_EQ(eight.gpc.algorithm, GpcAlgorithm::Regression);
+  EXPECT_EQ(eight.gpc.algorithm, GpcAlgorithm::KinkSplit);
   EXPECT_EQ(eight.gpc.max_runs, 500);
-  EXPECT_NE(why.find("regression"), std::string::npos);
+  EXPECT_NE(why.find("axial pilot of 17"), std::string::npos) << why;
+  // A budget below the axial pilot and one slab: the regression.
+  o.gpc.max_runs = 36;
+  EXPECT_EQ(resolve_algorithm(o, 8).gpc.algorithm, GpcAlgorithm::Regression);
+  o.gpc.max_runs = 500;
   o.method = Method::MonteCarlo;
   EXPECT_EQ(resolve_algorithm(o, 8).gpc.algorithm, GpcAlgorithm::Automatic);  // not a gPC study: untouched
 

@@ -12,6 +12,7 @@
 #include "hps/mpc/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
+#include "hps/uq/methods/regression_gpc.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
 #include "hps/uq/study/sample_plan.hpp"
 #include "hps/uq/study/threads_used.hpp"
@@ -87,14 +88,18 @@ std::vector<Slab> allocate_slabs(std::vector<double> cuts, Eigen::Index runs) {
   return slabs;
 }
 
-// The slab's design: fit coordinates (u ∈ [−1, 1] along, ζ across; dim × runs)
-// and normal coordinates z.
+// A slab's design: the germ points to run, and the coordinates its
+// expansion is fitted in, with their germs.
 struct SlabDesign {
-  Eigen::MatrixXd coordinates, z;
+  Eigen::MatrixXd xi, coordinates;
+  std::vector<chaos::Germ> germs;
 };
 
+// Between cuts: u ∈ [−1, 1] along n (Legendre), ζ across (Hermite); z =
+// n·along + across·ζ, mapped to the germs by `to_germs`.
+template <class ToGerms>
 SlabDesign slab_design(const Scenario& scenario, const RunOptions& options, const Slab& slab, std::size_t index,
-                       const Eigen::VectorXd& n, const Eigen::MatrixXd& across) {
+                       const Eigen::VectorXd& n, const Eigen::MatrixXd& across, const ToGerms& to_germs) {
   McOptions design;
   design.samples = slab.runs;
   design.sampling = options.gpc.design;
@@ -103,7 +108,10 @@ SlabDesign slab_design(const Scenario& scenario, const RunOptions& options, cons
   const SamplePlan plan = SamplePlan::monte_carlo(scenario, design);
   const Eigen::Index dim = n.size();
   const double low = normal_cdf(slab.lower), high = normal_cdf(slab.upper);
-  SlabDesign out{Eigen::MatrixXd(dim, slab.runs), Eigen::MatrixXd(dim, slab.runs)};
+  SlabDesign out{Eigen::MatrixXd(), Eigen::MatrixXd(dim, slab.runs),
+                 std::vector<chaos::Germ>(static_cast<std::size_t>(dim), chaos::Germ::hermite())};
+  out.germs[0] = chaos::Germ::legendre();
+  Eigen::MatrixXd z(dim, slab.runs);
   for (Eigen::Index j = 0; j < slab.runs; ++j) {
     const Eigen::VectorXd u = plan.sample(j).xi;
     const double along = normal_quantile(low + u(0) * (high - low));
@@ -111,8 +119,9 @@ SlabDesign slab_design(const Scenario& scenario, const RunOptions& options, cons
     for (Eigen::Index i = 1; i < dim; ++i) zeta(i - 1) = normal_quantile(u(i));
     out.coordinates(0, j) = 2.0 * u(0) - 1.0;
     out.coordinates.col(j).tail(dim - 1) = zeta;
-    out.z.col(j) = along * n + across * zeta;
+    z.col(j) = along * n + across * zeta;
   }
+  out.xi = to_germs(z);
   return out;
 }
 
@@ -177,23 +186,30 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   const Eigen::VectorXd n = split.found ? split.direction : Eigen::VectorXd::Unit(dim, 0);
   const Eigen::MatrixXd across = complement_basis(n);
 
-  // 2. The slabs and their designs, run as one batch.
+  // 2. The slabs and their designs, run as one batch. No switch: one slab,
+  // the sparse regression's own design in the germs.
   std::vector<Slab> slabs = allocate_slabs(split.found ? split.cuts : std::vector<double>{}, g.max_runs - pilot.cols());
   std::vector<SlabDesign> designs;
   Eigen::Index total = 0;
   for (std::size_t k = 0; k < slabs.size(); ++k) {
     slabs[k].first = pilot.cols() + total;
     total += slabs[k].runs;
-    designs.push_back(slab_design(scenario, options, slabs[k], k, n, across));
+    if (split.found) {
+      designs.push_back(slab_design(scenario, options, slabs[k], k, n, across, to_germs));
+    } else {
+      RunOptions plain = options;
+      plain.gpc.max_runs = slabs[k].runs;
+      const Eigen::MatrixXd design = regression_design(scenario, plain);
+      designs.push_back({design, design, germs});
+    }
   }
-  Eigen::MatrixXd z(dim, total);
+  Eigen::MatrixXd xi(dim, total);
   Eigen::VectorXd weights(total);
   for (std::size_t k = 0; k < slabs.size(); ++k) {
-    z.middleCols(slabs[k].first - pilot.cols(), slabs[k].runs) = designs[k].z;
+    xi.middleCols(slabs[k].first - pilot.cols(), slabs[k].runs) = designs[k].xi;
     weights.segment(slabs[k].first - pilot.cols(), slabs[k].runs)
         .setConstant(slabs[k].mass / static_cast<double>(slabs[k].runs));
   }
-  const Eigen::MatrixXd xi = to_germs(z);
   const Eigen::MatrixXd values = study.run(xi, weights, g.max_runs);
   study.probe_noise(s);
 
@@ -203,8 +219,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   };
   // 3. A sparse expansion per slab, in its own coordinates.
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
-  std::vector<chaos::Germ> slab_germs(static_cast<std::size_t>(dim), chaos::Germ::hermite());
-  slab_germs[0] = chaos::Germ::legendre();
   const Eigen::Index outputs = values.rows();
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), second = Eigen::VectorXd::Zero(outputs);
   std::vector<SlabMoments> per_slab;
@@ -225,7 +239,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
       x.col(static_cast<Eigen::Index>(m)) = designs[k].coordinates.col(kept[m]);
       y.col(static_cast<Eigen::Index>(m)) = values.col(slabs[k].first - pilot.cols() + kept[m]);
     }
-    const SparseStudyFit fit = fit_closed_loops(slab_germs, x, y, study.quantities(), g, parallel_for);
+    const SparseStudyFit fit = fit_closed_loops(designs[k].germs, x, y, study.quantities(), g, parallel_for);
     const chaos::ControlVariateEstimate& cv = fit.moments;
     SlabMoments m{fit.fit.expansion.mean(), fit.fit.expansion.variance(), Eigen::VectorXd(), Eigen::VectorXd()};
     m.mean_error = (m.mean - cv.mean).cwiseAbs() + 2.0 * cv.mean_standard_error;
@@ -272,8 +286,14 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   const Eigen::MatrixXd pilot_xi = to_germs(pilot);
   for (std::size_t m = 0; m < all.size(); ++m) {
     const Eigen::Index c = all[m];
-    x_all.col(static_cast<Eigen::Index>(m)) = c < pilot.cols() ? pilot_xi.col(c) : xi.col(c - pilot.cols());
-    y_all.col(static_cast<Eigen::Index>(m)) = c < pilot.cols() ? pilot_values.col(c) : values.col(c - pilot.cols());
+    const auto column = static_cast<Eigen::Index>(m);
+    if (c < pilot.cols()) {
+      x_all.col(column) = pilot_xi.col(c);
+      y_all.col(column) = pilot_values.col(c);
+    } else {
+      x_all.col(column) = xi.col(c - pilot.cols());
+      y_all.col(column) = values.col(c - pilot.cols());
+    }
   }
   const SparseStudyFit surrogate = fit_closed_loops(germs, x_all, y_all, study.quantities(), g, parallel_for);
   study.set_from_expansion(result, surrogate.fit.expansion,

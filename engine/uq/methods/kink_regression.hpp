@@ -22,9 +22,10 @@
 //     (|expansion − control variate| + 2 s.e.) combined the same way.
 //
 // The surrogate (Sobol indices, skewness, kurtosis, quantiles) is one sparse
-// expansion of every run in the original germs. No kink in the pilot: one
-// slab, a plain sparse regression on the budget. Runs in one process; the
-// same bits for any thread count.
+// expansion of every run in the original germs. No switch in the pilot: the
+// rest of the budget is one sparse regression (regression_gpc.hpp's design
+// and fit in the germs). Runs in one process; the same bits for any thread
+// count.
 
 #include <Eigen/Core>
 

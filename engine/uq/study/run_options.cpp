@@ -28,8 +28,10 @@ RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::stri
   RunOptions resolved = options;
   GpcOptions& g = resolved.gpc;
   // A tensor grid while it affords the paper's 6 Gauss points per parameter
-  // (it is exact and needs no fit); beyond, the sparse regression, whose cost
-  // does not grow with the dimension.
+  // (it is exact and needs no fit); beyond, the split at kinks, which asks
+  // an axial pilot whether an input bound switches at a θ-dependent step and
+  // cuts there, and otherwise spends the budget on the sparse regression:
+  // both cost what the budget says, whatever the dimension.
   std::int64_t points = 1;
   while (points < 12) {
     std::int64_t size = 1;
@@ -47,6 +49,14 @@ RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::stri
     if (why) {
       *why = std::to_string(dimension) + " parameter(s): a tensor Gauss grid of " + std::to_string(points) +
              " points each fits in " + std::to_string(options.gpc.max_runs) + " closed loops";
+    }
+  } else if (dimension >= kKinkRegressionDimension && g.max_runs >= 2 * dimension + 1 + kMinimumSlabRuns) {
+    g.algorithm = GpcAlgorithm::KinkSplit;
+    if (why) {
+      *why = std::to_string(dimension) + " parameters: a tensor grid of 6 points each would need more than " +
+             std::to_string(options.gpc.max_runs) + " closed loops; an axial pilot of " +
+             std::to_string(2 * dimension + 1) + " runs, then sparse regressions split at the switch it finds (one "
+             "regression where it finds none)";
     }
   } else {
     g.algorithm = GpcAlgorithm::Regression;
