@@ -15,7 +15,7 @@ function(hps_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module IN ITEMS spectral chaos qp mpc uq io models tools package)
+foreach(module IN ITEMS spectral chaos qp expression mpc uq io models tools package)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -179,7 +179,7 @@ class EquationReader {
     if (!is_identifier(name)) {
       fail("expected a name of letters, digits and '_' that starts with a letter or '_', got " + io::quoted(name));
     }
-    if (mpc::find_function(name)) fail(io::quoted(name) + " is the name of a function");
+    if (expr::find_function(name)) fail(io::quoted(name) + " is the name of a function");
     if (const auto it = symbols_.find(name); it != symbols_.end()) {
       fail(io::quoted(name) + " is defined twice: it is already the " + kind_name(it->second.kind) + " on line " +
            std::to_string(it->second.line));
@@ -249,7 +249,7 @@ class EquationReader {
 
   // One expression: a string value, parsed with `lookup`; errors and
   // warnings point at the line and column inside the string.
-  mpc::Expression expression(TomlSection& section, const std::string& key, const SymbolLookup& lookup) {
+  expr::Expression expression(TomlSection& section, const std::string& key, const SymbolLookup& lookup) {
     const toml::node& node = section.node(key);
     const auto text = node.value<std::string_view>();
     if (!text || !node.is_string()) section.fail(key, "expected an expression in a string, e.g. \"k * x\"");
@@ -293,7 +293,7 @@ class EquationReader {
     if (!section) return;
     const int base = info_.nx() + info_.nu() + info_.ntheta();
     for (const std::string& name : in_file_order(section->table())) {
-      mpc::Expression e = expression(*section, name, all_symbols());
+      expr::Expression e = expression(*section, name, all_symbols());
       const auto fail = [&](const std::string& why) { section->fail(name, why); };
       if (const auto c = e.constant()) {
         enter(name, Kind::Intermediate, -1, *c, section->line_of(name), fail);
@@ -302,8 +302,8 @@ class EquationReader {
       } else {
         const int index = base + static_cast<int>(system_.intermediates.size());
         bool uses_input = false;
-        for (const mpc::ExpressionStep& step : e.steps) {
-          if (step.operation == mpc::Operation::Push) {
+        for (const expr::ExpressionStep& step : e.steps) {
+          if (step.operation == expr::Operation::Push) {
             uses_input = uses_input || involves_input_[static_cast<std::size_t>(step.symbol)];
           }
         }
@@ -317,7 +317,7 @@ class EquationReader {
   }
 
   // One expression per state (or input), keyed by its name.
-  std::vector<mpc::Expression> read_outputs(const std::string& key, Kind kind, const std::vector<std::string>& names,
+  std::vector<expr::Expression> read_outputs(const std::string& key, Kind kind, const std::vector<std::string>& names,
                                             const SymbolLookup& lookup, const char* what) {
     TomlSection section = model_.section(key);
     for (const std::string& k : section.keys()) {
@@ -329,7 +329,7 @@ class EquationReader {
                           (it != symbols_.end() ? " (" + io::quoted(k) + " is " + with_article(it->second.kind) + ")" : "") +
                           "; the " + kind_name(kind) + "s are:" + known);
     }
-    std::vector<mpc::Expression> out;
+    std::vector<expr::Expression> out;
     for (const std::string& n : names) {
       if (!section.has(n)) section.fail("", "the " + std::string(kind_name(kind)) + " " + io::quoted(n) + " has no " + what);
       out.push_back(expression(section, n, lookup));

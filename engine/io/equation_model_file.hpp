@@ -12,7 +12,7 @@ namespace hps::io {
 
 // A [model] table that defines its plant by equations (it has an
 // `equations` table) rather than naming a built-in model. The layout is
-// documented in the README ("Scenario files", "Equation models").
+// documented in docs/equation-models.md.
 bool defines_equation_model(const TomlSection& model);
 
 // Reads and checks the equation model of `model` (the [model] table; every

@@ -11,9 +11,9 @@ std::string quoted(std::string_view text) { return "'" + std::string(text) + "'"
 
 namespace {
 
-using mpc::ExpressionStep;
-using mpc::Operands;
-using mpc::Operation;
+using expr::ExpressionStep;
+using expr::Operands;
+using expr::Operation;
 
 bool is_name_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
@@ -85,7 +85,7 @@ class Parser {
   }
 
   Item combine(Operation op, Item a, Item b, std::size_t offset) {
-    if (a.constant && b.constant) return folded(mpc::apply(op, a.value, b.value), offset);
+    if (a.constant && b.constant) return folded(expr::apply(op, a.value, b.value), offset);
     if (a.constant) {
       emit({op, Operands::ConstantLeft, -1, a.value});
     } else if (b.constant) {
@@ -96,7 +96,7 @@ class Parser {
     return {};
   }
   Item unary(Operation op, Item a, std::size_t offset) {
-    if (a.constant) return folded(mpc::apply(op, a.value), offset);
+    if (a.constant) return folded(expr::apply(op, a.value), offset);
     emit({op, Operands::Both, -1, 0.0});
     return {};
   }
@@ -212,12 +212,12 @@ class Parser {
       emit({Operation::Push, Operands::Both, meaning->symbol, 0.0});
       return {};
     }
-    if (mpc::find_function(id)) fail(start, "function " + io::quoted(id) + " needs its arguments in parentheses");
+    if (expr::find_function(id)) fail(start, "function " + io::quoted(id) + " needs its arguments in parentheses");
     fail(start, "unknown symbol " + io::quoted(id));
   }
 
   Item call(std::string_view id, std::size_t start) {
-    const auto function = mpc::find_function(id);
+    const auto function = expr::find_function(id);
     if (!function) {
       if (lookup_(id)) fail(start, io::quoted(id) + " is not a function");
       fail(start, "unknown function " + io::quoted(id));
@@ -244,7 +244,7 @@ class Parser {
       fail(start, "function " + io::quoted(id) + " takes " + std::to_string(function->arguments) +
                       (function->arguments == 1 ? " argument" : " arguments") + ", got " + std::to_string(count));
     }
-    if (!mpc::is_smooth(function->operation)) {
+    if (!expr::is_smooth(function->operation)) {
       out_.warnings.push_back({start, io::quoted(id) + " is not differentiable everywhere; the SQP assumes smooth dynamics "
                                                    "(its derivatives jump where the kink is)"});
     }

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "hps/mpc/expression.hpp"
+#include "hps/expression/expression.hpp"
 
 namespace hps::io {
 
@@ -58,7 +58,7 @@ struct ExpressionWarning {
 };
 
 struct ParsedExpression {
-  mpc::Expression expression;
+  expr::Expression expression;
   std::vector<ExpressionWarning> warnings;  // non-smooth functions
 };
 

@@ -189,7 +189,7 @@ void write_file(const std::string& path, const uq::Scenario& scenario, const std
   nc.long_attribute(NC_GLOBAL, "samples", static_cast<long long>(summary.samples));
   nc.text_attribute(NC_GLOBAL, "scenario", scenario_text);
   nc.text_attribute(NC_GLOBAL, "scenario_source", scenario.source);
-  nc.text_attribute(NC_GLOBAL, "settings", scenario_json(scenario).dump());
+  nc.text_attribute(NC_GLOBAL, "settings", scenario_json(scenario, uq::resolve_algorithm(options, scenario.dimension())).dump());
   nc.text_attribute(NC_GLOBAL, "summary", summary_json(scenario, options, r, summary).dump());
   nc.end_definitions();
 

@@ -232,7 +232,7 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
   } catch (const std::exception& e) {
     j["terminal_nominal"] = {{"error", e.what()}};
   }
-  j["scenario"] = scenario_json(scenario);
+  j["scenario"] = scenario_json(scenario, uq::resolve_algorithm(options, scenario.dimension()));
   return j;
 }
 

@@ -5,12 +5,16 @@
 namespace hps::io {
 namespace {
 
-std::string compose(const std::string& file, int line, int column, const std::string& key,
-                    const std::string& expectation) {
-  std::string where = file;
-  if (line > 0) where += ":" + std::to_string(line);
-  if (line > 0 && column > 0) where += ":" + std::to_string(column);
-  return where + ": " + (key.empty() ? "" : key + ": ") + expectation;
+std::string compose(const std::string& file, const std::vector<ScenarioProblem>& problems) {
+  std::string text;
+  for (const ScenarioProblem& p : problems) {
+    if (!text.empty()) text += "\n";
+    text += file;
+    if (p.line > 0) text += ":" + std::to_string(p.line);
+    if (p.line > 0 && p.column > 0) text += ":" + std::to_string(p.column);
+    text += ": " + (p.key.empty() ? "" : p.key + ": ") + p.expectation;
+  }
+  return text;
 }
 
 }  // namespace
@@ -19,11 +23,9 @@ ScenarioError::ScenarioError(std::string file, int line, std::string key, std::s
     : ScenarioError(std::move(file), line, 0, std::move(key), std::move(expectation)) {}
 
 ScenarioError::ScenarioError(std::string file, int line, int column, std::string key, std::string expectation)
-    : std::runtime_error(compose(file, line, column, key, expectation)),
-      file_(std::move(file)),
-      line_(line),
-      column_(column),
-      key_(std::move(key)),
-      expectation_(std::move(expectation)) {}
+    : ScenarioError(std::move(file), std::vector<ScenarioProblem>{{line, column, std::move(key), std::move(expectation)}}) {}
+
+ScenarioError::ScenarioError(std::string file, std::vector<ScenarioProblem> problems)
+    : std::runtime_error(compose(file, problems)), file_(std::move(file)), problems_(std::move(problems)) {}
 
 }  // namespace hps::io

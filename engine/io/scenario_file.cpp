@@ -6,7 +6,7 @@
 #include "hps/io/equation_model_file.hpp"
 #include "hps/io/event_reader.hpp"
 #include "hps/io/toml_section.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/study/bounded_file.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
 
@@ -91,9 +91,7 @@ void read_mpc(TomlSection& root, uq::Scenario& scenario) {
   const mpc::ModelInfo& info = scenario.model->info();
   TomlSection s = root.section("mpc");
   mpc::MpcProblem p = mpc::MpcProblem::with_model_defaults(info);
-  const std::int64_t nodes = s.integer("nodes");
-  if (nodes < 2 || nodes > 64) s.fail("nodes", "expected an integer in [2, 64], got " + std::to_string(nodes));
-  p.nodes = static_cast<int>(nodes);
+  p.nodes = s.int_value("nodes");
   p.horizon = s.number("horizon");
   p.sample_time = s.number("sample_time");
   p.final_time = s.number("final_time");
@@ -131,19 +129,16 @@ void read_mpc(TomlSection& root, uq::Scenario& scenario) {
   scenario.problem = p;
 }
 
-// An optional number key; an absent key keeps `target`. The ranges of the
-// solver settings are mpc::validate_mpc_options' (through Scenario::validate
-// below), the one place the library and the reader share.
+// An optional number key; an absent key keeps `target`. The ranges of all
+// settings are their types' validate() (through Scenario::validate and
+// uq::validate below), the one place the library and the reader share.
 void read_number(TomlSection& s, const std::string& key, double& target) {
   target = s.optional_number(key).value_or(target);
 }
 
 // [solver.sqp]: the SQP backend's own settings (mpc::SqpOptions).
 void read_sqp_solver(TomlSection& s, mpc::SqpOptions& o) {
-  if (const auto cap = s.optional_integer("max_iterations")) {
-    if (*cap < 1 || *cap > 10000) s.fail("max_iterations", "expected an integer in [1, 10000]");
-    o.max_iterations = static_cast<int>(*cap);
-  }
+  o.max_iterations = s.optional_int("max_iterations").value_or(o.max_iterations);
   read_number(s, "stationarity_tolerance", o.stationarity_tolerance);
   read_number(s, "feasibility_tolerance", o.feasibility_tolerance);
   read_number(s, "complementarity_tolerance", o.complementarity_tolerance);
@@ -179,10 +174,7 @@ void read_solver(TomlSection& root, uq::Scenario& scenario) {
   read_number(s, "stall_step_tolerance", o.stall_step_tolerance);
   read_number(s, "feasibility_tolerance", o.feasibility_tolerance);
   read_number(s, "plant_tolerance", o.plant_tolerance);
-  if (const auto cap = s.optional_integer("max_iterations")) {
-    if (*cap < 1 || *cap > 1000000) s.fail("max_iterations", "expected an integer in [1, 1e6]");
-    o.max_iterations = static_cast<int>(*cap);
-  }
+  o.max_iterations = s.optional_int("max_iterations").value_or(o.max_iterations);
   o.warm_start = s.optional_boolean("warm_start").value_or(o.warm_start);
   o.retry_cold_start = s.optional_boolean("retry_cold_start").value_or(o.retry_cold_start);
   if (auto sqp = s.optional_section("sqp")) read_sqp_solver(*sqp, o.sqp);
@@ -201,16 +193,15 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
                                   "\"grid\", \"adaptive\", \"kinks\", \"regression\" or \"auto\"");
     r.gpc.grid = read_choice(*g, "grid", r.gpc.grid, uq::parse_grid, "\"tensor\" or \"smolyak\"");
     if (g->has("points")) r.gpc.points = g->integers("points");
-    if (const auto level = g->optional_integer("level")) r.gpc.level = static_cast<int>(*level);
-    if (const auto order = g->optional_integer("order")) r.gpc.order = static_cast<int>(*order);
+    r.gpc.level = g->optional_int("level").value_or(r.gpc.level);
+    r.gpc.order = g->optional_int("order").value_or(r.gpc.order);
     r.gpc.basis = read_choice(*g, "basis", r.gpc.basis, uq::parse_basis, "\"total\", \"tensor\" or \"hyperbolic\"");
     r.gpc.q = g->optional_number("q").value_or(r.gpc.q);
     r.gpc.rule = read_choice(*g, "rule", r.gpc.rule, uq::parse_rule, "\"gauss\" or \"leja\"");
-    // Ranged by validate_run_options (study.gpc.tolerance, study.gpc.max_runs).
     r.gpc.tolerance = g->optional_number("tolerance").value_or(r.gpc.tolerance);
     if (const auto max_runs = g->optional_integer("max_runs")) r.gpc.max_runs = *max_runs;
     r.gpc.design = read_choice(*g, "design", r.gpc.design, uq::parse_sampling, "\"random\", \"lhs\" or \"sobol\"");
-    if (const auto v = g->optional_integer("max_degree")) r.gpc.max_degree = static_cast<int>(*v);
+    r.gpc.max_degree = g->optional_int("max_degree").value_or(r.gpc.max_degree);
     // The older spellings of two algorithms: a tolerance alone means the
     // adaptive grid, kinks = true the split.
     const bool kinks = g->optional_boolean("kinks").value_or(false);
@@ -220,11 +211,10 @@ void read_study(TomlSection& root, uq::Scenario& scenario) {
       g->fail("kinks", "contradicts algorithm = \"" + std::string(uq::algorithm_name(r.gpc.algorithm)) +
                            "\" (kinks = true is algorithm = \"kinks\")");
     }
-    // Ranged by validate_run_options (study.gpc.pilot_points ...).
     r.gpc.pilot = read_choice(*g, "pilot", r.gpc.pilot, uq::parse_pilot, "\"corners\" or \"gauss\"");
-    if (const auto v = g->optional_integer("pilot_points")) r.gpc.pilot_points = static_cast<int>(*v);
-    if (const auto v = g->optional_integer("points_along")) r.gpc.points_along = static_cast<int>(*v);
-    if (const auto v = g->optional_integer("points_across")) r.gpc.points_across = static_cast<int>(*v);
+    r.gpc.pilot_points = g->optional_int("pilot_points").value_or(r.gpc.pilot_points);
+    r.gpc.points_along = g->optional_int("points_along").value_or(r.gpc.points_along);
+    r.gpc.points_across = g->optional_int("points_across").value_or(r.gpc.points_across);
     r.gpc.kink_reach = g->optional_number("kink_reach").value_or(r.gpc.kink_reach);
     g->finish();
   }
@@ -281,11 +271,12 @@ uq::Scenario parse_scenario(std::string_view text, const std::string& name, cons
   read_study(top, scenario);
   scenario.events = read_events(top, scenario);
   top.finish();
-  try {
-    scenario.validate();
-    uq::validate_run_options(scenario.study, scenario.dimension());
-  } catch (const mpc::InvalidSetting& e) {
-    throw ScenarioError(name, line_of_path(root, e.key()), e.key(), e.expectation());
+  std::vector<SettingProblem> problems = scenario.validate();
+  for (SettingProblem& p : uq::validate(scenario.study, scenario.dimension())) problems.push_back(std::move(p));
+  if (!problems.empty()) {
+    std::vector<ScenarioProblem> located;
+    for (SettingProblem& p : problems) located.push_back({line_of_path(root, p.key), 0, p.key, std::move(p.message)});
+    throw ScenarioError(name, std::move(located));
   }
   return scenario;
 }

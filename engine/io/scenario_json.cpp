@@ -26,7 +26,9 @@ nlohmann::json terminal_json(const mpc::TerminalIngredients& t) {
           {"level", t.level}, {"max_level", t.max_level}, {"level_exceeds_max", t.level_exceeds_max()}};
 }
 
-nlohmann::json scenario_json(const uq::Scenario& scenario) {
+nlohmann::json scenario_json(const uq::Scenario& scenario) { return scenario_json(scenario, scenario.study); }
+
+nlohmann::json scenario_json(const uq::Scenario& scenario, const uq::RunOptions& study) {
   const mpc::ModelInfo& info = scenario.model->info();
   nlohmann::json j;
   j["source"] = scenario.source;
@@ -88,7 +90,7 @@ nlohmann::json scenario_json(const uq::Scenario& scenario) {
                    {"eigenvalue_floor", o.sqp.eigenvalue_floor},
                    {"fall_back_to_slsqp", o.sqp.fall_back_to_slsqp},
                    {"qp_solver", mpc::sqp_qp_solver_name(o.sqp.qp_solver)}}}};
-  const uq::RunOptions& r = scenario.study;
+  const uq::RunOptions& r = study;
   j["study"] = {{"method", uq::method_name(r.method)},
                 {"gpc",
                  {{"algorithm", uq::algorithm_name(r.gpc.algorithm)},

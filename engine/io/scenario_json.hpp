@@ -7,9 +7,13 @@
 
 namespace hps::io {
 
-// The full settings of a scenario, as used (defaults filled in): the echo in
-// summary.json, so a result says exactly what produced it.
+// The full settings of a scenario file, defaults filled in, its `study`
+// table as the file gave it.
 nlohmann::json scenario_json(const uq::Scenario& scenario);
+// The same with `study` the settings a study ran with (the command line's
+// overrides and the automatic choice applied, uq::resolve_algorithm): the
+// echo in summary.json, so a result says exactly what produced it.
+nlohmann::json scenario_json(const uq::Scenario& scenario, const uq::RunOptions& study);
 
 // The terminal ingredients of one θ: A, B, K, P, u_s, a, a_max and the poles
 // of A − BK (as [re, im] pairs).

@@ -1,5 +1,7 @@
 #include "hps/io/toml_section.hpp"
 
+#include <limits>
+
 #include <cmath>
 #include <utility>
 
@@ -68,6 +70,20 @@ std::int64_t TomlSection::integer(const std::string& key) {
 std::optional<std::int64_t> TomlSection::optional_integer(const std::string& key) {
   if (!has(key)) return std::nullopt;
   return integer(key);
+}
+
+int TomlSection::int_value(const std::string& key) {
+  const std::int64_t value = integer(key);
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    fail(key, "expected an integer in [" + std::to_string(std::numeric_limits<int>::min()) + ", " +
+                  std::to_string(std::numeric_limits<int>::max()) + "], got " + std::to_string(value));
+  }
+  return static_cast<int>(value);
+}
+
+std::optional<int> TomlSection::optional_int(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  return int_value(key);
 }
 
 std::string TomlSection::string(const std::string& key) {

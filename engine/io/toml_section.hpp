@@ -35,6 +35,10 @@ class TomlSection {
   std::optional<double> optional_number(const std::string& key);
   std::int64_t integer(const std::string& key);
   std::optional<std::int64_t> optional_integer(const std::string& key);
+  // An integer that fits an int (the settings' ranges are their own
+  // validate()'s; this only keeps a huge value from wrapping around).
+  int int_value(const std::string& key);
+  std::optional<int> optional_int(const std::string& key);
   std::string string(const std::string& key);
   std::optional<std::string> optional_string(const std::string& key);
   std::optional<bool> optional_boolean(const std::string& key);

@@ -8,7 +8,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "hps/mpc/model.hpp"
-#include "hps/mpc/second_order_scalar.hpp"
+#include "hps/expression/second_order_scalar.hpp"
 
 namespace hps::mpc {
 
@@ -53,7 +53,7 @@ class AutoDiffModel final : public Model {
   void weighted_hessian(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                         const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& mu,
                         Eigen::Ref<Eigen::MatrixXd> hessian) const override {
-    using Jet = SecondOrderScalar<nz>;
+    using Jet = expr::SecondOrderScalar<nz>;
     Vec<Jet, nx> xa;
     Vec<Jet, nu> ua;
     Vec<Jet, ntheta> ta;
@@ -61,7 +61,7 @@ class AutoDiffModel final : public Model {
     for (int i = 0; i < nu; ++i) ua(i) = Jet::variable(u(i), nx + i);
     for (int i = 0; i < ntheta; ++i) ta(i) = Jet(theta(i));
     const Vec<Jet, nx> fa = definition_.template dynamics<Jet>(xa, ua, ta);
-    write_weighted_hessian<nz>(nx, mu, [&](int k) { return &fa(k); }, hessian);
+    expr::write_weighted_hessian<nz>(nx, mu, [&](int k) { return &fa(k); }, hessian);
   }
 
   std::optional<Eigen::VectorXd> closed_form_steady_input(

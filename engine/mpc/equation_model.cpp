@@ -21,7 +21,7 @@ constexpr int kSmallRegisterFile = 32;
 // AutoDiffModel. `direction` is the variable's index, or -1.
 void seed(double& s, double value, int, int) { s = value; }
 
-void seed(FirstOrder& s, double value, int direction, int nz) {
+void seed(expr::FirstOrder& s, double value, int direction, int nz) {
   s.value() = value;
   s.derivatives().setZero(nz);
   if (direction >= 0) s.derivatives()(direction) = 1.0;
@@ -29,8 +29,8 @@ void seed(FirstOrder& s, double value, int direction, int nz) {
 
 // The seeds of AutoDiffModel::weighted_hessian.
 template <int N>
-void seed(SecondOrderScalar<N>& s, double value, int direction, int) {
-  s = direction >= 0 ? SecondOrderScalar<N>::variable(value, direction) : SecondOrderScalar<N>(value);
+void seed(expr::SecondOrderScalar<N>& s, double value, int direction, int) {
+  s = direction >= 0 ? expr::SecondOrderScalar<N>::variable(value, direction) : expr::SecondOrderScalar<N>(value);
 }
 
 // Calls f(std::integral_constant<int, nz>{}) for nz in [1, kMaxEquationVariables].
@@ -38,7 +38,7 @@ template <class F>
 void with_variable_count(int nz, F&& f) {
   [&]<int... K>(std::integer_sequence<int, K...>) {
     ((nz == K + 1 ? (f(std::integral_constant<int, K + 1>{}), true) : false) || ...);
-  }(std::make_integer_sequence<int, kMaxEquationVariables>{});
+  }(std::make_integer_sequence<int, expr::kMaxEquationVariables>{});
 }
 
 template <class S, std::size_t C>
@@ -57,17 +57,17 @@ EquationModel::EquationModel(EquationSystem system) : system_(std::move(system))
   if (static_cast<int>(system_.equations.size()) != nx) {
     throw std::invalid_argument("an equation model needs one equation per state");
   }
-  if (nx + nu > kMaxEquationVariables) {
-    throw std::invalid_argument("an equation model may have at most " + std::to_string(kMaxEquationVariables) +
+  if (nx + nu > expr::kMaxEquationVariables) {
+    throw std::invalid_argument("an equation model may have at most " + std::to_string(expr::kMaxEquationVariables) +
                                 " states and inputs together, got " + std::to_string(nx + nu));
   }
   if (!system_.steady_inputs.empty() && static_cast<int>(system_.steady_inputs.size()) != nu) {
     throw std::invalid_argument("a closed-form steady input needs one expression per input");
   }
   const int symbols = nx + nu + ntheta;
-  dynamics_program_ = ExpressionProgram(symbols, system_.intermediates, system_.equations);
+  dynamics_program_ = expr::ExpressionProgram(symbols, system_.intermediates, system_.equations);
   if (!system_.steady_inputs.empty()) {
-    steady_program_ = ExpressionProgram(symbols, system_.intermediates, system_.steady_inputs);
+    steady_program_ = expr::ExpressionProgram(symbols, system_.intermediates, system_.steady_inputs);
   }
 }
 
@@ -84,7 +84,7 @@ void EquationModel::dynamics_in(const Eigen::Ref<const Eigen::VectorXd>& x, cons
   load_symbols(r, x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < dynamics_program_.output_count(); ++i) {
-    const ProgramValue& out = dynamics_program_.output(i);
+    const expr::ProgramValue& out = dynamics_program_.output(i);
     f(i) = out.slot < 0 ? out.constant : r[static_cast<std::size_t>(out.slot)];
   }
 }
@@ -95,18 +95,18 @@ void EquationModel::linearize_in(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
                                  Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
   const int nx = info_.nx(), nu = info_.nu();
-  std::array<FirstOrder, Capacity> r;
+  std::array<expr::FirstOrder, Capacity> r;
   load_symbols(r, x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < nx; ++i) {
-    const ProgramValue& out = dynamics_program_.output(i);
+    const expr::ProgramValue& out = dynamics_program_.output(i);
     if (out.slot < 0) {
       f(i) = out.constant;
       fx.row(i).setZero();
       fu.row(i).setZero();
       continue;
     }
-    const FirstOrder& v = r[static_cast<std::size_t>(out.slot)];
+    const expr::FirstOrder& v = r[static_cast<std::size_t>(out.slot)];
     f(i) = v.value();
     fx.row(i) = v.derivatives().head(nx).transpose();
     fu.row(i) = v.derivatives().tail(nu).transpose();
@@ -119,13 +119,13 @@ void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const
                                const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::MatrixXd> hessian) const {
   with_variable_count(info_.nx() + info_.nu(), [&](auto nz_) {
     constexpr int nz = decltype(nz_)::value;
-    std::array<SecondOrderScalar<nz>, Capacity> r;
+    std::array<expr::SecondOrderScalar<nz>, Capacity> r;
     load_symbols(r, x, u, theta);
     dynamics_program_.run(r.data());
-    write_weighted_hessian<nz>(
+    expr::write_weighted_hessian<nz>(
         dynamics_program_.output_count(), mu,
-        [&](int k) -> const SecondOrderScalar<nz>* {
-          const ProgramValue& out = dynamics_program_.output(k);
+        [&](int k) -> const expr::SecondOrderScalar<nz>* {
+          const expr::ProgramValue& out = dynamics_program_.output(k);
           return out.slot < 0 ? nullptr : &r[static_cast<std::size_t>(out.slot)];  // a constant: no curvature
         },
         hessian);
@@ -137,7 +137,7 @@ void EquationModel::dynamics(const Eigen::Ref<const Eigen::VectorXd>& x, const E
   if (dynamics_program_.register_count() <= kSmallRegisterFile) {
     dynamics_in<kSmallRegisterFile>(x, u, theta, f);
   } else {
-    dynamics_in<kMaxEquationRegisters>(x, u, theta, f);
+    dynamics_in<expr::kMaxEquationRegisters>(x, u, theta, f);
   }
 }
 
@@ -147,7 +147,7 @@ void EquationModel::linearize(const Eigen::Ref<const Eigen::VectorXd>& x, const 
   if (dynamics_program_.register_count() <= kSmallRegisterFile) {
     linearize_in<kSmallRegisterFile>(x, u, theta, f, fx, fu);
   } else {
-    linearize_in<kMaxEquationRegisters>(x, u, theta, f, fx, fu);
+    linearize_in<expr::kMaxEquationRegisters>(x, u, theta, f, fx, fu);
   }
 }
 
@@ -159,7 +159,7 @@ void EquationModel::weighted_hessian(const Eigen::Ref<const Eigen::VectorXd>& x,
   if (dynamics_program_.register_count() <= kSmallRegisterFile) {
     hessian_in<kSmallRegisterFile>(x, u, theta, mu, hessian);
   } else {
-    hessian_in<kMaxEquationRegisters>(x, u, theta, mu, hessian);
+    hessian_in<expr::kMaxEquationRegisters>(x, u, theta, mu, hessian);
   }
 }
 
@@ -169,14 +169,14 @@ std::optional<Eigen::VectorXd> EquationModel::closed_form_steady_input(
   const int nx = info_.nx(), nu = info_.nu();
   // Inputs are NaN: the reader lets no steady-input expression depend on one,
   // and a mistake there would show as NaN rather than as a plausible number.
-  std::array<double, kMaxEquationRegisters> r{};
+  std::array<double, expr::kMaxEquationRegisters> r{};
   for (int i = 0; i < nx; ++i) r[static_cast<std::size_t>(i)] = info_.target_state(i);
   for (int i = 0; i < nu; ++i) r[static_cast<std::size_t>(nx + i)] = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < theta.size(); ++i) r[static_cast<std::size_t>(nx + nu + i)] = theta(i);
   steady_program_->run(r.data());
   Eigen::VectorXd us(nu);
   for (int i = 0; i < nu; ++i) {
-    const ProgramValue& out = steady_program_->output(i);
+    const expr::ProgramValue& out = steady_program_->output(i);
     us(i) = out.slot < 0 ? out.constant : r[static_cast<std::size_t>(out.slot)];
   }
   return us;

@@ -3,8 +3,8 @@
 #include <optional>
 #include <vector>
 
-#include "hps/mpc/expression.hpp"
-#include "hps/mpc/expression_program.hpp"
+#include "hps/expression/expression.hpp"
+#include "hps/expression/expression_program.hpp"
 #include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
@@ -22,12 +22,12 @@ namespace hps::mpc {
 // At most kMaxEquationVariables states + inputs.
 struct EquationSystem {
   ModelInfo info;
-  std::vector<Expression> intermediates;  // none may be a bare number or symbol
-  std::vector<Expression> equations;      // one per state: dx_i/dt
+  std::vector<expr::Expression> intermediates;  // none may be a bare number or symbol
+  std::vector<expr::Expression> equations;      // one per state: dx_i/dt
   // u_s(θ) in closed form, one per input, over parameters and intermediates
   // that do not involve inputs (states stand for the target); empty: Newton
   // (find_steady_input).
-  std::vector<Expression> steady_inputs;
+  std::vector<expr::Expression> steady_inputs;
 };
 
 class EquationModel final : public Model {
@@ -66,8 +66,8 @@ class EquationModel final : public Model {
 
   EquationSystem system_;
   ModelInfo info_;
-  ExpressionProgram dynamics_program_;
-  std::optional<ExpressionProgram> steady_program_;
+  expr::ExpressionProgram dynamics_program_;
+  std::optional<expr::ExpressionProgram> steady_program_;
 };
 
 }  // namespace hps::mpc

@@ -5,7 +5,7 @@
 #include <limits>
 #include <utility>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/spectral/lgl.hpp"
 
 namespace hps::mpc {

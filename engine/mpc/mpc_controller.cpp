@@ -6,9 +6,8 @@
 
 #include <boost/numeric/odeint.hpp>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/nlp_backends.hpp"
-#include "hps/mpc/validate_mpc_options.hpp"
 #include "hps/spectral/barycentric.hpp"
 
 namespace hps::mpc {

@@ -2,6 +2,9 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
+
+#include "hps/invalid_setting.hpp"
 
 #include "hps/mpc/slsqp_options.hpp"
 #include "hps/mpc/sqp_options.hpp"
@@ -21,8 +24,9 @@ struct MpcOptions {
 
   // SLSQP's settings (SlsqpOptions), for solver = Slsqp and for the SQP's
   // fallback. Its stopping settings are tied to what hps prints: with these,
-  // the gPC moments of both paper scenarios equal the SQP's to 5e-5 of each
-  // moment's range (docs/performance-history.md, "SLSQP stopping settings").
+  // SLSQP's gPC moments of both paper scenarios agree with the SQP's (how
+  // closely, and the settings tried: docs/performance-history.md, "SLSQP
+  // stopping settings").
   //
   // SLSQP stops when the cost changes by less than this, relatively (NLopt
   // ftol_rel; ftol_abs is avoided: in 2.7.1 it can stop at infeasible
@@ -71,6 +75,14 @@ enum class SolverPlan {
   Slsqp,         // NLopt's SLSQP alone
 };
 SolverPlan solver_plan(const MpcOptions& options);
+
+// Every problem of `options` (its SQP settings' too), keyed as in a scenario
+// file ("solver.constraint_tolerance", "solver.sqp.max_iterations");
+// empty when the controller can use them.
+std::vector<SettingProblem> validate(const MpcOptions& options);
+// `options`, or one InvalidSetting listing validate(options), for member
+// initializer lists.
+const MpcOptions& validated(const MpcOptions& options);
 
 // The SLSQP backend's settings out of MpcOptions.
 SlsqpOptions slsqp_options(const MpcOptions& options);

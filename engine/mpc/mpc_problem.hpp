@@ -1,7 +1,10 @@
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Dense>
 
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
@@ -44,16 +47,18 @@ struct MpcProblem {
   // and not 0.30000000000000004 in every output.
   double time_of_step(int k) const;
 
-  // Throws InvalidSetting (keys as in the scenario file, e.g. "mpc.nodes")
-  // when a size does not match the model or a value is out of range.
-  void validate(const ModelInfo& model) const;
+  // Every size that does not match the model and every value out of its
+  // range, keyed as in the scenario file (e.g. "mpc.nodes"); empty when
+  // the problem can be solved.
+  std::vector<SettingProblem> validate(const ModelInfo& model) const;
 
   // A problem with the model's default bounds, unit scales and no weights yet.
   static MpcProblem with_model_defaults(const ModelInfo& model);
 };
 
-// `problem` after problem.validate(model), for member initializer lists:
-// everything built from a problem checks it before any numerics see it.
+// `problem`, or one InvalidSetting listing problem.validate(model), for
+// member initializer lists: everything built from a problem checks it
+// before any numerics see it.
 const MpcProblem& validated(const MpcProblem& problem, const ModelInfo& model);
 
 }  // namespace hps::mpc

@@ -4,6 +4,9 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
+
+#include "hps/invalid_setting.hpp"
 
 namespace hps::mpc {
 
@@ -95,5 +98,9 @@ struct SqpOptions {
     return o;
   }
 };
+
+// Every problem of `options`, keyed as in a scenario file
+// ("solver.sqp.max_iterations"); empty when the backend can use them.
+std::vector<SettingProblem> validate(const SqpOptions& options);
 
 }  // namespace hps::mpc

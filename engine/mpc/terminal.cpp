@@ -10,7 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/linear_control.hpp"
 #include "hps/mpc/steady_state.hpp"
 
@@ -102,7 +102,7 @@ double max_terminal_level(const Eigen::MatrixXd& p, const Eigen::MatrixXd& k, co
 
 TerminalIngredients design_terminal(const Model& model, const Eigen::VectorXd& theta, const MpcProblem& problem) {
   const ModelInfo& info = model.info();
-  problem.validate(info);
+  validated(problem, info);
   if (theta.size() != info.ntheta() || !theta.allFinite()) {
     throw InvalidSetting("theta", "expected " + std::to_string(info.ntheta()) + " finite parameter values");
   }

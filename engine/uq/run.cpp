@@ -21,7 +21,7 @@
 
 #include "hps/log.hpp"
 #include "hps/mpc/closed_loop.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/reduce/gpc_reducer.hpp"
 #include "hps/uq/reduce/mc_reducer.hpp"
 #include "hps/uq/methods/adaptive_gpc.hpp"
@@ -131,8 +131,7 @@ struct Numbered {
 // where the exchange finishes the study and nothing elsewhere.
 std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions& options, RunSummary& s,
                                      BlockExchange* exchange) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   const std::shared_ptr<spdlog::logger> log = engine_log();
   const int threads = thread_count(options);
   const int in_flight = options.max_in_flight > 0 ? options.max_in_flight : 4 * threads;
@@ -312,7 +311,7 @@ std::optional<StudyState> run_blocks(const Scenario& scenario, const RunOptions&
 
 Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   if (options.shard.count != 1) {
-    throw mpc::InvalidSetting("shard", "run() runs a whole study; run_shard runs a share of one");
+    throw InvalidSetting("shard", "run() runs a whole study; run_shard runs a share of one");
   }
   std::string why;
   const RunOptions resolved = resolve_algorithm(options, scenario.dimension(), &why);
@@ -350,13 +349,13 @@ StudyState run_shard(const Scenario& scenario, const RunOptions& options, RunSum
 std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions& options, BlockExchange& exchange,
                                       RunSummary* summary) {
   if (options.shard.count != 1) {
-    throw mpc::InvalidSetting("shard", "a distributed run spreads the whole study over its processes (no shards)");
+    throw InvalidSetting("shard", "a distributed run spreads the whole study over its processes (no shards)");
   }
   if (!options.checkpoint.path.empty()) {
-    throw mpc::InvalidSetting("checkpoint", "a distributed run writes no checkpoints and resumes none");
+    throw InvalidSetting("checkpoint", "a distributed run writes no checkpoints and resumes none");
   }
   if (!runs_in_blocks(options) || (options.method == Method::MonteCarlo && options.mc.control_variate)) {
-    throw mpc::InvalidSetting("gpc", one_process_study(options) + " runs in one process");
+    throw InvalidSetting("gpc", one_process_study(options) + " runs in one process");
   }
   RunSummary s;
   std::optional<StudyState> state = run_blocks(scenario, options, s, &exchange);

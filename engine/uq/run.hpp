@@ -20,7 +20,7 @@ namespace hps::uq {
 // RunOptions::block_samples, merged in a fixed tree (block_tree.hpp). Every
 // output is the same bit for bit for any thread count, across a resume
 // (RunOptions::checkpoint) and for shards merged with merge_shards. A failed
-// sample is recorded, never thrown; bad options throw mpc::InvalidSetting; a
+// sample is recorded, never thrown; bad options throw InvalidSetting; a
 // checkpoint that cannot be used throws StateFileError (unreadable) or
 // std::invalid_argument (another study: the message names what changed).
 // options.shard must be 0 of 1 (see run_shard).
@@ -36,7 +36,7 @@ StudyState run_shard(const Scenario& scenario, const RunOptions& options, RunSum
 // the Result, the same bits as run()'s, on the process where the exchange
 // finishes the study, nothing on the others. The summary's timings and
 // threads are this process's. Shards, checkpoints and gPC on Leja points
-// are refused (mpc::InvalidSetting).
+// are refused (InvalidSetting).
 std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions& options, BlockExchange& exchange,
                                       RunSummary* summary = nullptr);
 

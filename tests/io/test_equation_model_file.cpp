@@ -7,7 +7,7 @@
 #include <string>
 
 #include "hps/io/scenario_file.hpp"
-#include "hps/mpc/expression_program.hpp"
+#include "hps/expression/expression_program.hpp"
 #include "hps/mpc/terminal.hpp"
 #include "hps/models/registry.hpp"
 
@@ -179,7 +179,7 @@ TEST(EquationModelFile, DefinitionErrors) {
 TEST(EquationModelFile, SizeLimitsAreErrors) {
   // 12 states + 1 input: one more than the AutoDiff vectors hold.
   std::string states = "states = [", equations;
-  for (int i = 0; i < mpc::kMaxEquationVariables; ++i) {
+  for (int i = 0; i < expr::kMaxEquationVariables; ++i) {
     states += std::string(i ? ", " : "") + "{ name = \"x" + std::to_string(i) + "\", target = 0.0, lower = -1.0, upper = 1.0 }";
     equations += "x" + std::to_string(i) + " = \"-x" + std::to_string(i) + " + q\"\n";
   }
@@ -187,7 +187,7 @@ TEST(EquationModelFile, SizeLimitsAreErrors) {
                "tank.toml:1: model: an equation model may have at most 12 states and inputs together, got 13");
   // More intermediates than registers.
   std::string chain = "[model.intermediates]\nv0 = \"h * q\"\n";
-  for (int i = 1; i < mpc::kMaxEquationRegisters; ++i) {
+  for (int i = 1; i < expr::kMaxEquationRegisters; ++i) {
     chain += "v" + std::to_string(i) + " = \"v" + std::to_string(i - 1) + " * q\"\n";
   }
   EXPECT_ERROR(tank(0, chain), "evaluation registers, more than 128");

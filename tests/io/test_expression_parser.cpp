@@ -24,7 +24,7 @@ std::optional<SymbolMeaning> lookup(std::string_view name) {
   return std::nullopt;
 }
 
-mpc::Expression parse(const std::string& text) { return parse_expression(text, lookup).expression; }
+expr::Expression parse(const std::string& text) { return parse_expression(text, lookup).expression; }
 
 mpc::EquationModel one_state_model(const std::string& rhs) {
   mpc::EquationSystem s;
@@ -123,8 +123,8 @@ TEST(ExpressionParser, FoldsConstantPartsAndWarnsOfKinks) {
   const ParsedExpression p = parse_expression("a * b * x + abs(u) + max(x, u)", lookup);
   // a * b is one number; what remains: x, ×, u, abs, +, x, u, max, +.
   ASSERT_EQ(p.expression.steps.size(), 9u);
-  EXPECT_EQ(p.expression.steps[1].operation, mpc::Operation::Multiply);
-  EXPECT_EQ(p.expression.steps[1].operands, mpc::Operands::ConstantLeft);
+  EXPECT_EQ(p.expression.steps[1].operation, expr::Operation::Multiply);
+  EXPECT_EQ(p.expression.steps[1].operands, expr::Operands::ConstantLeft);
   EXPECT_EQ(p.expression.steps[1].constant, 0.5);
   ASSERT_EQ(p.warnings.size(), 2u);
   EXPECT_EQ(p.warnings[0].offset, 12u);
@@ -204,7 +204,7 @@ TEST(ExpressionParser, RandomTextIsParsedOrRejectedCleanly) {
   for (int trial = 0; trial < 20000; ++trial) {
     std::string text;
     for (int i = length(rng); i > 0; --i) text += alphabet[pick(rng)];
-    mpc::Expression e;
+    expr::Expression e;
     try {
       e = parse(text);
     } catch (const ExpressionError& error) {

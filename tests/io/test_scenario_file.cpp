@@ -167,6 +167,36 @@ INSTANTIATE_TEST_SUITE_P(
                  "expected \"active_set\" or \"interior_point\", got \"osqp\"", 0}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// The values' checks list every problem, each with its own line.
+TEST(ScenarioFile, EveryBadValueIsListedWithItsLine) {
+  std::string text = edited("nodes = 4", "nodes = 1");
+  text.replace(text.find("points = 4"), 10, "points = 3");
+  try {
+    parse_scenario(text, "bad.toml", models::builtin_models());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.problems().size(), 2u) << e.what();
+    EXPECT_EQ(e.problems()[0].key, "mpc.nodes");
+    EXPECT_EQ(e.problems()[1].key, "study.gpc.points");
+    EXPECT_EQ(std::string(e.what()),
+              "bad.toml:9: mpc.nodes: expected an integer in [2, 64], got 1\n"
+              "bad.toml:20: study.gpc.points: too few nodes for order 3: need at least 4 per parameter, got 3");
+  }
+}
+
+// An integer too large for its setting is an error, not a wrapped value.
+TEST(ScenarioFile, AnIntegerBeyondAnIntIsRefused) {
+  try {
+    parse_scenario(edited("order = 3", "order = 4294967299"), "bad.toml", models::builtin_models());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "study.gpc.order");
+    EXPECT_EQ(e.line(), 21);
+    EXPECT_NE(std::string(e.what()).find("expected an integer in [-2147483648, 2147483647]"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ScenarioFile, MissingFileIsAClearError) {
   try {
     load_scenario("/no/such/scenario.toml", models::builtin_models());

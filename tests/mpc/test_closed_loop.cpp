@@ -4,7 +4,7 @@
 
 #include "hps/mpc/autodiff_model.hpp"
 #include "hps/mpc/closed_loop.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/models/cstr.hpp"
 #include "hps/models/van_der_pol.hpp"
 #include "tests/support/paper_problems.hpp"

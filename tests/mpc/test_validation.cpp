@@ -3,9 +3,10 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "hps/mpc/closed_loop.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/lgl_transcription.hpp"
 #include "hps/mpc/mpc_controller.hpp"
 #include "hps/mpc/terminal.hpp"
@@ -129,6 +130,38 @@ INSTANTIATE_TEST_SUITE_P(
                     [](MpcOptions& o) { o.sqp.eigenvalue_floor = kNan; }},
         OptionsCase{"ArmijoOne", "solver.sqp.armijo", [](MpcOptions& o) { o.sqp.armijo = 1.0; }}),
     [](const ::testing::TestParamInfo<OptionsCase>& info) { return std::string(info.param.name); });
+
+// validate() lists every problem with its key; the controller throws one
+// InvalidSetting with them all.
+TEST(InvalidOptions, EveryProblemIsListedAtOnce) {
+  MpcOptions options;
+  options.constraint_tolerance = 0.0;
+  options.sqp.max_iterations = 0;
+  options.sqp.armijo = 1.0;
+  std::vector<std::string> keys;
+  for (const SettingProblem& p : validate(options)) keys.push_back(p.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"solver.constraint_tolerance", "solver.sqp.max_iterations",
+                                            "solver.sqp.armijo"}));
+  EXPECT_TRUE(validate(MpcOptions{}).empty());
+  try {
+    MpcController controller(testing::cstr_model(), testing::cstr_problem(), options);
+    FAIL() << "nothing thrown";
+  } catch (const InvalidSetting& e) {
+    EXPECT_EQ(e.problems().size(), 3u) << e.what();
+  }
+}
+
+TEST(InvalidProblem, EveryProblemIsListedAtOnce) {
+  MpcProblem problem = testing::cstr_problem();
+  problem.nodes = 1;
+  problem.initial_state = Eigen::VectorXd::Zero(5);  // a wrong size: nothing indexes it
+  problem.terminal.poles(0) = 1.0;
+  const auto model = testing::cstr_model();
+  std::vector<std::string> keys;
+  for (const SettingProblem& p : problem.validate(model->info())) keys.push_back(p.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"mpc.nodes", "mpc.x0", "mpc.terminal.poles"}));
+  EXPECT_TRUE(testing::cstr_problem().validate(model->info()).empty());
+}
 
 TEST(InvalidModel, NoModelIsRefusedNamingTheModel) {
   EXPECT_EQ(thrown_key([] { ClosedLoop loop(nullptr, testing::cstr_problem(), MpcOptions{}); }), "model");

@@ -113,5 +113,5 @@ def test_bad_run_option_gets_the_program_message(cstr_paper):
     with pytest.raises(ValueError) as error:
         hps.run(cstr_paper, method="mc", samples=0)
     message = str(error.value)
-    assert message.startswith("samples: expected") and message.endswith("got '0'")
-    assert message.replace("samples:", "--samples:") in cli.stderr
+    assert message.endswith(": samples (study.mc.samples): expected at least 2 samples")
+    assert message.replace(" samples (", " --samples (") in cli.stderr

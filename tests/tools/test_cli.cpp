@@ -261,7 +261,7 @@ TEST(Cli, BadCommandLinesExitWithTwo) {
   EXPECT_EQ(hps_plain("run").exit_code, 2);
   const Command c = hps("run " + scenario("vdp_paper.toml") + " --points 2 --order 3");
   EXPECT_EQ(c.exit_code, 2);
-  EXPECT_NE(c.output.find("study.gpc.points: too few nodes"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("--points (study.gpc.points): too few nodes"), std::string::npos) << c.output;
   // The adaptive gPC chooses each step's nodes from the runs before: it has
   // no blocks to resume or to share out.
   const TestFolder folder;
@@ -273,31 +273,34 @@ TEST(Cli, BadCommandLinesExitWithTwo) {
   }
 }
 
-// Every typed option rejects a value outside its domain by name, before the
-// scenario is even read.
+// Every typed option rejects a value that is not of its type by name, before
+// the scenario is read; a value out of its range is the engine's to refuse
+// (uq::validate), named by the option and its scenario key.
 TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
   const std::string vdp = scenario("vdp_paper.toml");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"run " + vdp + " --method both", "--method: expected gpc or mc, got 'both'"},
       {"run " + vdp + " --grid sparse", "--grid: expected tensor or smolyak, got 'sparse'"},
       {"run " + vdp + " --sampling halton", "--sampling: expected random, lhs or sobol, got 'halton'"},
-      {"run " + vdp + " --tolerance 2", "--tolerance: expected a relative tolerance in (0, 1), e.g. 1e-3, got '2'"},
-      {"run " + vdp + " --tolerance 1e-3 --max-runs 0", "--max-runs: expected an integer in [1, 100000], got '0'"},
+      {"run " + vdp + " --tolerance 2", "--tolerance (study.gpc.tolerance): expected a relative tolerance in (0, 1)"},
+      {"run " + vdp + " --tolerance 1e-3 --max-runs 0",
+       "--max-runs (study.gpc.max_runs): expected a budget of closed loops in [1, 100000]"},
       {"run " + vdp + " --solver ipopt", "--solver: expected slsqp or sqp, got 'ipopt'"},
       {"simulate " + vdp + " --solver SQP", "--solver: expected slsqp or sqp, got 'SQP'"},
-      {"run " + vdp + " --order x", "--order: expected an integer in [0, 60], got 'x'"},
-      {"run " + vdp + " --order 61", "--order: expected an integer in [0, 60], got '61'"},
-      {"run " + vdp + " --order 3.0", "--order: expected an integer in [0, 60], got '3.0'"},
-      {"run " + vdp + " --level 21", "--level: expected an integer in [0, 20], got '21'"},
-      {"run " + vdp + " --points 4 0", "--points: expected a positive integer, got '0'"},
-      {"run " + vdp + " --method mc --samples 0", "--samples: expected a positive integer, got '0'"},
-      {"run " + vdp + " --samples 99999999999999999999", "--samples: expected a positive integer"},
+      {"run " + vdp + " --order x", "--order: expected an integer, got 'x'"},
+      {"run " + vdp + " --order 61", "--order (study.gpc.order): expected an order in [0, 60]"},
+      {"run " + vdp + " --order 3.0", "--order: expected an integer, got '3.0'"},
+      {"run " + vdp + " --grid smolyak --level 21", "--level (study.gpc.level): expected a Smolyak level in [0, 20]"},
+      {"run " + vdp + " --points 4 0", "--points (study.gpc.points): too few nodes for order 19: need at least 20 per "
+                                     "parameter, got 0"},
+      {"run " + vdp + " --method mc --samples 0", "--samples (study.mc.samples): expected at least 2 samples"},
+      {"run " + vdp + " --samples 99999999999999999999", "--samples: expected an integer"},
       {"run " + vdp + " --seed -1", "--seed: expected a non-negative integer, got '-1'"},
-      {"run " + vdp + " --threads -2", "--threads: expected a non-negative integer, got '-2'"},
+      {"run " + vdp + " --threads -2", "--threads (threads): expected a non-negative thread count"},
       {"run " + vdp + " --surrogate-samples many", "--surrogate-samples: expected a non-negative integer"},
-      {"compare " + vdp + " --mc-samples 0", "--mc-samples: expected a positive integer, got '0'"},
-      {"converge " + vdp + " --orders 1,x", "--orders: expected an integer in [0, 60], got 'x'"},
-      {"converge " + vdp + " --mc-samples 10,-3", "--mc-samples: expected a positive integer, got '-3'"},
+      {"compare " + vdp + " --mc-samples 0", "--mc-samples (study.mc.samples): expected at least 2 samples"},
+      {"converge " + vdp + " --orders 1,x", "--orders: expected an integer, got 'x'"},
+      {"converge " + vdp + " --mc-samples 10,-3", "--mc-samples (study.mc.samples): expected at least 2 samples"},
       {"--log-level loud models", "--log-level: loud not in {trace,debug,info,warn,error,critical,off}"},
   };
   for (const auto& [arguments, message] : cases) {
@@ -314,12 +317,12 @@ TEST(Cli, InvalidInputCreatesNoOutputFolder) {
   std::ofstream(bad_scenario) << "[model]\nname = \"cstr\"\n";
   const std::string vdp = scenario("vdp_paper.toml");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"run " + vdp + " --method mc --samples 1", "study.mc.samples: expected at least 2 samples"},
-      {"run " + vdp + " --points 2 --order 3", "study.gpc.points: too few nodes"},
+      {"run " + vdp + " --method mc --samples 1", "--samples (study.mc.samples): expected at least 2 samples"},
+      {"run " + vdp + " --points 2 --order 3", "--points (study.gpc.points): too few nodes"},
       {"run " + bad_scenario.string(), "mpc"},
-      {"compare " + vdp + " --mc-samples 1", "study.mc.samples: expected at least 2 samples"},
-      {"compare " + vdp + " --points 2 --order 3", "study.gpc.points: too few nodes"},
-      {"converge " + vdp + " --orders 1,2 --mc-samples 50,1", "study.mc.samples: expected at least 2 samples"},
+      {"compare " + vdp + " --mc-samples 1", "--mc-samples (study.mc.samples): expected at least 2 samples"},
+      {"compare " + vdp + " --points 2 --order 3", "--points (study.gpc.points): too few nodes"},
+      {"converge " + vdp + " --orders 1,2 --mc-samples 50,1", "--mc-samples (study.mc.samples): expected at least 2 samples"},
       {"simulate " + vdp + " --theta A=fast", "--theta A=fast: expected a number"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -396,6 +399,9 @@ TEST(Cli, ResumeRefusesAnotherStudyAndADamagedCheckpoint) {
       {run, "holds an unfinished study: pass --resume to continue it"},
       {run + " --resume --seed 99", "the checkpoint is of another study; changed: study.mc.seed (was 2019, now 99)"},
       {run + " --resume --sampling sobol", "study.mc.sampling (was "},
+      {"run " + scenario("vdp_paper.toml") + " --method mc --samples 24 --block-samples 3 --checkpoint-seconds 0 --out " +
+           out.string() + " --resume",
+       "study.mc.samples (was 20, now 24)"},
       {"run " + edited.string() + options + " --resume", "scenario.mpc.horizon (was 0.6, now 0.5)"},
       {run + " --resume --shard 1/2", "another --shard?"},
   };
@@ -417,6 +423,46 @@ TEST(Cli, ResumeRefusesAnotherStudyAndADamagedCheckpoint) {
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.output.find("corrupted (checksum mismatch)"), std::string::npos) << c.output;
   EXPECT_FALSE(fs::exists(out / "moments.csv"));
+}
+
+// The settings a study ran with are what summary.json echoes and what a
+// checkpoint records: the command line's, not the file's [study] table. A
+// file whose [study] table changed while the command line keeps the
+// study's settings resumes; the echo of an override says the override.
+TEST(Cli, TheEchoAndTheCheckpointHoldTheSettingsTheRunUsed) {
+  const TestFolder dir;
+  const fs::path out = dir / "out", edited = dir / "vdp_other_study.toml";
+  {
+    std::string text = file_text(scenario("vdp_paper.toml"));
+    const std::string from = "samples = 10000", to = "samples = 500";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), to);
+    std::ofstream(edited) << text;
+  }
+  const std::string options = " --method mc --samples 20 --block-samples 3 --checkpoint-seconds 0 --out " + out.string();
+  ASSERT_TRUE(killed(hps("run " + scenario("vdp_paper.toml") + options + " --kill-after-checkpoint 2")));
+  const Command resumed = hps("run " + edited.string() + options + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["samples"], 20);
+  EXPECT_EQ(summary["scenario"]["study"]["method"], "mc");
+  EXPECT_EQ(summary["scenario"]["study"]["mc"]["samples"], 20);  // the file says 500
+  EXPECT_EQ(summary["scenario"]["study"]["mc"]["seed"], 2019);
+}
+
+// Every setting out of its range is listed at once, each with its option.
+TEST(Cli, EveryBadSettingIsListedAtOnce) {
+  const TestFolder dir;
+  const Command c = hps_plain("run " + scenario("vdp_paper.toml") + " --order 61 --threads -2 --block-samples 0 --out " +
+                              (dir / "out").string());
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  for (const char* expected : {"--order (study.gpc.order): expected an order in [0, 60]",
+                               "--threads (threads): expected a non-negative thread count",
+                               "--block-samples (block_samples): expected at least 1 sample per block"}) {
+    EXPECT_NE(c.output.find(expected), std::string::npos) << expected << "\n" << c.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 TEST(Cli, ShardsMergeToTheFilesOfOneRun) {

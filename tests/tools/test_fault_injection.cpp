@@ -303,15 +303,15 @@ TEST(FaultInjection, RequestsBeyondMemoryOrPrecisionAreRefusedBeforeAnythingRuns
   const TestFolder dir;
   const std::string vdp = "run " + scenario("vdp_paper.toml");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {vdp + " --method mc --samples 9223372036854775807", "study.mc.samples: expected at most 10^12 samples"},
-      {vdp + " --method mc --sampling lhs --samples 300000000", "study.mc.samples: a Latin hypercube design of "
+      {vdp + " --method mc --samples 9223372036854775807", "--samples (study.mc.samples): expected at most 10^12 samples"},
+      {vdp + " --method mc --sampling lhs --samples 300000000", "--samples (study.mc.samples): a Latin hypercube design of "
                                                                "300000000 samples needs 4.47 GiB of memory"},
       {vdp + " --method mc --samples 100000000 --dump-samples", "keep_samples: keeping every trajectory"},
       {vdp + " --method gpc --surrogate-samples 20000000", "--surrogate-samples: sampling the surrogate 20000000 "
                                                           "times needs"},
       {vdp + " --method gpc --surrogate-samples 1000000000000", "--surrogate-samples"},
-      {vdp + " --method gpc --points 1000 1000", "study.gpc.points: expected at most 100 Gauss points"},
-      {vdp + " --checkpoint-seconds nan", "--checkpoint-seconds: expected a non-negative number"},
+      {vdp + " --method gpc --points 1000 1000", "--points (study.gpc.points): expected at most 100 Gauss points"},
+      {vdp + " --checkpoint-seconds nan", "--checkpoint-seconds (checkpoint.seconds): expected a non-negative interval"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     SCOPED_TRACE(cases[i].first);

@@ -13,7 +13,7 @@
 #include "hps/io/result_files.hpp"
 #include "hps/mpc/autodiff_model.hpp"
 #include "hps/mpc/closed_loop.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/linear_study.hpp"
 #include "tests/support/test_folder.hpp"
@@ -117,12 +117,12 @@ TEST(AdaptiveGpc, FixedLejaGridsFromTheOptions) {
 TEST(AdaptiveGpc, RejectsBadTolerancesAndBudgets) {
   const Scenario s = testing::shifted_linear_study();
   RunOptions o = adaptive_options(1.5, 1);
-  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+  EXPECT_THROW(run(s, o), InvalidSetting);
   o = adaptive_options(-1e-3, 1);
-  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+  EXPECT_THROW(run(s, o), InvalidSetting);
   o = adaptive_options(1e-3, 1);
   o.gpc.max_runs = 0;
-  EXPECT_THROW(run(s, o), mpc::InvalidSetting);
+  EXPECT_THROW(run(s, o), InvalidSetting);
 }
 
 }  // namespace

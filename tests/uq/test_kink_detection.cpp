@@ -13,7 +13,7 @@
 #include "hps/chaos/grid.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/methods/kink_gpc.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
@@ -98,16 +98,13 @@ TEST(KinkGpc, CornerPilotRefusesTooManyParameters) {
   RunOptions options;
   options.method = Method::Gpc;
   options.gpc.algorithm = GpcAlgorithm::KinkSplit;
-  EXPECT_NO_THROW(validate_run_options(options, 12));
-  try {
-    validate_run_options(options, 13);
-    ADD_FAILURE() << "13 parameters: 8192 corner runs were accepted";
-  } catch (const mpc::InvalidSetting& e) {
-    EXPECT_EQ(e.key(), "study.gpc.pilot");
-  }
+  EXPECT_TRUE(validate(options, 12).empty());
+  const std::vector<SettingProblem> problems = validate(options, 13);
+  ASSERT_EQ(problems.size(), 1u) << "13 parameters: 8192 corner runs were accepted";
+  EXPECT_EQ(problems[0].key, "study.gpc.pilot");
   options.gpc.pilot = PilotKind::Gauss;
   options.gpc.pilot_points = 2;
-  EXPECT_NO_THROW(validate_run_options(options, 13));
+  EXPECT_TRUE(validate(options, 13).empty());
 }
 
 TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "hps/io/result_files.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/distribution/block_order.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
@@ -191,14 +191,14 @@ TEST(RunDistributed, RefusesShardsCheckpointsAndLejaPoints) {
   ThreadExchange exchange(shared, 0);
   RunOptions sharded = s.study;
   sharded.shard = {0, 2};
-  EXPECT_THROW(run_distributed(s, sharded, exchange), mpc::InvalidSetting);
+  EXPECT_THROW(run_distributed(s, sharded, exchange), InvalidSetting);
   RunOptions checkpointed = s.study;
   checkpointed.checkpoint.path = "unused.hpsstate";
-  EXPECT_THROW(run_distributed(s, checkpointed, exchange), mpc::InvalidSetting);
+  EXPECT_THROW(run_distributed(s, checkpointed, exchange), InvalidSetting);
   RunOptions leja = s.study;
   leja.method = Method::Gpc;
   leja.gpc.rule = RuleKind::Leja;
-  EXPECT_THROW(run_distributed(s, leja, exchange), mpc::InvalidSetting);
+  EXPECT_THROW(run_distributed(s, leja, exchange), InvalidSetting);
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 // uq::run validates the scenario and the study settings before it computes
@@ -33,7 +35,7 @@ TEST_P(InvalidStudy, IsRefusedNamingTheFieldBeforeAnySampleRuns) {
   try {
     run(scenario, options, &summary);
     ADD_FAILURE() << "nothing thrown";
-  } catch (const mpc::InvalidSetting& e) {
+  } catch (const InvalidSetting& e) {
     EXPECT_EQ(e.key(), GetParam().key) << e.what();
   }
   EXPECT_EQ(summary.samples, -1);
@@ -91,6 +93,31 @@ INSTANTIATE_TEST_SUITE_P(
         StudyCase{"NanPlantTolerance", "solver.plant_tolerance",
                   [](Scenario& s, RunOptions&) { s.mpc.plant_tolerance = kNan; }}),
     [](const ::testing::TestParamInfo<StudyCase>& info) { return std::string(info.param.name); });
+
+// run() lists every problem of the scenario and the settings in one
+// InvalidSetting, in the order: scenario, MPC problem, solver, study.
+TEST(InvalidStudy, EveryProblemIsListedAtOnce) {
+  Scenario scenario = testing::shipped_scenario("vdp_paper.toml");
+  scenario.problem.state_weight = Eigen::MatrixXd::Identity(3, 3);
+  scenario.mpc.plant_tolerance = kNan;
+  RunOptions options = scenario.study;
+  options.threads = -1;
+  options.gpc.order = -1;
+  try {
+    run(scenario, options);
+    FAIL() << "nothing thrown";
+  } catch (const InvalidSetting& e) {
+    std::vector<std::string> keys;
+    for (const SettingProblem& p : e.problems()) keys.push_back(p.key);
+    EXPECT_EQ(keys, (std::vector<std::string>{"mpc.Q", "solver.plant_tolerance", "threads", "study.gpc.order"}))
+        << e.what();
+    EXPECT_EQ(e.key(), "mpc.Q");
+    // One line per problem, "key: expectation".
+    EXPECT_NE(std::string(e.what()).find("\nthreads: expected a non-negative thread count"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(validate(scenario.study, scenario.dimension()).empty());
+}
 
 }  // namespace
 }  // namespace hps::uq

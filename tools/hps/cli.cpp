@@ -16,7 +16,7 @@
 #include "hps/io/folder_lock.hpp"
 #include "hps/io/scenario_error.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/distribution/binary_codec.hpp"
 #include "hps/version.hpp"
 #include "tools/hps/cli_common.hpp"
@@ -98,7 +98,7 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
     return app.exit(e) == 0 ? kSuccess : kBadInput;
   } catch (const io::ScenarioError& e) {
     return report(distribution, kBadInput, "", e.what());
-  } catch (const mpc::InvalidSetting& e) {
+  } catch (const InvalidSetting& e) {
     return report(distribution, kBadInput, "", e.what());
   } catch (const uq::StateFileError& e) {  // a checkpoint or shard file that cannot be used
     return report(distribution, kBadInput, "", e.what());

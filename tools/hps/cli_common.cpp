@@ -9,7 +9,7 @@
 #include "hps/io/scenario_file.hpp"
 #include "hps/io/surrogate_files.hpp"
 #include "hps/io/text_file.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/terminal.hpp"
 #include "hps/uq/study/memory_budget.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -57,12 +57,64 @@ void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver)
   if (solver) scenario.mpc.solver = *solver;
 }
 
-void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options) {
-  try {
-    uq::validate_run_options(options, scenario.dimension());
-    uq::check_study_memory(scenario, options);
-  } catch (const mpc::InvalidSetting& e) {
-    throw std::invalid_argument(scenario.source + " with the command line's study options: " + e.what());
+const OptionNames& study_option_names() {
+  static const OptionNames names = {
+      {"study.method", "--method"},          {"study.gpc.order", "--order"},
+      {"study.gpc.grid", "--grid"},          {"study.gpc.points", "--points"},
+      {"study.gpc.level", "--level"},        {"study.gpc.tolerance", "--tolerance"},
+      {"study.gpc.max_runs", "--max-runs"},  {"study.gpc.algorithm", "--algorithm"},
+      {"study.gpc.design", "--design"},      {"study.gpc.max_degree", "--max-degree"},
+      {"study.gpc.points_along", "--points-along"}, {"study.gpc.points_across", "--points-across"},
+      {"study.mc.samples", "--samples"},     {"study.mc.seed", "--seed"},
+      {"study.mc.sampling", "--sampling"},   {"study.mc.control_variate", "--control-variate"},
+      {"threads", "--threads"},              {"block_samples", "--block-samples"},
+      {"shard", "--shard"},                  {"checkpoint.seconds", "--checkpoint-seconds"},
+  };
+  return names;
+}
+
+OptionNames with_option_names(OptionNames names, const OptionNames& changed) {
+  for (const auto& [key, option] : changed) {
+    bool found = false;
+    for (auto& [k, o] : names) {
+      if (k == key) o = option, found = true;
+    }
+    if (!found) names.emplace_back(key, option);
+  }
+  return names;
+}
+
+OptionNames keyword_option_names() {
+  OptionNames names = study_option_names();
+  for (auto& [key, option] : names) {
+    option = option.substr(2);
+    for (char& c : option) c = c == '-' ? '_' : c;
+  }
+  return names;
+}
+
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options, const OptionNames& names) {
+  // The ranges are the engine's: its problems, each named by the option
+  // that sets the key as well.
+  std::vector<SettingProblem> problems = uq::validate(options, scenario.dimension());
+  if (problems.empty()) {
+    try {
+      uq::check_study_memory(scenario, options);
+    } catch (const InvalidSetting& e) {
+      problems = e.problems();
+    }
+  }
+  if (!problems.empty()) {
+    std::string text;
+    for (const SettingProblem& p : problems) {
+      std::string key = p.key;
+      for (const auto& [k, option] : names) {
+        if (k == p.key) key = option + " (" + p.key + ")";
+      }
+      if (!text.empty()) text += "\n";
+      text += scenario.source + " with the command line's study options: " + key + ": " + p.message;
+    }
+    throw std::invalid_argument(text);
   }
   // A closed-form steady input that does not hold is the file's error, said
   // before a study runs on it (each sample checks its own θ again).
@@ -80,7 +132,7 @@ void check_surrogate_samples(const uq::Scenario& scenario, const uq::RunOptions&
   try {
     uq::check_surrogate_memory("--surrogate-samples", dimension, dimension * (options.gpc.order + 1),
                                static_cast<int>(scenario.quantity_names().size()), samples);
-  } catch (const mpc::InvalidSetting& e) {
+  } catch (const InvalidSetting& e) {
     throw std::invalid_argument(e.what());
   }
 }

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -45,10 +46,23 @@ void add_solver_option(CLI::App& command, std::optional<mpc::SolverKind>& solver
 // Applies --solver, when given, to the scenario's MPC options.
 void apply_solver(uq::Scenario& scenario, std::optional<mpc::SolverKind> solver);
 
+// Which command-line option sets each study key ("study.gpc.order" is
+// --order), for messages.
+using OptionNames = std::vector<std::pair<std::string, std::string>>;
+const OptionNames& study_option_names();
+// `names` with the keys of `changed` set by other options (compare's
+// --mc-samples sets study.mc.samples).
+OptionNames with_option_names(OptionNames names, const OptionNames& changed);
+// study_option_names() as Python's keywords: "samples" for --samples,
+// "max_runs" for --max-runs.
+OptionNames keyword_option_names();
+
 // Checks a study's settings after the command line's overrides, before
-// anything is written; throws std::invalid_argument naming the scenario file,
-// the setting's key and what was expected.
-void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options);
+// anything is written, by the engine's uq::validate; throws
+// std::invalid_argument naming the scenario file, the option and its key,
+// and what was expected, one line per problem.
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options,
+                    const OptionNames& names = study_option_names());
 
 // Refuses --surrogate-samples whose memory would exceed the study's budget
 // (uq/memory_budget.hpp), before the study runs; std::invalid_argument.

@@ -39,8 +39,9 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
   uq::RunOptions mc = gpc;
   mc.method = uq::Method::MonteCarlo;
   if (args.mc_samples) mc.mc.samples = *args.mc_samples;
-  validate_study(scenario, gpc);
-  validate_study(scenario, mc);
+  const OptionNames names = with_option_names(study_option_names(), {{"study.mc.samples", "--mc-samples"}});
+  validate_study(scenario, gpc, names);
+  validate_study(scenario, mc, names);
   const std::string folder = output_folder(args.out, args.scenario, "compare");
   io::PublishedFolder published(folder);
   const std::string staging = published.staging().string();
@@ -139,7 +140,11 @@ int compare(const CompareArguments& args, const mpc::ModelRegistry& registry) {
                                     {"peak_abs", number_or_null(surrogate.peak_size(q))},
                                     {"p_touch_any", number_or_null(surrogate.p_touch_any(q))}};
   }
-  j["settings"] = io::scenario_json(scenario);
+  // Both studies' settings as they ran: gPC's, with the Monte Carlo study's
+  // own (--mc-samples); each subfolder's summary.json echoes its study.
+  uq::RunOptions both = gpc;
+  both.mc = mc.mc;
+  j["settings"] = io::scenario_json(scenario, uq::resolve_algorithm(both, scenario.dimension()));
   write_text(published.file("compare.json"), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   published.publish();
   std::printf("\n  wrote %s/compare.json, %s/ and %s/\n", folder.c_str(), gpc_folder.c_str(), mc_folder.c_str());
@@ -154,7 +159,7 @@ void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int&
   CLI::App* cmd = app.add_subcommand("compare", "Run gPC and Monte Carlo on one scenario and compare (paper Tables 3-4)");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo samples (default: the scenario's)")
-      ->check(integer_in(1LL));
+      ->check(an_integer<long long>());
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/compare)");
   cmd->add_flag("--plot", args->plot, "Write the figures (tools/plot.py, matplotlib)");
   args->study.add_to(*cmd, false);

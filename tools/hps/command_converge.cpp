@@ -65,7 +65,9 @@ int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) 
     levels.push_back({"mc", std::to_string(n) + " samples", {}, {}});
     options.push_back(o);
   }
-  for (const uq::RunOptions& o : options) validate_study(scenario, o);
+  const OptionNames names =
+      with_option_names(study_option_names(), {{"study.gpc.order", "--orders"}, {"study.mc.samples", "--mc-samples"}});
+  for (const uq::RunOptions& o : options) validate_study(scenario, o, names);
   const std::string folder = output_folder(args.out, args.scenario, "converge");
   io::PublishedFolder published(folder);
   for (std::size_t i = 0; i < levels.size(); ++i) {
@@ -102,7 +104,7 @@ int converge(const ConvergeArguments& args, const mpc::ModelRegistry& registry) 
   nlohmann::json j;
   j["scenario"] = args.scenario;
   j["reference"] = {{"method", "gpc"}, {"order", orders.back()}, {"samples", levels[orders.size() - 1].summary.samples}};
-  j["settings"] = io::scenario_json(scenario);
+  j["settings"] = io::scenario_json(scenario, base);  // each level changes its order or sample count
   write_text(published.file("converge.json"), j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   published.publish();
   std::printf("\n  wrote %s/converge.csv and converge.json\n", folder.c_str());
@@ -118,10 +120,10 @@ void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--orders", args->orders, "gPC orders (default 1..the scenario's order); tensor grids get order+1 points")
       ->delimiter(',')
-      ->check(integer_in(0, 60));
+      ->check(an_integer<int>());
   cmd->add_option("--mc-samples", args->mc_samples, "Monte Carlo sample counts")
       ->delimiter(',')
-      ->check(integer_in(1LL))
+      ->check(an_integer<long long>())
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/converge)");
   cmd->add_flag("--plot", args->plot, "Write the convergence figure");

@@ -108,6 +108,8 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
   options.confidence = args.confidence;
   options.seed = args.seed.value_or(scenario.study.mc.seed);
   options.threads = args.threads.value_or(scenario.study.threads);
+  // The engine's checks, before the output folder is made.
+  throw_if_any(rel::validate(options));
   const std::string folder = output_folder(args.out, args.scenario, "risk");
   io::PublishedFolder published(folder);  // locked now, published whole at the end
 
@@ -155,19 +157,15 @@ void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, int& ex
       ->check(CLI::IsMember({"mc", "subset", "importance", "auto"}))
       ->capture_default_str();
   cmd->add_option("--max-runs", args->max_runs, "Closed loops at most per event")
-      ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 40))
       ->capture_default_str();
   cmd->add_option("--level-runs", args->level_runs, "Subset simulation: closed loops per level (a multiple of 10)")
       ->capture_default_str();
   cmd->add_option("--target-cov", args->target_cov, "auto: the CoV the chosen method is sized for")
-      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--confidence", args->confidence, "Confidence of the intervals")
-      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Random seed (default: the scenario's study.mc.seed)");
-  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores); the result does not depend on it")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores); the result does not depend on it");
   cmd->add_option("--out", args->out, "Output folder (default out/<scenario>/risk)");
   cmd->callback([args, &registry, &exit_code] { exit_code = risk(*args, registry); });
 }

@@ -44,16 +44,32 @@ CLI::Validator integer_in(T lo, T hi = std::numeric_limits<T>::max()) {
       unbounded ? ">= " + std::to_string(lo) : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
-// A relative tolerance: a finite number in the open interval (0, 1).
-inline CLI::Validator tolerance_in_unit_interval() {
+// Any integer of type T: what the command line itself requires of an
+// integer option whose range the engine's validate() checks (the engine's
+// message then names the option, validate_study).
+template <class T>
+CLI::Validator an_integer() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        T value{};
+        const char* end = input.data() + input.size();
+        const auto [stop, error] = std::from_chars(input.data(), end, value);
+        if (error == std::errc() && stop == end) return {};
+        return "expected an integer, got '" + input + "'";
+      },
+      "integer");
+}
+
+// Any number (the engine checks its range).
+inline CLI::Validator a_number() {
   return CLI::Validator(
       [](std::string& input) -> std::string {
         char* end = nullptr;
-        const double value = std::strtod(input.c_str(), &end);
-        if (end == input.c_str() + input.size() && !input.empty() && value > 0.0 && value < 1.0) return {};
-        return "expected a relative tolerance in (0, 1), e.g. 1e-3, got '" + input + "'";
+        std::strtod(input.c_str(), &end);
+        if (!input.empty() && end == input.c_str() + input.size()) return {};
+        return "expected a number, got '" + input + "'";
       },
-      "in (0, 1)");
+      "number");
 }
 
 // One of an enumeration's names: read by the engine's parser (`parse`),

@@ -1,10 +1,9 @@
 #include "tools/hps/run_arguments.hpp"
 
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/study_files.hpp"
@@ -13,22 +12,23 @@ namespace hps::cli {
 
 void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
   using uq::GridKind, uq::Method, uq::Sampling;
-  // The ranges are validate_run_options' (study.gpc.order, study.gpc.level),
-  // so a bad value is named by its option rather than its scenario key.
-  command.add_option("--order", order, "gPC expansion order (default: the scenario's)")->check(integer_in(0, 60));
+  // The command line checks that a value is an integer or a number; its
+  // range is the engine's (uq::validate), whose message names the option
+  // (validate_study).
+  command.add_option("--order", order, "gPC expansion order (default: the scenario's)")->check(an_integer<int>());
   command.add_option("--grid", grid, "gPC grid: tensor or smolyak")
       ->transform(named(uq::parse_grid, uq::grid_name, {GridKind::Tensor, GridKind::Smolyak}));
   command.add_option("--points", points, "gPC tensor grid points per parameter (one value, or one per parameter)")
-      ->check(integer_in(1));
-  command.add_option("--level", level, "gPC Smolyak level")->check(integer_in(0, 20));
+      ->check(an_integer<int>());
+  command.add_option("--level", level, "gPC Smolyak level")->check(an_integer<int>());
   command.add_option("--tolerance", tolerance,
                      "gPC: refine a dimension-adaptive sparse grid (Leja points) until every estimated mean and "
                      "variance error is below TOL x the quantity's largest std / variance (replaces the grid)")
-      ->check(tolerance_in_unit_interval());
+      ->check(a_number());
   command.add_option("--max-runs", max_runs,
                      "gPC: at most this many closed loops (--tolerance: the budget, default 200; --regression: the "
                      "runs); alone, hps chooses the algorithm within it")
-      ->check(integer_in(1LL, 100000LL));
+      ->check(an_integer<long long>());
   command.add_flag("--regression", regression,
                    "gPC: sparse regression (least squares on terms chosen by the corrected leave-one-out error) on "
                    "--max-runs closed loops at a --design (replaces the grid)");
@@ -40,18 +40,18 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
       ->transform(named(uq::parse_sampling, uq::sampling_name,
                         {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol}));
   command.add_option("--max-degree", max_degree, "sparse expansions: the largest total degree of the candidates")
-      ->check(integer_in(1, 20));
+      ->check(an_integer<int>());
   command.add_flag("--kinks", kinks,
                    "gPC: split the (normal) germ where an input bound switches at a theta-dependent step, found by a "
                    "pilot grid (replaces the grid; docs/gpc-error-and-kinks.md)");
   command.add_option("--points-along", points_along, "gPC with --kinks: Gauss points along the kinks, over all slabs")
-      ->check(integer_in(1, 200));
+      ->check(an_integer<int>());
   command.add_option("--points-across", points_across, "gPC with --kinks: Gauss-Hermite points across, per direction")
-      ->check(integer_in(1, 30));
+      ->check(an_integer<int>());
   if (with_method_options) {
     command.add_option("--method", method, "gpc or mc (default: the scenario's)")
         ->transform(named(uq::parse_method, uq::method_name, {Method::Gpc, Method::MonteCarlo}));
-    command.add_option("--samples", samples, "Monte Carlo samples")->check(integer_in(1LL));
+    command.add_option("--samples", samples, "Monte Carlo samples")->check(an_integer<long long>());
     command.add_flag("--control-variate", control_variate,
                      "Monte Carlo: a sparse polynomial chaos of the samples as control variate (unbiased, smaller "
                      "standard errors)");
@@ -60,7 +60,7 @@ void StudyArguments::add_to(CLI::App& command, bool with_method_options) {
   command.add_option("--sampling", sampling, "Monte Carlo sampling: random, lhs or sobol")
       ->transform(named(uq::parse_sampling, uq::sampling_name,
                        {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol}));
-  command.add_option("--threads", threads, "Worker threads (default: all cores)")->check(integer_in(0));
+  command.add_option("--threads", threads, "Worker threads (default: all cores)")->check(an_integer<int>());
   add_solver_option(command, solver);
   command.add_flag("!--no-progress", progress, "No progress reports on stderr");
 }
@@ -122,26 +122,24 @@ void RunArguments::add_to(CLI::App& cmd) {
   cmd.add_flag("--resume", resume, "Continue the study from the checkpoint in the output folder");
   cmd.add_option("--checkpoint-seconds", checkpoint_seconds,
                  "Write the reduced state to the output folder at most this often (0: after every block)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(a_number())
       ->capture_default_str();
   cmd.add_option("--block-samples", block_samples,
                  "Samples per reduction block (part of the study: changes the last bits of MC moments)")
-      ->check(integer_in(1LL))
+      ->check(an_integer<long long>())
       ->capture_default_str();
   cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
   study.add_to(cmd, true);
 }
 
-uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario) {
+uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario, const OptionNames& names) {
   apply_solver(scenario, args.study.solver);
   uq::RunOptions options = args.study.apply(scenario);
   options.keep_samples = args.dump_samples;
   options.block_samples = args.block_samples;
   if (!args.shard.empty()) options.shard = parse_shard(args.shard);
-  validate_study(scenario, options);
-  if (std::isnan(args.checkpoint_seconds)) {
-    throw std::invalid_argument("--checkpoint-seconds: expected a non-negative number of seconds, got nan");
-  }
+  options.checkpoint.seconds = args.checkpoint_seconds;  // checked with the rest; the path is set where it is known
+  validate_study(scenario, options, names);
   if (options.method == uq::Method::Gpc) check_surrogate_samples(scenario, options, args.surrogate_samples);
   options.identity = scenario_identity(scenario);
   return options;

@@ -11,6 +11,7 @@
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/study/run_options.hpp"
 #include "hps/uq/study/scenario.hpp"
+#include "tools/hps/cli_common.hpp"
 
 namespace hps::cli {
 
@@ -70,8 +71,10 @@ struct RunArguments {
 // study overrides, samples kept, blocks and shard, then validated (throws
 // std::invalid_argument naming the scenario file and the setting) and the
 // scenario's settings added to the study's identity. No observer, no
-// checkpoint (those depend on the caller's output folder).
-uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario);
+// checkpoint (those depend on the caller's output folder). `names` name the
+// options in messages (Python's keywords: keyword_option_names()).
+uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario,
+                             const OptionNames& names = study_option_names());
 
 // Arguments given by name, as Python's keyword arguments: ("max_runs", "40")
 // is --max-runs 40, ("kinks", "true") is --kinks ("false": left out), a

@@ -24,6 +24,9 @@ uq::StudyIdentity scenario_identity(const uq::Scenario& scenario) {
   uq::StudyIdentity entries;
   nlohmann::json echo = io::scenario_json(scenario);
   echo.erase("source");  // where the file is, not what it says
+  // The study's settings are the run's own (study_identity of the effective
+  // RunOptions), not the file's `study` table the command line overrides.
+  echo.erase("study");
   flatten(echo, "scenario", entries);
   return entries;
 }

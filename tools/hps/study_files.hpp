@@ -15,8 +15,10 @@ inline constexpr const char* kCheckpointFile = "checkpoint.hpsstate";
 inline constexpr const char* kShardFile = "shard.hpsstate";
 
 // The scenario's part of a study's identity: its settings echo
-// (io::scenario_json), one entry per setting ("scenario.mpc.horizon", ...),
-// so that a refused resume or merge says which setting changed.
+// (io::scenario_json) without the `study` table, one entry per setting
+// ("scenario.mpc.horizon", ...), so that a refused resume or merge says
+// which setting changed. The study's settings enter as the run used them
+// (uq::study_identity of the effective RunOptions).
 uq::StudyIdentity scenario_identity(const uq::Scenario& scenario);
 
 // "i/K" with 0 <= i < K, as --shard takes it; throws std::invalid_argument.

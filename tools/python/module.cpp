@@ -3,7 +3,7 @@
 // datasets of them.
 
 #include "hps/io/scenario_error.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/version.hpp"
 #include "tools/python/bindings.hpp"
 
@@ -24,7 +24,7 @@ PYBIND11_MODULE(_hps, m) {
       const py::object type = py::module_::import("hps._errors").attr("ScenarioError");
       const py::object value = type(e.what(), e.file(), e.line(), e.column(), e.key(), e.expectation());
       PyErr_SetObject(type.ptr(), value.ptr());
-    } catch (const hps::mpc::InvalidSetting& e) {
+    } catch (const hps::InvalidSetting& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });

@@ -78,7 +78,7 @@ std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
   if (!args.shard.empty()) throw std::invalid_argument("shard: run shards with the hps program (hps run --shard)");
   study->scenario = scenario.scenario;
   study->scenario_text = scenario.text;
-  study->options = cli::study_options(args, study->scenario);
+  study->options = cli::study_options(args, study->scenario, cli::keyword_option_names());
   uq::RunOptions& options = study->options;
   std::string checkpoint;
   std::unique_ptr<io::PublishedFolder> published;  // with out=: the folder, locked, published when complete

@@ -149,8 +149,9 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   chaos::BasisSamples table(basis, samples);
   // The surrogate at every sample for one block of instants, and each
   // sample's lowest and highest value of each quantity over the instants so
-  // far, shared by the threads: fresh pages cost ~10 µs each on some virtual
-  // machines, so one of each, not one per thread.
+  // far, shared by the threads: fresh pages are slow to fault in on some
+  // virtual machines (docs/performance-history.md, "The gPC finish in
+  // parallel, and fresh pages"), so one of each, not one per thread.
   Eigen::MatrixXd values(samples, static_cast<Eigen::Index>(kInstantsPerBlock) * nq);
   Eigen::MatrixXd lowest(samples, nq), highest(samples, nq);
   const Eigen::Index chunks = (samples + kSamplesPerTask - 1) / kSamplesPerTask;

@@ -8,7 +8,7 @@
 #include "hps/chaos/adaptive_sparse_grid.hpp"
 #include "hps/chaos/leja_interpolation.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -43,12 +43,11 @@ chaos::AdaptiveSparseGridResult fixed_leja_grid(const chaos::LejaInterpolation& 
 }  // namespace
 
 Result run_adaptive_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   const bool refining = options.gpc.algorithm == GpcAlgorithm::Adaptive;
   if (options.method != Method::Gpc || !(refining || (options.gpc.algorithm == GpcAlgorithm::Grid &&
                                                      options.gpc.rule == RuleKind::Leja))) {
-    throw mpc::InvalidSetting("study.gpc.algorithm", "expected a gPC study on Leja points (adaptive, or rule = \"leja\")");
+    throw InvalidSetting("study.gpc.algorithm", "expected a gPC study on Leja points (adaptive, or rule = \"leja\")");
   }
   const auto log = engine_log();
   const int threads = thread_count(options);

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
 
 namespace hps::uq {
@@ -23,7 +23,7 @@ double median(std::vector<double> v) {
 
 RunOptions control_variate_plain_study(const RunOptions& options) {
   if (options.method != Method::MonteCarlo || !options.mc.control_variate) {
-    throw mpc::InvalidSetting("study.mc.control_variate", "expected Monte Carlo with a control variate");
+    throw InvalidSetting("study.mc.control_variate", "expected Monte Carlo with a control variate");
   }
   RunOptions plain = options;
   plain.mc.control_variate = false;

@@ -10,7 +10,7 @@
 #include "hps/chaos/projection.hpp"
 #include "hps/chaos/multi_index_set.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/study/threads_used.hpp"
@@ -60,12 +60,11 @@ Eigen::MatrixXd pilot_grid(const GpcOptions& options, int dim) {
 }
 
 Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   const GpcOptions& g = options.gpc;
   for (const auto& u : scenario.uncertain) {
     if (u.distribution.germ().family != chaos::GermFamily::Hermite) {
-      throw mpc::InvalidSetting("study.gpc.algorithm", "expected normal germs only (parameter '" + u.name +
+      throw InvalidSetting("study.gpc.algorithm", "expected normal germs only (parameter '" + u.name +
                                                        "' has a " + u.distribution.germ().name() +
                                                        " germ): the split rotates the germ, which keeps N(0, I) only");
     }

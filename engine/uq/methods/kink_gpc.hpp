@@ -34,9 +34,9 @@ namespace hps::uq {
 // switch time keeps a residual). ±√2 gives each coordinate the mean square
 // of the 3-point Gauss–Hermite nodes (0, ±√3), so the fit sees the switch
 // over the spread a 3 × 3 Gauss pilot does, with 4 runs instead of 9 for two
-// parameters (on the CSTR: the same cuts to three digits; BENCHMARKS.md,
-// "Kinks"). PilotKind::Gauss: the tensor Gauss–Hermite grid of pilot_points
-// per parameter.
+// parameters (the cuts both find: BENCHMARKS.md, "Measurements moved out of
+// code comments"). PilotKind::Gauss: the tensor Gauss–Hermite grid of
+// pilot_points per parameter.
 Eigen::MatrixXd pilot_grid(const GpcOptions& options, int dim);
 
 // Called by run() for gPC by GpcAlgorithm::KinkSplit (options validated).

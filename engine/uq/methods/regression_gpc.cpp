@@ -6,7 +6,7 @@
 
 #include "hps/chaos/sampled_moments.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/study/sample_plan.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
@@ -36,10 +36,9 @@ Eigen::MatrixXd regression_design(const Scenario& scenario, const RunOptions& op
 }
 
 Result run_regression_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   if (options.method != Method::Gpc || options.gpc.algorithm != GpcAlgorithm::Regression) {
-    throw mpc::InvalidSetting("study.gpc.algorithm", "expected gPC by sparse regression");
+    throw InvalidSetting("study.gpc.algorithm", "expected gPC by sparse regression");
   }
   const auto log = engine_log();
   const int threads = thread_count(options);

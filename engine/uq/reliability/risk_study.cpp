@@ -6,7 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
 #include "hps/uq/reliability/importance_sampling.hpp"
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
@@ -19,21 +19,6 @@ namespace {
 
 constexpr double kSubsetP0 = 0.1;
 constexpr double kTypicalChainCorrelation = 2.0;
-
-void validate_risk_options(const Scenario& scenario, const Event& event, const RiskOptions& o) {
-  if (scenario.dimension() < 1) throw mpc::InvalidSetting("parameters", "at least one uncertain parameter");
-  const auto quantities = static_cast<int>(scenario.quantity_names().size());
-  if (event.quantity_index < 0 || event.quantity_index >= quantities) {
-    throw mpc::InvalidSetting("events.quantity", "a state or input of the model");
-  }
-  if (o.max_runs < 2) throw mpc::InvalidSetting("risk.max_runs", "at least 2");
-  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
-    throw mpc::InvalidSetting("risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)");
-  }
-  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw mpc::InvalidSetting("risk.confidence", "in (0, 1)");
-  if (!(o.target_cov > 0.0)) throw mpc::InvalidSetting("risk.target_cov", "positive");
-  if (o.threads < 0) throw mpc::InvalidSetting("risk.threads", "0 (all cores) or a positive count");
-}
 
 struct Surrogate {
   BiasingFit fit;
@@ -72,8 +57,27 @@ std::int64_t subset_runs(std::int64_t per_level, int levels) {
 
 }  // namespace
 
+std::vector<SettingProblem> validate(const RiskOptions& o) {
+  std::vector<SettingProblem> problems;
+  if (o.max_runs < 2) problems.push_back({"risk.max_runs", "at least 2"});
+  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
+    problems.push_back({"risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)"});
+  }
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) problems.push_back({"risk.confidence", "in (0, 1)"});
+  if (!(o.target_cov > 0.0)) problems.push_back({"risk.target_cov", "positive"});
+  if (o.threads < 0) problems.push_back({"risk.threads", "0 (all cores) or a positive count"});
+  return problems;
+}
+
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
-  validate_risk_options(scenario, event, o);
+  std::vector<SettingProblem> problems;
+  if (scenario.dimension() < 1) problems.push_back({"parameters", "at least one uncertain parameter"});
+  const auto quantities = static_cast<int>(scenario.quantity_names().size());
+  if (event.quantity_index < 0 || event.quantity_index >= quantities) {
+    problems.push_back({"events.quantity", "a state or input of the model"});
+  }
+  for (SettingProblem& p : validate(o)) problems.push_back(std::move(p));
+  throw_if_any(std::move(problems));
   const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
   ClosedLoopLimitState g(scenario, event, threads);
 

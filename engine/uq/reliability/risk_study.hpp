@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/study/event.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
 #include "hps/uq/study/scenario.hpp"
@@ -22,6 +24,9 @@ struct RiskOptions {
   std::int64_t max_recorded_hits = 1000;
 };
 
+// Every problem of `options`, keyed "risk.<field>"; empty when usable.
+std::vector<SettingProblem> validate(const RiskOptions& options);
+
 // The event's probability on the scenario's closed loops by options.method.
 // Importance sampling and auto first fit the gPC surrogate by the scenario's
 // [study.gpc] settings (its closed loops count), find a Gaussian biasing
@@ -33,8 +38,8 @@ struct RiskOptions {
 //     (γ̄ = 2: a typical chain correlation);
 //   importance sampling unit_cov2/δ² (fit_biasing_density);
 // it runs the cheapest (subset simulation when the surrogate sees no event),
-// with at most the runs left under max_runs. Throws mpc::InvalidSetting for
-// bad options (key "risk.<field>").
+// with at most the runs left under max_runs. Throws one InvalidSetting
+// listing validate(options) and an event or scenario it cannot estimate.
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
 
 }  // namespace hps::uq::reliability

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/study/bounded_file.hpp"
 
 namespace hps::uq {
@@ -10,7 +10,7 @@ namespace {
 
 void require_memory(const char* key, double bytes, const std::string& what, const std::string& instead) {
   if (bytes <= kMemoryBudgetBytes) return;
-  throw mpc::InvalidSetting(key, what + " needs " + byte_size_text(bytes) + " of memory, more than the " +
+  throw InvalidSetting(key, what + " needs " + byte_size_text(bytes) + " of memory, more than the " +
                                      byte_size_text(kMemoryBudgetBytes) + " a study may use; " + instead);
 }
 

@@ -15,7 +15,7 @@ namespace hps::uq {
 // the system's out-of-memory killer an hour later.
 inline constexpr double kMemoryBudgetBytes = 2.0 * 1024 * 1024 * 1024;
 
-// Throws mpc::InvalidSetting naming the setting whose demand exceeds the
+// Throws InvalidSetting naming the setting whose demand exceeds the
 // budget, what it would need, and what to do instead.
 void check_study_memory(const Scenario& scenario, const RunOptions& options);
 
@@ -23,7 +23,7 @@ void check_study_memory(const Scenario& scenario, const RunOptions& options);
 // per sample its germ, its basis table (`basis_rows` values: Σ_d of the
 // largest degree in d plus one) and its values over a block of instants.
 double surrogate_memory_bytes(int dimension, int basis_rows, int quantities, std::int64_t samples);
-// Throws mpc::InvalidSetting with key `key` when that exceeds the budget.
+// Throws InvalidSetting with key `key` when that exceeds the budget.
 void check_surrogate_memory(const char* key, int dimension, int basis_rows, int quantities, std::int64_t samples);
 
 }  // namespace hps::uq

@@ -33,8 +33,9 @@ mpc::MpcOptions noise_reference_options(const mpc::MpcOptions& configured);
 
 // resolution = max(safety × measured, rounding floor) per quantity, scaled
 // by the quantity's characteristic size for the floor; without a successful
-// probe, a floor from the configured solver's accuracy (1e-6 of the scale
-// for the SQP, 1e-4 for SLSQP, as measured on the paper's scenarios).
+// probe, a floor from the configured solver's typical accuracy (a fixed
+// fraction of the scale per solver, noise_floor.cpp; what it rests on:
+// BENCHMARKS.md, "Measurements moved out of code comments").
 NoiseFloor noise_floor(const Scenario& scenario, const Eigen::VectorXd& measured, int probes);
 
 // Gives a finished study's result its resolution (masking the shape

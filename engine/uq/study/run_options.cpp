@@ -61,75 +61,62 @@ int thread_count(const RunOptions& options) {
   return options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 }
 
-const char* method_name(Method method) { return method == Method::Gpc ? "gpc" : "mc"; }
-const char* algorithm_name(GpcAlgorithm algorithm) {
-  switch (algorithm) {
-    case GpcAlgorithm::Adaptive: return "adaptive";
-    case GpcAlgorithm::KinkSplit: return "kinks";
-    case GpcAlgorithm::Regression: return "regression";
-    case GpcAlgorithm::Automatic: return "auto";
-    default: return "grid";
-  }
-}
-const char* grid_name(GridKind grid) { return grid == GridKind::Tensor ? "tensor" : "smolyak"; }
-const char* basis_name(BasisKind basis) {
-  switch (basis) {
-    case BasisKind::Tensor: return "tensor";
-    case BasisKind::Hyperbolic: return "hyperbolic";
-    default: return "total";
-  }
-}
-const char* rule_name(RuleKind rule) { return rule == RuleKind::Leja ? "leja" : "gauss"; }
-const char* pilot_name(PilotKind pilot) { return pilot == PilotKind::Gauss ? "gauss" : "corners"; }
-const char* sampling_name(Sampling sampling) {
-  switch (sampling) {
-    case Sampling::LatinHypercube: return "lhs";
-    case Sampling::Sobol: return "sobol";
-    default: return "random";
-  }
-}
-
 namespace {
 
-// The enumerator whose name is `name`, trying each of `values`.
+// Each enumeration's names, in one table read both ways: the name of a
+// value (the first entry's for a value not listed) and the value of a name.
+template <class Enum>
+struct Named {
+  Enum value;
+  const char* name;
+};
+
+constexpr Named<Method> kMethods[] = {{Method::Gpc, "gpc"}, {Method::MonteCarlo, "mc"}};
+constexpr Named<GpcAlgorithm> kAlgorithms[] = {{GpcAlgorithm::Grid, "grid"},
+                                               {GpcAlgorithm::Adaptive, "adaptive"},
+                                               {GpcAlgorithm::KinkSplit, "kinks"},
+                                               {GpcAlgorithm::Regression, "regression"},
+                                               {GpcAlgorithm::Automatic, "auto"}};
+constexpr Named<GridKind> kGrids[] = {{GridKind::Tensor, "tensor"}, {GridKind::Smolyak, "smolyak"}};
+constexpr Named<BasisKind> kBases[] = {
+    {BasisKind::TotalDegree, "total"}, {BasisKind::Tensor, "tensor"}, {BasisKind::Hyperbolic, "hyperbolic"}};
+constexpr Named<RuleKind> kRules[] = {{RuleKind::Gauss, "gauss"}, {RuleKind::Leja, "leja"}};
+constexpr Named<PilotKind> kPilots[] = {{PilotKind::Corners, "corners"}, {PilotKind::Gauss, "gauss"}};
+constexpr Named<Sampling> kSamplings[] = {
+    {Sampling::Random, "random"}, {Sampling::LatinHypercube, "lhs"}, {Sampling::Sobol, "sobol"}};
+
 template <class Enum, std::size_t n>
-std::optional<Enum> by_name(std::string_view name, const Enum (&values)[n], const char* (*name_of)(Enum)) {
-  for (const Enum v : values) {
-    if (name == name_of(v)) return v;
+const char* name_in(const Named<Enum> (&table)[n], Enum value) {
+  for (const Named<Enum>& entry : table) {
+    if (entry.value == value) return entry.name;
+  }
+  return table[0].name;
+}
+
+template <class Enum, std::size_t n>
+std::optional<Enum> value_in(const Named<Enum> (&table)[n], std::string_view name) {
+  for (const Named<Enum>& entry : table) {
+    if (name == entry.name) return entry.value;
   }
   return std::nullopt;
 }
 
 }  // namespace
 
-std::optional<Method> parse_method(std::string_view name) {
-  static constexpr Method all[] = {Method::Gpc, Method::MonteCarlo};
-  return by_name(name, all, method_name);
-}
-std::optional<GridKind> parse_grid(std::string_view name) {
-  static constexpr GridKind all[] = {GridKind::Tensor, GridKind::Smolyak};
-  return by_name(name, all, grid_name);
-}
-std::optional<BasisKind> parse_basis(std::string_view name) {
-  static constexpr BasisKind all[] = {BasisKind::TotalDegree, BasisKind::Tensor, BasisKind::Hyperbolic};
-  return by_name(name, all, basis_name);
-}
-std::optional<RuleKind> parse_rule(std::string_view name) {
-  static constexpr RuleKind all[] = {RuleKind::Gauss, RuleKind::Leja};
-  return by_name(name, all, rule_name);
-}
-std::optional<PilotKind> parse_pilot(std::string_view name) {
-  static constexpr PilotKind all[] = {PilotKind::Corners, PilotKind::Gauss};
-  return by_name(name, all, pilot_name);
-}
-std::optional<GpcAlgorithm> parse_algorithm(std::string_view name) {
-  static constexpr GpcAlgorithm all[] = {GpcAlgorithm::Grid, GpcAlgorithm::Adaptive, GpcAlgorithm::KinkSplit,
-                                         GpcAlgorithm::Regression, GpcAlgorithm::Automatic};
-  return by_name(name, all, algorithm_name);
-}
-std::optional<Sampling> parse_sampling(std::string_view name) {
-  static constexpr Sampling all[] = {Sampling::Random, Sampling::LatinHypercube, Sampling::Sobol};
-  return by_name(name, all, sampling_name);
-}
+const char* method_name(Method method) { return name_in(kMethods, method); }
+const char* algorithm_name(GpcAlgorithm algorithm) { return name_in(kAlgorithms, algorithm); }
+const char* grid_name(GridKind grid) { return name_in(kGrids, grid); }
+const char* basis_name(BasisKind basis) { return name_in(kBases, basis); }
+const char* rule_name(RuleKind rule) { return name_in(kRules, rule); }
+const char* pilot_name(PilotKind pilot) { return name_in(kPilots, pilot); }
+const char* sampling_name(Sampling sampling) { return name_in(kSamplings, sampling); }
+
+std::optional<Method> parse_method(std::string_view name) { return value_in(kMethods, name); }
+std::optional<GpcAlgorithm> parse_algorithm(std::string_view name) { return value_in(kAlgorithms, name); }
+std::optional<GridKind> parse_grid(std::string_view name) { return value_in(kGrids, name); }
+std::optional<BasisKind> parse_basis(std::string_view name) { return value_in(kBases, name); }
+std::optional<RuleKind> parse_rule(std::string_view name) { return value_in(kRules, name); }
+std::optional<PilotKind> parse_pilot(std::string_view name) { return value_in(kPilots, name); }
+std::optional<Sampling> parse_sampling(std::string_view name) { return value_in(kSamplings, name); }
 
 }  // namespace hps::uq

@@ -2,28 +2,27 @@
 
 #include <set>
 
-#include "hps/mpc/invalid_setting.hpp"
-#include "hps/mpc/validate_mpc_options.hpp"
-
 namespace hps::uq {
 
-void Scenario::validate() const {
-  using mpc::InvalidSetting;
-  if (!model) throw InvalidSetting("model", "expected a model, got none");
+std::vector<SettingProblem> Scenario::validate() const {
+  if (!model) return {{"model", "expected a model, got none"}};
+  std::vector<SettingProblem> problems;
   const mpc::ModelInfo& info = model->info();
   if (nominal_theta.size() != info.ntheta() || !nominal_theta.allFinite()) {
-    throw InvalidSetting("parameters", "expected " + std::to_string(info.ntheta()) +
-                                           " finite nominal parameter values (one per model parameter)");
+    problems.push_back({"parameters", "expected " + std::to_string(info.ntheta()) +
+                                          " finite nominal parameter values (one per model parameter)"});
   }
   std::set<int> seen;
   for (const UncertainParameter& u : uncertain) {
     if (u.index < 0 || u.index >= info.ntheta()) {
-      throw InvalidSetting("parameters." + u.name, "expected a parameter of model '" + info.name + "'");
+      problems.push_back({"parameters." + u.name, "expected a parameter of model '" + info.name + "'"});
+    } else if (!seen.insert(u.index).second) {
+      problems.push_back({"parameters." + u.name, "expected each parameter once"});
     }
-    if (!seen.insert(u.index).second) throw InvalidSetting("parameters." + u.name, "expected each parameter once");
   }
-  problem.validate(info);
-  mpc::validate_mpc_options(mpc);
+  for (SettingProblem& p : problem.validate(info)) problems.push_back(std::move(p));
+  for (SettingProblem& p : mpc::validate(mpc)) problems.push_back(std::move(p));
+  return problems;
 }
 
 std::vector<chaos::Germ> Scenario::germs() const {

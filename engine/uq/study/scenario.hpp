@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "hps/chaos/distribution.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/model.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/mpc/mpc_problem.hpp"
@@ -51,12 +52,12 @@ struct Scenario {
   // Names of the reported quantities: states then inputs.
   std::vector<std::string> quantity_names() const;
 
-  // Throws mpc::InvalidSetting naming the field (scenario keys, e.g.
-  // "mpc.Q", "solver.sqp.max_iterations", "parameters.k0") when the model is
-  // missing, θ or an uncertain parameter does not fit the model, or the MPC
-  // problem or the solver options are invalid. The study settings are
-  // checked by validate_run_options.
-  void validate() const;
+  // Every problem, keyed as in the scenario file (e.g. "mpc.Q",
+  // "solver.sqp.max_iterations", "parameters.k0"): the model is missing, θ
+  // or an uncertain parameter does not fit the model, or the MPC problem or
+  // the solver options are invalid. The study settings are checked by
+  // validate(RunOptions, dimension) (validate_run_options.hpp).
+  std::vector<SettingProblem> validate() const;
 };
 
 }  // namespace hps::uq

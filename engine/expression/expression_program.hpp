@@ -7,10 +7,10 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "hps/mpc/expression.hpp"
-#include "hps/mpc/second_order_scalar.hpp"
+#include "hps/expression/expression.hpp"
+#include "hps/expression/second_order_scalar.hpp"
 
-namespace hps::mpc {
+namespace hps::expr {
 
 // The scalar types an equation model is evaluated in, as
 // engine/mpc/autodiff_model.hpp evaluates compiled models: values, first
@@ -81,4 +81,4 @@ HPS_EQUATION_JET_SIZES(HPS_EXTERN_EQUATION_JET)
 #undef HPS_EXTERN_EQUATION_JET
 static_assert(kMaxEquationVariables == 12, "HPS_EQUATION_JET_SIZES lists 1 … kMaxEquationVariables");
 
-}  // namespace hps::mpc
+}  // namespace hps::expr

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace hps::mpc {
+namespace hps::expr {
 
 // A number that carries its gradient and its Hessian with respect to n
 // variables: forward-mode automatic differentiation to second order. One run
@@ -276,17 +276,17 @@ void write_weighted_hessian(int count, const Eigen::Ref<const Eigen::VectorXd>& 
   }
 }
 
-}  // namespace hps::mpc
+}  // namespace hps::expr
 
 namespace Eigen {
 
 // What Eigen needs to hold the type in its matrices and mix it with double,
 // as it has for AutoDiffScalar.
 template <int N>
-struct NumTraits<hps::mpc::SecondOrderScalar<N>> : NumTraits<double> {
-  using Real = hps::mpc::SecondOrderScalar<N>;
-  using NonInteger = hps::mpc::SecondOrderScalar<N>;
-  using Nested = hps::mpc::SecondOrderScalar<N>;
+struct NumTraits<hps::expr::SecondOrderScalar<N>> : NumTraits<double> {
+  using Real = hps::expr::SecondOrderScalar<N>;
+  using NonInteger = hps::expr::SecondOrderScalar<N>;
+  using Nested = hps::expr::SecondOrderScalar<N>;
   using Literal = double;
   enum {
     RequireInitialization = 1,
@@ -297,13 +297,13 @@ struct NumTraits<hps::mpc::SecondOrderScalar<N>> : NumTraits<double> {
 };
 
 template <int N, typename BinaryOp>
-struct ScalarBinaryOpTraits<hps::mpc::SecondOrderScalar<N>, double, BinaryOp> {
-  using ReturnType = hps::mpc::SecondOrderScalar<N>;
+struct ScalarBinaryOpTraits<hps::expr::SecondOrderScalar<N>, double, BinaryOp> {
+  using ReturnType = hps::expr::SecondOrderScalar<N>;
 };
 
 template <int N, typename BinaryOp>
-struct ScalarBinaryOpTraits<double, hps::mpc::SecondOrderScalar<N>, BinaryOp> {
-  using ReturnType = hps::mpc::SecondOrderScalar<N>;
+struct ScalarBinaryOpTraits<double, hps::expr::SecondOrderScalar<N>, BinaryOp> {
+  using ReturnType = hps::expr::SecondOrderScalar<N>;
 };
 
 }  // namespace Eigen

@@ -15,13 +15,13 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "hps/mpc/autodiff_model.hpp"
-#include "hps/mpc/second_order_scalar.hpp"
+#include "hps/expression/second_order_scalar.hpp"
 
 namespace hps {
 namespace {
 
 constexpr int n = 3;
-using Jet = mpc::SecondOrderScalar<n>;
+using Jet = expr::SecondOrderScalar<n>;
 using FirstOrder = Eigen::AutoDiffScalar<Eigen::Vector3d>;
 
 struct Derivatives {
@@ -188,7 +188,7 @@ TEST(SecondOrderScalar, PowAtanAndAtan2MatchTheirIdentities) {
 
 TEST(SecondOrderScalar, ClosedForms) {
   // f = x² y: ∇f = (2xy, x²), ∇²f = [[2y, 2x], [2x, 0]].
-  using Pair = mpc::SecondOrderScalar<2>;
+  using Pair = expr::SecondOrderScalar<2>;
   const Pair x = Pair::variable(1.5, 0), y = Pair::variable(-2.0, 1);
   const Pair f = x * x * y;
   EXPECT_EQ(f.value(), -4.5);
@@ -218,7 +218,7 @@ TEST(SecondOrderScalar, ClosedForms) {
 // What a model writes with Eigen: vectors, products with double matrices,
 // reductions, casts.
 TEST(SecondOrderScalar, WorksInEigenExpressions) {
-  using Pair = mpc::SecondOrderScalar<2>;
+  using Pair = expr::SecondOrderScalar<2>;
   Eigen::Vector<Pair, 2> v(Pair::variable(3.0, 0), Pair::variable(4.0, 1));
   const Eigen::Matrix2d m{{1.0, 2.0}, {0.0, -1.0}};
   const Eigen::Vector<Pair, 2> w = m.cast<Pair>() * v * 2.0 + Eigen::Vector2d(1.0, 1.0).cast<Pair>();

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hps::mpc {
+namespace hps::expr {
 
 // One right-hand-side expression of an equation model, parsed once into
 // postfix (reverse Polish) steps over numbered symbols. Sub-expressions made
@@ -100,4 +100,4 @@ inline double apply(Operation operation, double a, double b = 0.0) {
   return a;
 }
 
-}  // namespace hps::mpc
+}  // namespace hps::expr

@@ -1,8 +1,8 @@
-#include "hps/mpc/expression.hpp"
+#include "hps/expression/expression.hpp"
 
 #include <array>
 
-namespace hps::mpc {
+namespace hps::expr {
 
 bool is_binary(Operation operation) {
   switch (operation) {
@@ -45,4 +45,4 @@ std::optional<FunctionName> find_function(std::string_view name) {
   return std::nullopt;
 }
 
-}  // namespace hps::mpc
+}  // namespace hps::expr

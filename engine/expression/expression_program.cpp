@@ -1,11 +1,11 @@
-#include "hps/mpc/expression_program.hpp"
+#include "hps/expression/expression_program.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace hps::mpc {
+namespace hps::expr {
 namespace {
 
 // Powers and the constant branch of min/max for every scalar type (Eigen's
@@ -281,4 +281,4 @@ template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
 HPS_EQUATION_JET_SIZES(HPS_EQUATION_JET)
 #undef HPS_EQUATION_JET
 
-}  // namespace hps::mpc
+}  // namespace hps::expr
