@@ -10,14 +10,14 @@
 namespace hps::mpc {
 
 // A plant written as equations rather than compiled: ẋ = F(x, u, θ) as
-// expressions (engine/mpc/expression.hpp) over the symbols
+// expressions (engine/expression/expression.hpp) over the symbols
 //   [0, nx)                 states
 //   [nx, nx + nu)           inputs
 //   [nx + nu, nx + nu + nθ) parameters
 //   nx + nu + nθ + k        intermediate k (it may use the symbols before it)
 // Value, Jacobians and the weighted Hessian come from one interpreter run in
 // double, FirstOrder or SecondOrderScalar<nx + nu>
-// (engine/mpc/expression_program.hpp): the same arithmetic as AutoDiffModel,
+// (engine/expression/expression_program.hpp): the same arithmetic as AutoDiffModel,
 // in the order the equations write it, with no derivative written by hand.
 // At most kMaxEquationVariables states + inputs.
 struct EquationSystem {

@@ -63,16 +63,17 @@ std::vector<SettingProblem> MpcProblem::validate(const ModelInfo& model) const {
   };
   const int nx = model.nx(), nu = model.nu();
   if (nodes < 2 || nodes > 64) fail("mpc.nodes", "expected an integer in [2, 64], got " + std::to_string(nodes));
-  const bool times_finite = horizon > 0.0 && std::isfinite(horizon) && sample_time > 0.0 && std::isfinite(sample_time);
-  if (!(horizon > 0.0) || !std::isfinite(horizon)) fail("mpc.horizon", "expected a positive time");
-  if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
+  const bool horizon_positive = horizon > 0.0 && std::isfinite(horizon);
+  const bool sample_time_positive = sample_time > 0.0 && std::isfinite(sample_time);
+  if (!horizon_positive) fail("mpc.horizon", "expected a positive time");
+  if (!sample_time_positive) {
     fail("mpc.sample_time", "expected a positive time");
-  } else if (times_finite && sample_time > horizon) {
+  } else if (horizon_positive && sample_time > horizon) {
     fail("mpc.sample_time", "expected a sample time no longer than the horizon");
   }
   if (!(final_time >= 0.0) || !std::isfinite(final_time)) {
     fail("mpc.final_time", "expected a non-negative time");
-  } else if (sample_time > 0.0 && std::isfinite(sample_time) &&
+  } else if (sample_time_positive &&
              std::abs(steps() * sample_time - final_time) > 1e-9 * std::max(1.0, final_time)) {
     fail("mpc.final_time", "expected a whole multiple of mpc.sample_time");
   }

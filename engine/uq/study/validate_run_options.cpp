@@ -57,8 +57,8 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
     // The pilot is a tensor design: 2^d corners, or pilot_points^d.
     if (g.pilot == PilotKind::Corners && dimension > kMaxCornerPilotDimension) {
       fail("study.gpc.pilot", "expected at most " + std::to_string(kMaxCornerPilotDimension) +
-                                                  " parameters for the corner pilot (2^d closed loops; this study has " +
-                                                  std::to_string(dimension) + ")");
+                                  " parameters for the corner pilot (2^d closed loops; this study has " +
+                                  std::to_string(dimension) + ")");
     }
     if (g.pilot == PilotKind::Gauss && (g.pilot_points < 2 || g.pilot_points > 10)) {
       fail("study.gpc.pilot_points", "expected 2 to 10 pilot points per parameter");
@@ -81,7 +81,7 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
     if (g.grid == GridKind::Tensor) {
       if (g.points.size() != 1 && static_cast<int>(g.points.size()) != dimension) {
         fail("study.gpc.points", "expected one point count, or one per uncertain parameter (" +
-                                                     std::to_string(dimension) + ")");
+                                     std::to_string(dimension) + ")");
       }
       for (const int p : g.points) {
         if (p < 1 || p > 100) fail("study.gpc.points", "expected 1 to 100 Leja points per parameter");
@@ -104,13 +104,13 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
       const int points = g.points.size() == 1 ? g.points[0] : g.points[i];
       if (points > kMaxGaussPoints) {
         fail("study.gpc.points", "expected at most " + std::to_string(kMaxGaussPoints) +
-                                                     " Gauss points per parameter (larger rules lose their weights' "
-                                                     "accuracy), got " + std::to_string(points));
+                                     " Gauss points per parameter (larger rules lose their weights' "
+                                     "accuracy), got " + std::to_string(points));
       }
       if (points < g.order + 1) {
         fail("study.gpc.points", "too few nodes for order " + std::to_string(g.order) + ": need at least " +
-                                                     std::to_string(g.order + 1) + " per parameter, got " +
-                                                     std::to_string(points));
+                                     std::to_string(g.order + 1) + " per parameter, got " +
+                                     std::to_string(points));
       }
     }
   } else {
@@ -120,8 +120,8 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
     const int needed = g.basis == BasisKind::Tensor ? dimension * g.order : g.order;
     if (g.level < needed) {
       fail("study.gpc.level", "too few nodes for order " + std::to_string(g.order) +
-                                                  ": this basis needs a Smolyak level of at least " +
-                                                  std::to_string(needed) + ", got " + std::to_string(g.level));
+                                  ": this basis needs a Smolyak level of at least " +
+                                  std::to_string(needed) + ", got " + std::to_string(g.level));
     }
   }
 }
@@ -147,7 +147,7 @@ std::vector<SettingProblem> validate(const RunOptions& options, int dimension) {
   // so they have no fixed blocks to checkpoint or to share out.
   if (!runs_in_blocks(options) && (options.shard.count != 1 || !options.checkpoint.path.empty())) {
     fail(options.shard.count != 1 ? "shard" : "checkpoint",
-                         "not available for " + one_process_study(options) + ", which runs in one process");
+         "not available for " + one_process_study(options) + ", which runs in one process");
   }
   if (options.mc.control_variate && options.shard.count != 1) {
     fail("shard", "not available for " + one_process_study(options) + ", which needs every sample");
