@@ -3,31 +3,31 @@
 #include <optional>
 #include <vector>
 
-#include "hps/mpc/expression.hpp"
-#include "hps/mpc/expression_program.hpp"
+#include "hps/expression/expression.hpp"
+#include "hps/expression/expression_program.hpp"
 #include "hps/mpc/model.hpp"
 
 namespace hps::mpc {
 
 // A plant written as equations rather than compiled: ẋ = F(x, u, θ) as
-// expressions (engine/mpc/expression.hpp) over the symbols
+// expressions (engine/expression/expression.hpp) over the symbols
 //   [0, nx)                 states
 //   [nx, nx + nu)           inputs
 //   [nx + nu, nx + nu + nθ) parameters
 //   nx + nu + nθ + k        intermediate k (it may use the symbols before it)
 // Value, Jacobians and the weighted Hessian come from one interpreter run in
 // double, FirstOrder or SecondOrderScalar<nx + nu>
-// (engine/mpc/expression_program.hpp): the same arithmetic as AutoDiffModel,
+// (engine/expression/expression_program.hpp): the same arithmetic as AutoDiffModel,
 // in the order the equations write it, with no derivative written by hand.
 // At most kMaxEquationVariables states + inputs.
 struct EquationSystem {
   ModelInfo info;
-  std::vector<Expression> intermediates;  // none may be a bare number or symbol
-  std::vector<Expression> equations;      // one per state: dx_i/dt
+  std::vector<expr::Expression> intermediates;  // none may be a bare number or symbol
+  std::vector<expr::Expression> equations;      // one per state: dx_i/dt
   // u_s(θ) in closed form, one per input, over parameters and intermediates
   // that do not involve inputs (states stand for the target); empty: Newton
   // (find_steady_input).
-  std::vector<Expression> steady_inputs;
+  std::vector<expr::Expression> steady_inputs;
 };
 
 class EquationModel final : public Model {
@@ -66,8 +66,8 @@ class EquationModel final : public Model {
 
   EquationSystem system_;
   ModelInfo info_;
-  ExpressionProgram dynamics_program_;
-  std::optional<ExpressionProgram> steady_program_;
+  expr::ExpressionProgram dynamics_program_;
+  std::optional<expr::ExpressionProgram> steady_program_;
 };
 
 }  // namespace hps::mpc

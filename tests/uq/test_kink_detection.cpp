@@ -13,7 +13,7 @@
 #include "hps/chaos/grid.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/methods/kink_gpc.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
@@ -100,18 +100,17 @@ TEST(KinkGpc, ManyParametersNeedNoCornerPilot) {
   options.method = Method::Gpc;
   options.gpc.algorithm = GpcAlgorithm::KinkSplit;
   options.gpc.max_runs = 2 * 13 + 1 + kMinimumSlabRuns;
-  EXPECT_NO_THROW(validate_run_options(options, 13));
+  EXPECT_TRUE(validate(options, 13).empty());
   options.gpc.max_runs -= 1;
-  try {
-    validate_run_options(options, 13);
-    ADD_FAILURE() << "a budget below the axial pilot and one slab was accepted";
-  } catch (const mpc::InvalidSetting& e) {
-    EXPECT_EQ(e.key(), "study.gpc.max_runs");
-  }
+  std::vector<SettingProblem> problems = validate(options, 13);
+  ASSERT_EQ(problems.size(), 1u) << "a budget below the axial pilot and one slab was accepted";
+  EXPECT_EQ(problems[0].key, "study.gpc.max_runs");
   options.gpc.max_runs = 200;
   options.gpc.pilot = PilotKind::Gauss;
   options.gpc.pilot_points = 11;
-  EXPECT_THROW(validate_run_options(options, 13), mpc::InvalidSetting);  // checked whatever the dimension
+  problems = validate(options, 13);  // checked whatever the dimension
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].key, "study.gpc.pilot_points");
 }
 
 TEST(KinkGpc, PointsPerSlabGiveAtLeastTwoAndFollowTheMass) {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/kink_regression.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
@@ -84,7 +84,7 @@ TEST(KinkRegression, RefusesABudgetBelowThePilotAndOneSlab) {
   try {
     run(scenario, kink_split(30, 1));
     FAIL() << "30 closed loops accepted";
-  } catch (const mpc::InvalidSetting& e) {
+  } catch (const InvalidSetting& e) {
     EXPECT_NE(std::string(e.what()).find("study.gpc.max_runs"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("37"), std::string::npos) << e.what();
   }

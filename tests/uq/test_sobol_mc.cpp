@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -94,15 +94,15 @@ TEST(SobolMc, RefusesOtherSamplingAndTheControlVariateTogether) {
   try {
     run(scenario, o);
     FAIL() << "Latin hypercube accepted";
-  } catch (const mpc::InvalidSetting& e) {
+  } catch (const InvalidSetting& e) {
     EXPECT_NE(std::string(e.what()).find("study.mc.sampling"), std::string::npos) << e.what();
   }
   o = sobol_mc(20, 1);
   o.mc.control_variate = true;
-  EXPECT_THROW(run(scenario, o), mpc::InvalidSetting);
+  EXPECT_THROW(run(scenario, o), InvalidSetting);
   o = sobol_mc(20, 1);
   o.mc.sobol_confidence = 1.5;
-  EXPECT_THROW(run(scenario, o), mpc::InvalidSetting);
+  EXPECT_THROW(run(scenario, o), InvalidSetting);
 }
 
 }  // namespace

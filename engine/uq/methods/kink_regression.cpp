@@ -9,7 +9,7 @@
 
 #include "hps/chaos/sampled_moments.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/methods/regression_gpc.hpp"
@@ -141,12 +141,11 @@ Eigen::MatrixXd axial_pilot(int dim) {
 }
 
 Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   const int dim = scenario.dimension();
   if (options.method != Method::Gpc || options.gpc.algorithm != GpcAlgorithm::KinkSplit ||
       dim < kKinkRegressionDimension) {
-    throw mpc::InvalidSetting("study.gpc.algorithm", "expected gPC split at kinks with at least " +
+    throw InvalidSetting("study.gpc.algorithm", "expected gPC split at kinks with at least " +
                                                          std::to_string(kKinkRegressionDimension) + " parameters");
   }
   const GpcOptions& g = options.gpc;

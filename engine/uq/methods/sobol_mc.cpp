@@ -5,7 +5,7 @@
 
 #include "hps/chaos/pick_freeze_sobol.hpp"
 #include "hps/log.hpp"
-#include "hps/mpc/invalid_setting.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
 #include "hps/uq/reduce/streaming_moments.hpp"
@@ -15,13 +15,12 @@
 namespace hps::uq {
 
 Result run_sobol_mc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
-  scenario.validate();
-  validate_run_options(options, scenario.dimension());
+  require_valid_study(scenario, options);
   if (options.method != Method::MonteCarlo || !options.mc.sobol) {
-    throw mpc::InvalidSetting("study.mc.sobol", "expected Monte Carlo Sobol indices");
+    throw InvalidSetting("study.mc.sobol", "expected Monte Carlo Sobol indices");
   }
   const int dim = scenario.dimension();
-  if (dim < 1) throw mpc::InvalidSetting("parameters", "Sobol indices need at least one uncertain parameter");
+  if (dim < 1) throw InvalidSetting("parameters", "Sobol indices need at least one uncertain parameter");
   const auto log = engine_log();
   const int threads = thread_count(options);
   const Eigen::Index n = options.mc.samples;
