@@ -2,13 +2,20 @@
 // own plant (the SQP backend, θ at the means, the ClosedLoop built outside the
 // timed region):
 //   Nodes/N:      the Van der Pol file's loop (111 solves) with N LGL nodes,
-//                 N = 4, 6, 10, 16, 24, 32;
-//   States/nx:    bench/oscillator_chain.hpp with m = 1, 2, 3, 5, 7, 10
-//                 oscillators (nx = 2 m, nu = m) at N = 4, 31 solves.
+//                 N = 4, 6, 10, 16, 24, 32, 40, 48;
+//   States/nx:    bench/oscillator_chain.hpp with m = 1, 2, 3, 5, 7, 10, 15,
+//                 20 oscillators (nx = 2 m, nu = m) at N = 4, 31 solves.
 // After the usual table, one per sweep: the median CPU time per closed loop
 // and per SQP iteration at each size (the iterations per solve change with
 // N), and the exponent b of a least-squares fit t ≈ c · size^b on log–log
 // axes.
+
+// The exact Hessian runs a model's dynamics in SecondOrderScalar<nx + nu>:
+// at nx = 30 and 40 a fixed-size vector of those exceeds Eigen's default
+// limit of 128 KB for one object on the stack (nx = 40: 605 KB). This
+// binary runs its loops on the main thread (8 MB of stack), so it lifts the
+// limit for the chain models it instantiates here.
+#define EIGEN_STACK_ALLOCATION_LIMIT (4 << 20)
 
 #include <unistd.h>
 
@@ -54,8 +61,8 @@ hps::mpc::ModelRegistry chain_models(std::integer_sequence<int, M...>) {
    ...);
   return r;
 }
-const std::vector<int> kChains = {1, 2, 3, 5, 7, 10};
-const std::vector<int> kNodes = {4, 6, 10, 16, 24, 32};
+const std::vector<int> kChains = {1, 2, 3, 5, 7, 10, 15, 20};
+const std::vector<int> kNodes = {4, 6, 10, 16, 24, 32, 40, 48};
 
 void closed_loop(benchmark::State& state, const hps::uq::Scenario& s) {
   hps::mpc::ClosedLoop loop(s.model, s.problem, s.mpc);
@@ -141,7 +148,7 @@ void register_benchmarks() {
                                            [s](benchmark::State& state) { closed_loop(state, s); });
     hps::bench::report_medians(b, 5)->Unit(benchmark::kMillisecond);
   }
-  static const hps::mpc::ModelRegistry chains = chain_models(std::integer_sequence<int, 1, 2, 3, 5, 7, 10>{});
+  static const hps::mpc::ModelRegistry chains = chain_models(std::integer_sequence<int, 1, 2, 3, 5, 7, 10, 15, 20>{});
   for (const int m : kChains) {
     const hps::uq::Scenario s = hps::io::parse_scenario(chain_scenario(m, 4), "chain", chains);
     auto* b = benchmark::RegisterBenchmark(("Growth/chain_states:" + std::to_string(2 * m)).c_str(),

@@ -3,6 +3,7 @@
 #include "hps/mpc/autodiff_model.hpp"
 #include "hps/models/cart_pole.hpp"
 #include "hps/models/cstr.hpp"
+#include "hps/models/long_oscillator_chain.hpp"
 #include "hps/models/oscillator_chain.hpp"
 #include "hps/models/van_der_pol.hpp"
 
@@ -15,6 +16,7 @@ const mpc::ModelRegistry& builtin_models() {
     r.add("van_der_pol", [] { return mpc::make_model(VanDerPol{}); });
     r.add("cart_pole", [] { return mpc::make_model(CartPole{}); });
     r.add("oscillator_chain", [] { return mpc::make_model(OscillatorChain{}); });
+    r.add("oscillator_chain_10", [] { return mpc::make_model(LongOscillatorChain{}); });
     return r;
   }();
   return registry;

@@ -1,10 +1,12 @@
 #include "hps/mpc/linear_control.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <vector>
 
-#include <cmath>
+#include <Eigen/Eigenvalues>
 
 namespace hps::mpc {
 
@@ -70,9 +72,12 @@ Eigen::MatrixXd lqr_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, con
   return r_inv_bt * x;
 }
 
-Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w) {
+namespace {
+
+// The Kronecker form vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P): n² unknowns,
+// O(n⁶) work.
+bool lyapunov_by_kronecker(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w, Eigen::MatrixXd& p) {
   const Eigen::Index n = a.rows();
-  // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major vec.
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd kron(n * n, n * n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -82,15 +87,51 @@ Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
   }
   const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(w.data(), n * n);
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(kron);
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
-  if (lu.isInvertible()) {
-    const Eigen::VectorXd vec_p = lu.solve(rhs);
-    p = Eigen::Map<const Eigen::MatrixXd>(vec_p.data(), n, n);
-    p = 0.5 * (p + p.transpose());
+  if (!lu.isInvertible()) return false;
+  const Eigen::VectorXd vec_p = lu.solve(rhs);
+  p = Eigen::Map<const Eigen::MatrixXd>(vec_p.data(), n, n);
+  return true;
+}
+
+// Bartels–Stewart on the complex Schur form A = U T Uᴴ: with Y = Uᴴ P U the
+// equation becomes Tᴴ Y + Y T = −Uᴴ W U, solved entry by entry in O(n³)
+// because Tᴴ is lower and T upper triangular. False when some
+// conj(λ_i) + λ_j is zero (no unique solution).
+bool lyapunov_by_schur(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w, Eigen::MatrixXd& p) {
+  const Eigen::Index n = a.rows();
+  const Eigen::ComplexSchur<Eigen::MatrixXd> schur(a);
+  if (schur.info() != Eigen::Success) return false;
+  const Eigen::MatrixXcd& t = schur.matrixT();
+  const Eigen::MatrixXcd& u = schur.matrixU();
+  Eigen::MatrixXcd y = -(u.adjoint() * w * u);
+  const double scale = t.cwiseAbs().maxCoeff();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      std::complex<double> rest = y(i, j);
+      for (Eigen::Index k = 0; k < i; ++k) rest -= std::conj(t(k, i)) * y(k, j);
+      for (Eigen::Index k = 0; k < j; ++k) rest -= y(i, k) * t(k, j);
+      const std::complex<double> pivot = std::conj(t(i, i)) + t(j, j);
+      if (!(std::abs(pivot) > 1e-14 * scale)) return false;
+      y(i, j) = rest / pivot;
+    }
   }
+  p = (u * y * u.adjoint()).real();
+  return p.allFinite();
+}
+
+}  // namespace
+
+Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w) {
+  const Eigen::Index n = a.rows();
+  // Up to n = 4 the Kronecker system (at most 16 unknowns) costs no more
+  // than the Schur form, and it is what the terminal sets of the paper's
+  // two-state plants were computed with: their results keep their bits.
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  const bool solved = n <= 4 ? lyapunov_by_kronecker(a, w, p) : lyapunov_by_schur(a, w, p);
+  if (solved) p = 0.5 * (p + p.transpose());
   // For a positive definite W, A is Hurwitz exactly when the solution is
   // positive definite (Lyapunov's theorem), so no eigenvalues are needed.
-  if (!lu.isInvertible() || Eigen::LLT<Eigen::MatrixXd>(p).info() != Eigen::Success) {
+  if (!solved || Eigen::LLT<Eigen::MatrixXd>(p).info() != Eigen::Success) {
     throw std::invalid_argument("solve_lyapunov: A is not Hurwitz (the terminal controller does not stabilize)");
   }
   return p;

@@ -17,8 +17,8 @@ Eigen::MatrixXd lqr_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, con
                          const Eigen::MatrixXd& r);
 
 // P solving the continuous Lyapunov equation AᵀP + PA + W = 0 for a stable A
-// and a positive definite W (Kronecker form; n is small here). Throws when A
-// is not Hurwitz.
+// and a positive definite W (Kronecker form up to n = 4, Bartels–Stewart on
+// the complex Schur form above). Throws when A is not Hurwitz.
 Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const Eigen::MatrixXd& w);
 
 }  // namespace hps::mpc

@@ -1,6 +1,8 @@
 // The SQP's MPC step must not allocate once a worker's controller exists
 // (SqpBackend and MpcController::solve with the SQP), with compiled models
-// and with a model read from equations (models/cstr_equations.toml). Every
+// with a model read from equations (models/cstr_equations.toml), and at the
+// shipped larger sizes (models/oscillator_chain10.toml: nx = 20;
+// models/vdp_nodes32.toml: N = 32). Every
 // heap allocation of the process is counted (tests/support/allocation_counter.hpp).
 
 #include "hps/mpc/closed_loop.hpp"
@@ -24,8 +26,11 @@ namespace {
 
 using testing::CountAllocations;
 
-// The terminal design and the result's buffers: about 70, whatever the step count.
+// The terminal design and the result's buffers: about 70, whatever the step
+// count; the LQR gain's sign iteration (the long chain) adds a few per
+// Newton step, about 280 in all.
 constexpr long kClosedLoopAllocationBound = 100;
+constexpr long kLqrClosedLoopAllocationBound = 400;
 
 MpcOptions sqp_options() {
   MpcOptions o;
@@ -34,14 +39,22 @@ MpcOptions sqp_options() {
   return o;
 }
 
-enum class PlantModel { Cstr, VanDerPol, CstrEquations };
+enum class PlantModel { Cstr, VanDerPol, CstrEquations, LongChain, VanDerPol32 };
 
+const char* shipped_file(PlantModel p) {
+  switch (p) {
+    case PlantModel::CstrEquations: return "cstr_equations.toml";
+    case PlantModel::LongChain: return "oscillator_chain10.toml";
+    case PlantModel::VanDerPol32: return "vdp_nodes32.toml";
+    default: return nullptr;
+  }
+}
 std::shared_ptr<const Model> model_of(PlantModel p) {
-  if (p == PlantModel::CstrEquations) return testing::shipped_scenario("cstr_equations.toml").model;
+  if (const char* file = shipped_file(p)) return testing::shipped_scenario(file).model;
   return p == PlantModel::Cstr ? testing::cstr_model() : testing::vdp_model();
 }
 MpcProblem problem_of(PlantModel p) {
-  if (p == PlantModel::CstrEquations) return testing::shipped_scenario("cstr_equations.toml").problem;
+  if (const char* file = shipped_file(p)) return testing::shipped_scenario(file).problem;
   return p == PlantModel::Cstr ? testing::cstr_problem() : testing::vdp_problem();
 }
 
@@ -146,15 +159,22 @@ TEST_P(SqpAllocation, ClosedLoopRunAllocatesLittle) {
     ASSERT_FALSE(r.failed);
   }
   std::printf("allocations of one closed loop (%d steps): %ld\n", problem.steps() + 1, allocations);
-  EXPECT_LE(allocations, kClosedLoopAllocationBound);
+  EXPECT_LE(allocations, problem.terminal.gain == TerminalGain::Lqr ? kLqrClosedLoopAllocationBound
+                                                                    : kClosedLoopAllocationBound);
 }
 
 INSTANTIATE_TEST_SUITE_P(Plants, SqpAllocation,
-                         ::testing::Values(PlantModel::Cstr, PlantModel::VanDerPol, PlantModel::CstrEquations),
+                         ::testing::Values(PlantModel::Cstr, PlantModel::VanDerPol, PlantModel::CstrEquations,
+                                           PlantModel::LongChain, PlantModel::VanDerPol32),
                          [](const auto& info) {
-                           return info.param == PlantModel::Cstr        ? "Cstr"
-                                  : info.param == PlantModel::VanDerPol ? "VanDerPol"
-                                                                   : "CstrEquations";
+                           switch (info.param) {
+                             case PlantModel::Cstr: return "Cstr";
+                             case PlantModel::VanDerPol: return "VanDerPol";
+                             case PlantModel::CstrEquations: return "CstrEquations";
+                             case PlantModel::LongChain: return "LongChain";
+                             case PlantModel::VanDerPol32: return "VanDerPol32";
+                           }
+                           return "unknown";
                          });
 
 }  // namespace

@@ -173,7 +173,9 @@ TEST(LinearControl, PolePlacementRejectsUnsupportedShapes) {
 TEST(LinearControl, LyapunovResidualIsTiny) {
   std::mt19937 rng(3);
   std::normal_distribution<double> normal;
-  for (int n : {2, 3, 5}) {
+  // n ≤ 4 by the Kronecker system, above by the Schur form; the random
+  // matrices have complex eigenvalue pairs.
+  for (int n : {2, 3, 5, 12, 40}) {
     Eigen::MatrixXd m(n, n);
     for (int i = 0; i < m.size(); ++i) m.data()[i] = normal(rng);
     const Eigen::MatrixXd a = m - (m.norm() + 1.0) * Eigen::MatrixXd::Identity(n, n);  // Hurwitz
@@ -183,6 +185,33 @@ TEST(LinearControl, LyapunovResidualIsTiny) {
     EXPECT_LT(residual.norm() / (w.norm() + 2 * a.norm() * p.norm()), 1e-10);
   }
   EXPECT_THROW(solve_lyapunov(Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()), std::invalid_argument);
+}
+
+TEST(LinearControl, LyapunovOfADiagonalSystemIsTheClosedForm) {
+  // A = diag(a_i): P_ij = −W_ij/(a_i + a_j), on both sides of n = 4.
+  for (int n : {4, 9}) {
+    const Eigen::VectorXd a = -Eigen::VectorXd::LinSpaced(n, 0.5, 3.0);
+    Eigen::MatrixXd w = Eigen::MatrixXd::Constant(n, n, 0.25);
+    w.diagonal().array() += 1.0;
+    const Eigen::MatrixXd p = solve_lyapunov(a.asDiagonal(), w);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) EXPECT_NEAR(p(i, j), -w(i, j) / (a(i) + a(j)), 1e-13) << n << " " << i << " " << j;
+    }
+  }
+}
+
+TEST(LinearControl, LyapunovRejectsAnUnstableLargeSystem) {
+  // One eigenvalue in the right half plane among nine stable ones.
+  Eigen::VectorXd a = -Eigen::VectorXd::LinSpaced(10, 0.5, 3.0);
+  a(4) = 0.3;
+  EXPECT_THROW(solve_lyapunov(a.asDiagonal(), Eigen::MatrixXd::Identity(10, 10)), std::invalid_argument);
+  // An eigenvalue pair on the imaginary axis: conj(λ) + λ = 0.
+  Eigen::MatrixXd b = Eigen::MatrixXd(a.asDiagonal());
+  b(4, 4) = 0.0;
+  b(4, 5) = 1.0;
+  b(5, 4) = -1.0;
+  b(5, 5) = 0.0;
+  EXPECT_THROW(solve_lyapunov(b, Eigen::MatrixXd::Identity(10, 10)), std::invalid_argument);
 }
 
 TEST(LinearControl, LqrMatchesScalarClosedForm) {
