@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -25,12 +26,20 @@ namespace hps::mpc {
 // max), so a model that compiles with AutoDiff compiles with it, and atan.
 // The functions are found by argument-dependent lookup, as `using std::exp;
 // exp(x)` in a model expects.
+//
+// A number made from a double (a parameter θ, a model's literal) knows it is
+// constant, and an operation with a constant operand skips the terms that
+// are products with its zero derivatives: a product becomes a scaling, a sum
+// touches the value only. The skipped terms are zeros, so the derivatives
+// are the same numbers (up to the sign of a zero). Below 8 variables the
+// tests cost more than the terms they skip, and the shortcut is compiled out.
 template <int N>
 class SecondOrderScalar {
   static_assert(N >= 1, "at least one variable");
 
  public:
   static constexpr int kTriangle = N * (N + 1) / 2;  // entries of the Hessian's lower triangle
+  static constexpr bool kConstantShortcut = N >= 8;
 
   SecondOrderScalar() = default;
   // Implicit, as for AutoDiffScalar: a constant mixes with variables
@@ -41,6 +50,7 @@ class SecondOrderScalar {
   static SecondOrderScalar variable(double value, int index) {
     SecondOrderScalar x(value);
     x.gradient_[static_cast<std::size_t>(index)] = 1.0;
+    x.mark_variable();
     return x;
   }
 
@@ -51,6 +61,10 @@ class SecondOrderScalar {
   // f(x) by the chain rule, from f, f' and f'' at x's value.
   static SecondOrderScalar chain(const SecondOrderScalar& x, double f, double df, double d2f) {
     SecondOrderScalar r(f);
+    if constexpr (kConstantShortcut) {
+      if (x.constant_) return r;
+    }
+    r.mark_variable();
     for (int i = 0, p = 0; i < N; ++i) {
       r.gradient_[i] = df * x.gradient_[i];
       for (int j = 0; j <= i; ++j, ++p) r.hessian_[p] = df * x.hessian_[p] + d2f * x.gradient_[i] * x.gradient_[j];
@@ -63,6 +77,10 @@ class SecondOrderScalar {
   static SecondOrderScalar chain(const SecondOrderScalar& a, const SecondOrderScalar& b, double f, double fa, double fb,
                                  double faa, double fab, double fbb) {
     SecondOrderScalar r(f);
+    if constexpr (kConstantShortcut) {
+      if (a.constant_ && b.constant_) return r;
+    }
+    r.mark_variable();
     for (int i = 0, p = 0; i < N; ++i) {
       r.gradient_[i] = fa * a.gradient_[i] + fb * b.gradient_[i];
       for (int j = 0; j <= i; ++j, ++p) {
@@ -79,12 +97,20 @@ class SecondOrderScalar {
 
   SecondOrderScalar& operator+=(const SecondOrderScalar& b) {
     value_ += b.value_;
+    if constexpr (kConstantShortcut) {
+      if (b.constant_) return *this;
+    }
+    mark_variable();
     for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
     for (int p = 0; p < kTriangle; ++p) hessian_[p] += b.hessian_[p];
     return *this;
   }
   SecondOrderScalar& operator-=(const SecondOrderScalar& b) {
     value_ -= b.value_;
+    if constexpr (kConstantShortcut) {
+      if (b.constant_) return *this;
+    }
+    mark_variable();
     for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
     for (int p = 0; p < kTriangle; ++p) hessian_[p] -= b.hessian_[p];
     return *this;
@@ -117,7 +143,12 @@ class SecondOrderScalar {
   }
 
   friend SecondOrderScalar operator*(const SecondOrderScalar& a, const SecondOrderScalar& b) {
+    if constexpr (kConstantShortcut) {
+      if (a.constant_) return b.scaled(a.value_);
+      if (b.constant_) return a.scaled(b.value_);
+    }
     SecondOrderScalar r(a.value_ * b.value_);
+    r.mark_variable();
     for (int i = 0, p = 0; i < N; ++i) {
       r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
       for (int j = 0; j <= i; ++j, ++p) {
@@ -131,7 +162,11 @@ class SecondOrderScalar {
   // q = a/b from a = q b: q' = (a' − q b')/b, q'' = (a'' − q b'' − b' q'ᵀ − q' b'ᵀ)/b.
   friend SecondOrderScalar operator/(const SecondOrderScalar& a, const SecondOrderScalar& b) {
     const double inverse = 1.0 / b.value_;
+    if constexpr (kConstantShortcut) {
+      if (b.constant_) return a.scaled(inverse);
+    }
     SecondOrderScalar q(a.value_ * inverse);
+    q.mark_variable();
     for (int i = 0; i < N; ++i) q.gradient_[i] = (a.gradient_[i] - q.value_ * b.gradient_[i]) * inverse;
     for (int i = 0, p = 0; i < N; ++i) {
       for (int j = 0; j <= i; ++j, ++p) {
@@ -248,12 +283,32 @@ class SecondOrderScalar {
 
   SecondOrderScalar scaled(double c) const {
     SecondOrderScalar r(c * value_);
+    if constexpr (kConstantShortcut) {
+      if (constant_) return r;
+    }
+    r.mark_variable();
     for (int i = 0; i < N; ++i) r.gradient_[i] = c * gradient_[i];
     for (int p = 0; p < kTriangle; ++p) r.hessian_[p] = c * hessian_[p];
     return r;
   }
 
+  // The flag exists only where the shortcut is compiled in: below, the type
+  // and its code are those of plain forward mode.
+  struct NoFlag {};
+  using ConstantFlag = std::conditional_t<kConstantShortcut, bool, NoFlag>;
+  static constexpr ConstantFlag initial_flag() {
+    if constexpr (kConstantShortcut) {
+      return true;
+    } else {
+      return NoFlag{};
+    }
+  }
+  void mark_variable() {
+    if constexpr (kConstantShortcut) constant_ = false;
+  }
+
   double value_ = 0.0;
+  [[no_unique_address]] ConstantFlag constant_ = initial_flag();  // true: gradient and Hessian are zero
   std::array<double, N> gradient_{};
   std::array<double, kTriangle> hessian_{};  // (i, j), j ≤ i, row by row
 };

@@ -116,6 +116,48 @@ TEST(SecondOrderScalar, ArithmeticMatchesTheReference) {
   });
 }
 
+// Constants as SecondOrderScalar operands (a model's parameters θ are): from
+// 8 variables on, an operation with one takes the constant's shortcut, and
+// must give the numbers of the general formulas (as SecondOrderScalar<3>,
+// which has no shortcut, computes them) and of the reference.
+template <int N>
+Derivatives with_constants_at(const Eigen::Vector3d& at) {
+  using S = mpc::SecondOrderScalar<N>;
+  const S x = S::variable(at(0), 0), y = S::variable(at(1), 1), z = S::variable(at(2), 2);
+  const S a = S(1.7), b = S(-0.6), c = S(2.5);
+  S s = a * x + y * b - z / c + c / (x + 3.0) + (a - x) * (y + b) + exp(b) * z;
+  s += a;
+  s -= b * c;
+  s = s * (a + b) + exp(a * b - c / a) + sin(c);  // the last terms constant throughout
+  Derivatives d;
+  d.value = s.value();
+  for (int i = 0; i < n; ++i) {
+    d.gradient(i) = s.gradient(i);
+    for (int j = 0; j < n; ++j) d.hessian(i, j) = s.hessian(i, j);
+  }
+  for (int i = n; i < N; ++i) EXPECT_EQ(s.gradient(i), 0.0);
+  return d;
+}
+
+TEST(SecondOrderScalar, ConstantOperandsGiveTheGeneralFormulasNumbers) {
+  static_assert(!mpc::SecondOrderScalar<3>::kConstantShortcut && mpc::SecondOrderScalar<8>::kConstantShortcut);
+  static_assert(sizeof(mpc::SecondOrderScalar<3>) == (1 + 3 + 6) * sizeof(double), "no flag without the shortcut");
+  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
+    using S = decltype(x);
+    const S a = S(1.7), b = S(-0.6), c = S(2.5);
+    S s = a * x + y * b - z / c + c / (x + 3.0) + (a - x) * (y + b) + exp(b) * z;
+    s += a;
+    s -= b * c;
+    return s * (a + b) + exp(a * b - c / a) + sin(c);
+  });
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
+    const Derivatives general = with_constants_at<3>(at), shortcut = with_constants_at<8>(at);
+    EXPECT_EQ(shortcut.value, general.value);
+    EXPECT_EQ(shortcut.gradient, general.gradient);
+    EXPECT_EQ(shortcut.hessian, general.hessian);
+  }
+}
+
 TEST(SecondOrderScalar, ElementaryFunctionsMatchTheReference) {
   using std::abs, std::acos, std::asin, std::cos, std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh,
       std::sqrt, std::tan, std::tanh;
