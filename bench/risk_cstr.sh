@@ -5,7 +5,9 @@
 #   estimates  subset simulation and importance sampling of it, ≤ 3,000 loops each;
 #   rare       both on the rare event "cooling_demand", ≤ 10,000 loops each;
 #   coverage   REPEAT (50) subset estimates of "overheat" with other seeds:
-#              how often the 95 % interval holds the reference.
+#              how often the 95 % interval holds the reference;
+#   coverage_importance  the same for importance sampling at IMPORTANCE_RUNS
+#              (500) loops each (its own surrogate fit and biasing density per seed).
 # Each stage prints its numbers; STAGES picks some (default all).
 #
 #   nice -n 5 bench/risk_cstr.sh
@@ -15,7 +17,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 hps=${HPS:-build/release/tools/hps}
 scenario=models/cstr_risk.toml
-stages=${STAGES:-reference estimates rare coverage}
+stages=${STAGES:-reference estimates rare coverage coverage_importance}
+importance_runs=${IMPORTANCE_RUNS:-500}
 repeat=${REPEAT:-50}
 threads=${THREADS:-2}
 [[ -x "$hps" ]] || { echo "risk_cstr: no $hps (build the release preset first)" >&2; exit 2; }
@@ -55,20 +58,25 @@ for stage in $stages; do
       risk rare_subset --event cooling_demand --method subset --level-runs 2000 --max-runs 10000 --seed 2
       risk rare_importance --event cooling_demand --method importance --max-runs 3000 --seed 2
       ;;
-    coverage)
-      [[ -n "$reference" ]] || { echo "risk_cstr: coverage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
+    coverage | coverage_importance)
+      [[ -n "$reference" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
+      if [[ $stage == coverage ]]; then
+        method=(--method subset --level-runs 800 --max-runs 3000)
+      else
+        method=(--method importance --max-runs "$importance_runs")
+      fi
       for ((r = 0; r < repeat; r++)); do
-        "$hps" risk "$scenario" --event overheat --method subset --level-runs 800 --max-runs 3000 \
-          --seed $((1000 + r)) --threads "$threads" --out "$out/coverage_$r" >/dev/null
+        "$hps" risk "$scenario" --event overheat "${method[@]}" \
+          --seed $((1000 + r)) --threads "$threads" --out "$out/${stage}_$r" >/dev/null
       done
-      /usr/bin/python3 - "$out" "$repeat" "$reference" <<'PY'
+      /usr/bin/python3 - "$out" "$repeat" "$reference" "$stage" <<'PY'
 import json, sys, statistics
-out, repeat, ref = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-est = [json.load(open(f"{out}/coverage_{r}/risk.json"))["events"][0] for r in range(repeat)]
+out, repeat, ref, stage = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+est = [json.load(open(f"{out}/{stage}_{r}/risk.json"))["events"][0] for r in range(repeat)]
 inside = sum(e["interval"][0] <= ref <= e["interval"][1] for e in est)
 p = [e["probability"] for e in est]
 covs = [e["cov"] for e in est if e["cov"] is not None]
-print(f"coverage: {inside}/{repeat} subset intervals hold the reference {ref:.4g}; "
+print(f"{stage}: {inside}/{repeat} {est[0]['method']} intervals hold the reference {ref:.4g}; "
       f"estimates mean {statistics.mean(p):.4g}, observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
       f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
 PY

@@ -88,6 +88,44 @@ TEST(CliRisk, MonteCarloWritesRiskJsonLikeTheLibrary) {
   EXPECT_GT(j["events"][0]["hits"].get<int>(), 0);
 }
 
+bool killed(const hps::testing::Command& c) { return c.exit_code == -1 || c.exit_code == 137; }
+
+// SIGKILL after the 1st checkpoint, then the 2nd of a resume on another
+// thread count, then a resume to the end: the risk.json of an uninterrupted
+// run, byte for byte, for Monte Carlo (a checkpoint per batch of 1024 loops:
+// 1024 + 76 per event, so the second kill falls in the second event) and
+// subset simulation (one per step of the chains, the kills in its levels).
+TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  for (const std::string& options : {std::string(" --method mc --max-runs 1100"),
+                                    std::string(" --method subset --level-runs 100 --max-runs 400")}) {
+    SCOPED_TRACE(options);
+    const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
+    fs::remove_all(whole);
+    fs::remove_all(resumed);
+    const std::string unseeded = "risk " + scenario.string() + options;
+    const std::string base = unseeded + " --seed 5";
+    ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+    const std::string interrupted = base + " --checkpoint-seconds 0 --out " + resumed.string();
+    const auto first = hps(interrupted + " --threads 2 --kill-after-checkpoint 1");
+    EXPECT_TRUE(killed(first)) << first.output;
+    EXPECT_TRUE(fs::exists(resumed / "checkpoint.hpsstate"));
+    EXPECT_FALSE(fs::exists(resumed / "risk.json"));
+    const auto refused = hps(interrupted + " --threads 2");
+    EXPECT_EQ(refused.exit_code, 2) << refused.output;
+    EXPECT_NE(refused.output.find("pass --resume to continue it"), std::string::npos) << refused.output;
+    const auto other = hps(unseeded + " --seed 6 --resume --checkpoint-seconds 0 --out " + resumed.string());
+    EXPECT_EQ(other.exit_code, 2) << other.output;
+    EXPECT_NE(other.output.find("changed: risk.seed (was 5, now 6)"), std::string::npos) << other.output;
+    EXPECT_TRUE(killed(hps(interrupted + " --threads 1 --resume --kill-after-checkpoint 2")));
+    const auto last = hps(interrupted + " --threads 2 --resume");
+    ASSERT_EQ(last.exit_code, 0) << last.output;
+    EXPECT_FALSE(fs::exists(resumed / "checkpoint.hpsstate"));  // served, removed with the previous folder
+    EXPECT_EQ(hps::testing::file_text(resumed / "risk.json"), hps::testing::file_text(whole / "risk.json"));
+  }
+}
+
 TEST(CliRisk, UnknownEventIsBadInput) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());

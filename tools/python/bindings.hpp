@@ -46,5 +46,6 @@ std::string with_setting(const std::string& text, const std::string& source, con
 void bind_scenario(py::module_& m);
 void bind_result(py::module_& m);
 void bind_run(py::module_& m);
+void bind_risk(py::module_& m);
 
 }  // namespace hps::python

@@ -15,6 +15,7 @@ PYBIND11_MODULE(_hps, m) {
   hps::python::bind_scenario(m);
   hps::python::bind_result(m);
   hps::python::bind_run(m);
+  hps::python::bind_risk(m);
   // A scenario error becomes hps.ScenarioError (a ValueError) with the
   // file, line, column and key as attributes; a bad setting a ValueError.
   py::register_exception_translator([](std::exception_ptr error) {

@@ -326,8 +326,9 @@ StudyState decode_state(std::string_view bytes, const std::string& source) {
   return s;
 }
 
-void write_state_file(const std::string& path, const StudyState& state) {
-  const std::string bytes = encode_state(state);
+void write_state_file(const std::string& path, const StudyState& state) { write_file_atomically(path, encode_state(state)); }
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
   const std::string temporary = path + ".tmp";
   const auto fail = [&](const std::string& what) {
     throw std::runtime_error("writing " + path + ": " + what + ": " + std::strerror(errno));

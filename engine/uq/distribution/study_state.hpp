@@ -58,6 +58,8 @@ StudyState decode_state(std::string_view bytes, const std::string& source);
 // of the folder; a crash leaves the old file or the new one, never half of
 // one. Throws std::runtime_error naming the file.
 void write_state_file(const std::string& path, const StudyState& state);
+// The same for any bytes (the risk checkpoint, reliability/risk_checkpoint.hpp).
+void write_file_atomically(const std::string& path, std::string_view bytes);
 // Reads a checkpoint or shard file: a regular file of at most
 // kMaxStateFileBytes (bounded_file.hpp), else a StateFileError.
 inline constexpr std::uint64_t kMaxStateFileBytes = std::uint64_t{1} << 30;

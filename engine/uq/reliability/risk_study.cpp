@@ -75,7 +75,10 @@ std::int64_t subset_runs(std::int64_t per_level, int levels) {
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
   validate_risk_options(scenario, event, o);
   const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
-  ClosedLoopLimitState g(scenario, event, threads);
+  ClosedLoopLimitState loops(scenario, event, threads);
+  RiskJournal unrecorded;
+  JournaledLimitState journaled(loops, o.journal ? *o.journal : unrecorded, o.on_batch);
+  LimitState& g = o.journal ? static_cast<LimitState&>(journaled) : loops;
 
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;

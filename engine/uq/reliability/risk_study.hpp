@@ -1,9 +1,11 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "hps/uq/study/event.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
+#include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -20,6 +22,13 @@ struct RiskOptions {
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all cores; the estimate does not depend on it
   std::int64_t max_recorded_hits = 1000;
+  // Resuming (risk_journal.hpp): the closed loops of an interrupted estimate
+  // of the same event with the same options, given back before any loop runs
+  // (the surrogate's gPC study is run again: it does not depend on them);
+  // the estimate appends every new batch and calls on_batch after it. Null:
+  // no journal. Not owned; must outlive the call.
+  RiskJournal* journal = nullptr;
+  std::function<void(const RiskJournal&)> on_batch;
 };
 
 // The event's probability on the scenario's closed loops by options.method.

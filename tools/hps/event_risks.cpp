@@ -1,0 +1,208 @@
+#include "tools/hps/event_risks.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "hps/io/published_folder.hpp"
+#include "hps/io/scenario_json.hpp"
+#include "hps/io/text_file.hpp"
+#include "hps/uq/reliability/risk_checkpoint.hpp"
+#include "tools/hps/study_files.hpp"
+
+namespace hps::cli {
+namespace {
+
+namespace rel = uq::reliability;
+
+// JSON has no infinity: an unbounded CoV is written as null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& event, const rel::RiskEstimate& e) {
+  nlohmann::json j;
+  j["name"] = event.name;
+  j["quantity"] = event.quantity;
+  j[hps::uq::direction_name(event.direction)] = event.level;
+  if (std::isfinite(event.window_start)) j["window"] = {event.window_start, event.window_end};
+  j["method"] = rel::risk_method_name(e.method);
+  if (!e.choice.empty()) j["choice"] = e.choice;
+  j["probability"] = e.probability;
+  j["interval"] = {e.lower, e.upper};
+  j["interval_kind"] = e.interval_kind;
+  j["confidence"] = e.confidence;
+  j["cov"] = finite_or_null(e.cov);
+  if (e.method == rel::RiskMethod::Subset) {
+    j["cov_uncorrelated_levels"] = finite_or_null(e.cov_uncorrelated);
+    j["cov_correlated_levels"] = finite_or_null(e.cov_correlated);
+  }
+  j["runs"] = e.runs;
+  j["hits"] = e.hits;
+  j["failed_runs"] = e.failed_runs;
+  j["complete"] = e.complete;
+  if (e.surrogate_probability >= 0.0) {
+    j["surrogate"] = {{"probability", e.surrogate_probability}, {"runs", e.surrogate_runs}};
+  }
+  if (!e.levels.empty()) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (const rel::SubsetLevel& l : e.levels) {
+      levels.push_back({{"threshold", finite_or_null(l.threshold)},
+                        {"probability", l.probability},
+                        {"gamma", l.gamma},
+                        {"acceptance", finite_or_null(l.acceptance)},
+                        {"runs", l.runs}});
+    }
+    j["levels"] = levels;
+  }
+  nlohmann::json hits = nlohmann::json::array();
+  for (const rel::EventHit& h : e.hit_samples) {
+    nlohmann::json theta = nlohmann::json::object();
+    for (const uq::UncertainParameter& p : scenario.uncertain) theta[p.name] = h.theta(p.index);
+    hits.push_back({{"theta", theta}, {"time", h.time}, {"margin", h.margin}});
+  }
+  j["hit_samples"] = hits;
+  return j;
+}
+
+// Writes the checkpoint after a batch when `seconds` have passed since the
+// last one (0: after every batch).
+class CheckpointWriter {
+ public:
+  CheckpointWriter(std::string path, double seconds, long long kill_after)
+      : path_(std::move(path)), seconds_(seconds), kill_after_(kill_after), last_(std::chrono::steady_clock::now()) {}
+  void after_batch(const rel::RiskCheckpoint& checkpoint) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < seconds_) return;
+    rel::write_risk_checkpoint(path_, checkpoint);
+    last_ = std::chrono::steady_clock::now();
+    if (kill_after_ > 0 && ++written_ == kill_after_) std::raise(SIGKILL);
+  }
+
+ private:
+  std::string path_;
+  double seconds_;
+  long long kill_after_, written_ = 0;
+  std::chrono::steady_clock::time_point last_;
+};
+
+}  // namespace
+
+rel::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& scenario) {
+  rel::RiskOptions options;
+  try {
+    options.method = rel::parse_risk_method(args.method);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--method: ") + e.what());
+  }
+  options.max_runs = args.max_runs;
+  options.samples_per_level = args.level_runs;
+  options.target_cov = args.target_cov;
+  options.confidence = args.confidence;
+  options.seed = args.seed.value_or(scenario.study.mc.seed);
+  options.threads = args.threads.value_or(scenario.study.threads);
+  if (std::isnan(args.checkpoint_seconds)) {
+    throw std::invalid_argument("--checkpoint-seconds: expected a non-negative number of seconds, got nan");
+  }
+  return options;
+}
+
+std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq::Scenario& scenario) {
+  if (scenario.events.empty()) {
+    throw std::invalid_argument(scenario.source + ": the scenario defines no [[events]] (see docs/risk.md)");
+  }
+  std::vector<const uq::Event*> chosen;
+  for (const std::string& name : args.events) {
+    const uq::Event* found = nullptr;
+    for (const uq::Event& e : scenario.events) {
+      if (e.name == name) found = &e;
+    }
+    if (!found) {
+      std::string known;
+      for (const uq::Event& e : scenario.events) known += " " + e.name;
+      throw std::invalid_argument("--event: " + scenario.source + " has no event \"" + name + "\" (its events:" + known +
+                                  ")");
+    }
+    chosen.push_back(found);
+  }
+  if (chosen.empty()) {
+    for (const uq::Event& e : scenario.events) chosen.push_back(&e);
+  }
+  return chosen;
+}
+
+RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
+                         const std::function<void(const EventRisk&)>& report) {
+  namespace fs = std::filesystem;
+  RiskStudy study;
+  study.options = risk_options(args, scenario);
+  study.method = args.method;
+  const std::vector<const uq::Event*> events = chosen_events(args, scenario);
+  if (folder.empty() && args.resume) {
+    throw std::invalid_argument("resume: needs an output folder (the checkpoint is kept there)");
+  }
+
+  std::unique_ptr<io::PublishedFolder> published;  // locked now, published whole at the end
+  rel::RiskCheckpoint checkpoint;
+  std::string checkpoint_path;
+  if (!folder.empty()) {
+    published = std::make_unique<io::PublishedFolder>(folder);
+    checkpoint_path = (fs::path(folder) / kCheckpointFile).string();
+    checkpoint.identity = rel::risk_identity(study.options, events);
+    const uq::StudyIdentity settings = scenario_identity(scenario);
+    checkpoint.identity.insert(checkpoint.identity.end(), settings.begin(), settings.end());
+    rel::RiskCheckpoint recorded;
+    if (fs::exists(checkpoint_path)) {
+      if (!args.resume) {
+        throw std::invalid_argument(checkpoint_path + " holds an unfinished risk estimate: pass --resume to continue "
+                                    "it, or remove it to start again");
+      }
+      recorded = rel::read_risk_checkpoint(checkpoint_path);
+      const std::string changed = uq::identity_difference(recorded.identity, checkpoint.identity);
+      if (!changed.empty()) {
+        throw std::invalid_argument(checkpoint_path + ": the checkpoint is of other estimates; changed: " + changed);
+      }
+    }
+    // One journal per event, those of the checkpoint first filled; the
+    // vector is complete before any pointer into it is taken.
+    for (const uq::Event* e : events) {
+      rel::RiskJournal journal;
+      for (auto& [name, j] : recorded.events) {
+        if (name == e->name) journal = std::move(j);
+      }
+      checkpoint.events.emplace_back(e->name, std::move(journal));
+    }
+    // The checkpoint lives in the target, which publishing replaces.
+    published->create_target();
+  }
+  CheckpointWriter writer(checkpoint_path, args.checkpoint_seconds, args.kill_after_checkpoint);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    rel::RiskOptions options = study.options;
+    if (published) {
+      options.journal = &checkpoint.events[i].second;
+      options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
+    }
+    study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
+    if (report) report(study.events.back());
+  }
+  if (published) {
+    io::write_text_file(published->file("risk.json"), risk_json(scenario, study).dump(2));
+    published->publish();
+    study.folder = folder;
+  }
+  return study;
+}
+
+nlohmann::json risk_json(const uq::Scenario& scenario, const RiskStudy& study) {
+  nlohmann::json out;
+  out["scenario"] = io::scenario_json(scenario);
+  out["method"] = study.method;
+  out["seed"] = study.options.seed;
+  out["max_runs"] = study.options.max_runs;
+  out["events"] = nlohmann::json::array();
+  for (const EventRisk& e : study.events) out["events"].push_back(estimate_json(scenario, *e.event, e.estimate));
+  return out;
+}
+
+}  // namespace hps::cli

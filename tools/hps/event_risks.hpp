@@ -1,0 +1,55 @@
+#pragma once
+
+// What `hps risk` does but the printing, so that the Python module
+// (hps.risk) runs the very same: the events chosen, the options from the
+// arguments and the scenario, the checkpoint kept while the estimates run,
+// and risk.json.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hps/uq/reliability/risk_study.hpp"
+#include "hps/uq/study/scenario.hpp"
+#include "tools/hps/risk_arguments.hpp"
+
+namespace hps::cli {
+
+struct EventRisk {
+  const uq::Event* event = nullptr;  // into the scenario
+  uq::reliability::RiskEstimate estimate;
+};
+
+struct RiskStudy {
+  uq::reliability::RiskOptions options;  // as the estimates ran (without the journal)
+  std::string method;                    // as asked ("auto", ...)
+  std::vector<EventRisk> events;
+  std::string folder;  // where risk.json was published, or empty
+};
+
+// The engine's options from the arguments and the scenario (--seed defaults
+// to study.mc.seed, --threads to study.threads); throws
+// std::invalid_argument for a bad value.
+uq::reliability::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& scenario);
+
+// The events --event names (every event without it); throws
+// std::invalid_argument for a scenario without events or an unknown name.
+std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq::Scenario& scenario);
+
+// Estimates every chosen event, in order, calling `report` after each. With
+// `folder` non-empty: the folder is locked (io::PublishedFolder), the closed
+// loops run so far are kept in its checkpoint.hpsstate at most every
+// args.checkpoint_seconds, args.resume continues from that checkpoint (which
+// must be of the same estimates: the same options, events and scenario
+// settings, else std::invalid_argument saying what changed), and risk.json is
+// published there at the end, the checkpoint going with the previous folder.
+// A resumed estimate has the bits of an uninterrupted one.
+RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
+                         const std::function<void(const EventRisk&)>& report);
+
+// risk.json's document.
+nlohmann::json risk_json(const uq::Scenario& scenario, const RiskStudy& study);
+
+}  // namespace hps::cli

@@ -1,0 +1,43 @@
+#include "tools/hps/risk_arguments.hpp"
+
+#include "tools/hps/named_options.hpp"
+
+namespace hps::cli {
+
+void RiskArguments::add_to(CLI::App& cmd) {
+  cmd.add_option("--event", events, "Only this event (repeatable); default: all");
+  cmd.add_option("--method", method, "mc, subset, importance or auto")
+      ->check(CLI::IsMember({"mc", "subset", "importance", "auto"}))
+      ->capture_default_str();
+  cmd.add_option("--max-runs", max_runs, "Closed loops at most per event")
+      ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 40))
+      ->capture_default_str();
+  cmd.add_option("--level-runs", level_runs, "Subset simulation: closed loops per level (a multiple of 10)")
+      ->capture_default_str();
+  cmd.add_option("--target-cov", target_cov, "auto: the CoV the chosen method is sized for")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--confidence", confidence, "Confidence of the intervals")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--seed", seed, "Random seed (default: the scenario's study.mc.seed)");
+  cmd.add_option("--threads", threads, "Worker threads (default: all cores); the result does not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--out", out, "Output folder (default out/<scenario>/risk)");
+  cmd.add_flag("--resume", resume, "Continue the estimates from the checkpoint in the output folder");
+  cmd.add_option("--checkpoint-seconds", checkpoint_seconds,
+                 "Write the closed loops run so far to the output folder at most this often (0: after every batch)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
+}
+
+RiskArguments parse_named_risk_arguments(const std::vector<std::pair<std::string, std::string>>& named) {
+  RiskArguments args;
+  CLI::App app("hps risk's options by name");
+  args.add_to(app);
+  parse_named_options(app, named);
+  return args;
+}
+
+}  // namespace hps::cli

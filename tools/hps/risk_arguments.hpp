@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace hps::cli {
+
+// Everything `hps risk` takes besides the scenario's path. The Python module
+// fills the same struct from keyword arguments (parse_named_risk_arguments),
+// so both share the options' names, checks and defaults.
+struct RiskArguments {
+  std::string scenario;  // the command's positional argument
+  std::vector<std::string> events;
+  std::string method = "auto";
+  std::int64_t max_runs = 10000;
+  std::int64_t level_runs = 1000;
+  double target_cov = 0.1;
+  double confidence = 0.95;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> threads;
+  std::string out;
+  bool resume = false;
+  double checkpoint_seconds = 5.0;
+  long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
+
+  void add_to(CLI::App& command);
+};
+
+// Keyword arguments by name (named_options.hpp), parsed by `hps risk`'s options.
+RiskArguments parse_named_risk_arguments(const std::vector<std::pair<std::string, std::string>>& named);
+
+}  // namespace hps::cli
