@@ -5,13 +5,14 @@ Monte Carlo estimate of the same event."""
 
 import json
 import math
+import subprocess
 
 import numpy as np
 import pytest
 from scipy import stats
 
 import hps
-from conftest import SOURCE_DIR, run_cli
+from conftest import HPS_BINARY, SOURCE_DIR, run_cli
 
 EVENTS = """
 [[events]]
@@ -115,9 +116,20 @@ def test_options_are_the_programs(scenario_path):
         hps.risk(scenario_path, event="nope")
 
 
-def test_out_writes_risk_json_and_resume_continues(scenario_path, tmp_path):
-    out = tmp_path / "risk"
-    first = hps.risk(scenario_path, event="strong_cooling", method="mc", max_runs=50, seed=2, out=str(out))
-    assert first.folder == str(out)
-    assert json.loads((out / "risk.json").read_text()) == first.document
+def test_out_writes_risk_json_and_resume_continues_the_programs_checkpoint(scenario_path, tmp_path):
+    whole = hps.risk(scenario_path, event="warm", method="mc", max_runs=1100, seed=2, out=str(tmp_path / "whole"))
+    assert whole.folder == str(tmp_path / "whole")
+    assert json.loads((tmp_path / "whole" / "risk.json").read_text()) == whole.document
+    # The program killed after its first checkpoint (1,024 loops), continued
+    # from Python: the document of the uninterrupted run.
+    out = tmp_path / "resumed"
+    killed = subprocess.run([HPS_BINARY, "risk", scenario_path, "--event", "warm", "--method", "mc", "--max-runs",
+                             "1100", "--seed", "2", "--checkpoint-seconds", "0", "--kill-after-checkpoint", "1",
+                             "--out", str(out)], capture_output=True)
+    assert killed.returncode in (-9, 137), killed
+    assert (out / "checkpoint.hpsstate").exists()
+    with pytest.raises(ValueError, match="pass --resume"):
+        hps.risk(scenario_path, event="warm", method="mc", max_runs=1100, seed=2, out=str(out))
+    resumed = hps.risk(scenario_path, event="warm", method="mc", max_runs=1100, seed=2, out=str(out), resume=True)
+    assert resumed.document == whole.document
     assert not (out / "checkpoint.hpsstate").exists()
