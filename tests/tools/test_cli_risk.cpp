@@ -126,6 +126,16 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   }
 }
 
+TEST(CliRisk, BadOptionsAreRefusedBeforeAnythingIsCreated) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  const fs::path out = folder.path() / "o";
+  const auto run = hps("risk " + scenario.string() + " --method subset --level-runs 105 --out " + out.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("risk.samples_per_level"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CliRisk, UnknownEventIsBadInput) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -85,6 +86,43 @@ INSTANTIATE_TEST_SUITE_P(Studies, MpiRanks, ::testing::ValuesIn(rank_cases()),
                                   std::to_string(info.param.ranks) + "ranks";
                          });
 
+// `mpirun -np K hps risk ...`: every batch of closed loops shared among the
+// ranks, the risk.json of one process, byte for byte; checkpoints refused.
+TEST(Mpi, RiskOnRanksWritesTheRiskJsonOfOneRun) {
+#ifndef HPS_MPI_FOUND
+  GTEST_SKIP() << "skipped: MPI not found (install libopenmpi-dev and openmpi-bin, configure again)";
+#endif
+  const TestFolder dir;
+  const fs::path events = dir / "cstr_events.toml";
+  std::ofstream(events) << hps::testing::file_text(scenario("cstr_paper.toml"))
+                        << "\n[[events]]\nname = \"warm\"\nquantity = \"T\"\nabove = 3.7\nwindow = [0.025, 3.0]\n";
+  const std::vector<std::pair<std::string, int>> cases = {
+      {" --method subset --level-runs 100 --max-runs 400", 2},
+      {" --method mc --max-runs 300", 3},
+      {" --method importance --max-runs 150", 2},
+  };
+  for (const auto& [options, ranks] : cases) {
+    SCOPED_TRACE(options);
+    const std::string base = "risk " + events.string() + options + " --seed 4";
+    const fs::path whole = dir / "whole", ranked = dir / "ranked";
+    fs::remove_all(whole);
+    fs::remove_all(ranked);
+    const Command one = run_command(std::string(HPS_BINARY) + " " + base + " --threads 2 --out " + whole.string());
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const Command many = hps_on_ranks(ranks, base + " --threads 1 --out " + ranked.string());
+    ASSERT_EQ(many.exit_code, 0) << many.output;
+    EXPECT_NE(many.output.find("hps: " + std::to_string(ranks) + " MPI ranks"), std::string::npos) << many.output;
+    EXPECT_EQ(hps::testing::file_text(ranked / "risk.json"), hps::testing::file_text(whole / "risk.json"));
+  }
+  for (const std::string& refused : {std::string(" --resume"), std::string(" --checkpoint-seconds 0")}) {
+    const Command c = hps_on_ranks(2, "risk " + events.string() + " --method mc --max-runs 20" + refused +
+                                          " --out " + (dir / "refused").string());
+    EXPECT_NE(c.exit_code, 0) << c.output;
+    EXPECT_NE(c.output.find("not with mpirun (ranks write no checkpoints"), std::string::npos) << c.output;
+    EXPECT_FALSE(fs::exists(dir / "refused" / "risk.json"));
+  }
+}
+
 TEST(Mpi, RanksRefuseShardsResumeLejaKinksAndOtherCommandsOnce) {
 #ifndef HPS_MPI_FOUND
   GTEST_SKIP() << "skipped: MPI not found (install libopenmpi-dev and openmpi-bin, configure again)";
@@ -101,7 +139,7 @@ TEST(Mpi, RanksRefuseShardsResumeLejaKinksAndOtherCommandsOnce) {
       {"run " + scenario("cstr_paper.toml") + " --method gpc --kinks --out " + out.string(),
        "gPC split at kinks (--kinks) runs in one process"},
       {"run " + scenario("vdp_paper.toml") + " --method mc --samples 0 --out " + out.string(), "--samples"},
-      {"check " + scenario("vdp_paper.toml"), "only `hps run` spreads over MPI ranks"},
+      {"check " + scenario("vdp_paper.toml"), "only `hps run` and `hps risk` spread over MPI ranks"},
   };
   for (const auto& [arguments, message] : refusals) {
     const Command c = hps_on_ranks(2, arguments);

@@ -73,7 +73,7 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
   add_compare_command(app, registry, exit_code);
   add_converge_command(app, registry, exit_code);
   add_merge_command(app, registry, exit_code);
-  add_risk_command(app, registry, exit_code);
+  add_risk_command(app, registry, distribution, exit_code);
   app.parse_complete_callback([&] {
     // The engine logs to the logger registered under its name (engine/log.hpp);
     // the program shows it on stderr, beside its own messages.
@@ -84,9 +84,10 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
     }
     logger->set_level(spdlog::level::from_str(log_level));
     spdlog::set_level(spdlog::level::from_str(log_level));
-    if (distribution && distribution->ranks() > 1 && !app.got_subcommand("run")) {
+    if (distribution && distribution->ranks() > 1 && !app.got_subcommand("run") && !app.got_subcommand("risk")) {
       if (distribution->rank() > 0) throw QuietExit{kBadInput};  // rank 0 says why
-      throw std::invalid_argument("only `hps run` spreads over MPI ranks; run other commands without mpirun");
+      throw std::invalid_argument("only `hps run` and `hps risk` spread over MPI ranks; run other commands without "
+                                  "mpirun");
     }
   });
   try {

@@ -14,13 +14,15 @@
 
 #include "hps/mpc/model_registry.hpp"
 #include "hps/uq/distribution/block_exchange.hpp"
+#include "hps/uq/reliability/batch_spread.hpp"
 
 namespace hps::cli {
 
 // The program running as several processes (MPI ranks; the hps program's
 // tools/hps_mpi/): `hps run` spreads its blocks over them through an
-// exchange, and only rank 0 writes files or prints the report. Other
-// commands are refused with more than one rank.
+// exchange, `hps risk` its batches of closed loops through a batch spread,
+// and only rank 0 writes files or prints the report. Other commands are
+// refused with more than one rank.
 class Distribution {
  public:
   virtual ~Distribution() = default;
@@ -34,6 +36,9 @@ class Distribution {
   virtual Agreement agree(bool ok) = 0;
   // Collective: the exchange of one study's blocks.
   virtual std::unique_ptr<uq::BlockExchange> exchange() = 0;
+  // Collective: the sharing of `hps risk`'s batches of closed loops; null
+  // where the distribution offers none (then `hps risk` is refused).
+  virtual std::unique_ptr<uq::reliability::BatchSpread> batch_spread() { return nullptr; }
   // After an error was reported: while a study is under way (other ranks
   // may wait for this one) ends every rank with `exit_code`; else returns.
   virtual void failed(int exit_code) = 0;

@@ -71,7 +71,8 @@ void add_run_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribu
 void add_compare_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_converge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
 void add_merge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
-void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code);
+// `distribution`: null, or the ranks `hps risk` spreads its closed loops over.
+void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribution* distribution, int& exit_code);
 
 // Samples the gPC surrogate (quantiles, bound risk, actuator sizing) and
 // writes quantiles.csv, risk.csv and sizing.csv into `folder`, on the

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <memory>
 #include <string>
 
@@ -32,27 +33,66 @@ void print_event(const EventRisk& r) {
   std::fflush(stdout);
 }
 
-int risk(const RiskArguments& args, const mpc::ModelRegistry& registry) {
-  const uq::Scenario scenario = load(args.scenario, registry);
-  const rel::RiskOptions options = risk_options(args, scenario);
-  const std::size_t events = chosen_events(args, scenario).size();
-  const std::string folder = output_folder(args.out, args.scenario, "risk");
-  std::printf("hps risk: %s, %zu event(s), method %s, confidence %g, seed %llu\n", scenario.source.c_str(), events,
-              args.method.c_str(), options.confidence, static_cast<unsigned long long>(options.seed));
-  std::fflush(stdout);
-  run_risk_study(args, scenario, folder, print_event);
-  std::printf("wrote %s/risk.json\n", folder.c_str());
+int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribution* distribution) {
+  const bool ranked = distribution && distribution->ranks() > 1;
+  const bool writer = !ranked || distribution->rank() == 0;
+  uq::Scenario scenario;
+  rel::RiskOptions options;
+  std::size_t events = 0;
+  std::string folder;
+  // Everything that reads input and checks it, before any rank starts: with
+  // several ranks they agree first that every one of them can.
+  std::exception_ptr error;
+  try {
+    scenario = load(args.scenario, registry);
+    options = risk_options(args, scenario);
+    for (const uq::Event* e : chosen_events(args, scenario)) rel::validate_risk_options(scenario, *e, options);
+    events = chosen_events(args, scenario).size();
+    if (ranked && (args.resume || args.checkpoint_seconds_given)) {
+      throw std::invalid_argument(std::string(args.resume ? "--resume" : "--checkpoint-seconds") +
+                                  ": not with mpirun (ranks write no checkpoints; resume without mpirun)");
+    }
+    folder = output_folder(args.out, args.scenario, "risk");
+  } catch (...) {
+    if (!ranked) throw;
+    error = std::current_exception();
+  }
+  std::unique_ptr<rel::BatchSpread> spread;
+  if (ranked) {
+    const Distribution::Agreement agreed = distribution->agree(!error);
+    if (error && distribution->rank() > 0 && !agreed.rank0_ok) throw QuietExit{kBadInput};  // rank 0 says why
+    if (error) std::rethrow_exception(error);
+    if (!agreed.all_ok) {
+      if (distribution->rank() > 0) throw QuietExit{kBadInput};
+      throw std::invalid_argument("another MPI rank cannot run the estimates (its message above says why)");
+    }
+    spread = distribution->batch_spread();
+    if (!spread) throw std::invalid_argument("hps risk: this program shares no closed loops among its ranks");
+  }
+  if (writer) {
+    std::printf("hps risk: %s, %zu event(s), method %s, confidence %g, seed %llu\n", scenario.source.c_str(), events,
+                args.method.c_str(), options.confidence, static_cast<unsigned long long>(options.seed));
+    std::fflush(stdout);
+  }
+  run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event : nullptr, spread.get());
+  if (writer) {
+    if (ranked) std::printf("hps: %d MPI ranks\n", distribution->ranks());
+    std::printf("wrote %s/risk.json\n", folder.c_str());
+  }
   return kSuccess;
 }
 
 }  // namespace
 
-void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
+void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, Distribution* distribution, int& exit_code) {
   auto args = std::make_shared<RiskArguments>();
   CLI::App* cmd = app.add_subcommand("risk", "Probabilities of the scenario's [[events]] with confidence intervals");
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML) with [[events]]")->required();
   args->add_to(*cmd);
-  cmd->callback([args, &registry, &exit_code] { exit_code = risk(*args, registry); });
+  cmd->callback([args, cmd, &registry, distribution, &exit_code] {
+    args->checkpoint_seconds_given = cmd->count("--checkpoint-seconds") > 0;
+    exit_code = risk(*args, registry, distribution);
+  });
 }
 
 }  // namespace hps::cli

@@ -133,21 +133,29 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 }
 
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
-                         const std::function<void(const EventRisk&)>& report) {
+                         const std::function<void(const EventRisk&)>& report, rel::BatchSpread* spread) {
   namespace fs = std::filesystem;
   RiskStudy study;
   study.options = risk_options(args, scenario);
   study.method = args.method;
   const std::vector<const uq::Event*> events = chosen_events(args, scenario);
-  if (folder.empty() && args.resume) {
+  for (const uq::Event* e : events) rel::validate_risk_options(scenario, *e, study.options);  // before any folder
+  if (folder.empty() && args.resume && !spread) {
     throw std::invalid_argument("resume: needs an output folder (the checkpoint is kept there)");
   }
+  if (spread && (args.resume || args.checkpoint_seconds_given)) {
+    throw std::invalid_argument(std::string(args.resume ? "--resume" : "--checkpoint-seconds") +
+                                ": not with mpirun (ranks write no checkpoints; resume without mpirun)");
+  }
+  const bool checkpointed = !folder.empty() && !spread;
 
   std::unique_ptr<io::PublishedFolder> published;  // locked now, published whole at the end
   rel::RiskCheckpoint checkpoint;
   std::string checkpoint_path;
   if (!folder.empty()) {
     published = std::make_unique<io::PublishedFolder>(folder);
+  }
+  if (checkpointed) {
     checkpoint_path = (fs::path(folder) / kCheckpointFile).string();
     checkpoint.identity = rel::risk_identity(study.options, events);
     const uq::StudyIdentity settings = scenario_identity(scenario);
@@ -179,7 +187,8 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
   CheckpointWriter writer(checkpoint_path, args.checkpoint_seconds, args.kill_after_checkpoint);
   for (std::size_t i = 0; i < events.size(); ++i) {
     rel::RiskOptions options = study.options;
-    if (published) {
+    options.spread = spread;
+    if (checkpointed) {
       options.journal = &checkpoint.events[i].second;
       options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
     }

@@ -45,9 +45,13 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 // must be of the same estimates: the same options, events and scenario
 // settings, else std::invalid_argument saying what changed), and risk.json is
 // published there at the end, the checkpoint going with the previous folder.
-// A resumed estimate has the bits of an uninterrupted one.
+// A resumed estimate has the bits of an uninterrupted one. With `spread`
+// (MPI ranks, each calling this with the same arguments and only rank 0
+// with a folder) the batches of closed loops are shared among the ranks and
+// no checkpoint is kept.
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
-                         const std::function<void(const EventRisk&)>& report);
+                         const std::function<void(const EventRisk&)>& report,
+                         uq::reliability::BatchSpread* spread = nullptr);
 
 // risk.json's document.
 nlohmann::json risk_json(const uq::Scenario& scenario, const RiskStudy& study);

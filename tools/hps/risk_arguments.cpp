@@ -37,6 +37,7 @@ RiskArguments parse_named_risk_arguments(const std::vector<std::pair<std::string
   CLI::App app("hps risk's options by name");
   args.add_to(app);
   parse_named_options(app, named);
+  args.checkpoint_seconds_given = app.count("--checkpoint-seconds") > 0;
   return args;
 }
 

@@ -26,6 +26,7 @@ struct RiskArguments {
   std::string out;
   bool resume = false;
   double checkpoint_seconds = 5.0;
+  bool checkpoint_seconds_given = false;
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
 
   void add_to(CLI::App& command);

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "tools/hps_mpi/mpi_batch_spread.hpp"
 #include "tools/hps_mpi/mpi_exchange.hpp"
 
 namespace hps::mpi {
@@ -34,6 +35,10 @@ cli::Distribution::Agreement MpiSession::agree(bool ok) {
 }
 
 std::unique_ptr<uq::BlockExchange> MpiSession::exchange() { return std::make_unique<MpiExchange>(comm_, open_); }
+
+std::unique_ptr<uq::reliability::BatchSpread> MpiSession::batch_spread() {
+  return std::make_unique<MpiBatchSpread>(comm_, open_);
+}
 
 void MpiSession::failed(int exit_code) {
   // The others may be waiting for this rank: end them all (mpirun reports

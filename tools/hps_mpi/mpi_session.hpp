@@ -28,6 +28,7 @@ class MpiSession : public cli::Distribution {
   int ranks() const override { return ranks_; }
   Agreement agree(bool ok) override;
   std::unique_ptr<uq::BlockExchange> exchange() override;
+  std::unique_ptr<uq::reliability::BatchSpread> batch_spread() override;
   void failed(int exit_code) override;
 
  private:

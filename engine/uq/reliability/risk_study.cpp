@@ -20,21 +20,6 @@ namespace {
 constexpr double kSubsetP0 = 0.1;
 constexpr double kTypicalChainCorrelation = 2.0;
 
-void validate_risk_options(const Scenario& scenario, const Event& event, const RiskOptions& o) {
-  if (scenario.dimension() < 1) throw mpc::InvalidSetting("parameters", "at least one uncertain parameter");
-  const auto quantities = static_cast<int>(scenario.quantity_names().size());
-  if (event.quantity_index < 0 || event.quantity_index >= quantities) {
-    throw mpc::InvalidSetting("events.quantity", "a state or input of the model");
-  }
-  if (o.max_runs < 2) throw mpc::InvalidSetting("risk.max_runs", "at least 2");
-  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
-    throw mpc::InvalidSetting("risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)");
-  }
-  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw mpc::InvalidSetting("risk.confidence", "in (0, 1)");
-  if (!(o.target_cov > 0.0)) throw mpc::InvalidSetting("risk.target_cov", "positive");
-  if (o.threads < 0) throw mpc::InvalidSetting("risk.threads", "0 (all cores) or a positive count");
-}
-
 struct Surrogate {
   BiasingFit fit;
   std::int64_t runs = 0;
@@ -72,13 +57,31 @@ std::int64_t subset_runs(std::int64_t per_level, int levels) {
 
 }  // namespace
 
+void validate_risk_options(const Scenario& scenario, const Event& event, const RiskOptions& o) {
+  if (scenario.dimension() < 1) throw mpc::InvalidSetting("parameters", "at least one uncertain parameter");
+  const auto quantities = static_cast<int>(scenario.quantity_names().size());
+  if (event.quantity_index < 0 || event.quantity_index >= quantities) {
+    throw mpc::InvalidSetting("events.quantity", "a state or input of the model");
+  }
+  if (o.max_runs < 2) throw mpc::InvalidSetting("risk.max_runs", "at least 2");
+  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
+    throw mpc::InvalidSetting("risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)");
+  }
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw mpc::InvalidSetting("risk.confidence", "in (0, 1)");
+  if (!(o.target_cov > 0.0)) throw mpc::InvalidSetting("risk.target_cov", "positive");
+  if (o.threads < 0) throw mpc::InvalidSetting("risk.threads", "0 (all cores) or a positive count");
+}
+
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
   validate_risk_options(scenario, event, o);
   const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
   ClosedLoopLimitState loops(scenario, event, threads);
+  std::optional<SpreadLimitState> spread;
+  if (o.spread) spread.emplace(loops, *o.spread);
+  LimitState& shared = spread ? static_cast<LimitState&>(*spread) : loops;
   RiskJournal unrecorded;
-  JournaledLimitState journaled(loops, o.journal ? *o.journal : unrecorded, o.on_batch);
-  LimitState& g = o.journal ? static_cast<LimitState&>(journaled) : loops;
+  JournaledLimitState journaled(shared, o.journal ? *o.journal : unrecorded, o.on_batch);
+  LimitState& g = o.journal ? static_cast<LimitState&>(journaled) : shared;
 
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;

@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "hps/uq/study/event.hpp"
+#include "hps/uq/reliability/batch_spread.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
 #include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/study/scenario.hpp"
@@ -29,6 +30,11 @@ struct RiskOptions {
   // no journal. Not owned; must outlive the call.
   RiskJournal* journal = nullptr;
   std::function<void(const RiskJournal&)> on_batch;
+  // Several processes (MPI ranks) estimating together, each calling
+  // estimate_risk with the same options: every batch of closed loops is
+  // shared among them (batch_spread.hpp); the surrogate's gPC study runs
+  // whole on each. Null: one process. Not owned.
+  BatchSpread* spread = nullptr;
 };
 
 // The event's probability on the scenario's closed loops by options.method.
@@ -45,5 +51,9 @@ struct RiskOptions {
 // with at most the runs left under max_runs. Throws mpc::InvalidSetting for
 // bad options (key "risk.<field>").
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
+
+// What estimate_risk checks first, for a caller that must know before it
+// creates anything: throws mpc::InvalidSetting naming the field.
+void validate_risk_options(const Scenario& scenario, const Event& event, const RiskOptions& options);
 
 }  // namespace hps::uq::reliability
