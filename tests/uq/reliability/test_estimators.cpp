@@ -136,6 +136,30 @@ TEST(SubsetSimulation, IntervalCoverage) {
   EXPECT_GE(covered, covered_uncorrelated);
 }
 
+// A closed-loop event is a union (over instants, over directions): the same
+// coverage where the event is two regions, |ξ1| > β with P = 2Φ(−β) = 1e-3,
+// which the chains must keep populating both of.
+TEST(SubsetSimulation, IntervalCoverageOnAUnionOfTwoRegions) {
+  const double beta = 3.2905267314918945;  // scipy.stats.norm.isf(5e-4)
+  const double truth = 2.0 * phi_upper(beta);
+  auto g = two_sided(beta);
+  int covered = 0;
+  double sum = 0.0;
+  const int repetitions = 200;
+  for (int r = 0; r < repetitions; ++r) {
+    rel::SubsetOptions o;
+    o.samples_per_level = 500;
+    o.seed = 700 + static_cast<std::uint64_t>(r);
+    const rel::RiskEstimate e = rel::estimate_subset(g, o);
+    covered += e.lower <= truth && truth <= e.upper;
+    sum += e.probability;
+  }
+  EXPECT_GE(covered, static_cast<int>(0.93 * repetitions)) << covered << " of " << repetitions;
+  // The estimates centre on the truth (a lost region would halve them): the
+  // mean of 200 with CoV ≈ 0.4 lies within ±10 % (3.5 standard errors).
+  EXPECT_NEAR(sum / repetitions, truth, 0.1 * truth);
+}
+
 TEST(SubsetSimulation, RejectsLevelSizesThatAreNoChains) {
   auto g = plane(2.0);
   rel::SubsetOptions o;
