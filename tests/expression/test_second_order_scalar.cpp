@@ -122,7 +122,7 @@ TEST(SecondOrderScalar, ArithmeticMatchesTheReference) {
 // which has no shortcut, computes them) and of the reference.
 template <int N>
 Derivatives with_constants_at(const Eigen::Vector3d& at) {
-  using S = mpc::SecondOrderScalar<N>;
+  using S = expr::SecondOrderScalar<N>;
   const S x = S::variable(at(0), 0), y = S::variable(at(1), 1), z = S::variable(at(2), 2);
   const S a = S(1.7), b = S(-0.6), c = S(2.5);
   S s = a * x + y * b - z / c + c / (x + 3.0) + (a - x) * (y + b) + exp(b) * z;
@@ -140,8 +140,8 @@ Derivatives with_constants_at(const Eigen::Vector3d& at) {
 }
 
 TEST(SecondOrderScalar, ConstantOperandsGiveTheGeneralFormulasNumbers) {
-  static_assert(!mpc::SecondOrderScalar<3>::kConstantShortcut && mpc::SecondOrderScalar<8>::kConstantShortcut);
-  static_assert(sizeof(mpc::SecondOrderScalar<3>) == (1 + 3 + 6) * sizeof(double), "no flag without the shortcut");
+  static_assert(!expr::SecondOrderScalar<3>::kConstantShortcut && expr::SecondOrderScalar<8>::kConstantShortcut);
+  static_assert(sizeof(expr::SecondOrderScalar<3>) == (1 + 3 + 6) * sizeof(double), "no flag without the shortcut");
   expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
     using S = decltype(x);
     const S a = S(1.7), b = S(-0.6), c = S(2.5);

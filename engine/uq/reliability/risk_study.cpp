@@ -69,7 +69,7 @@ std::vector<SettingProblem> validate(const RiskOptions& o) {
   return problems;
 }
 
-RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
+std::vector<SettingProblem> validate(const Scenario& scenario, const Event& event, const RiskOptions& o) {
   std::vector<SettingProblem> problems;
   if (scenario.dimension() < 1) problems.push_back({"parameters", "at least one uncertain parameter"});
   const auto quantities = static_cast<int>(scenario.quantity_names().size());
@@ -77,9 +77,19 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
     problems.push_back({"events.quantity", "a state or input of the model"});
   }
   for (SettingProblem& p : validate(o)) problems.push_back(std::move(p));
-  throw_if_any(std::move(problems));
+  return problems;
+}
+
+RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
+  throw_if_any(validate(scenario, event, o));
   const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
-  ClosedLoopLimitState g(scenario, event, threads);
+  ClosedLoopLimitState loops(scenario, event, threads);
+  std::optional<SpreadLimitState> spread;
+  if (o.spread) spread.emplace(loops, *o.spread);
+  LimitState& shared = spread ? static_cast<LimitState&>(*spread) : loops;
+  RiskJournal unrecorded;
+  JournaledLimitState journaled(shared, o.journal ? *o.journal : unrecorded, o.on_batch);
+  LimitState& g = o.journal ? static_cast<LimitState&>(journaled) : shared;
 
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;

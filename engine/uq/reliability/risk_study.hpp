@@ -1,11 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/study/event.hpp"
+#include "hps/uq/reliability/batch_spread.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
+#include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -22,10 +25,25 @@ struct RiskOptions {
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all cores; the estimate does not depend on it
   std::int64_t max_recorded_hits = 1000;
+  // Resuming (risk_journal.hpp): the closed loops of an interrupted estimate
+  // of the same event with the same options, given back before any loop runs
+  // (the surrogate's gPC study is run again: it does not depend on them);
+  // the estimate appends every new batch and calls on_batch after it. Null:
+  // no journal. Not owned; must outlive the call.
+  RiskJournal* journal = nullptr;
+  std::function<void(const RiskJournal&)> on_batch;
+  // Several processes (MPI ranks) estimating together, each calling
+  // estimate_risk with the same options: every batch of closed loops is
+  // shared among them (batch_spread.hpp); the surrogate's gPC study runs
+  // whole on each. Null: one process. Not owned.
+  BatchSpread* spread = nullptr;
 };
 
 // Every problem of `options`, keyed "risk.<field>"; empty when usable.
 std::vector<SettingProblem> validate(const RiskOptions& options);
+// Those and what makes the event or the scenario one estimate_risk cannot
+// estimate, for a caller that must know before it creates anything.
+std::vector<SettingProblem> validate(const Scenario& scenario, const Event& event, const RiskOptions& options);
 
 // The event's probability on the scenario's closed loops by options.method.
 // Importance sampling and auto first fit the gPC surrogate by the scenario's
