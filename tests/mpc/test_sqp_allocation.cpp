@@ -1,7 +1,7 @@
 // The SQP's MPC step must not allocate once a worker's controller exists
 // (SqpBackend and MpcController::solve with the SQP), with compiled models
 // with a model read from equations (models/cstr_equations.toml), and at the
-// shipped larger sizes (models/oscillator_chain10.toml: nx = 20;
+// shipped larger sizes (models/oscillator_chain_nx20.toml: nx = 20;
 // models/vdp_nodes32.toml: N = 32). Every
 // heap allocation of the process is counted (tests/support/allocation_counter.hpp).
 
@@ -44,7 +44,7 @@ enum class PlantModel { Cstr, VanDerPol, CstrEquations, LongChain, VanDerPol32 }
 const char* shipped_file(PlantModel p) {
   switch (p) {
     case PlantModel::CstrEquations: return "cstr_equations.toml";
-    case PlantModel::LongChain: return "oscillator_chain10.toml";
+    case PlantModel::LongChain: return "oscillator_chain_nx20.toml";
     case PlantModel::VanDerPol32: return "vdp_nodes32.toml";
     default: return nullptr;
   }
