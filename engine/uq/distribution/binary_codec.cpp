@@ -1,6 +1,9 @@
 #include "hps/uq/distribution/binary_codec.hpp"
 
+#include <cstdio>
 #include <cstring>
+
+#include <boost/crc.hpp>
 
 namespace hps::uq {
 
@@ -94,6 +97,63 @@ Eigen::MatrixXd BinaryReader::matrix(const char* what) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   raw(m.data(), sizeof(double) * static_cast<std::size_t>(m.size()), what);
   return m;
+}
+
+namespace {
+
+constexpr std::size_t kFrameHeaderBytes = 8 + 4 + 8;
+
+std::uint32_t crc32(std::string_view bytes) {
+  boost::crc_32_type crc;
+  crc.process_bytes(bytes.data(), bytes.size());
+  return crc.checksum();
+}
+
+}  // namespace
+
+std::string frame_file(const char (&magic)[8], std::uint32_t version, const std::string& payload) {
+  BinaryWriter sizes;
+  sizes.u32(version);
+  sizes.u64(payload.size());
+  BinaryWriter tail;
+  tail.u32(crc32(payload));
+  std::string out;
+  out.reserve(kFrameHeaderBytes + payload.size() + 4);
+  out.append(magic, sizeof magic);
+  out += sizes.bytes();
+  out += payload;
+  out += tail.bytes();
+  return out;
+}
+
+std::string_view unframe_file(std::string_view bytes, const char (&magic)[8], std::uint32_t version,
+                              const std::string& source, const std::string& kind) {
+  const bool has_magic = bytes.size() >= sizeof magic && std::memcmp(bytes.data(), magic, sizeof magic) == 0;
+  if (!has_magic) throw StateFileError(source + ": not an hps " + kind);
+  if (bytes.size() < kFrameHeaderBytes + 4) {
+    throw StateFileError(source + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
+  }
+  BinaryReader header(bytes.substr(sizeof magic, 12), source);
+  const std::uint32_t format = header.u32("format version");
+  if (format != version) {
+    throw StateFileError(source + ": format version " + std::to_string(format) + ", this hps reads version " +
+                         std::to_string(version));
+  }
+  const std::uint64_t size = header.u64("payload size");
+  if (size != bytes.size() - kFrameHeaderBytes - 4) {
+    throw StateFileError(source + ": truncated or padded: the header announces " + std::to_string(size) +
+                         " bytes, the file holds " + std::to_string(bytes.size() - kFrameHeaderBytes - 4));
+  }
+  const std::string_view payload = bytes.substr(kFrameHeaderBytes, size);
+  BinaryReader tail(bytes.substr(kFrameHeaderBytes + size), source);
+  if (tail.u32("checksum") != crc32(payload)) throw StateFileError(source + ": corrupted (checksum mismatch)");
+  return payload;
+}
+
+std::string exact_text(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
 }
 
 }  // namespace hps::uq

@@ -65,4 +65,17 @@ class BinaryReader {
   std::string source_;
 };
 
+// The frame of hps's binary files (checkpoints, shards, risk journals): an
+// 8-byte magic, the format version (u32), the payload's size (u64), the
+// payload and its CRC-32 (u32).
+std::string frame_file(const char (&magic)[8], std::uint32_t version, const std::string& payload);
+// The payload, once the magic, the version, the size and the checksum are
+// right; else a StateFileError naming `source` and calling it `kind`
+// ("state file", "risk checkpoint").
+std::string_view unframe_file(std::string_view bytes, const char (&magic)[8], std::uint32_t version,
+                              const std::string& source, const std::string& kind);
+
+// The shortest text that reads back as exactly v (identity entries).
+std::string exact_text(double v);
+
 }  // namespace hps::uq

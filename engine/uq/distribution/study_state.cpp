@@ -12,7 +12,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <boost/crc.hpp>
 
 #include "hps/uq/study/bounded_file.hpp"
 #include "hps/version.hpp"
@@ -21,19 +20,6 @@ namespace hps::uq {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'P', 'S', 'S', 'T', 'A', 'T', 'E'};
-constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + 8;
-
-std::string exact(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-std::uint32_t crc32(std::string_view bytes) {
-  boost::crc_32_type crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return crc.checksum();
-}
 
 void write_options(BinaryWriter& w, const RunOptions& o) {
   w.u8(static_cast<std::uint8_t>(o.method));
@@ -192,7 +178,7 @@ StudyIdentity study_identity(const RunOptions& o) {
     id.push_back({"study.gpc.level", std::to_string(o.gpc.level)});
     id.push_back({"study.gpc.order", std::to_string(o.gpc.order)});
     id.push_back({"study.gpc.basis", basis_name(o.gpc.basis)});
-    id.push_back({"study.gpc.q", exact(o.gpc.q)});
+    id.push_back({"study.gpc.q", exact_text(o.gpc.q)});
   }
   id.insert(id.end(), o.identity.begin(), o.identity.end());
   return id;
@@ -250,42 +236,11 @@ std::string encode_state(const StudyState& state) {
     w.i64(node.first);
     write_block(w, node.state);
   }
-  std::string out;
-  out.reserve(kHeaderBytes + w.bytes().size() + 4);
-  out.append(kMagic, sizeof kMagic);
-  const std::string& payload = w.bytes();
-  BinaryWriter sizes;
-  sizes.u32(kStateFormatVersion);
-  sizes.u64(payload.size());
-  out += sizes.bytes();
-  out += payload;
-  BinaryWriter tail;
-  tail.u32(crc32(payload));
-  out += tail.bytes();
-  return out;
+  return frame_file(kMagic, kStateFormatVersion, w.bytes());
 }
 
 StudyState decode_state(std::string_view bytes, const std::string& source) {
-  if (bytes.size() < kHeaderBytes + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    if (bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0) {
-      throw StateFileError(source + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
-    }
-    throw StateFileError(source + ": not an hps state file");
-  }
-  BinaryReader header(bytes.substr(sizeof kMagic, 12), source);
-  const std::uint32_t format = header.u32("format version");
-  if (format != kStateFormatVersion) {
-    throw StateFileError(source + ": format version " + std::to_string(format) + ", this hps reads version " +
-                         std::to_string(kStateFormatVersion));
-  }
-  const std::uint64_t size = header.u64("payload size");
-  if (size != bytes.size() - kHeaderBytes - 4) {
-    throw StateFileError(source + ": truncated or padded: the header announces " + std::to_string(size) +
-                         " bytes of state, the file holds " + std::to_string(bytes.size() - kHeaderBytes - 4));
-  }
-  const std::string_view payload = bytes.substr(kHeaderBytes, size);
-  BinaryReader tail(bytes.substr(kHeaderBytes + size), source);
-  if (tail.u32("checksum") != crc32(payload)) throw StateFileError(source + ": corrupted (checksum mismatch)");
+  const std::string_view payload = unframe_file(bytes, kMagic, kStateFormatVersion, source, "state file");
 
   BinaryReader r(payload, source);
   StudyState s;

@@ -8,6 +8,7 @@
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/reduce/mc_reducer.hpp"
 #include "hps/uq/reduce/streaming_moments.hpp"
 #include "hps/uq/study/sample_plan.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -81,15 +82,7 @@ Result run_sobol_mc(const Scenario& scenario, const RunOptions& options, RunSumm
   for (int block = 0; block < 2; ++block) {
     for (const Eigen::Index j : rows) moments.add(study.reshape(values.col(n * block + j)));
   }
-  result.mean = moments.mean();
-  result.variance = moments.variance();
-  result.skewness = moments.skewness();
-  result.kurtosis = moments.kurtosis();
-  result.mean_standard_error = moments.mean_standard_error();
-  result.variance_standard_error = moments.variance_standard_error();
-  result.minimum = moments.minimum();
-  result.maximum = moments.maximum();
-  result.used_samples = 2 * kept;
+  set_monte_carlo_moments(moments, result);
 
   if (kept >= 2) {
     std::vector<Eigen::MatrixXd> f_ab;

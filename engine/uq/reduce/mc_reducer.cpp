@@ -5,7 +5,11 @@
 namespace hps::uq {
 
 void finish_mc(BlockState&& root, Result& result) {
-  const StreamingMoments& m = root.moments;
+  set_monte_carlo_moments(root.moments, result);
+  result.samples = std::move(root.records);
+}
+
+void set_monte_carlo_moments(const StreamingMoments& m, Result& result) {
   result.used_samples = m.count();
   result.mean = m.mean();
   result.variance = m.variance();
@@ -15,7 +19,6 @@ void finish_mc(BlockState&& root, Result& result) {
   result.variance_standard_error = m.variance_standard_error();
   result.minimum = m.minimum();
   result.maximum = m.maximum();
-  result.samples = std::move(root.records);
 }
 
 }  // namespace hps::uq

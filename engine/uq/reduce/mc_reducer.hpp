@@ -10,4 +10,8 @@ namespace hps::uq {
 // moments (and the samples, when kept) is stored.
 void finish_mc(BlockState&& root, Result& result);
 
+// The moments of `m` into the result: used samples, mean, variance,
+// skewness, kurtosis, their standard errors, minimum and maximum.
+void set_monte_carlo_moments(const StreamingMoments& m, Result& result);
+
 }  // namespace hps::uq

@@ -1,9 +1,6 @@
 #include "hps/uq/reliability/risk_checkpoint.hpp"
 
-#include <cstdio>
-#include <cstring>
 
-#include <boost/crc.hpp>
 
 #include "hps/uq/distribution/binary_codec.hpp"
 #include "hps/uq/study/bounded_file.hpp"
@@ -13,19 +10,6 @@ namespace hps::uq::reliability {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'P', 'S', 'R', 'I', 'S', 'K', 'J'};
-constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + 8;
-
-std::string exact(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-std::uint32_t crc32(std::string_view bytes) {
-  boost::crc_32_type crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return crc.checksum();
-}
 
 }  // namespace
 
@@ -35,14 +19,14 @@ StudyIdentity risk_identity(const RiskOptions& o, const std::vector<const Event*
       {"risk.method", risk_method_name(o.method)},
       {"risk.max_runs", std::to_string(o.max_runs)},
       {"risk.samples_per_level", std::to_string(o.samples_per_level)},
-      {"risk.target_cov", exact(o.target_cov)},
-      {"risk.confidence", exact(o.confidence)},
+      {"risk.target_cov", exact_text(o.target_cov)},
+      {"risk.confidence", exact_text(o.confidence)},
       {"risk.seed", std::to_string(o.seed)},
       {"risk.max_recorded_hits", std::to_string(o.max_recorded_hits)},
   };
   for (const Event* e : events) {
-    id.emplace_back("events." + e->name, e->quantity + " " + direction_name(e->direction) + " " + exact(e->level) +
-                                             " in [" + exact(e->window_start) + ", " + exact(e->window_end) + "]");
+    id.emplace_back("events." + e->name, e->quantity + " " + direction_name(e->direction) + " " + exact_text(e->level) +
+                                             " in [" + exact_text(e->window_start) + ", " + exact_text(e->window_end) + "]");
   }
   return id;
 }
@@ -65,38 +49,11 @@ std::string encode_risk_checkpoint(const RiskCheckpoint& c) {
       w.i64(b.values.failed_runs);
     }
   }
-  const std::string& payload = w.bytes();
-  BinaryWriter sizes;
-  sizes.u32(kRiskCheckpointVersion);
-  sizes.u64(payload.size());
-  BinaryWriter tail;
-  tail.u32(crc32(payload));
-  std::string out(kMagic, sizeof kMagic);
-  out += sizes.bytes();
-  out += payload;
-  out += tail.bytes();
-  return out;
+  return frame_file(kMagic, kRiskCheckpointVersion, w.bytes());
 }
 
 RiskCheckpoint decode_risk_checkpoint(std::string_view bytes, const std::string& source) {
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    throw StateFileError(source + ": not an hps risk checkpoint");
-  }
-  if (bytes.size() < kHeaderBytes + 4) throw StateFileError(source + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
-  BinaryReader header(bytes.substr(sizeof kMagic, 12), source);
-  const std::uint32_t format = header.u32("format version");
-  if (format != kRiskCheckpointVersion) {
-    throw StateFileError(source + ": format version " + std::to_string(format) + ", this hps reads version " +
-                         std::to_string(kRiskCheckpointVersion));
-  }
-  const std::uint64_t size = header.u64("payload size");
-  if (size != bytes.size() - kHeaderBytes - 4) {
-    throw StateFileError(source + ": truncated or padded: the header announces " + std::to_string(size) +
-                         " bytes, the file holds " + std::to_string(bytes.size() - kHeaderBytes - 4));
-  }
-  const std::string_view payload = bytes.substr(kHeaderBytes, size);
-  BinaryReader tail(bytes.substr(kHeaderBytes + size), source);
-  if (tail.u32("checksum") != crc32(payload)) throw StateFileError(source + ": corrupted (checksum mismatch)");
+  const std::string_view payload = unframe_file(bytes, kMagic, kRiskCheckpointVersion, source, "risk checkpoint");
 
   BinaryReader r(payload, source);
   RiskCheckpoint c;
