@@ -361,7 +361,7 @@ std::optional<Result> run_distributed(const Scenario& scenario, const RunOptions
   if (!options.checkpoint.path.empty()) {
     throw InvalidSetting("checkpoint", "a distributed run writes no checkpoints and resumes none");
   }
-  if (!runs_in_blocks(options) || (options.method == Method::MonteCarlo && options.mc.control_variate)) {
+  if (!spreads_over_processes(options)) {
     throw InvalidSetting("gpc", one_process_study(options) + " runs in one process");
   }
   RunSummary s;

@@ -56,7 +56,7 @@ void check_ranks(const RunArguments& args, const uq::RunOptions& options) {
   if (!args.shard.empty()) why = "--shard: not with mpirun (the ranks already share the blocks)";
   if (args.resume) why = "--resume: not with mpirun (ranks write no checkpoints; resume without mpirun)";
   if (args.checkpoint_seconds_given) why = "--checkpoint-seconds: not with mpirun (ranks write no checkpoints)";
-  if (!uq::runs_in_blocks(options) || (options.method == uq::Method::MonteCarlo && options.mc.control_variate)) {
+  if (!uq::spreads_over_processes(options)) {
     why = uq::one_process_study(options) + " runs in one process: run it without mpirun";
   }
   if (!why.empty()) throw std::invalid_argument(why);

@@ -171,7 +171,8 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   BatchStudy study(scenario, options, threads);
   // 1. The pilot, and the switch it shows (fitted in z).
   const Eigen::MatrixXd pilot = axial_pilot(dim);
-  study.run(to_germs(pilot), Eigen::VectorXd::Zero(pilot.cols()), g.max_runs);
+  const Eigen::MatrixXd pilot_xi = to_germs(pilot);
+  const Eigen::MatrixXd pilot_values = study.run(pilot_xi, Eigen::VectorXd::Zero(pilot.cols()), g.max_runs);
   std::vector<SampleResult> pilot_in_z;
   for (Eigen::Index j = 0; j < pilot.cols(); ++j) {
     const SampleResult& r = study.runs()[static_cast<std::size_t>(j)];
@@ -274,15 +275,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
     if (good(c)) all.push_back(c);
   }
   Eigen::MatrixXd x_all(dim, static_cast<Eigen::Index>(all.size())), y_all(outputs, static_cast<Eigen::Index>(all.size()));
-  const Eigen::MatrixXd pilot_values = [&] {
-    Eigen::MatrixXd v(outputs, pilot.cols());
-    for (Eigen::Index j = 0; j < pilot.cols(); ++j) {
-      const Eigen::MatrixXd& r = study.runs()[static_cast<std::size_t>(j)].values;
-      v.col(j) = Eigen::Map<const Eigen::VectorXd>(r.data(), r.size());
-    }
-    return v;
-  }();
-  const Eigen::MatrixXd pilot_xi = to_germs(pilot);
   for (std::size_t m = 0; m < all.size(); ++m) {
     const Eigen::Index c = all[m];
     const auto column = static_cast<Eigen::Index>(m);

@@ -11,6 +11,10 @@ bool runs_in_blocks(const RunOptions& options) {
          (options.gpc.algorithm == GpcAlgorithm::Grid && options.gpc.rule == RuleKind::Gauss);
 }
 
+bool spreads_over_processes(const RunOptions& options) {
+  return runs_in_blocks(options) && !(options.method == Method::MonteCarlo && options.mc.control_variate);
+}
+
 std::string one_process_study(const RunOptions& options) {
   if (options.method == Method::MonteCarlo) {
     return options.mc.sobol ? "Monte Carlo Sobol indices (--sobol)" : "Monte Carlo with a control variate (--control-variate)";

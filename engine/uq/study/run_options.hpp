@@ -152,6 +152,9 @@ struct RunOptions {
 // grid), which can be checkpointed, sharded and spread over MPI ranks; the
 // other gPC algorithms choose their points as they go, in one process.
 bool runs_in_blocks(const RunOptions& options);
+// Whether its blocks may be shared among processes (MPI ranks): blocked,
+// and not a control variate, whose fit needs every sample in one process.
+bool spreads_over_processes(const RunOptions& options);
 // For messages about a study that does not run in blocks: what it is and
 // the option that asks for it, e.g. "gPC split at kinks (--kinks)".
 std::string one_process_study(const RunOptions& options);
