@@ -122,6 +122,13 @@ TEST(Cli, CheckAcceptsThePaperScenariosAndNamesErrors) {
   const Command vdp = hps_plain("check " + scenario("vdp_paper.toml"));
   EXPECT_NE(vdp.output.find("weibull(shape=1, scale=0.1), germ uniform (Legendre)"), std::string::npos) << vdp.output;
   EXPECT_NE(hps_plain("check " + scenario("cstr_paper.toml")).output.find("germ normal (Hermite)"), std::string::npos);
+  // The study it states is the algorithm the file asks for.
+  const Command paper = hps_plain("check " + scenario("cstr_paper.toml"));
+  EXPECT_NE(paper.output.find("study: gPC, tensor grid, order 5"), std::string::npos) << paper.output;
+  const Command eight = hps_plain("check " + scenario("cstr8_equations.toml"));
+  EXPECT_NE(eight.output.find("study: gPC by sparse regression on 500 closed loops (lhs design), degree <= 6"),
+            std::string::npos)
+      << eight.output;
   const TestFolder folder;
   const fs::path bad = folder / "bad.toml";
   std::ofstream(bad) << "[model]\nname = \"cstr\"\n[mpc]\nnodes = \"ten\"\n";

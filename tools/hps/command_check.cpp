@@ -52,8 +52,22 @@ int check(const std::string& path, const mpc::ModelRegistry& registry) {
               t.level_exceeds_max() ? " (a > a_max: K*Xf leaves the input box)" : "");
   const uq::RunOptions& r = s.study;
   if (r.method == uq::Method::Gpc) {
-    std::printf("  study: gPC, %s grid, order %d, %s basis\n", uq::grid_name(r.gpc.grid), r.gpc.order,
-                uq::basis_name(r.gpc.basis));
+    std::string why;
+    const uq::GpcOptions g = uq::resolve_algorithm(r, s.dimension(), &why).gpc;
+    switch (g.algorithm) {
+      case uq::GpcAlgorithm::Grid:
+        std::printf("  study: gPC, %s grid, order %d, %s basis\n", uq::grid_name(g.grid), g.order,
+                    uq::basis_name(g.basis));
+        break;
+      case uq::GpcAlgorithm::Regression:
+        std::printf("  study: gPC by sparse regression on %lld closed loops (%s design), degree <= %d, q = %g\n",
+                    static_cast<long long>(g.max_runs), uq::sampling_name(g.design), g.max_degree, g.q);
+        break;
+      default:
+        std::printf("  study: gPC, %s, at most %lld closed loops\n", uq::algorithm_name(g.algorithm),
+                    static_cast<long long>(g.max_runs));
+    }
+    if (!why.empty()) std::printf("    chosen: %s\n", why.c_str());
   } else {
     std::printf("  study: Monte Carlo, %lld samples (%s), seed %llu\n", static_cast<long long>(r.mc.samples),
                 uq::sampling_name(r.mc.sampling), static_cast<unsigned long long>(r.mc.seed));
