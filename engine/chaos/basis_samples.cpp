@@ -75,18 +75,21 @@ void product(const double* __restrict phi, Index phi_stride, const double* __res
 }
 
 // tile[k · 16 + s] = Φ_k at the block's sample s: 1 · u_0 · u_1 · …, in
-// PolynomialBasis::evaluate's order, so the same bits. row[k · dim + d] is
-// the block row of dimension d at term k's degree; n ≤ 16 samples are valid.
+// PolynomialBasis::evaluate's order, so the same bits. A dimension at
+// degree 0 contributes the factor 1 exactly (orthonormal_values), which
+// leaves a product's bits alone, so only a term's other dimensions are
+// multiplied: rows[start[k]], …, rows[start[k + 1] − 1], the block rows of
+// term k's nonzero degrees in dimension order. n ≤ 16 samples are valid.
 HPS_SIMD_CLONES
-void build_tile(const double* __restrict block, const int* __restrict row, int dim, Index terms, Index n,
-                double* __restrict tile) {
+void build_tile(const double* __restrict block, const int* __restrict start, const int* __restrict rows, Index terms,
+                Index n, double* __restrict tile) {
   if (n == kTileSamples) {
     for (Index k = 0; k < terms; ++k) {
       Lanes r0 = {}, r1 = {};
       r0 += 1.0;
       r1 += 1.0;
-      for (int d = 0; d < dim; ++d) {
-        const double* u = block + row[k * dim + d] * kTileSamples;
+      for (int i = start[k]; i < start[k + 1]; ++i) {
+        const double* u = block + rows[i] * kTileSamples;
         Lanes u0, u1;
         HPS_LOAD(u0, u);
         HPS_LOAD(u1, u + kLanes);
@@ -101,7 +104,7 @@ void build_tile(const double* __restrict block, const int* __restrict row, int d
   for (Index k = 0; k < terms; ++k) {
     for (Index s = 0; s < n; ++s) {
       double value = 1.0;
-      for (int d = 0; d < dim; ++d) value *= block[row[k * dim + d] * kTileSamples + s];
+      for (int i = start[k]; i < start[k + 1]; ++i) value *= block[rows[i] * kTileSamples + s];
       tile[k * kTileSamples + s] = value;
     }
   }
@@ -127,8 +130,12 @@ BasisSamples::BasisSamples(const PolynomialBasis& basis, Eigen::Index samples) :
   const Index tiles = (samples + kTileSamples - 1) / kTileSamples;
   blocks_.reset(new double[static_cast<std::size_t>(tiles * rows_ * kTileSamples)]);  // uninitialized
   const MultiIndexSet::IndexMatrix& alpha = basis.indices().indices();
+  term_start_.push_back(0);
   for (Index k = 0; k < alpha.rows(); ++k) {
-    for (int d = 0; d < basis.dim(); ++d) term_rows_.push_back(first_row_[static_cast<std::size_t>(d)] + alpha(k, d));
+    for (int d = 0; d < basis.dim(); ++d) {
+      if (alpha(k, d) > 0) term_rows_.push_back(first_row_[static_cast<std::size_t>(d)] + alpha(k, d));
+    }
+    term_start_.push_back(static_cast<int>(term_rows_.size()));
   }
 }
 
@@ -170,9 +177,41 @@ void BasisSamples::evaluate(Eigen::Index first, const Eigen::Ref<const Eigen::Ma
   tile.resize(static_cast<std::size_t>(terms * kTileSamples));
   for (Index s0 = 0; s0 < values.rows(); s0 += kTileSamples) {
     const Index n = std::min<Index>(kTileSamples, values.rows() - s0);
-    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, term_rows_.data(), basis_.dim(),
-               terms, n, tile.data());
+    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, term_start_.data(),
+               term_rows_.data(), terms, n, tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, terms,
+            c.cols());
+  }
+}
+
+void BasisSamples::evaluate_terms(Eigen::Index first, const std::vector<int>& terms,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::Ref<Eigen::MatrixXd> values,
+                                  Workspace& workspace) const {
+  if (first < 0 || first % kTileSamples != 0 || first + values.rows() > samples_)
+    detail::throw_invalid("BasisSamples::evaluate_terms", "first",
+                          "a multiple of 16 with first + values.rows() within the " + std::to_string(samples_) + " samples",
+                          first);
+  const auto count = static_cast<Index>(terms.size());
+  check_product_shapes("BasisSamples::evaluate_terms", values.rows(), count, c, values);
+  std::vector<int>& start = workspace.start;
+  std::vector<int>& rows = workspace.rows;
+  start.assign(1, 0);
+  rows.clear();
+  for (Index k = 0; k < count; ++k) {
+    const int term = terms[static_cast<std::size_t>(k)];
+    if (term < 0 || term >= basis_.size() || (k > 0 && term <= terms[static_cast<std::size_t>(k - 1)]))
+      detail::throw_invalid("BasisSamples::evaluate_terms", "terms", "increasing rows of the basis", term);
+    const auto u = static_cast<std::size_t>(term);
+    rows.insert(rows.end(), term_rows_.begin() + term_start_[u], term_rows_.begin() + term_start_[u + 1]);
+    start.push_back(static_cast<int>(rows.size()));
+  }
+  std::vector<double>& tile = workspace.tile;
+  tile.resize(static_cast<std::size_t>(std::max<Index>(count, 1) * kTileSamples));
+  for (Index s0 = 0; s0 < values.rows(); s0 += kTileSamples) {
+    const Index n = std::min<Index>(kTileSamples, values.rows() - s0);
+    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, start.data(), rows.data(), count,
+               n, tile.data());
+    product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, count,
             c.cols());
   }
 }

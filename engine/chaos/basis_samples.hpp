@@ -24,6 +24,7 @@ class BasisSamples {
   // Scratch space for evaluate(): one tile of Φ. One per thread, reused.
   struct Workspace {
     std::vector<double> tile;
+    std::vector<int> start, rows;  // evaluate_terms: the chosen terms' rows
   };
 
   // Room for `samples` germ samples of this basis (the basis must outlive it).
@@ -51,6 +52,12 @@ class BasisSamples {
   // samples may run at once.
   void evaluate(Eigen::Index first, const Eigen::Ref<const Eigen::MatrixXd>& c, Eigen::Ref<Eigen::MatrixXd> values,
                 Workspace& workspace) const;
+  // The same sum over the terms listed only (increasing rows of the basis; c
+  // has one row per listed term): where c is zero on every other term, the
+  // values are those of evaluate() — the skipped products are ±0 — but for
+  // the sign of an exact zero.
+  void evaluate_terms(Eigen::Index first, const std::vector<int>& terms, const Eigen::Ref<const Eigen::MatrixXd>& c,
+                      Eigen::Ref<Eigen::MatrixXd> values, Workspace& workspace) const;
 
  private:
   const PolynomialBasis& basis_;
@@ -58,7 +65,9 @@ class BasisSamples {
   std::vector<int> max_degree_;  // per dimension
   std::vector<int> first_row_;   // per dimension: its degree-0 row in a tile's block
   int rows_ = 0;                 // Σ (degree + 1)
-  std::vector<int> term_rows_;   // terms × dim: the row of each term's degree in each dimension
+  // Term k's nonzero degrees: the rows term_rows_[term_start_[k]], …,
+  // term_rows_[term_start_[k + 1] − 1], one per dimension it depends on.
+  std::vector<int> term_start_, term_rows_;
   // The univariate polynomials at the samples, in blocks of 16 samples: block
   // t holds, for every dimension d and degree j, row first_row_[d] + j of 16
   // values (samples 16 t … 16 t + 15). A tile of Φ reads one block,

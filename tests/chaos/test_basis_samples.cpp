@@ -96,6 +96,40 @@ TEST(BasisSamples, EqualsThePlainEvaluationBitForBit) {
                                   17, 1);
 }
 
+TEST(BasisSamples, ASubsetOfTermsGivesWhatTheFullSumGivesWithZerosElsewhere) {
+  const PolynomialBasis basis({Germ::hermite(), Germ::legendre(), Germ::hermite()}, MultiIndexSet::total_degree(3, 4));
+  const Eigen::Index samples = 83, outputs = 6;
+  std::mt19937_64 rng(11);
+  const Eigen::MatrixXd xi = germ_points(basis, samples, rng);
+  BasisSamples table(basis, samples);
+  table.set_samples(0, xi);
+  // Every third term, and term 0 (the mean) always.
+  std::vector<int> terms;
+  for (int k = 0; k < basis.size(); ++k) {
+    if (k % 3 == 0 || k == 1) terms.push_back(k);
+  }
+  const Eigen::MatrixXd chosen = random_matrix(static_cast<Eigen::Index>(terms.size()), outputs, rng);
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(basis.size(), outputs);
+  for (std::size_t t = 0; t < terms.size(); ++t) full.row(terms[t]) = chosen.row(static_cast<Eigen::Index>(t));
+  BasisSamples::Workspace workspace;
+  Eigen::MatrixXd expected(samples, outputs), values(samples, outputs);
+  table.evaluate(full, expected, workspace);
+  table.evaluate_terms(0, terms, chosen, values, workspace);
+  EXPECT_EQ(values, expected);
+  // From the second tile on, into part of a larger matrix.
+  Eigen::MatrixXd part = Eigen::MatrixXd::Zero(samples, outputs);
+  table.evaluate_terms(16, terms, chosen, part.bottomRows(samples - 16), workspace);
+  EXPECT_EQ(part.bottomRows(samples - 16), expected.bottomRows(samples - 16));
+  EXPECT_EQ(part.topRows(16).norm(), 0.0);
+  // The terms must be rows of the basis, increasing; one row of c per term.
+  EXPECT_THROW(table.evaluate_terms(0, {0, 2, 1}, Eigen::MatrixXd::Zero(3, outputs), values, workspace),
+               std::invalid_argument);
+  EXPECT_THROW(table.evaluate_terms(0, {0, basis.size()}, Eigen::MatrixXd::Zero(2, outputs), values, workspace),
+               std::invalid_argument);
+  EXPECT_THROW(table.evaluate_terms(0, {0, 1}, Eigen::MatrixXd::Zero(3, outputs), values, workspace),
+               std::invalid_argument);
+}
+
 TEST(BasisSamples, RejectsShapesThatDoNotMatch) {
   const PolynomialBasis basis({Germ::legendre(), Germ::legendre()}, MultiIndexSet::total_degree(2, 2));
   BasisSamples table(basis, 10);

@@ -22,10 +22,10 @@
 namespace hps::uq {
 namespace {
 
-// Instants per block: one product of Φ with 8 · quantities coefficient
-// columns, split over the samples. Each block rebuilds Φ from the univariate
-// tables (dim multiplies per entry of Φ against 8 · quantities in the
-// product), so smaller blocks cost more; larger ones take more memory.
+// Outputs per product: 8 · quantities coefficient columns, split over the
+// samples. Each product rebuilds Φ from the univariate tables (dim
+// multiplies per entry of Φ against 8 · quantities in the product), so
+// smaller products cost more; larger ones take more memory.
 constexpr int kInstantsPerBlock = 8;
 // Samples per task while the basis is tabulated and the surrogate evaluated
 // and scanned (a multiple of BasisSamples' 16-sample tiles; 32 outputs of
@@ -98,6 +98,91 @@ OutputScan scan_output(double* __restrict v, Eigen::Index n, double clip_low, do
   return out;
 }
 
+// One product of the basis with some coefficient columns (output q at
+// instant k is column k · quantities + q), over the listed terms only, or
+// over all terms when `terms` is empty.
+struct Piece {
+  std::vector<int> columns;
+  std::vector<int> terms;
+  Eigen::MatrixXd coefficients;  // the terms' rows of those columns
+};
+
+// The outputs at valid instants (every coefficient of the instant finite),
+// in products of at most `instants` · quantities columns. A sparse
+// expansion gives each quantity its own terms (engine/chaos/sparse_expansion.hpp):
+// then each product is one quantity's instants over the terms they use,
+// since the full basis would spend most of its work on zero coefficients;
+// otherwise `instants` instants of every quantity over every term.
+std::vector<Piece> split_into_pieces(const Eigen::MatrixXd& coefficients, int quantities, int instants) {
+  const auto terms = static_cast<int>(coefficients.rows());
+  const int nt = static_cast<int>(coefficients.cols()) / quantities;
+  std::vector<int> valid;
+  for (int k = 0; k < nt; ++k) {
+    if (coefficients.middleCols(static_cast<Eigen::Index>(k) * quantities, quantities).allFinite()) valid.push_back(k);
+  }
+  const auto used_terms = [&](const std::vector<int>& columns) {
+    std::vector<int> used;
+    for (int t = 0; t < terms; ++t) {
+      for (const int c : columns) {
+        if (coefficients(t, c) != 0.0) {
+          used.push_back(t);
+          break;
+        }
+      }
+    }
+    return used;
+  };
+  const auto gather = [&](Piece& piece) {
+    piece.coefficients.resize(piece.terms.empty() ? terms : static_cast<Eigen::Index>(piece.terms.size()),
+                              static_cast<Eigen::Index>(piece.columns.size()));
+    for (std::size_t j = 0; j < piece.columns.size(); ++j) {
+      const auto column = static_cast<Eigen::Index>(j);
+      if (piece.terms.empty()) {
+        piece.coefficients.col(column) = coefficients.col(piece.columns[j]);
+      } else {
+        for (std::size_t t = 0; t < piece.terms.size(); ++t)
+          piece.coefficients(static_cast<Eigen::Index>(t), column) = coefficients(piece.terms[t], piece.columns[j]);
+      }
+    }
+  };
+  std::vector<std::vector<int>> per_quantity(static_cast<std::size_t>(quantities));
+  std::size_t sparse_work = 0;
+  for (int q = 0; q < quantities; ++q) {
+    std::vector<int>& columns = per_quantity[static_cast<std::size_t>(q)];
+    for (const int k : valid) columns.push_back(k * quantities + q);
+    sparse_work += used_terms(columns).size();
+  }
+  std::vector<Piece> pieces;
+  // Each product rebuilds its terms' basis values, so one quantity's pieces
+  // pay that once per `instants` · quantities outputs instead of once per
+  // `instants` · quantities mixed ones: worth it when the quantities use
+  // clearly fewer terms than the whole basis.
+  if (4 * sparse_work < 3 * static_cast<std::size_t>(quantities) * static_cast<std::size_t>(terms)) {
+    const std::size_t width = static_cast<std::size_t>(instants) * static_cast<std::size_t>(quantities);
+    for (const std::vector<int>& columns : per_quantity) {
+      for (std::size_t first = 0; first < columns.size(); first += width) {
+        Piece piece;
+        piece.columns.assign(columns.begin() + static_cast<std::ptrdiff_t>(first),
+                             columns.begin() + static_cast<std::ptrdiff_t>(std::min(columns.size(), first + width)));
+        piece.terms = used_terms(piece.columns);
+        if (piece.terms.empty()) piece.terms.push_back(0);  // an output that is zero everywhere
+        gather(piece);
+        pieces.push_back(std::move(piece));
+      }
+    }
+    return pieces;
+  }
+  for (std::size_t first = 0; first < valid.size(); first += static_cast<std::size_t>(instants)) {
+    Piece piece;
+    for (std::size_t i = first; i < std::min(valid.size(), first + static_cast<std::size_t>(instants)); ++i) {
+      for (int q = 0; q < quantities; ++q) piece.columns.push_back(valid[i] * quantities + q);
+    }
+    gather(piece);
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
 }  // namespace
 
 SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& result, const SurrogateOptions& options) {
@@ -160,7 +245,8 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
     return std::pair{begin, std::min(kSamplesPerTask, samples - begin)};
   };
   tbb::enumerable_thread_specific<Worker> workers;
-  int valid_instants = 0;
+  const std::vector<Piece> pieces = split_into_pieces(expansion.coefficients(), nq, kInstantsPerBlock);
+  const bool any_valid_instant = !pieces.empty();
   tbb::task_arena(options.threads > 0 ? options.threads : tbb::info::default_concurrency()).execute([&] {
     // The germs from the uniform draws, and the basis at each germ sample in
     // factored form (every sample is mapped and tabulated alone, so the split
@@ -177,39 +263,35 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
     });
 
     std::vector<OutputScan> parts;  // chunk-major: each chunk's scan of each output
-    for (int first = 0; first < nt; first += kInstantsPerBlock) {
-      const int count = std::min(kInstantsPerBlock, nt - first);
-      const auto coefficients =
-          expansion.coefficients().middleCols(static_cast<Eigen::Index>(first) * nq, static_cast<Eigen::Index>(count) * nq);
-      auto block = values.leftCols(coefficients.cols());
-      std::vector<int> outputs;  // columns of the block at valid instants
-      for (int k = first; k < first + count; ++k) {
-        const Eigen::Index offset = static_cast<Eigen::Index>(k - first) * nq;
-        if (!coefficients.middleCols(offset, nq).allFinite()) continue;
-        ++valid_instants;
-        for (int q = 0; q < nq; ++q) outputs.push_back(static_cast<int>(offset) + q);
-      }
-      const std::size_t width = outputs.size();
+    for (const Piece& piece : pieces) {
+      const std::size_t width = piece.columns.size();
+      auto block = values.leftCols(static_cast<Eigen::Index>(width));
       parts.assign(static_cast<std::size_t>(chunks) * width, OutputScan{});
       // Per chunk of samples, while its values are in cache: the product
       // (every sample's value is its own sum), then one pass over each output.
       tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
         const auto [begin, size] = chunk_rows(chunk);
-        table.evaluate(begin, coefficients, block.middleRows(begin, size), workers.local().product);
+        Worker& w = workers.local();
+        if (piece.terms.empty()) {
+          table.evaluate(begin, piece.coefficients, block.middleRows(begin, size), w.product);
+        } else {
+          table.evaluate_terms(begin, piece.terms, piece.coefficients, block.middleRows(begin, size), w.product);
+        }
         for (std::size_t i = 0; i < width; ++i) {
-          const int q = outputs[i] % nq;
+          const int q = piece.columns[i] % nq;
           const bool clip = options.clip_inputs && q >= scenario.model->nx();
           const double inf = std::numeric_limits<double>::infinity();
           parts[static_cast<std::size_t>(chunk) * width + i] =
-              scan_output(&block(begin, outputs[i]), size, clip ? a.lower_bound(q) : -inf, clip ? a.upper_bound(q) : inf,
-                          touches_low(q), touches_high(q), &lowest(begin, q), &highest(begin, q));
+              scan_output(&block(begin, static_cast<Eigen::Index>(i)), size, clip ? a.lower_bound(q) : -inf,
+                          clip ? a.upper_bound(q) : inf, touches_low(q), touches_high(q), &lowest(begin, q),
+                          &highest(begin, q));
         }
       });
       // Each output alone: its chunks' counts and ranges (integer sums, minima
       // and maxima: exact in any order), then the quantiles.
       tbb::parallel_for(std::size_t{0}, width, [&](std::size_t i) {
         Worker& w = workers.local();
-        const int column = outputs[i], k = first + column / nq, q = column % nq;
+        const int k = piece.columns[i] / nq, q = piece.columns[i] % nq;
         OutputScan scan = parts[i];
         for (Eigen::Index chunk = 1; chunk < chunks; ++chunk) {
           const OutputScan& part = parts[static_cast<std::size_t>(chunk) * width + i];
@@ -221,14 +303,14 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
         a.p_touch_upper(q, k) = static_cast<double>(scan.above) / static_cast<double>(samples);
         // The column's order is not needed any more: the selection may reorder it.
         w.q_out.resize(options.levels.size());
-        type7_quantiles(std::span<double>(&block(0, column), static_cast<std::size_t>(samples)), scan.range,
-                        options.levels, w.q_out, w.order);
+        type7_quantiles(std::span<double>(&block(0, static_cast<Eigen::Index>(i)), static_cast<std::size_t>(samples)),
+                        scan.range, options.levels, w.q_out, w.order);
         for (std::size_t l = 0; l < w.q_out.size(); ++l) a.quantiles[l](q, k) = w.q_out[l];
       });
     }
   });
 
-  if (valid_instants > 0) {
+  if (any_valid_instant) {
     OrderStatisticsWorkspace order;
     const std::vector<double> level{options.sizing_probability};
     std::vector<double> q_out(1);
