@@ -26,7 +26,9 @@ def table(folder, name):
         return {(row["time"], row["quantity"]): row for row in csv.DictReader(f)}
 
 
-def judge(reference, folder):
+def measure(reference, folder):
+    """Per moment ("mean", "var"): worst, within2 (a share), covered, tight
+    (None for Monte Carlo) and instants, as the module's doc says."""
     ref = table(reference, "moments.csv")
     ref_se = table(reference, "mc_errors.csv")
     resolution = json.load(open(f"{reference}/summary.json"))["noise_floor"]["resolution"]
@@ -35,7 +37,7 @@ def judge(reference, folder):
         own_se = table(folder, "mc_errors.csv")
     except FileNotFoundError:
         own_se = None
-    lines, passed = [], True
+    out = {}
     for moment, se_key, err_key in (("mean", "mean_se", "mean_error"), ("var", "var_se", "var_error")):
         ratios, tight, covered = [], [], True
         for key, r in ref.items():
@@ -53,13 +55,20 @@ def judge(reference, folder):
                 est = float(study[key][err_key])
                 tight.append(est / max(gap, s))
             covered = covered and gap <= est + 3.0 * s
-        within2 = sum(x <= 2 for x in ratios) / len(ratios)
-        ok = max(ratios) <= 3 and within2 >= 0.95 and covered
-        passed = passed and ok
-        lines.append(f"  {moment:4s} worst {max(ratios):6.2f} s.e.  <=2 {100 * within2:5.1f} %  "
-                     f"cover {'yes' if covered else 'NO '}" +
-                     (f"  tight {statistics.median(tight):5.2f}" if tight else "") +
-                     f"  ({len(ratios)} instants)")
+        out[moment] = {"worst": max(ratios), "within2": sum(x <= 2 for x in ratios) / len(ratios),
+                       "covered": covered, "tight": statistics.median(tight) if tight else None,
+                       "instants": len(ratios)}
+    return out
+
+
+def judge(reference, folder):
+    result, passed, lines = measure(reference, folder), True, []
+    for moment, m in result.items():
+        passed = passed and m["worst"] <= 3 and m["within2"] >= 0.95 and m["covered"]
+        lines.append(f"  {moment:4s} worst {m['worst']:6.2f} s.e.  <=2 {100 * m['within2']:5.1f} %  "
+                     f"cover {'yes' if m['covered'] else 'NO '}" +
+                     (f"  tight {m['tight']:5.2f}" if m["tight"] is not None else "") +
+                     f"  ({m['instants']} instants)")
     print(f"{folder}: {'PASS' if passed else 'FAIL'}")
     print("\n".join(lines))
     return passed

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "hps/invalid_setting.hpp"
-#include "hps/uq/methods/kink_regression.hpp"
+#include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 

@@ -83,4 +83,13 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
   return best;
 }
 
+Eigen::MatrixXd axial_pilot(int dim) {
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(dim, 2 * dim + 1);
+  for (int i = 0; i < dim; ++i) {
+    z(i, 1 + 2 * i) = -std::sqrt(2.0);
+    z(i, 2 + 2 * i) = std::sqrt(2.0);
+  }
+  return z;
+}
+
 }  // namespace hps::uq

@@ -47,4 +47,8 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
 // NaN if the activity never changes.
 double switch_time(const Eigen::VectorXd& distance, double tolerance);
 
+// The axial pilot of the split in many dimensions, in standard normal
+// coordinates, dim × (2·dim + 1): z = 0 and z = ±√2 e_i.
+Eigen::MatrixXd axial_pilot(int dim);
+
 }  // namespace hps::uq

@@ -27,17 +27,12 @@
 // and fit in the germs). Runs in one process; the same bits for any thread
 // count.
 
-#include <Eigen/Core>
-
 #include "hps/uq/study/result.hpp"
 #include "hps/uq/study/run_options.hpp"
 #include "hps/uq/study/run_summary.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq {
-
-// The axial pilot in standard normal coordinates, dim × (2·dim + 1).
-Eigen::MatrixXd axial_pilot(int dim);
 
 // Called by run() for GpcAlgorithm::KinkSplit with at least
 // kKinkRegressionDimension parameters (run_options.hpp; options validated).
