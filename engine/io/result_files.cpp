@@ -172,6 +172,8 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
     }
     if (options.mc.control_variate) {
       j["mc"]["variance_reduction"] = {{"mean", s.mean_variance_reduction}, {"variance", s.variance_variance_reduction}};
+      j["mc"]["stratified"] = uq::resolve_algorithm(options, scenario.dimension()).mc.stratified;
+      if (!s.algorithm_reason.empty()) j["mc"]["chosen_because"] = s.algorithm_reason;
     }
   }
   if (!s.sparse_fits.empty()) {
@@ -200,8 +202,8 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
   }
   j["noise_floor"] = floor;
   if (s.kinks.used) {
-    j["gpc"]["grid"] = "kinks";
-    j["kinks"] = {{"found", s.kinks.found},
+    if (result.method == uq::Method::Gpc) j["gpc"]["grid"] = "kinks";
+    j[s.kinks.strata_for_control_variate ? "strata" : "kinks"] = {{"found", s.kinks.found},
                   {"input", s.kinks.input},
                   {"bound", s.kinks.bound},
                   {"switch_step", s.kinks.switch_step},

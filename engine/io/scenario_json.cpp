@@ -114,6 +114,7 @@ nlohmann::json scenario_json(const uq::Scenario& scenario, const uq::RunOptions&
                   {"seed", r.mc.seed},
                   {"sampling", uq::sampling_name(r.mc.sampling)},
                   {"control_variate", r.mc.control_variate}}}};
+  if (r.mc.stratified) j["mc"]["stratified"] = true;
   if (r.mc.sobol) {
     j["mc"]["sobol"] = true;
     j["mc"]["sobol_bootstrap"] = r.mc.sobol_bootstrap;

@@ -26,6 +26,7 @@
 #include "hps/uq/reduce/mc_reducer.hpp"
 #include "hps/uq/methods/adaptive_gpc.hpp"
 #include "hps/uq/methods/control_variate_mc.hpp"
+#include "hps/uq/methods/stratified_control_variate.hpp"
 #include "hps/uq/methods/sobol_mc.hpp"
 #include "hps/uq/methods/kink_gpc.hpp"
 #include "hps/uq/methods/kink_regression.hpp"
@@ -321,6 +322,8 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   Result result;
   if (resolved.method == Method::MonteCarlo && resolved.mc.sobol) {
     result = run_sobol_mc(scenario, resolved, &s);
+  } else if (resolved.method == Method::MonteCarlo && resolved.mc.stratified) {
+    result = run_stratified_control_variate(scenario, resolved, &s);
   } else if (resolved.method == Method::MonteCarlo && resolved.mc.control_variate) {
     const RunOptions plain = control_variate_plain_study(resolved);
     StudyState state = *run_blocks(scenario, plain, s, nullptr);
@@ -340,6 +343,9 @@ Result run(const Scenario& scenario, const RunOptions& options, RunSummary* summ
   }
   if (resolved.method == Method::Gpc) {
     s.algorithm = algorithm_name(resolved.gpc.algorithm);
+    s.algorithm_reason = why;
+  } else if (resolved.mc.stratified) {
+    s.algorithm = "stratified control variate";
     s.algorithm_reason = why;
   }
   if (summary) *summary = s;

@@ -126,10 +126,11 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   if (sharded && fs::exists(shard_file)) {
     throw std::invalid_argument(shard_file + " exists: this shard is done (remove it to run the shard again)");
   }
-  if (!uq::runs_in_blocks(uq::resolve_algorithm(options, scenario.dimension()))) {
+  const uq::RunOptions resolved = uq::resolve_algorithm(options, scenario.dimension());
+  if (!uq::runs_in_blocks(resolved)) {
     if (sharded || args.resume) {
       throw std::invalid_argument(std::string(sharded ? "--shard" : "--resume") + ": not available for " +
-                                  uq::one_process_study(options) + ", which runs in one process");
+                                  uq::one_process_study(resolved) + ", which runs in one process");
     }
   } else {
     // The checkpoint lives in the target, which publishing replaces: it

@@ -10,16 +10,13 @@
 #include "hps/uq/methods/sparse_fit.hpp"
 
 namespace hps::uq {
-namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
+double median_variance_reduction(std::vector<double> ratios) {
+  if (ratios.empty()) return 0.0;
+  const auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+  std::nth_element(ratios.begin(), middle, ratios.end());
   return *middle;
 }
-
-}  // namespace
 
 RunOptions control_variate_plain_study(const RunOptions& options) {
   if (options.method != Method::MonteCarlo || !options.mc.control_variate) {
@@ -71,8 +68,8 @@ Result apply_control_variate(const Scenario& scenario, const RunOptions& options
       mean_ratio.push_back(std::pow(cv.plain_mean_standard_error(o) / cv.mean_standard_error(o), 2));
       variance_ratio.push_back(std::pow(cv.plain_variance_standard_error(o) / cv.variance_standard_error(o), 2));
     }
-    s.mean_variance_reduction = median(mean_ratio);
-    s.variance_variance_reduction = median(variance_ratio);
+    s.mean_variance_reduction = median_variance_reduction(mean_ratio);
+    s.variance_variance_reduction = median_variance_reduction(variance_ratio);
     s.sparse_fits = sparse_fit_report(fit, result.quantities);
   } else {
     engine_log()->warn("control variate: only {} samples succeeded (at least 20 needed); plain Monte Carlo reported",

@@ -7,8 +7,8 @@
 namespace hps::uq {
 
 bool runs_in_blocks(const RunOptions& options) {
-  return (options.method == Method::MonteCarlo && !options.mc.sobol) ||
-         (options.gpc.algorithm == GpcAlgorithm::Grid && options.gpc.rule == RuleKind::Gauss);
+  if (options.method == Method::MonteCarlo) return !options.mc.sobol && !options.mc.stratified;
+  return options.gpc.algorithm == GpcAlgorithm::Grid && options.gpc.rule == RuleKind::Gauss;
 }
 
 bool spreads_over_processes(const RunOptions& options) {
@@ -17,7 +17,10 @@ bool spreads_over_processes(const RunOptions& options) {
 
 std::string one_process_study(const RunOptions& options) {
   if (options.method == Method::MonteCarlo) {
-    return options.mc.sobol ? "Monte Carlo Sobol indices (--sobol)" : "Monte Carlo with a control variate (--control-variate)";
+    if (options.mc.sobol) return "Monte Carlo Sobol indices (--sobol)";
+    return options.mc.stratified ? "Monte Carlo with a control variate stratified at a switch (--control-variate, 3 "
+                                   "or more parameters)"
+                                 : "Monte Carlo with a control variate (--control-variate)";
   }
   switch (options.gpc.algorithm) {
     case GpcAlgorithm::KinkSplit: return "gPC split at kinks (--kinks)";
@@ -28,6 +31,17 @@ std::string one_process_study(const RunOptions& options) {
 }
 
 RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::string* why) {
+  if (options.method == Method::MonteCarlo && options.mc.control_variate && !options.mc.sobol &&
+      dimension >= kKinkRegressionDimension && options.mc.samples >= 2 * dimension + 1 + kMinimumSlabRuns) {
+    RunOptions resolved = options;
+    resolved.mc.stratified = true;
+    if (why) {
+      *why = std::to_string(dimension) + " parameters: an axial pilot of " + std::to_string(2 * dimension + 1) +
+             " runs, then the samples stratified at the input bound's switch it finds (one stratum where it finds "
+             "none), a control variate in each";
+    }
+    return resolved;
+  }
   if (options.method != Method::Gpc || options.gpc.algorithm != GpcAlgorithm::Automatic) return options;
   RunOptions resolved = options;
   GpcOptions& g = resolved.gpc;

@@ -88,6 +88,11 @@ struct McOptions {
   // (engine/chaos/control_variate.hpp). Keeps every sample's trajectory in
   // memory while the study runs.
   bool control_variate = false;
+  // The control variate's samples stratified at the switch of an input
+  // bound (engine/uq/methods/stratified_control_variate.hpp): set by
+  // resolve_algorithm with three or more parameters when the samples afford
+  // the axial pilot and a slab, not read from files.
+  bool stratified = false;
   // Sobol indices by Monte Carlo, assuming nothing of the closed loop
   // (engine/chaos/pick_freeze_sobol.hpp): `samples` rows of the pick-freeze
   // design, samples × (d + 2) closed loops; the moments from the
@@ -159,8 +164,9 @@ bool spreads_over_processes(const RunOptions& options);
 // the option that asks for it, e.g. "gPC split at kinks (--kinks)".
 std::string one_process_study(const RunOptions& options);
 // The algorithm an Automatic gPC study runs for `dimension` uncertain
-// parameters, with the options it needs (grid points, order); any other
-// options come back unchanged. `why` gets one sentence for the report.
+// parameters, with the options it needs (grid points, order), and whether a
+// Monte Carlo control variate is stratified (McOptions::stratified); any
+// other options come back unchanged. `why` gets one sentence for the report.
 RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::string* why = nullptr);
 // The threads a study runs on: options.threads, or all cores for 0.
 int thread_count(const RunOptions& options);

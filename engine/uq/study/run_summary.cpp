@@ -45,7 +45,16 @@ std::string RunSummary::full_report() const {
     std::string cuts_text, points_text;
     for (const double c : kinks.cuts) cuts_text += (cuts_text.empty() ? "" : " ") + std::to_string(c).substr(0, 6);
     for (const int p : kinks.points_along) points_text += (points_text.empty() ? "" : "+") + std::to_string(p);
-    if (kinks.per_slab_regression) {
+    if (kinks.strata_for_control_variate) {
+      report += kinks.found ? formatted("\n  strata at a switch: %s leaves/reaches its %s bound near step %.2f; %zu cuts "
+                                        "of n.xi (%s), a control variate in each stratum on %s closed loops, after "
+                                        "%lld axial pilot runs",
+                                        kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(),
+                                        cuts_text.c_str(), points_text.c_str(), static_cast<long long>(kinks.pilot_runs))
+                            : formatted("\n  strata at a switch: no input bound switches in every pilot run; one "
+                                        "stratum of %s closed loops after %lld axial pilot runs",
+                                        points_text.c_str(), static_cast<long long>(kinks.pilot_runs));
+    } else if (kinks.per_slab_regression) {
       report += kinks.found ? formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts "
                                         "of n.xi (%s), a sparse regression in each slab on %s closed loops, after %lld "
                                         "axial pilot runs",
@@ -77,7 +86,7 @@ std::string RunSummary::full_report() const {
                         tolerance);
   }
   if (!algorithm.empty()) {
-    report += "\n  gPC algorithm: " + algorithm;
+    report += (method == Method::Gpc ? "\n  gPC algorithm: " : "\n  Monte Carlo design: ") + algorithm;
     if (!algorithm_reason.empty()) report += " (chosen: " + algorithm_reason + ")";
   }
   for (const SparseFit& f : sparse_fits) {

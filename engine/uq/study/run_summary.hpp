@@ -68,8 +68,10 @@ struct RunSummary {
     int points_across = 0;
     std::int64_t pilot_runs = 0;
     // Many parameters: an axial pilot, and points_along are the closed loops
-    // of each slab's sparse regression (engine/uq/methods/kink_regression.hpp).
+    // of each slab's sparse regression (engine/uq/methods/kink_regression.hpp),
+    // or of each stratum's control variate (stratified_control_variate.hpp).
     bool per_slab_regression = false;
+    bool strata_for_control_variate = false;
   };
   KinkReport kinks;
   // gPC: the algorithm that ran, and why where hps chose it (Automatic).

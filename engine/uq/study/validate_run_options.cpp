@@ -43,6 +43,18 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
     }
     if (!(g.q > 0.0 && g.q <= 1.0)) fail("study.gpc.q", "expected a hyperbolic-cross exponent in (0, 1]");
   }
+  if (options.mc.stratified &&
+      (!options.mc.control_variate || dimension < kKinkRegressionDimension ||
+       options.mc.samples < 2 * dimension + 1 + kMinimumSlabRuns)) {
+    fail("study.mc.stratified", "expected a control variate with at least " +
+                                    std::to_string(kKinkRegressionDimension) + " parameters and " +
+                                    std::to_string(2 * dimension + 1 + kMinimumSlabRuns) +
+                                    " samples (an axial pilot and one stratum), as resolve_algorithm sets it");
+  }
+  if (options.mc.stratified && options.mc.sampling != Sampling::Random) {
+    fail("study.mc.sampling", "expected the default (random) for a stratified control variate: its strata are "
+                              "designed by study.gpc.design");
+  }
   if (options.mc.control_variate && options.mc.samples < 20) {
     fail("study.mc.samples", "expected at least 20 samples for a control variate (it is fitted to them)");
   }

@@ -1,0 +1,159 @@
+#include "hps/uq/methods/stratified_control_variate.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hps/invalid_setting.hpp"
+#include "hps/log.hpp"
+#include "hps/uq/methods/batch_study.hpp"
+#include "hps/uq/methods/control_variate_mc.hpp"
+#include "hps/uq/methods/slab_split.hpp"
+#include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/study/threads_used.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
+
+namespace hps::uq {
+
+Result run_stratified_control_variate(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
+  require_valid_study(scenario, options);
+  const int dim = scenario.dimension();
+  if (options.method != Method::MonteCarlo || !options.mc.control_variate || !options.mc.stratified) {
+    throw InvalidSetting("study.mc.control_variate", "expected Monte Carlo with a stratified control variate");
+  }
+  const auto log = engine_log();
+  const int threads = thread_count(options);
+  RunSummary s;
+  s.method = Method::MonteCarlo;
+  s.solver = mpc::solver_name(scenario.mpc.solver);
+  s.threads = threads_used(threads);
+  log->info("study: Monte Carlo with a control variate stratified at a switch, {} closed loops, on {} threads, "
+            "solver {}",
+            options.mc.samples, threads, s.solver);
+  BatchStudy study(scenario, options, threads);
+  const SlabRuns runs = run_slabs(scenario, options, study, options.mc.samples);
+  study.probe_noise(s);
+  const Eigen::Index pilot_runs = runs.pilot_xi.cols();
+  const Eigen::Index outputs = runs.values.rows();
+  const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
+
+  // Per slab: the control variate, and the weighted sample's raw moments.
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), mean_se2 = mean;
+  std::vector<chaos::ControlVariateEstimate> per_slab;
+  std::vector<Eigen::MatrixXd> slab_values;
+  bool valid = true;
+  Eigen::Index used = 0, largest = 0;
+  for (std::size_t k = 0; k < runs.slabs.size(); ++k) {
+    const Slab& slab = runs.slabs[k];
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index j = 0; j < slab.runs; ++j) {
+      const SampleResult& r = study.runs()[static_cast<std::size_t>(slab.first + j)];
+      if (!r.failed && r.values.allFinite()) kept.push_back(j);
+    }
+    if (kept.size() < static_cast<std::size_t>(kMinimumSlabRuns) / 2) {
+      log->warn("stratified control variate: only {} of {} closed loops of stratum {} succeeded; no moments",
+                kept.size(), slab.runs, k);
+      valid = false;
+      break;
+    }
+    const auto m = static_cast<Eigen::Index>(kept.size());
+    Eigen::MatrixXd x(dim, m), y(outputs, m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      x.col(i) = runs.designs[k].coordinates.col(kept[static_cast<std::size_t>(i)]);
+      y.col(i) = runs.values.col(slab.first - pilot_runs + kept[static_cast<std::size_t>(i)]);
+    }
+    const SparseStudyFit fit = fit_closed_loops(runs.designs[k].germs, x, y, study.quantities(), options.gpc,
+                                                parallel_for);
+    if (m > largest) {  // the report shows the largest stratum's fits
+      largest = m;
+      s.sparse_fits = sparse_fit_report(fit, scenario.quantity_names());
+    }
+    per_slab.push_back(fit.moments);
+    mean += slab.mass * fit.moments.mean;
+    mean_se2 += (slab.mass * slab.mass * fit.moments.mean_standard_error.array().square()).matrix();
+    slab_values.push_back(std::move(y));
+    used += m;
+  }
+
+  Result result = study.result_frame();
+  result.method = Method::MonteCarlo;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::MatrixXd none = Eigen::MatrixXd::Constant(study.quantities(), study.instants(), nan);
+  result.mean = result.variance = result.skewness = result.kurtosis = none;
+  result.mean_standard_error = result.variance_standard_error = result.minimum = result.maximum = none;
+  // The weighted sample's central moments (each run weighs its slab's mass
+  // over its runs), for the higher moments and plain Monte Carlo's errors.
+  Eigen::VectorXd variance_se2 = Eigen::VectorXd::Zero(outputs);
+  Eigen::ArrayXd m2 = Eigen::ArrayXd::Zero(outputs), m3 = m2, m4 = m2;
+  if (valid) {
+    Eigen::VectorXd variance = Eigen::VectorXd::Zero(outputs);
+    Eigen::ArrayXd low = Eigen::ArrayXd::Constant(outputs, std::numeric_limits<double>::infinity()), high = -low;
+    for (std::size_t k = 0; k < per_slab.size(); ++k) {
+      const chaos::ControlVariateEstimate& c = per_slab[k];
+      const double w = runs.slabs[k].mass;
+      const Eigen::ArrayXd offset = (c.mean - mean).array();
+      variance += (w * (c.variance.array().max(0.0) + offset.square())).matrix();
+      variance_se2 += (w * w * (c.variance_standard_error.array().square() +
+                                4.0 * offset.square() * c.mean_standard_error.array().square()))
+                          .matrix();
+      const Eigen::MatrixXd& y = slab_values[k];
+      const double per_run = w / static_cast<double>(y.cols());
+      for (Eigen::Index j = 0; j < y.cols(); ++j) {
+        const Eigen::ArrayXd d = y.col(j).array() - mean.array();
+        m2 += per_run * d.square();
+        m3 += per_run * d.cube();
+        m4 += per_run * d.square().square();
+        low = low.min(y.col(j).array());
+        high = high.max(y.col(j).array());
+      }
+    }
+    result.mean = study.reshape(mean);
+    result.variance = study.reshape(variance);
+    result.mean_standard_error = study.reshape(mean_se2.cwiseSqrt());
+    result.variance_standard_error = study.reshape(variance_se2.cwiseSqrt());
+    result.skewness = study.reshape((m3 / m2.pow(1.5)).matrix());
+    result.kurtosis = study.reshape((m4 / m2.square()).matrix());
+    result.minimum = study.reshape(low.matrix());
+    result.maximum = study.reshape(high.matrix());
+  }
+  result.used_samples = used;
+  study.reduce(result, s);
+  s.method = Method::MonteCarlo;
+  if (valid) {
+    // Against plain Monte Carlo with as many closed loops, where the spread
+    // is above the closed loops' resolution.
+    const double n = static_cast<double>(used);
+    std::vector<double> mean_ratio, variance_ratio;
+    for (Eigen::Index o = 0; o < outputs; ++o) {
+      const int q = static_cast<int>(o % study.quantities());
+      const double plain_mean_se2 = m2(o) / n, plain_variance_se2 = (m4(o) - m2(o) * m2(o)) / n;
+      const double floor = result.resolution.size() == study.quantities() ? result.resolution(q) : 0.0;
+      if (!(std::sqrt(m2(o)) > floor) || !(mean_se2(o) > 0.0) || !(variance_se2(o) > 0.0)) continue;
+      mean_ratio.push_back(plain_mean_se2 / mean_se2(o));
+      variance_ratio.push_back(plain_variance_se2 / variance_se2(o));
+    }
+    s.mean_variance_reduction = median_variance_reduction(mean_ratio);
+    s.variance_variance_reduction = median_variance_reduction(variance_ratio);
+  }
+  if (!options.keep_samples) result.samples.clear();
+  s.moments_valid = result.mean.allFinite();
+
+  s.kinks.used = true;
+  s.kinks.per_slab_regression = true;
+  s.kinks.strata_for_control_variate = true;
+  s.kinks.found = runs.split.found;
+  if (runs.split.found) {
+    s.kinks.input = scenario.model->info().input_names[static_cast<std::size_t>(runs.split.input)];
+    s.kinks.bound = runs.split.upper ? "upper" : "lower";
+    s.kinks.switch_step = runs.split.offset_and_gradient(0);
+    s.kinks.direction.assign(runs.split.direction.data(), runs.split.direction.data() + runs.split.direction.size());
+  }
+  for (std::size_t k = 0; k + 1 < runs.slabs.size(); ++k) s.kinks.cuts.push_back(runs.slabs[k].upper);
+  for (const Slab& slab : runs.slabs) s.kinks.points_along.push_back(static_cast<int>(slab.runs));
+  s.kinks.pilot_runs = pilot_runs;
+  if (summary) *summary = s;
+  return result;
+}
+
+}  // namespace hps::uq
