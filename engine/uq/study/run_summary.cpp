@@ -96,8 +96,9 @@ std::string RunSummary::full_report() const {
   }
   if (mean_variance_reduction > 0.0) {
     report += formatted("\n  control variate: the estimators' variance %.1fx (mean) and %.1fx (variance) smaller than "
-                        "plain Monte Carlo's on the same samples (median over instants)",
-                        mean_variance_reduction, variance_variance_reduction);
+                        "plain Monte Carlo's %s (median over instants)",
+                        mean_variance_reduction, variance_variance_reduction,
+                        kinks.strata_for_control_variate ? "with as many closed loops" : "on the same samples");
   }
   if (sobol_rows > 0) {
     report += formatted("\n  Sobol indices by Monte Carlo: %lld of %lld rows of the pick-freeze design (%lld closed loops), "
