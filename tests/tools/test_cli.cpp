@@ -256,6 +256,38 @@ TEST(Cli, RunSobolWritesTheIndicesWithTheirIntervals) {
   EXPECT_NE(refused.output.find("study.mc.sampling"), std::string::npos) << refused.output;
 }
 
+TEST(Cli, RunControlVariateStratifiesWithManyParameters) {
+  const TestFolder folder;
+  // Two parameters: the plain control variate on the samples.
+  const fs::path paper = folder / "paper";
+  const Command two = hps("run " + scenario("cstr_paper.toml") + " --method mc --samples 40 --control-variate --out " +
+                          paper.string());
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_EQ(read_json(paper / "summary.json")["mc"]["stratified"], false);
+  EXPECT_EQ(read_csv(paper / "mc_errors.csv").size(), 1u + 121 * 4);
+  // Eight: strata at the switch of u1 the axial pilot finds.
+  const fs::path eight = folder / "eight";
+  const Command c = hps("run " + scenario("cstr8_equations.toml") + " --method mc --samples 60 --control-variate --out " +
+                        eight.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("strata at a switch: u1 leaves/reaches its lower bound"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("Monte Carlo design: stratified control variate"), std::string::npos) << c.output;
+  const auto summary = read_json(eight / "summary.json");
+  EXPECT_EQ(summary["samples"], 60);
+  EXPECT_EQ(summary["mc"]["stratified"], true);
+  EXPECT_TRUE(summary["strata"]["found"].get<bool>());
+  EXPECT_EQ(summary["strata"]["pilot_runs"], 17);
+  EXPECT_GT(summary["mc"]["variance_reduction"]["mean"].get<double>(), 1.0);
+  EXPECT_EQ(header_of(eight / "mc_errors.csv"), "time,quantity,mean_se,var_se,min,max");
+  // It runs in one process: no resume.
+  const Command resume = hps("run " + scenario("cstr8_equations.toml") +
+                             " --method mc --samples 60 --control-variate --resume --out " + (folder / "r").string());
+  EXPECT_EQ(resume.exit_code, 2);
+  EXPECT_NE(resume.output.find("--resume: not available for Monte Carlo with a control variate stratified"),
+            std::string::npos)
+      << resume.output;
+}
+
 TEST(Cli, CompareAndConvergeWriteTheirTables) {
   const TestFolder folder;
   const fs::path out = folder / "compare";

@@ -45,24 +45,19 @@ std::string RunSummary::full_report() const {
     std::string cuts_text, points_text;
     for (const double c : kinks.cuts) cuts_text += (cuts_text.empty() ? "" : " ") + std::to_string(c).substr(0, 6);
     for (const int p : kinks.points_along) points_text += (points_text.empty() ? "" : "+") + std::to_string(p);
-    if (kinks.strata_for_control_variate) {
-      report += kinks.found ? formatted("\n  strata at a switch: %s leaves/reaches its %s bound near step %.2f; %zu cuts "
-                                        "of n.xi (%s), a control variate in each stratum on %s closed loops, after "
-                                        "%lld axial pilot runs",
-                                        kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(),
-                                        cuts_text.c_str(), points_text.c_str(), static_cast<long long>(kinks.pilot_runs))
-                            : formatted("\n  strata at a switch: no input bound switches in every pilot run; one "
-                                        "stratum of %s closed loops after %lld axial pilot runs",
-                                        points_text.c_str(), static_cast<long long>(kinks.pilot_runs));
-    } else if (kinks.per_slab_regression) {
-      report += kinks.found ? formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts "
-                                        "of n.xi (%s), a sparse regression in each slab on %s closed loops, after %lld "
-                                        "axial pilot runs",
-                                        kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step, kinks.cuts.size(),
-                                        cuts_text.c_str(), points_text.c_str(), static_cast<long long>(kinks.pilot_runs))
-                            : formatted("\n  split at kinks: no input bound switches in every pilot run; one sparse "
-                                        "regression on %s closed loops after %lld axial pilot runs",
-                                        points_text.c_str(), static_cast<long long>(kinks.pilot_runs));
+    if (kinks.per_slab_regression) {
+      const bool strata = kinks.strata_for_control_variate;
+      const char* what = strata ? "strata at a switch" : "split at kinks";
+      report += kinks.found ? formatted("\n  %s: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
+                                        "%s on %s closed loops, after %lld axial pilot runs",
+                                        what, kinks.input.c_str(), kinks.bound.c_str(), kinks.switch_step,
+                                        kinks.cuts.size(), cuts_text.c_str(),
+                                        strata ? "a control variate in each stratum" : "a sparse regression in each slab",
+                                        points_text.c_str(), static_cast<long long>(kinks.pilot_runs))
+                            : formatted("\n  %s: no input bound switches in every pilot run; %s on %s closed loops "
+                                        "after %lld axial pilot runs",
+                                        what, strata ? "one stratum" : "one sparse regression", points_text.c_str(),
+                                        static_cast<long long>(kinks.pilot_runs));
     } else if (kinks.found) {
       report += formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
                           "%s x %d Gauss points, after %lld pilot runs",
