@@ -38,7 +38,7 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   const Eigen::Index outputs = runs.values.rows();
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
 
-  // Per slab: the control variate, and the weighted sample's raw moments.
+  // Per slab: the cross-fitted control variate of its closed loops.
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), mean_se2 = mean;
   std::vector<chaos::ControlVariateEstimate> per_slab;
   std::vector<Eigen::MatrixXd> slab_values;
