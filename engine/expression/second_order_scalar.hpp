@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <type_traits>
@@ -7,6 +8,21 @@
 #include <Eigen/Core>
 
 namespace hps::expr {
+
+// The index band [lo, hi) of the variables a number's derivatives can be
+// nonzero in; empty when lo == hi.
+struct IndexBand {
+  int lo = 0, hi = 0;
+
+  bool empty() const { return lo >= hi; }
+  bool contains(IndexBand b) const { return b.empty() || (lo <= b.lo && b.hi <= hi); }
+  friend IndexBand hull(IndexBand a, IndexBand b) {
+    if (a.empty()) return b;
+    if (b.empty()) return a;
+    return {a.lo < b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi};
+  }
+  friend bool operator==(IndexBand, IndexBand) = default;
+};
 
 // A number that carries its gradient and its Hessian with respect to n
 // variables: forward-mode automatic differentiation to second order. One run
@@ -27,47 +43,82 @@ namespace hps::expr {
 // The functions are found by argument-dependent lookup, as `using std::exp;
 // exp(x)` in a model expects.
 //
-// A number made from a double (a parameter θ, a model's literal) knows it is
-// constant, and an operation with a constant operand skips the terms that
-// are products with its zero derivatives: a product becomes a scaling, a sum
-// touches the value only. The skipped terms are zeros, so the derivatives
-// are the same numbers (up to the sign of a zero). Below 8 variables the
-// tests cost more than the terms they skip, and the shortcut is compiled out.
+// From 8 variables on, a number keeps the index bands its derivatives are
+// nonzero in, and an operation runs over its operands' bands only (Bands,
+// below): the numbers are those of the dense formulas.
 template <int N>
 class SecondOrderScalar {
   static_assert(N >= 1, "at least one variable");
 
  public:
   static constexpr int kTriangle = N * (N + 1) / 2;  // entries of the Hessian's lower triangle
-  static constexpr bool kConstantShortcut = N >= 8;
+  static constexpr bool kBanded = N >= 8;
+  using Triangle = std::array<double, kTriangle>;
 
-  SecondOrderScalar() = default;
+  SecondOrderScalar() requires(!kBanded) = default;
+  // Leaves the Hessian's storage unwritten: it is read only inside the band.
+  SecondOrderScalar() requires kBanded {}
   // Implicit, as for AutoDiffScalar: a constant mixes with variables
   // anywhere a model writes a number.
   SecondOrderScalar(double value) : value_(value) {}
+
+  SecondOrderScalar(const SecondOrderScalar&) requires(!kBanded) = default;
+  SecondOrderScalar(const SecondOrderScalar& other) requires kBanded { copy_from(other); }
+  SecondOrderScalar& operator=(const SecondOrderScalar&) requires(!kBanded) = default;
+  SecondOrderScalar& operator=(const SecondOrderScalar& other) requires kBanded {
+    copy_from(other);
+    return *this;
+  }
 
   // Variable `index` at `value`: gradient e_index, Hessian zero.
   static SecondOrderScalar variable(double value, int index) {
     SecondOrderScalar x(value);
     x.gradient_[static_cast<std::size_t>(index)] = 1.0;
-    x.mark_variable();
+    if constexpr (kBanded) x.bands_.gradient = {index, index + 1};
     return x;
   }
 
   double value() const { return value_; }
   double gradient(int i) const { return gradient_[static_cast<std::size_t>(i)]; }
-  double hessian(int i, int j) const { return i >= j ? hessian_[packed(i, j)] : hessian_[packed(j, i)]; }
+  double hessian(int i, int j) const {
+    if (i < j) return hessian(j, i);
+    if constexpr (kBanded) {
+      if (j < bands_.hessian.lo || i >= bands_.hessian.hi) return 0.0;
+    }
+    return hessian_.at[packed(i, j)];
+  }
+
+  // f(entry (i, j), its value) for each stored entry of the Hessian's lower
+  // triangle: all of them, or those of the band.
+  template <class F>
+  void for_each_hessian_entry(F&& f) const {
+    const IndexBand band = hessian_band();
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) f(i, j, hessian_.at[packed(i, j)]);
+    }
+  }
 
   // f(x) by the chain rule, from f, f' and f'' at x's value.
   static SecondOrderScalar chain(const SecondOrderScalar& x, double f, double df, double d2f) {
     SecondOrderScalar r(f);
-    if constexpr (kConstantShortcut) {
-      if (x.constant_) return r;
-    }
-    r.mark_variable();
-    for (int i = 0, p = 0; i < N; ++i) {
-      r.gradient_[i] = df * x.gradient_[i];
-      for (int j = 0; j <= i; ++j, ++p) r.hessian_[p] = df * x.hessian_[p] + d2f * x.gradient_[i] * x.gradient_[j];
+    if constexpr (kBanded) {
+      if (x.constant()) return r;
+      for (int i = 0; i < N; ++i) r.gradient_[i] = df * x.gradient_[i];
+      r.bands_.gradient = x.bands_.gradient;
+      const IndexBand band = r.bands_.hessian = hull(x.bands_.hessian, x.bands_.gradient);
+      Triangle scratch;
+      const double* xh = x.hessian_over(band, scratch);
+      for (int i = band.lo; i < band.hi; ++i) {
+        for (int j = band.lo; j <= i; ++j) {
+          const std::size_t p = packed(i, j);
+          r.hessian_.at[p] = df * xh[p] + d2f * x.gradient_[i] * x.gradient_[j];
+        }
+      }
+    } else {
+      for (int i = 0, p = 0; i < N; ++i) {
+        r.gradient_[i] = df * x.gradient_[i];
+        for (int j = 0; j <= i; ++j, ++p) r.hessian_.at[p] = df * x.hessian_.at[p] + d2f * x.gradient_[i] * x.gradient_[j];
+      }
     }
     return r;
   }
@@ -77,16 +128,24 @@ class SecondOrderScalar {
   static SecondOrderScalar chain(const SecondOrderScalar& a, const SecondOrderScalar& b, double f, double fa, double fb,
                                  double faa, double fab, double fbb) {
     SecondOrderScalar r(f);
-    if constexpr (kConstantShortcut) {
-      if (a.constant_ && b.constant_) return r;
+    IndexBand band{0, N};
+    Triangle scratch_a, scratch_b;
+    const double* ah = a.hessian_.at.data();
+    const double* bh = b.hessian_.at.data();
+    if constexpr (kBanded) {
+      if (a.constant() && b.constant()) return r;
+      r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), r.bands_.gradient);
+      ah = a.hessian_over(band, scratch_a);
+      bh = b.hessian_over(band, scratch_b);
     }
-    r.mark_variable();
-    for (int i = 0, p = 0; i < N; ++i) {
-      r.gradient_[i] = fa * a.gradient_[i] + fb * b.gradient_[i];
-      for (int j = 0; j <= i; ++j, ++p) {
-        r.hessian_[p] = fa * a.hessian_[p] + fb * b.hessian_[p] + faa * a.gradient_[i] * a.gradient_[j] +
-                        fbb * b.gradient_[i] * b.gradient_[j] +
-                        fab * (a.gradient_[i] * b.gradient_[j] + b.gradient_[i] * a.gradient_[j]);
+    for (int i = 0; i < N; ++i) r.gradient_[i] = fa * a.gradient_[i] + fb * b.gradient_[i];
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * a.gradient_[i] * a.gradient_[j] +
+                           fbb * b.gradient_[i] * b.gradient_[j] +
+                           fab * (a.gradient_[i] * b.gradient_[j] + b.gradient_[i] * a.gradient_[j]);
       }
     }
     return r;
@@ -97,22 +156,36 @@ class SecondOrderScalar {
 
   SecondOrderScalar& operator+=(const SecondOrderScalar& b) {
     value_ += b.value_;
-    if constexpr (kConstantShortcut) {
-      if (b.constant_) return *this;
+    if constexpr (kBanded) {
+      if (b.constant()) return *this;
+      for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
+      bands_.gradient = hull(bands_.gradient, b.bands_.gradient);
+      const IndexBand band = b.bands_.hessian;
+      widen_hessian(hull(bands_.hessian, band));
+      for (int i = band.lo; i < band.hi; ++i) {
+        for (int j = band.lo; j <= i; ++j) hessian_.at[packed(i, j)] += b.hessian_.at[packed(i, j)];
+      }
+    } else {
+      for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
+      for (int p = 0; p < kTriangle; ++p) hessian_.at[p] += b.hessian_.at[p];
     }
-    mark_variable();
-    for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
-    for (int p = 0; p < kTriangle; ++p) hessian_[p] += b.hessian_[p];
     return *this;
   }
   SecondOrderScalar& operator-=(const SecondOrderScalar& b) {
     value_ -= b.value_;
-    if constexpr (kConstantShortcut) {
-      if (b.constant_) return *this;
+    if constexpr (kBanded) {
+      if (b.constant()) return *this;
+      for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
+      bands_.gradient = hull(bands_.gradient, b.bands_.gradient);
+      const IndexBand band = b.bands_.hessian;
+      widen_hessian(hull(bands_.hessian, band));
+      for (int i = band.lo; i < band.hi; ++i) {
+        for (int j = band.lo; j <= i; ++j) hessian_.at[packed(i, j)] -= b.hessian_.at[packed(i, j)];
+      }
+    } else {
+      for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
+      for (int p = 0; p < kTriangle; ++p) hessian_.at[p] -= b.hessian_.at[p];
     }
-    mark_variable();
-    for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
-    for (int p = 0; p < kTriangle; ++p) hessian_[p] -= b.hessian_[p];
     return *this;
   }
   SecondOrderScalar& operator*=(const SecondOrderScalar& b) { return *this = *this * b; }
@@ -143,17 +216,25 @@ class SecondOrderScalar {
   }
 
   friend SecondOrderScalar operator*(const SecondOrderScalar& a, const SecondOrderScalar& b) {
-    if constexpr (kConstantShortcut) {
-      if (a.constant_) return b.scaled(a.value_);
-      if (b.constant_) return a.scaled(b.value_);
-    }
     SecondOrderScalar r(a.value_ * b.value_);
-    r.mark_variable();
-    for (int i = 0, p = 0; i < N; ++i) {
-      r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
-      for (int j = 0; j <= i; ++j, ++p) {
-        r.hessian_[p] = a.value_ * b.hessian_[p] + b.value_ * a.hessian_[p] + a.gradient_[i] * b.gradient_[j] +
-                        a.gradient_[j] * b.gradient_[i];
+    IndexBand band{0, N};
+    Triangle scratch_a, scratch_b;
+    const double* ah = a.hessian_.at.data();
+    const double* bh = b.hessian_.at.data();
+    if constexpr (kBanded) {
+      if (a.constant()) return b.scaled(a.value_);
+      if (b.constant()) return a.scaled(b.value_);
+      r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), r.bands_.gradient);
+      ah = a.hessian_over(band, scratch_a);
+      bh = b.hessian_over(band, scratch_b);
+    }
+    for (int i = 0; i < N; ++i) r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        r.hessian_.at[p] =
+            a.value_ * bh[p] + b.value_ * ah[p] + a.gradient_[i] * b.gradient_[j] + a.gradient_[j] * b.gradient_[i];
       }
     }
     return r;
@@ -162,17 +243,24 @@ class SecondOrderScalar {
   // q = a/b from a = q b: q' = (a' − q b')/b, q'' = (a'' − q b'' − b' q'ᵀ − q' b'ᵀ)/b.
   friend SecondOrderScalar operator/(const SecondOrderScalar& a, const SecondOrderScalar& b) {
     const double inverse = 1.0 / b.value_;
-    if constexpr (kConstantShortcut) {
-      if (b.constant_) return a.scaled(inverse);
-    }
     SecondOrderScalar q(a.value_ * inverse);
-    q.mark_variable();
+    IndexBand band{0, N};
+    Triangle scratch_a, scratch_b;
+    const double* ah = a.hessian_.at.data();
+    const double* bh = b.hessian_.at.data();
+    if constexpr (kBanded) {
+      if (b.constant()) return a.scaled(inverse);
+      q.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+      band = q.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), q.bands_.gradient);
+      ah = a.hessian_over(band, scratch_a);
+      bh = b.hessian_over(band, scratch_b);
+    }
     for (int i = 0; i < N; ++i) q.gradient_[i] = (a.gradient_[i] - q.value_ * b.gradient_[i]) * inverse;
-    for (int i = 0, p = 0; i < N; ++i) {
-      for (int j = 0; j <= i; ++j, ++p) {
-        q.hessian_[p] = (a.hessian_[p] - q.value_ * b.hessian_[p] - b.gradient_[i] * q.gradient_[j] -
-                         q.gradient_[i] * b.gradient_[j]) *
-                        inverse;
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - b.gradient_[i] * q.gradient_[j] - q.gradient_[i] * b.gradient_[j]) *
+                           inverse;
       }
     }
     return q;
@@ -283,34 +371,92 @@ class SecondOrderScalar {
 
   SecondOrderScalar scaled(double c) const {
     SecondOrderScalar r(c * value_);
-    if constexpr (kConstantShortcut) {
-      if (constant_) return r;
+    if constexpr (kBanded) {
+      if (constant()) return r;
+      r.bands_ = bands_;
     }
-    r.mark_variable();
     for (int i = 0; i < N; ++i) r.gradient_[i] = c * gradient_[i];
-    for (int p = 0; p < kTriangle; ++p) r.hessian_[p] = c * hessian_[p];
+    if constexpr (kBanded) {
+      const IndexBand band = bands_.hessian;
+      for (int i = band.lo; i < band.hi; ++i) {
+        for (int j = band.lo; j <= i; ++j) r.hessian_.at[packed(i, j)] = c * hessian_.at[packed(i, j)];
+      }
+    } else {
+      for (int p = 0; p < kTriangle; ++p) r.hessian_.at[p] = c * hessian_.at[p];
+    }
     return r;
   }
 
-  // The flag exists only where the shortcut is compiled in: below, the type
-  // and its code are those of plain forward mode.
-  struct NoFlag {};
-  using ConstantFlag = std::conditional_t<kConstantShortcut, bool, NoFlag>;
-  static constexpr ConstantFlag initial_flag() {
-    if constexpr (kConstantShortcut) {
-      return true;
+  // From 8 variables on, a number keeps the bands of its gradient's and its
+  // Hessian's nonzeros: outside them the gradient is stored as zeros and
+  // the Hessian's storage is not read (a model's term couples a few states,
+  // so most of the triangle is never written). An operation runs over the
+  // hull of its operands' bands; the terms it skips are products with zero,
+  // so the numbers are those of the dense formulas (up to the sign of a
+  // zero). A constant (a parameter θ, a literal) has empty bands: a product
+  // with one is a scaling, a sum with one touches the value only. Below 8
+  // variables the bookkeeping costs more than it skips and is compiled out.
+  struct Bands {
+    IndexBand gradient, hessian;
+  };
+  struct NoBands {};
+  struct ZeroedTriangle {
+    Triangle at{};
+  };
+  struct OpenTriangle {
+    Triangle at;
+  };
+
+  bool constant() const { return bands_.gradient.empty(); }
+  IndexBand hessian_band() const {
+    if constexpr (kBanded) {
+      return bands_.hessian;
     } else {
-      return NoFlag{};
+      return {0, N};
     }
   }
-  void mark_variable() {
-    if constexpr (kConstantShortcut) constant_ = false;
+
+  // The Hessian's entries over `band`: this number's own storage where its
+  // band covers `band`, else `scratch` filled with its entries and zeros.
+  const double* hessian_over(IndexBand band, Triangle& scratch) const {
+    const IndexBand own = bands_.hessian;
+    if (own.contains(band)) return hessian_.at.data();
+    for (int i = band.lo; i < band.hi; ++i) {
+      const bool row_inside = !own.empty() && i >= own.lo && i < own.hi;
+      for (int j = band.lo; j <= i; ++j) scratch[packed(i, j)] = row_inside && j >= own.lo ? hessian_.at[packed(i, j)] : 0.0;
+    }
+    return scratch.data();
+  }
+
+  // Grows the Hessian's band to `band` (which holds it), writing zeros into
+  // the entries it gains.
+  void widen_hessian(IndexBand band) {
+    const IndexBand own = bands_.hessian;
+    if (own == band) return;
+    for (int i = band.lo; i < band.hi; ++i) {
+      const bool row_inside = !own.empty() && i >= own.lo && i < own.hi;
+      const int end = row_inside ? own.lo : i + 1;
+      for (int j = band.lo; j < end; ++j) hessian_.at[packed(i, j)] = 0.0;
+    }
+    bands_.hessian = band;
+  }
+
+  void copy_from(const SecondOrderScalar& other) {
+    value_ = other.value_;
+    bands_ = other.bands_;
+    gradient_ = other.gradient_;
+    const IndexBand band = bands_.hessian;
+    for (int i = band.lo; i < band.hi; ++i) {
+      const std::size_t row = packed(i, 0);
+      std::copy(other.hessian_.at.begin() + row + band.lo, other.hessian_.at.begin() + row + i + 1,
+                hessian_.at.begin() + row + band.lo);
+    }
   }
 
   double value_ = 0.0;
-  [[no_unique_address]] ConstantFlag constant_ = initial_flag();  // true: gradient and Hessian are zero
+  [[no_unique_address]] std::conditional_t<kBanded, Bands, NoBands> bands_;
   std::array<double, N> gradient_{};
-  std::array<double, kTriangle> hessian_{};  // (i, j), j ≤ i, row by row
+  std::conditional_t<kBanded, OpenTriangle, ZeroedTriangle> hessian_;  // (i, j), j ≤ i, row by row
 };
 
 // hessian = Σ_k μ_k ∇²f_k over the `count` outputs f_k = *output(k); an
@@ -320,13 +466,28 @@ class SecondOrderScalar {
 template <int N, class Output>
 void write_weighted_hessian(int count, const Eigen::Ref<const Eigen::VectorXd>& mu, Output&& output,
                             Eigen::Ref<Eigen::MatrixXd> hessian) {
-  for (int b = 0; b < N; ++b) {
-    for (int a = b; a < N; ++a) {
-      double sum = 0.0;
-      for (int k = 0; k < count; ++k) {
-        if (const SecondOrderScalar<N>* f = output(k)) sum += mu(k) * f->hessian(a, b);
+  if constexpr (SecondOrderScalar<N>::kBanded) {
+    // The sums of the dense loop below in the same order, without their
+    // terms outside each output's band (zeros).
+    hessian.setZero();
+    for (int k = 0; k < count; ++k) {
+      if (const SecondOrderScalar<N>* f = output(k)) {
+        const double weight = mu(k);
+        f->for_each_hessian_entry([&](int a, int b, double entry) { hessian(a, b) += weight * entry; });
       }
-      hessian(a, b) = hessian(b, a) = sum;
+    }
+    for (int b = 0; b < N; ++b) {
+      for (int a = b + 1; a < N; ++a) hessian(b, a) = hessian(a, b);
+    }
+  } else {
+    for (int b = 0; b < N; ++b) {
+      for (int a = b; a < N; ++a) {
+        double sum = 0.0;
+        for (int k = 0; k < count; ++k) {
+          if (const SecondOrderScalar<N>* f = output(k)) sum += mu(k) * f->hessian(a, b);
+        }
+        hessian(a, b) = hessian(b, a) = sum;
+      }
     }
   }
 }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -116,45 +118,75 @@ TEST(SecondOrderScalar, ArithmeticMatchesTheReference) {
   });
 }
 
-// Constants as SecondOrderScalar operands (a model's parameters θ are): from
-// 8 variables on, an operation with one takes the constant's shortcut, and
-// must give the numbers of the general formulas (as SecondOrderScalar<3>,
-// which has no shortcut, computes them) and of the reference.
+// Constants as SecondOrderScalar operands (a model's parameters θ are), and
+// variables far apart: from 8 variables on, a number keeps the bands its
+// derivatives live in, an operation with a constant is a scaling or touches
+// the value only, and an operation runs over the hull of its operands'
+// bands. Those must give the numbers of the dense formulas (as
+// SecondOrderScalar<3>, which has no bands, computes them) and of the
+// reference, with every entry outside the three variables' rows zero.
 template <int N>
-Derivatives with_constants_at(const Eigen::Vector3d& at) {
+Derivatives with_constants_at(const Eigen::Vector3d& at, const std::array<int, 3>& index) {
   using S = expr::SecondOrderScalar<N>;
-  const S x = S::variable(at(0), 0), y = S::variable(at(1), 1), z = S::variable(at(2), 2);
+  const S x = S::variable(at(0), index[0]), y = S::variable(at(1), index[1]), z = S::variable(at(2), index[2]);
   const S a = S(1.7), b = S(-0.6), c = S(2.5);
   S s = a * x + y * b - z / c + c / (x + 3.0) + (a - x) * (y + b) + exp(b) * z;
   s += a;
   s -= b * c;
-  s = s * (a + b) + exp(a * b - c / a) + sin(c);  // the last terms constant throughout
+  S t = x * x;  // a Hessian band of one variable, widened by the sums below
+  t += y * z;
+  t -= sin(z) / (y + 2.0);
+  t += atan2(x, z + 3.0);
+  s = s * (a + b) + exp(a * b - c / a) + sin(c) + t * x;  // exp(...) and sin(c) are constants
   Derivatives d;
   d.value = s.value();
   for (int i = 0; i < n; ++i) {
-    d.gradient(i) = s.gradient(i);
-    for (int j = 0; j < n; ++j) d.hessian(i, j) = s.hessian(i, j);
+    d.gradient(i) = s.gradient(index[static_cast<std::size_t>(i)]);
+    for (int j = 0; j < n; ++j) {
+      d.hessian(i, j) = s.hessian(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]);
+    }
   }
-  for (int i = n; i < N; ++i) EXPECT_EQ(s.gradient(i), 0.0);
+  for (int i = 0; i < N; ++i) {
+    const bool is_variable = std::find(index.begin(), index.end(), i) != index.end();
+    if (!is_variable) {
+      EXPECT_EQ(s.gradient(i), 0.0) << i;
+    }
+    for (int j = 0; j < N; ++j) {
+      if (!is_variable || std::find(index.begin(), index.end(), j) == index.end()) {
+        EXPECT_EQ(s.hessian(i, j), 0.0) << i << ", " << j;
+      }
+    }
+  }
   return d;
 }
 
-TEST(SecondOrderScalar, ConstantOperandsGiveTheGeneralFormulasNumbers) {
-  static_assert(!expr::SecondOrderScalar<3>::kConstantShortcut && expr::SecondOrderScalar<8>::kConstantShortcut);
-  static_assert(sizeof(expr::SecondOrderScalar<3>) == (1 + 3 + 6) * sizeof(double), "no flag without the shortcut");
-  expect_matches_reference([](auto x, auto y, auto z) -> decltype(x) {
+TEST(SecondOrderScalar, BandsAndConstantsGiveTheDenseFormulasNumbers) {
+  static_assert(!expr::SecondOrderScalar<3>::kBanded && expr::SecondOrderScalar<8>::kBanded);
+  static_assert(sizeof(expr::SecondOrderScalar<3>) == (1 + 3 + 6) * sizeof(double), "no bands below 8 variables");
+  const auto function = [](auto x, auto y, auto z) -> decltype(x) {
     using S = decltype(x);
     const S a = S(1.7), b = S(-0.6), c = S(2.5);
     S s = a * x + y * b - z / c + c / (x + 3.0) + (a - x) * (y + b) + exp(b) * z;
     s += a;
     s -= b * c;
-    return s * (a + b) + exp(a * b - c / a) + sin(c);
-  });
+    S t = x * x;
+    t += y * z;
+    t -= sin(z) / (y + 2.0);
+    t += atan2(x, z + 3.0);
+    return s * (a + b) + exp(a * b - c / a) + sin(c) + t * x;
+  };
+  expect_matches_reference(function);
   for (const Eigen::Vector3d& at : {Eigen::Vector3d(0.3, -0.7, 0.45), Eigen::Vector3d(-0.2, 0.55, 0.8)}) {
-    const Derivatives general = with_constants_at<3>(at), shortcut = with_constants_at<8>(at);
-    EXPECT_EQ(shortcut.value, general.value);
-    EXPECT_EQ(shortcut.gradient, general.gradient);
-    EXPECT_EQ(shortcut.hessian, general.hessian);
+    const Derivatives dense = with_constants_at<3>(at, {0, 1, 2});
+    expect_near(dense, reference(function, at), 1e-14, 1e-8);
+    for (const std::array<int, 3>& index : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{9, 2, 5},
+                                            std::array<int, 3>{3, 11, 0}, std::array<int, 3>{7, 6, 8}}) {
+      SCOPED_TRACE(::testing::Message() << "variables at " << index[0] << ", " << index[1] << ", " << index[2]);
+      const Derivatives banded = with_constants_at<12>(at, index);
+      EXPECT_EQ(banded.value, dense.value);
+      EXPECT_EQ(banded.gradient, dense.gradient);
+      EXPECT_EQ(banded.hessian, dense.hessian);
+    }
   }
 }
 
