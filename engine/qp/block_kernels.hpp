@@ -17,6 +17,7 @@ namespace hps::qp::detail::kernels {
 // (so the compiler unrolls it) and falls back to the run-time size.
 template <int Fixed>
 struct Size {
+  static constexpr int fixed = Fixed;
   int value;
   constexpr int operator()() const { return Fixed > 0 ? Fixed : value; }
 };
@@ -34,6 +35,35 @@ inline void dispatch(int size, Kernel&& kernel) {
   }
 }
 
+// The larger blocks (a plant of many states) are mostly structural zeros:
+// a model's terms couple a few states each, so its Hessian block and the
+// block's factor are sparse. Above the unrolled sizes the kernels below
+// skip the terms whose factor entry is zero; every other entry sees its
+// operations in the same order, so the numbers are the same (up to the
+// sign of a zero).
+
+// cholesky_in_place for a block above the unrolled sizes: column j loses
+// a(:, k) a(j, k) for each k < j whose a(j, k) is not zero, in ascending k.
+// On failure the block holds a partial factor (callers factor a copy).
+inline bool sparse_cholesky_in_place(double* a, Eigen::Index lda, int n, double* inverse_diagonal) {
+  for (int j = 0; j < n; ++j) {
+    double* column = a + j * lda;
+    for (int k = 0; k < j; ++k) {
+      const double ajk = a[j + k * lda];
+      if (ajk == 0.0) continue;
+      const double* previous = a + k * lda;
+      for (int i = j; i < n; ++i) column[i] -= previous[i] * ajk;
+    }
+    if (!(column[j] > 0.0)) return false;
+    const double diagonal = std::sqrt(column[j]);
+    column[j] = diagonal;
+    const double inverse = 1.0 / diagonal;
+    inverse_diagonal[j] = inverse;
+    for (int i = j + 1; i < n; ++i) column[i] *= inverse;
+  }
+  return true;
+}
+
 // a = L Lᵀ in place (lower triangle), and inverse_diagonal[j] = 1 / L_jj;
 // false if not numerically positive definite. Below the diagonal a column
 // is multiplied by its pivot's reciprocal (as LAPACK's potrf does), and the
@@ -43,21 +73,25 @@ inline bool cholesky_in_place(double* a, Eigen::Index lda, int size, double* inv
   bool ok = true;
   dispatch(size, [&](auto n_) {
     const int n = n_();
-    for (int j = 0; j < n && ok; ++j) {
-      double diagonal = a[j + j * lda];
-      for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
-      if (!(diagonal > 0.0)) {
-        ok = false;
-        break;
-      }
-      diagonal = std::sqrt(diagonal);
-      a[j + j * lda] = diagonal;
-      const double inverse = 1.0 / diagonal;
-      inverse_diagonal[j] = inverse;
-      for (int i = j + 1; i < n; ++i) {
-        double v = a[i + j * lda];
-        for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
-        a[i + j * lda] = v * inverse;
+    if constexpr (decltype(n_)::fixed == 0) {
+      ok = sparse_cholesky_in_place(a, lda, n, inverse_diagonal);
+    } else {
+      for (int j = 0; j < n && ok; ++j) {
+        double diagonal = a[j + j * lda];
+        for (int k = 0; k < j; ++k) diagonal -= a[j + k * lda] * a[j + k * lda];
+        if (!(diagonal > 0.0)) {
+          ok = false;
+          break;
+        }
+        diagonal = std::sqrt(diagonal);
+        a[j + j * lda] = diagonal;
+        const double inverse = 1.0 / diagonal;
+        inverse_diagonal[j] = inverse;
+        for (int i = j + 1; i < n; ++i) {
+          double v = a[i + j * lda];
+          for (int k = 0; k < j; ++k) v -= a[i + k * lda] * a[j + k * lda];
+          a[i + j * lda] = v * inverse;
+        }
       }
     }
   });
@@ -103,6 +137,9 @@ inline void right_solve_transposed(const double* L, Eigen::Index lda, const doub
       double* target = B + i * ldb;
       for (int j = 0; j < i; ++j) {
         const double l = L[i + j * lda];
+        if constexpr (decltype(n_)::fixed == 0) {
+          if (l == 0.0) continue;
+        }
         const double* source = B + j * ldb;
         for (Eigen::Index r = 0; r < rows; ++r) target[r] -= l * source[r];
       }
