@@ -53,6 +53,7 @@ class SecondOrderScalar {
  public:
   static constexpr int kTriangle = N * (N + 1) / 2;  // entries of the Hessian's lower triangle
   static constexpr bool kBanded = N >= 8;
+  using Gradient = std::array<double, N>;
   using Triangle = std::array<double, kTriangle>;
 
   SecondOrderScalar() requires(!kBanded) = default;
@@ -73,13 +74,18 @@ class SecondOrderScalar {
   // Variable `index` at `value`: gradient e_index, Hessian zero.
   static SecondOrderScalar variable(double value, int index) {
     SecondOrderScalar x(value);
-    x.gradient_[static_cast<std::size_t>(index)] = 1.0;
+    x.gradient_.at[static_cast<std::size_t>(index)] = 1.0;
     if constexpr (kBanded) x.bands_.gradient = {index, index + 1};
     return x;
   }
 
   double value() const { return value_; }
-  double gradient(int i) const { return gradient_[static_cast<std::size_t>(i)]; }
+  double gradient(int i) const {
+    if constexpr (kBanded) {
+      if (i < bands_.gradient.lo || i >= bands_.gradient.hi) return 0.0;
+    }
+    return gradient_.at[static_cast<std::size_t>(i)];
+  }
   double hessian(int i, int j) const {
     if (i < j) return hessian(j, i);
     if constexpr (kBanded) {
@@ -103,21 +109,25 @@ class SecondOrderScalar {
     SecondOrderScalar r(f);
     if constexpr (kBanded) {
       if (x.constant()) return r;
-      for (int i = 0; i < N; ++i) r.gradient_[i] = df * x.gradient_[i];
-      r.bands_.gradient = x.bands_.gradient;
-      const IndexBand band = r.bands_.hessian = hull(x.bands_.hessian, x.bands_.gradient);
+      const IndexBand gradient_band = r.bands_.gradient = x.bands_.gradient;
+      for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = df * x.gradient_.at[i];
+      const IndexBand band = r.bands_.hessian = hull(x.bands_.hessian, gradient_band);
+      Gradient gradient_scratch;
       Triangle scratch;
+      const double* xg = x.gradient_over(band, gradient_scratch);
       const double* xh = x.hessian_over(band, scratch);
       for (int i = band.lo; i < band.hi; ++i) {
         for (int j = band.lo; j <= i; ++j) {
           const std::size_t p = packed(i, j);
-          r.hessian_.at[p] = df * xh[p] + d2f * x.gradient_[i] * x.gradient_[j];
+          r.hessian_.at[p] = df * xh[p] + d2f * xg[i] * xg[j];
         }
       }
     } else {
       for (int i = 0, p = 0; i < N; ++i) {
-        r.gradient_[i] = df * x.gradient_[i];
-        for (int j = 0; j <= i; ++j, ++p) r.hessian_.at[p] = df * x.hessian_.at[p] + d2f * x.gradient_[i] * x.gradient_[j];
+        r.gradient_.at[i] = df * x.gradient_.at[i];
+        for (int j = 0; j <= i; ++j, ++p) {
+          r.hessian_.at[p] = df * x.hessian_.at[p] + d2f * x.gradient_.at[i] * x.gradient_.at[j];
+        }
       }
     }
     return r;
@@ -128,24 +138,28 @@ class SecondOrderScalar {
   static SecondOrderScalar chain(const SecondOrderScalar& a, const SecondOrderScalar& b, double f, double fa, double fb,
                                  double faa, double fab, double fbb) {
     SecondOrderScalar r(f);
-    IndexBand band{0, N};
+    IndexBand gradient_band{0, N}, band{0, N};
+    Gradient gradient_scratch_a, gradient_scratch_b;
     Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_.at.data();
+    const double* bg = b.gradient_.at.data();
     const double* ah = a.hessian_.at.data();
     const double* bh = b.hessian_.at.data();
     if constexpr (kBanded) {
       if (a.constant() && b.constant()) return r;
-      r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
-      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), r.bands_.gradient);
+      gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
+      ag = a.gradient_over(band, gradient_scratch_a);
+      bg = b.gradient_over(band, gradient_scratch_b);
       ah = a.hessian_over(band, scratch_a);
       bh = b.hessian_over(band, scratch_b);
     }
-    for (int i = 0; i < N; ++i) r.gradient_[i] = fa * a.gradient_[i] + fb * b.gradient_[i];
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = fa * ag[i] + fb * bg[i];
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * a.gradient_[i] * a.gradient_[j] +
-                           fbb * b.gradient_[i] * b.gradient_[j] +
-                           fab * (a.gradient_[i] * b.gradient_[j] + b.gradient_[i] * a.gradient_[j]);
+        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * ag[i] * ag[j] + fbb * bg[i] * bg[j] +
+                           fab * (ag[i] * bg[j] + bg[i] * ag[j]);
       }
     }
     return r;
@@ -158,15 +172,16 @@ class SecondOrderScalar {
     value_ += b.value_;
     if constexpr (kBanded) {
       if (b.constant()) return *this;
-      for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
-      bands_.gradient = hull(bands_.gradient, b.bands_.gradient);
+      const IndexBand gradient_band = b.bands_.gradient;
+      widen_gradient(hull(bands_.gradient, gradient_band));
+      for (int i = gradient_band.lo; i < gradient_band.hi; ++i) gradient_.at[i] += b.gradient_.at[i];
       const IndexBand band = b.bands_.hessian;
       widen_hessian(hull(bands_.hessian, band));
       for (int i = band.lo; i < band.hi; ++i) {
         for (int j = band.lo; j <= i; ++j) hessian_.at[packed(i, j)] += b.hessian_.at[packed(i, j)];
       }
     } else {
-      for (int i = 0; i < N; ++i) gradient_[i] += b.gradient_[i];
+      for (int i = 0; i < N; ++i) gradient_.at[i] += b.gradient_.at[i];
       for (int p = 0; p < kTriangle; ++p) hessian_.at[p] += b.hessian_.at[p];
     }
     return *this;
@@ -175,15 +190,16 @@ class SecondOrderScalar {
     value_ -= b.value_;
     if constexpr (kBanded) {
       if (b.constant()) return *this;
-      for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
-      bands_.gradient = hull(bands_.gradient, b.bands_.gradient);
+      const IndexBand gradient_band = b.bands_.gradient;
+      widen_gradient(hull(bands_.gradient, gradient_band));
+      for (int i = gradient_band.lo; i < gradient_band.hi; ++i) gradient_.at[i] -= b.gradient_.at[i];
       const IndexBand band = b.bands_.hessian;
       widen_hessian(hull(bands_.hessian, band));
       for (int i = band.lo; i < band.hi; ++i) {
         for (int j = band.lo; j <= i; ++j) hessian_.at[packed(i, j)] -= b.hessian_.at[packed(i, j)];
       }
     } else {
-      for (int i = 0; i < N; ++i) gradient_[i] -= b.gradient_[i];
+      for (int i = 0; i < N; ++i) gradient_.at[i] -= b.gradient_.at[i];
       for (int p = 0; p < kTriangle; ++p) hessian_.at[p] -= b.hessian_.at[p];
     }
     return *this;
@@ -217,24 +233,28 @@ class SecondOrderScalar {
 
   friend SecondOrderScalar operator*(const SecondOrderScalar& a, const SecondOrderScalar& b) {
     SecondOrderScalar r(a.value_ * b.value_);
-    IndexBand band{0, N};
+    IndexBand gradient_band{0, N}, band{0, N};
+    Gradient gradient_scratch_a, gradient_scratch_b;
     Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_.at.data();
+    const double* bg = b.gradient_.at.data();
     const double* ah = a.hessian_.at.data();
     const double* bh = b.hessian_.at.data();
     if constexpr (kBanded) {
       if (a.constant()) return b.scaled(a.value_);
       if (b.constant()) return a.scaled(b.value_);
-      r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
-      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), r.bands_.gradient);
+      gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
+      ag = a.gradient_over(band, gradient_scratch_a);
+      bg = b.gradient_over(band, gradient_scratch_b);
       ah = a.hessian_over(band, scratch_a);
       bh = b.hessian_over(band, scratch_b);
     }
-    for (int i = 0; i < N; ++i) r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = a.value_ * bg[i] + b.value_ * ag[i];
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        r.hessian_.at[p] =
-            a.value_ * bh[p] + b.value_ * ah[p] + a.gradient_[i] * b.gradient_[j] + a.gradient_[j] * b.gradient_[i];
+        r.hessian_.at[p] = a.value_ * bh[p] + b.value_ * ah[p] + ag[i] * bg[j] + ag[j] * bg[i];
       }
     }
     return r;
@@ -245,22 +265,29 @@ class SecondOrderScalar {
     const double inverse = 1.0 / b.value_;
     SecondOrderScalar q(a.value_ * inverse);
     IndexBand band{0, N};
+    Gradient gradient_scratch_a, gradient_scratch_b;
     Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_.at.data();
+    const double* bg = b.gradient_.at.data();
     const double* ah = a.hessian_.at.data();
     const double* bh = b.hessian_.at.data();
     if constexpr (kBanded) {
       if (b.constant()) return a.scaled(inverse);
       q.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
       band = q.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), q.bands_.gradient);
+      ag = a.gradient_over(band, gradient_scratch_a);
+      bg = b.gradient_over(band, gradient_scratch_b);
       ah = a.hessian_over(band, scratch_a);
       bh = b.hessian_over(band, scratch_b);
     }
-    for (int i = 0; i < N; ++i) q.gradient_[i] = (a.gradient_[i] - q.value_ * b.gradient_[i]) * inverse;
+    // Over the Hessian's band (zeros outside the gradient's), which the
+    // Hessian's terms read.
+    for (int i = band.lo; i < band.hi; ++i) q.gradient_.at[i] = (ag[i] - q.value_ * bg[i]) * inverse;
+    const double* qg = q.gradient_.at.data();
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - b.gradient_[i] * q.gradient_[j] - q.gradient_[i] * b.gradient_[j]) *
-                           inverse;
+        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - bg[i] * qg[j] - qg[i] * bg[j]) * inverse;
       }
     }
     return q;
@@ -375,22 +402,24 @@ class SecondOrderScalar {
       if (constant()) return r;
       r.bands_ = bands_;
     }
-    for (int i = 0; i < N; ++i) r.gradient_[i] = c * gradient_[i];
     if constexpr (kBanded) {
+      const IndexBand gradient_band = bands_.gradient;
+      for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = c * gradient_.at[i];
       const IndexBand band = bands_.hessian;
       for (int i = band.lo; i < band.hi; ++i) {
         for (int j = band.lo; j <= i; ++j) r.hessian_.at[packed(i, j)] = c * hessian_.at[packed(i, j)];
       }
     } else {
+      for (int i = 0; i < N; ++i) r.gradient_.at[i] = c * gradient_.at[i];
       for (int p = 0; p < kTriangle; ++p) r.hessian_.at[p] = c * hessian_.at[p];
     }
     return r;
   }
 
   // From 8 variables on, a number keeps the bands of its gradient's and its
-  // Hessian's nonzeros: outside them the gradient is stored as zeros and
-  // the Hessian's storage is not read (a model's term couples a few states,
-  // so most of the triangle is never written). An operation runs over the
+  // Hessian's nonzeros, and outside them its storage is neither written nor
+  // read (a model's term couples a few states, so most of the triangle
+  // stays untouched). An operation runs over the
   // hull of its operands' bands; the terms it skips are products with zero,
   // so the numbers are those of the dense formulas (up to the sign of a
   // zero). A constant (a parameter θ, a literal) has empty bands: a product
@@ -400,6 +429,12 @@ class SecondOrderScalar {
     IndexBand gradient, hessian;
   };
   struct NoBands {};
+  struct ZeroedGradient {
+    Gradient at{};
+  };
+  struct OpenGradient {
+    Gradient at;
+  };
   struct ZeroedTriangle {
     Triangle at{};
   };
@@ -428,6 +463,24 @@ class SecondOrderScalar {
     return scratch.data();
   }
 
+  // The gradient's entries over `band`: its own storage where its band
+  // covers `band`, else `scratch` filled with its entries and zeros.
+  const double* gradient_over(IndexBand band, Gradient& scratch) const {
+    const IndexBand own = bands_.gradient;
+    if (own.contains(band)) return gradient_.at.data();
+    for (int i = band.lo; i < band.hi; ++i) scratch[i] = i >= own.lo && i < own.hi ? gradient_.at[i] : 0.0;
+    return scratch.data();
+  }
+
+  void widen_gradient(IndexBand band) {
+    const IndexBand own = bands_.gradient;
+    if (own == band) return;
+    for (int i = band.lo; i < band.hi; ++i) {
+      if (own.empty() || i < own.lo || i >= own.hi) gradient_.at[i] = 0.0;
+    }
+    bands_.gradient = band;
+  }
+
   // Grows the Hessian's band to `band` (which holds it), writing zeros into
   // the entries it gains.
   void widen_hessian(IndexBand band) {
@@ -444,7 +497,9 @@ class SecondOrderScalar {
   void copy_from(const SecondOrderScalar& other) {
     value_ = other.value_;
     bands_ = other.bands_;
-    gradient_ = other.gradient_;
+    const IndexBand gradient_band = bands_.gradient;
+    std::copy(other.gradient_.at.begin() + gradient_band.lo, other.gradient_.at.begin() + gradient_band.hi,
+              gradient_.at.begin() + gradient_band.lo);
     const IndexBand band = bands_.hessian;
     for (int i = band.lo; i < band.hi; ++i) {
       const std::size_t row = packed(i, 0);
@@ -455,7 +510,7 @@ class SecondOrderScalar {
 
   double value_ = 0.0;
   [[no_unique_address]] std::conditional_t<kBanded, Bands, NoBands> bands_;
-  std::array<double, N> gradient_{};
+  std::conditional_t<kBanded, OpenGradient, ZeroedGradient> gradient_;
   std::conditional_t<kBanded, OpenTriangle, ZeroedTriangle> hessian_;  // (i, j), j ≤ i, row by row
 };
 
