@@ -87,11 +87,11 @@ class SecondOrderScalar {
     return gradient_.at[static_cast<std::size_t>(i)];
   }
   double hessian(int i, int j) const {
-    if (i < j) return hessian(j, i);
     if constexpr (kBanded) {
+      if (i < j) return hessian(j, i);
       if (j < bands_.hessian.lo || i >= bands_.hessian.hi) return 0.0;
     }
-    return hessian_.at[packed(i, j)];
+    return i >= j ? hessian_.at[packed(i, j)] : hessian_.at[packed(j, i)];
   }
 
   // f(entry (i, j), its value) for each stored entry of the Hessian's lower
@@ -137,32 +137,20 @@ class SecondOrderScalar {
   // derivatives at the values of a and b.
   static SecondOrderScalar chain(const SecondOrderScalar& a, const SecondOrderScalar& b, double f, double fa, double fb,
                                  double faa, double fab, double fbb) {
-    SecondOrderScalar r(f);
-    IndexBand gradient_band{0, N}, band{0, N};
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_.at.data();
-    const double* bg = b.gradient_.at.data();
-    const double* ah = a.hessian_.at.data();
-    const double* bh = b.hessian_.at.data();
     if constexpr (kBanded) {
-      if (a.constant() && b.constant()) return r;
-      gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
-      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
-      ag = a.gradient_over(band, gradient_scratch_a);
-      bg = b.gradient_over(band, gradient_scratch_b);
-      ah = a.hessian_over(band, scratch_a);
-      bh = b.hessian_over(band, scratch_b);
-    }
-    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = fa * ag[i] + fb * bg[i];
-    for (int i = band.lo; i < band.hi; ++i) {
-      for (int j = band.lo; j <= i; ++j) {
-        const std::size_t p = packed(i, j);
-        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * ag[i] * ag[j] + fbb * bg[i] * bg[j] +
-                           fab * (ag[i] * bg[j] + bg[i] * ag[j]);
+      return banded_chain(a, b, f, fa, fb, faa, fab, fbb);
+    } else {
+      SecondOrderScalar r(f);
+      for (int i = 0, p = 0; i < N; ++i) {
+        r.gradient_.at[i] = fa * a.gradient_.at[i] + fb * b.gradient_.at[i];
+        for (int j = 0; j <= i; ++j, ++p) {
+          r.hessian_.at[p] = fa * a.hessian_.at[p] + fb * b.hessian_.at[p] +
+                             faa * a.gradient_.at[i] * a.gradient_.at[j] + fbb * b.gradient_.at[i] * b.gradient_.at[j] +
+                             fab * (a.gradient_.at[i] * b.gradient_.at[j] + b.gradient_.at[i] * a.gradient_.at[j]);
+        }
       }
+      return r;
     }
-    return r;
   }
 
   SecondOrderScalar operator+() const { return *this; }
@@ -231,66 +219,42 @@ class SecondOrderScalar {
     return chain(a, c * inverse, -c * inverse * inverse, 2.0 * c * inverse * inverse * inverse);
   }
 
-  friend SecondOrderScalar operator*(const SecondOrderScalar& a, const SecondOrderScalar& b) {
-    SecondOrderScalar r(a.value_ * b.value_);
-    IndexBand gradient_band{0, N}, band{0, N};
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_.at.data();
-    const double* bg = b.gradient_.at.data();
-    const double* ah = a.hessian_.at.data();
-    const double* bh = b.hessian_.at.data();
+  // Forced: beside the banded form GCC stops inlining the small dense
+  // products (SecondOrderScalar<3>'s), a call per operation of the paper's
+  // plants.
+  [[gnu::always_inline]] friend SecondOrderScalar operator*(const SecondOrderScalar& a, const SecondOrderScalar& b) {
     if constexpr (kBanded) {
-      if (a.constant()) return b.scaled(a.value_);
-      if (b.constant()) return a.scaled(b.value_);
-      gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
-      band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
-      ag = a.gradient_over(band, gradient_scratch_a);
-      bg = b.gradient_over(band, gradient_scratch_b);
-      ah = a.hessian_over(band, scratch_a);
-      bh = b.hessian_over(band, scratch_b);
-    }
-    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = a.value_ * bg[i] + b.value_ * ag[i];
-    for (int i = band.lo; i < band.hi; ++i) {
-      for (int j = band.lo; j <= i; ++j) {
-        const std::size_t p = packed(i, j);
-        r.hessian_.at[p] = a.value_ * bh[p] + b.value_ * ah[p] + ag[i] * bg[j] + ag[j] * bg[i];
+      return banded_product(a, b);
+    } else {
+      SecondOrderScalar r(a.value_ * b.value_);
+      for (int i = 0, p = 0; i < N; ++i) {
+        r.gradient_.at[i] = a.value_ * b.gradient_.at[i] + b.value_ * a.gradient_.at[i];
+        for (int j = 0; j <= i; ++j, ++p) {
+          r.hessian_.at[p] = a.value_ * b.hessian_.at[p] + b.value_ * a.hessian_.at[p] +
+                             a.gradient_.at[i] * b.gradient_.at[j] + a.gradient_.at[j] * b.gradient_.at[i];
+        }
       }
+      return r;
     }
-    return r;
   }
 
   // q = a/b from a = q b: q' = (a' − q b')/b, q'' = (a'' − q b'' − b' q'ᵀ − q' b'ᵀ)/b.
   friend SecondOrderScalar operator/(const SecondOrderScalar& a, const SecondOrderScalar& b) {
-    const double inverse = 1.0 / b.value_;
-    SecondOrderScalar q(a.value_ * inverse);
-    IndexBand band{0, N};
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_.at.data();
-    const double* bg = b.gradient_.at.data();
-    const double* ah = a.hessian_.at.data();
-    const double* bh = b.hessian_.at.data();
     if constexpr (kBanded) {
-      if (b.constant()) return a.scaled(inverse);
-      q.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
-      band = q.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), q.bands_.gradient);
-      ag = a.gradient_over(band, gradient_scratch_a);
-      bg = b.gradient_over(band, gradient_scratch_b);
-      ah = a.hessian_over(band, scratch_a);
-      bh = b.hessian_over(band, scratch_b);
-    }
-    // Over the Hessian's band (zeros outside the gradient's), which the
-    // Hessian's terms read.
-    for (int i = band.lo; i < band.hi; ++i) q.gradient_.at[i] = (ag[i] - q.value_ * bg[i]) * inverse;
-    const double* qg = q.gradient_.at.data();
-    for (int i = band.lo; i < band.hi; ++i) {
-      for (int j = band.lo; j <= i; ++j) {
-        const std::size_t p = packed(i, j);
-        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - bg[i] * qg[j] - qg[i] * bg[j]) * inverse;
+      return banded_quotient(a, b);
+    } else {
+      const double inverse = 1.0 / b.value_;
+      SecondOrderScalar q(a.value_ * inverse);
+      for (int i = 0; i < N; ++i) q.gradient_.at[i] = (a.gradient_.at[i] - q.value_ * b.gradient_.at[i]) * inverse;
+      for (int i = 0, p = 0; i < N; ++i) {
+        for (int j = 0; j <= i; ++j, ++p) {
+          q.hessian_.at[p] = (a.hessian_.at[p] - q.value_ * b.hessian_.at[p] - b.gradient_.at[i] * q.gradient_.at[j] -
+                              q.gradient_.at[i] * b.gradient_.at[j]) *
+                             inverse;
+        }
       }
+      return q;
     }
-    return q;
   }
 
   // Comparisons look at values only, as AutoDiffScalar's do.
@@ -401,8 +365,6 @@ class SecondOrderScalar {
     if constexpr (kBanded) {
       if (constant()) return r;
       r.bands_ = bands_;
-    }
-    if constexpr (kBanded) {
       const IndexBand gradient_band = bands_.gradient;
       for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = c * gradient_.at[i];
       const IndexBand band = bands_.hessian;
@@ -412,6 +374,77 @@ class SecondOrderScalar {
     } else {
       for (int i = 0; i < N; ++i) r.gradient_.at[i] = c * gradient_.at[i];
       for (int p = 0; p < kTriangle; ++p) r.hessian_.at[p] = c * hessian_.at[p];
+    }
+    return r;
+  }
+
+  // The banded forms of the binary operations (see Bands).
+  static SecondOrderScalar banded_product(const SecondOrderScalar& a, const SecondOrderScalar& b) {
+    if (a.constant()) return b.scaled(a.value_);
+    if (b.constant()) return a.scaled(b.value_);
+    SecondOrderScalar r(a.value_ * b.value_);
+    const IndexBand gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+    const IndexBand band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
+    Gradient gradient_scratch_a, gradient_scratch_b;
+    Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_over(band, gradient_scratch_a);
+    const double* bg = b.gradient_over(band, gradient_scratch_b);
+    const double* ah = a.hessian_over(band, scratch_a);
+    const double* bh = b.hessian_over(band, scratch_b);
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = a.value_ * bg[i] + b.value_ * ag[i];
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        r.hessian_.at[p] = a.value_ * bh[p] + b.value_ * ah[p] + ag[i] * bg[j] + ag[j] * bg[i];
+      }
+    }
+    return r;
+  }
+
+  static SecondOrderScalar banded_quotient(const SecondOrderScalar& a, const SecondOrderScalar& b) {
+    const double inverse = 1.0 / b.value_;
+    SecondOrderScalar q(a.value_ * inverse);
+    if (b.constant()) return a.scaled(inverse);
+    q.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+    const IndexBand band = q.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), q.bands_.gradient);
+    Gradient gradient_scratch_a, gradient_scratch_b;
+    Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_over(band, gradient_scratch_a);
+    const double* bg = b.gradient_over(band, gradient_scratch_b);
+    const double* ah = a.hessian_over(band, scratch_a);
+    const double* bh = b.hessian_over(band, scratch_b);
+    // Over the Hessian's band (zeros outside the gradient's), which the
+    // Hessian's terms read.
+    for (int i = band.lo; i < band.hi; ++i) q.gradient_.at[i] = (ag[i] - q.value_ * bg[i]) * inverse;
+    const double* qg = q.gradient_.at.data();
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - bg[i] * qg[j] - qg[i] * bg[j]) * inverse;
+      }
+    }
+    return q;
+  }
+
+  static SecondOrderScalar banded_chain(const SecondOrderScalar& a, const SecondOrderScalar& b, double f, double fa,
+                                        double fb, double faa, double fab, double fbb) {
+    SecondOrderScalar r(f);
+    if (a.constant() && b.constant()) return r;
+    const IndexBand gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
+    const IndexBand band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
+    Gradient gradient_scratch_a, gradient_scratch_b;
+    Triangle scratch_a, scratch_b;
+    const double* ag = a.gradient_over(band, gradient_scratch_a);
+    const double* bg = b.gradient_over(band, gradient_scratch_b);
+    const double* ah = a.hessian_over(band, scratch_a);
+    const double* bh = b.hessian_over(band, scratch_b);
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = fa * ag[i] + fb * bg[i];
+    for (int i = band.lo; i < band.hi; ++i) {
+      for (int j = band.lo; j <= i; ++j) {
+        const std::size_t p = packed(i, j);
+        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * ag[i] * ag[j] + fbb * bg[i] * bg[j] +
+                           fab * (ag[i] * bg[j] + bg[i] * ag[j]);
+      }
     }
     return r;
   }
