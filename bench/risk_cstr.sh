@@ -77,8 +77,26 @@ inside = sum(e["interval"][0] <= ref <= e["interval"][1] for e in est)
 p = [e["probability"] for e in est]
 covs = [e["cov"] for e in est if e["cov"] is not None]
 print(f"{stage}: {inside}/{repeat} {est[0]['method']} intervals hold the reference {ref:.4g}; "
-      f"estimates mean {statistics.mean(p):.4g}, observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
+      f"estimates mean {statistics.mean(p):.4g} (s.e. {statistics.stdev(p) / repeat ** 0.5:.2g}), "
+      f"observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
       f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
+if stage == "coverage":  # the intervals subset simulation's two CoVs and their mixtures would give
+    import math
+    def held(cov2):
+        return sum(e["probability"] * math.exp(-1.959964 * math.sqrt(math.log1p(c2))) <= ref <=
+                   e["probability"] * math.exp(1.959964 * math.sqrt(math.log1p(c2))) for e, c2 in zip(est, cov2))
+    a = [e["cov_uncorrelated_levels"] ** 2 for e in est]
+    b = [e["cov_correlated_levels"] ** 2 for e in est]
+    obs2 = (statistics.stdev(p) / statistics.mean(p)) ** 2
+    print(f"  mean CoV: levels uncorrelated {statistics.mean(math.sqrt(x) for x in a):.3f}, "
+          f"fully correlated {statistics.mean(math.sqrt(x) for x in b):.3f}; the level correlation the observed "
+          f"CoV implies {(obs2 - statistics.mean(a)) / (statistics.mean(b) - statistics.mean(a)):.3f}")
+    def level_covs(e):  # δ_j of each level, from its p_j and γ_j (N = 800 points per level)
+        return [math.sqrt((1 - l["probability"]) / (l["probability"] * 800) * (1 + l["gamma"])) for l in e["levels"]]
+    for rho in (0.0, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0):  # levels i, j correlated by rho^|i-j|
+        c2 = [sum(rho ** abs(i - j) * a_ * b_ for i, a_ in enumerate(d) for j, b_ in enumerate(d))
+              for d in map(level_covs, est)]
+        print(f"  intervals with successive levels correlated by {rho}: {held(c2)}/{repeat}")
 PY
       ;;
     *) echo "risk_cstr: unknown stage $stage" >&2; exit 2 ;;

@@ -23,7 +23,7 @@ constexpr const char* kMarker = "UNFINISHED";
 // (or an empty one) is replaced as a whole.
 bool written_by_hps(const fs::path& folder) {
   for (const char* name : {"summary.json", "simulate.json", "compare.json", "converge.json", "risk.json",
-                           "checkpoint.hpsstate", "shard.hpsstate"}) {
+                           "checkpoint.hpsstate", "shard.hpsstate", "risk_shard.hpsstate"}) {
     if (fs::exists(folder / name)) return true;
   }
   return false;

@@ -27,7 +27,8 @@ class PublishedFolder {
   // created, when the target is not a folder hps may replace: a file, the
   // current directory or one above it, or a non-empty folder without any of
   // the files an hps command writes (summary.json, simulate.json,
-  // compare.json, converge.json, risk.json, checkpoint.hpsstate, shard.hpsstate).
+  // compare.json, converge.json, risk.json, checkpoint.hpsstate, shard.hpsstate,
+  // risk_shard.hpsstate).
   explicit PublishedFolder(const std::filesystem::path& target);
   // Not published (an error was thrown): removes the staging folder, so a
   // write error leaves nothing half-written, and the target if this object

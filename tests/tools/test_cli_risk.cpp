@@ -152,4 +152,76 @@ TEST(CliRisk, ScenarioWithoutEventsIsBadInput) {
   EXPECT_NE(run.output.find("defines no [[events]]"), std::string::npos) << run.output;
 }
 
+// `hps risk --shard i/K` in K folders, then `hps merge`: the risk.json of
+// one process, byte for byte, for Monte Carlo (2 events of 2,100 loops: 3
+// batches of 1,024 each, so that 2 shards hold 2 and 1 of them) and
+// importance sampling (2,100 loops after the 36 of the surrogate); the
+// shards given in any order, on other thread counts.
+TEST(CliRisk, ShardsMergeToTheRiskJsonOfOneProcess) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  for (const std::string& options : {std::string(" --method mc --max-runs 2100"),
+                                    std::string(" --event warm --method importance --max-runs 2136")}) {
+    SCOPED_TRACE(options);
+    const std::string base = "risk " + scenario.string() + options + " --seed 4";
+    const fs::path whole = folder.path() / "whole";
+    fs::remove_all(whole);
+    ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+    for (int count : {2, 3}) {
+      SCOPED_TRACE(count);
+      std::string shards;
+      for (int i = count - 1; i >= 0; --i) {
+        const fs::path part = folder.path() / ("shard" + std::to_string(i) + "of" + std::to_string(count));
+        const auto run = hps(base + " --threads " + std::to_string(1 + i % 2) + " --shard " + std::to_string(i) + "/" +
+                             std::to_string(count) + " --out " + part.string());
+        ASSERT_EQ(run.exit_code, 0) << run.output;
+        EXPECT_TRUE(fs::exists(part / "risk_shard.hpsstate"));
+        EXPECT_FALSE(fs::exists(part / "risk.json"));
+        shards += " " + part.string();
+      }
+      const fs::path merged = folder.path() / ("merged" + std::to_string(count));
+      fs::remove_all(merged);
+      const auto merge = hps("merge " + merged.string() + shards);
+      ASSERT_EQ(merge.exit_code, 0) << merge.output;
+      EXPECT_EQ(hps::testing::file_text(merged / "risk.json"), hps::testing::file_text(whole / "risk.json"));
+      EXPECT_FALSE(fs::exists(merged / "checkpoint.hpsstate"));
+    }
+  }
+}
+
+TEST(CliRisk, ShardsThatAreNotAllOfOneEstimateAreRefused) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  const std::string base = "risk " + scenario.string() + " --event warm --method mc --max-runs 300 --threads 1";
+  const fs::path a = folder.path() / "a", b = folder.path() / "b", c = folder.path() / "c";
+  ASSERT_EQ(hps(base + " --seed 1 --shard 0/2 --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(hps(base + " --seed 2 --shard 1/2 --out " + b.string()).exit_code, 0);
+  ASSERT_EQ(hps(base + " --seed 1 --shard 0/3 --out " + c.string()).exit_code, 0);
+  const auto missing = hps("merge " + (folder.path() / "m1").string() + " " + a.string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("shard 1 of 2 is missing"), std::string::npos) << missing.output;
+  const auto other_seed = hps("merge " + (folder.path() / "m2").string() + " " + a.string() + " " + b.string());
+  EXPECT_EQ(other_seed.exit_code, 2) << other_seed.output;
+  EXPECT_NE(other_seed.output.find("risk.seed (was 1, now 2)"), std::string::npos) << other_seed.output;
+  const auto other_cut = hps("merge " + (folder.path() / "m3").string() + " " + a.string() + " " + c.string());
+  EXPECT_EQ(other_cut.exit_code, 2) << other_cut.output;
+  EXPECT_NE(other_cut.output.find("is one of 2"), std::string::npos) << other_cut.output;
+  EXPECT_FALSE(fs::exists(folder.path() / "m2"));
+}
+
+// Subset simulation's levels (and auto's choice) depend on the closed loops
+// before them: --shard says so, naming the option, before creating anything.
+TEST(CliRisk, ShardOfAnAdaptiveEstimateIsRefusedNamingTheOption) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  for (const std::string method : {"subset", "auto"}) {
+    const fs::path out = folder.path() / method;
+    const auto run = hps("risk " + scenario.string() + " --method " + method + " --shard 0/2 --out " + out.string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("--shard: only with --method mc or importance (" + method), std::string::npos)
+        << run.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace

@@ -13,6 +13,7 @@
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/event_risks.hpp"
 #include "tools/hps/run_arguments.hpp"
 #include "tools/hps/study_files.hpp"
 #include "tools/hps/study_outputs.hpp"
@@ -88,11 +89,14 @@ int merge(const MergeArguments& args, const mpc::ModelRegistry& registry) {
 
 void add_merge_command(CLI::App& app, const mpc::ModelRegistry& registry, int& exit_code) {
   auto args = std::make_shared<MergeArguments>();
-  CLI::App* cmd = app.add_subcommand("merge", "Merge the shards of one study (hps run --shard i/K) into its results");
+  CLI::App* cmd = app.add_subcommand("merge", "Merge the shards of one study (hps run --shard i/K, hps risk --shard i/K) into its results");
   cmd->add_option("out", args->out, "Output folder (new or empty)")->required();
   cmd->add_option("shards", args->shards, "The shards' output folders")->required();
   add_format_option(*cmd, args->format);
-  cmd->callback([args, &registry, &exit_code] { exit_code = merge(*args, registry); });
+  cmd->callback([args, &registry, &exit_code] {
+    const bool risk = std::filesystem::exists(std::filesystem::path(args->shards.front()) / kRiskShardFile);
+    exit_code = risk ? merge_risk_shards(args->out, args->shards, registry) : merge(*args, registry);
+  });
 }
 
 }  // namespace hps::cli

@@ -12,7 +12,9 @@ namespace {
 
 namespace rel = uq::reliability;
 
-void print_event(const EventRisk& r) {
+}  // namespace
+
+void print_event_risk(const EventRisk& r) {
   const uq::Event& event = *r.event;
   const rel::RiskEstimate& e = r.estimate;
   std::printf("%s (%s %s %g", event.name.c_str(), event.quantity.c_str(), hps::uq::direction_name(event.direction),
@@ -32,6 +34,8 @@ void print_event(const EventRisk& r) {
   if (!e.complete) std::printf("  incomplete: the run budget ended before a level hit the event\n");
   std::fflush(stdout);
 }
+
+namespace {
 
 int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribution* distribution) {
   const bool ranked = distribution && distribution->ranks() > 1;
@@ -74,10 +78,10 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribu
                 args.method.c_str(), options.confidence, static_cast<unsigned long long>(options.seed));
     std::fflush(stdout);
   }
-  run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event : nullptr, spread.get());
+  run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event_risk : nullptr, spread.get());
   if (writer) {
     if (ranked) std::printf("hps: %d MPI ranks\n", distribution->ranks());
-    std::printf("wrote %s/risk.json\n", folder.c_str());
+    std::printf("wrote %s/%s\n", folder.c_str(), args.shard.empty() ? "risk.json" : kRiskShardFile);
   }
   return kSuccess;
 }

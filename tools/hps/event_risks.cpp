@@ -52,6 +52,7 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
                         {"probability", l.probability},
                         {"gamma", l.gamma},
                         {"acceptance", finite_or_null(l.acceptance)},
+                        {"proposal_scale", finite_or_null(l.proposal_scale)},
                         {"runs", l.runs}});
     }
     j["levels"] = levels;
@@ -133,12 +134,26 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 }
 
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
-                         const std::function<void(const EventRisk&)>& report, rel::BatchSpread* spread) {
+                         const std::function<void(const EventRisk&)>& report, rel::BatchSpread* spread,
+                         const rel::RiskCheckpoint* merged) {
   namespace fs = std::filesystem;
   RiskStudy study;
   study.options = risk_options(args, scenario);
   study.method = args.method;
   const std::vector<const uq::Event*> events = chosen_events(args, scenario);
+  const bool sharded = !args.shard.empty();
+  if (sharded) {
+    const uq::ShardOptions shard = parse_shard(args.shard);
+    study.options.shard = rel::RiskShard{shard.index, shard.count};
+    if (study.options.method != rel::RiskMethod::MonteCarlo && study.options.method != rel::RiskMethod::Importance) {
+      throw std::invalid_argument("--shard: only with --method mc or importance (" + args.method +
+                                  ": subset simulation's levels, and auto's choice, follow from the closed loops "
+                                  "before them, so its shares cannot run apart; MPI ranks share them instead)");
+    }
+    if (spread) throw std::invalid_argument("--shard: not with mpirun (the ranks already share the batches)");
+    if (args.resume) throw std::invalid_argument("--shard: not with --resume (a shard that stopped is run again)");
+    if (folder.empty()) throw std::invalid_argument("--shard: needs an output folder (for risk_shard.hpsstate)");
+  }
   for (const uq::Event* e : events) throw_if_any(rel::validate(scenario, *e, study.options));  // before any folder
   if (folder.empty() && args.resume && !spread) {
     throw std::invalid_argument("resume: needs an output folder (the checkpoint is kept there)");
@@ -147,7 +162,7 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     throw std::invalid_argument(std::string(args.resume ? "--resume" : "--checkpoint-seconds") +
                                 ": not with mpirun (ranks write no checkpoints; resume without mpirun)");
   }
-  const bool checkpointed = !folder.empty() && !spread;
+  const bool checkpointed = !folder.empty() && !spread && !sharded;
 
   std::unique_ptr<io::PublishedFolder> published;  // locked now, published whole at the end
   rel::RiskCheckpoint checkpoint;
@@ -161,7 +176,14 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     const uq::StudyIdentity settings = scenario_identity(scenario);
     checkpoint.identity.insert(checkpoint.identity.end(), settings.begin(), settings.end());
     rel::RiskCheckpoint recorded;
-    if (fs::exists(checkpoint_path)) {
+    if (merged) {
+      const std::string changed = uq::identity_difference(merged->identity, checkpoint.identity);
+      if (!changed.empty()) {
+        throw std::invalid_argument("the shards are of other estimates than " + scenario.source +
+                                    " gives now; changed: " + changed);
+      }
+      recorded = *merged;
+    } else if (fs::exists(checkpoint_path)) {
       if (!args.resume) {
         throw std::invalid_argument(checkpoint_path + " holds an unfinished risk estimate: pass --resume to continue "
                                     "it, or remove it to start again");
@@ -185,6 +207,10 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     published->create_target();
   }
   CheckpointWriter writer(checkpoint_path, args.checkpoint_seconds, args.kill_after_checkpoint);
+  rel::RiskCheckpoint shard_file;
+  if (sharded) {
+    for (const uq::Event* e : events) shard_file.events.emplace_back(e->name, rel::RiskJournal{});
+  }
   for (std::size_t i = 0; i < events.size(); ++i) {
     rel::RiskOptions options = study.options;
     options.spread = spread;
@@ -192,10 +218,25 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
       options.journal = &checkpoint.events[i].second;
       options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
     }
+    if (sharded) options.journal = &shard_file.events[i].second;
     study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
-    if (report) report(study.events.back());
+    if (report && !sharded) report(study.events.back());
   }
-  if (published) {
+  if (sharded) {
+    // What `hps merge` needs besides the closed loops: which share this is,
+    // and what the estimates were asked with beyond their identity.
+    shard_file.identity = rel::risk_identity(study.options, events);
+    const uq::StudyIdentity settings = scenario_identity(scenario);
+    shard_file.identity.insert(shard_file.identity.end(), settings.begin(), settings.end());
+    shard_file.identity.insert(shard_file.identity.end(),
+                               {{"shard.index", std::to_string(study.options.shard->index)},
+                                {"shard.count", std::to_string(study.options.shard->count)},
+                                {"shard.scenario_file", args.scenario},
+                                {"shard.method", args.method}});
+    rel::write_risk_checkpoint(published->file(kRiskShardFile), shard_file);
+    published->publish();
+    study.folder = folder;
+  } else if (published) {
     io::write_text_file(published->file("risk.json"), risk_json(scenario, study).dump(2));
     published->publish();
     study.folder = folder;

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hps/mpc/model_registry.hpp"
+#include "hps/uq/reliability/risk_checkpoint.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
 #include "hps/uq/study/scenario.hpp"
 #include "tools/hps/risk_arguments.hpp"
@@ -49,9 +51,28 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 // (MPI ranks, each calling this with the same arguments and only rank 0
 // with a folder) the batches of closed loops are shared among the ranks and
 // no checkpoint is kept.
+//
+// With args.shard ("i/K"; Monte Carlo and importance sampling only) only
+// the shard's batches of closed loops run (uq/reliability/risk_shard.hpp);
+// `folder` gets risk_shard.hpsstate instead of risk.json, and the estimates
+// returned (and reported) are not the events'. With `merged` (hps merge: the
+// shards' closed loops interleaved, with their identity) the estimates
+// start from it as from a checkpoint, which must be of the same estimates.
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
                          const std::function<void(const EventRisk&)>& report,
-                         uq::reliability::BatchSpread* spread = nullptr);
+                         uq::reliability::BatchSpread* spread = nullptr,
+                         const uq::reliability::RiskCheckpoint* merged = nullptr);
+
+inline constexpr const char* kRiskShardFile = "risk_shard.hpsstate";
+
+// Prints one event's estimate as `hps risk` does.
+void print_event_risk(const EventRisk& risk);
+
+// `hps merge OUT DIR...` for folders of `hps risk --shard`: checks that the
+// shards are the K shares of one estimate, interleaves their closed loops and
+// writes the risk.json one process writes; the exit code.
+int merge_risk_shards(const std::string& out, const std::vector<std::string>& shard_folders,
+                      const mpc::ModelRegistry& registry);
 
 // risk.json's document.
 nlohmann::json risk_json(const uq::Scenario& scenario, const RiskStudy& study);

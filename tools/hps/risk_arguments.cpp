@@ -20,6 +20,9 @@ void RiskArguments::add_to(CLI::App& cmd) {
   cmd.add_option("--seed", seed, "Random seed (default: the scenario's study.mc.seed)");
   cmd.add_option("--threads", threads, "Worker threads (default: all cores); the result does not depend on it");
   cmd.add_option("--out", out, "Output folder (default out/<scenario>/risk)");
+  cmd.add_option("--shard", shard,
+                 "Run share i of K of a Monte Carlo or importance-sampling estimate's closed loops (0 <= i < K) and "
+                 "write risk_shard.hpsstate for `hps merge`");
   cmd.add_flag("--resume", resume, "Continue the estimates from the checkpoint in the output folder");
   cmd.add_option("--checkpoint-seconds", checkpoint_seconds,
                  "Write the closed loops run so far to the output folder at most this often (0: after every batch)")

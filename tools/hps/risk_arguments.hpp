@@ -25,6 +25,7 @@ struct RiskArguments {
   std::optional<int> threads;
   std::string out;
   bool resume = false;
+  std::string shard;  // "i/K", or empty
   double checkpoint_seconds = 5.0;
   bool checkpoint_seconds_given = false;
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints

@@ -4,6 +4,8 @@
 // defaults, checkpoints and bits are those of `hps risk`. The estimates run
 // with the GIL released; Ctrl-C takes effect when they end.
 
+#include <stdexcept>
+
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -20,6 +22,10 @@ namespace {
 py::dict risk(const Scenario& scenario, const std::vector<std::pair<std::string, std::string>>& named) {
   cli::RiskArguments args = cli::parse_named_risk_arguments(named);
   args.scenario = scenario.source;
+  if (!args.shard.empty()) {
+    throw std::invalid_argument("shard: hps.risk returns estimates, and a shard has none (run the shards with "
+                                "`hps risk --shard i/K` and `hps merge`)");
+  }
   const std::string folder = args.out.empty() ? std::string() : cli::output_folder(args.out, scenario.source, "risk");
   cli::RiskStudy study;
   {

@@ -27,6 +27,9 @@ struct SubsetLevel {
   double probability = 0.0;  // P(g > b_{j+1} | g > b_j), or P(g > 0 | g > b_j) at the last
   double gamma = 0.0;        // Au & Beck's chain-correlation factor γ_j (0 for the iid level 0)
   double acceptance = 0.0;   // share of the chains' candidates accepted (NaN for level 0)
+  // The proposal's spread at the level's end: component-wise Metropolis's
+  // spread, or adaptive conditional sampling's λ (NaN for level 0).
+  double proposal_scale = 0.0;
   std::int64_t runs = 0;     // closed loops evaluated at this level
 };
 
@@ -38,8 +41,8 @@ struct RiskEstimate {
   double confidence = 0.95;
   double cov = 0.0;  // the estimator's coefficient of variation (∞ with no hit)
   // Subset simulation: Au & Beck's CoV with the levels taken as uncorrelated,
-  // √Σ_j δ_j² (= cov), and their bound for fully correlated levels, Σ_j δ_j,
-  // which its interval comes from (subset_simulation.hpp says why).
+  // √Σ_j δ_j², and their bound for fully correlated levels, Σ_j δ_j; cov,
+  // which its interval comes from, lies between (subset_simulation.hpp).
   double cov_uncorrelated = 0.0, cov_correlated = 0.0;
   std::int64_t runs = 0;   // closed loops (limit-state evaluations) used, surrogate fit included
   std::int64_t hits = 0;   // of those, where the event happened

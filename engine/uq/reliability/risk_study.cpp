@@ -66,6 +66,17 @@ std::vector<SettingProblem> validate(const RiskOptions& o) {
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) problems.push_back({"risk.confidence", "in (0, 1)"});
   if (!(o.target_cov > 0.0)) problems.push_back({"risk.target_cov", "positive"});
   if (o.threads < 0) problems.push_back({"risk.threads", "0 (all cores) or a positive count"});
+  if (o.shard) {
+    if (o.shard->count < 1 || o.shard->index < 0 || o.shard->index >= o.shard->count) {
+      problems.push_back({"risk.shard", "i/K with 0 <= i < K"});
+    }
+    if (o.method != RiskMethod::MonteCarlo && o.method != RiskMethod::Importance) {
+      problems.push_back({"risk.shard", "only with the method mc or importance: subset simulation's levels (and auto's "
+                                        "choice) follow from the closed loops before them, so its shares cannot run "
+                                        "apart (MPI ranks share them)"});
+    }
+    if (o.spread) problems.push_back({"risk.shard", "not with MPI ranks (the ranks already share the batches)"});
+  }
   return problems;
 }
 
@@ -89,7 +100,14 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
   LimitState& shared = spread ? static_cast<LimitState&>(*spread) : loops;
   RiskJournal unrecorded;
   JournaledLimitState journaled(shared, o.journal ? *o.journal : unrecorded, o.on_batch);
-  LimitState& g = o.journal ? static_cast<LimitState&>(journaled) : shared;
+  std::optional<ShardLimitState> sharded;
+  if (o.shard) {
+    if (!o.journal) throw std::invalid_argument("estimate_risk: a shard needs a journal for its closed loops");
+    sharded.emplace(shared, *o.shard, *o.journal);
+  }
+  LimitState& g = sharded ? static_cast<LimitState&>(*sharded)
+                  : o.journal ? static_cast<LimitState&>(journaled)
+                              : shared;
 
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;

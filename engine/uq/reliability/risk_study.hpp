@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "hps/invalid_setting.hpp"
@@ -9,6 +10,7 @@
 #include "hps/uq/reliability/batch_spread.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
 #include "hps/uq/reliability/risk_journal.hpp"
+#include "hps/uq/reliability/risk_shard.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -37,6 +39,11 @@ struct RiskOptions {
   // shared among them (batch_spread.hpp); the surrogate's gPC study runs
   // whole on each. Null: one process. Not owned.
   BatchSpread* spread = nullptr;
+  // One shard of the estimate (risk_shard.hpp): only its batches of closed
+  // loops run, each appended to `journal` (which must be given; no replay),
+  // and the estimate returned is not the event's — merging the shards'
+  // journals and replaying them is. Monte Carlo and importance sampling only.
+  std::optional<RiskShard> shard;
 };
 
 // Every problem of `options`, keyed "risk.<field>"; empty when usable.

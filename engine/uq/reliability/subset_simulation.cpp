@@ -8,6 +8,7 @@
 
 #include "hps/uq/reliability/binomial_interval.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
+#include "hps/uq/reliability/subset_proposal.hpp"
 #include "hps/uq/study/sample_plan.hpp"
 
 namespace hps::uq::reliability {
@@ -33,6 +34,17 @@ double chain_correlation_factor(const std::vector<char>& hit, std::int64_t chain
   return gamma;
 }
 
+// Σ_i Σ_j ρ^{|i−j|} δ_i δ_j: levels i and j correlated by ρ^{|i−j|}.
+double decaying_correlation_cov2(const std::vector<double>& delta, double rho) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < delta.size(); ++i) {
+    for (std::size_t j = 0; j < delta.size(); ++j) {
+      sum += std::pow(rho, static_cast<double>(i > j ? i - j : j - i)) * delta[i] * delta[j];
+    }
+  }
+  return sum;
+}
+
 void record_hits(RiskEstimate& e, LimitState& g, const Eigen::MatrixXd& z, const LimitStateValues& v,
                  const std::vector<Eigen::Index>& columns, std::int64_t max_recorded) {
   for (Eigen::Index i : columns) {
@@ -56,6 +68,9 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     throw std::invalid_argument("subset simulation: samples_per_level must be a multiple of 1/p0");
   }
   if (!(o.proposal_spread > 0.0)) throw std::invalid_argument("subset simulation: proposal_spread must be positive");
+  if (!(o.level_correlation >= 0.0 && o.level_correlation <= 1.0)) {
+    throw std::invalid_argument("subset simulation: level_correlation must be in [0, 1]");
+  }
   const int d = g.dimension();
   const std::int64_t n = o.samples_per_level, chains = n / length;
 
@@ -81,15 +96,19 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
   Eigen::VectorXd values = v.g;
   double threshold = -std::numeric_limits<double>::infinity();
   double log_probability = 0.0, cov2 = 0.0, cov_sum = 0.0;
+  std::vector<double> level_covs;  // δ_j
   // What sampling the current level took.
   std::int64_t level_runs = n;
   double acceptance = std::numeric_limits<double>::quiet_NaN();
+  double scale = std::numeric_limits<double>::quiet_NaN();
+  ConditionalSampler conditional;
 
   for (int level = 0;; ++level) {
     SubsetLevel record;
     record.threshold = threshold;
     record.runs = level_runs;
     record.acceptance = acceptance;
+    record.proposal_scale = scale;
     std::vector<std::int64_t> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), std::int64_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return values(a) > values(b); });
@@ -114,12 +133,14 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
       const double level_cov2 = (1.0 - p) / (p * static_cast<double>(n)) * (1.0 + record.gamma);
       cov2 += level_cov2;
       cov_sum += std::sqrt(level_cov2);
+      level_covs.push_back(std::sqrt(level_cov2));
     }
     if (last) {
       e.probability = p > 0.0 ? std::exp(log_probability) : 0.0;
       e.cov_uncorrelated = p > 0.0 ? std::sqrt(cov2) : std::numeric_limits<double>::infinity();
       e.cov_correlated = p > 0.0 ? cov_sum : std::numeric_limits<double>::infinity();
-      e.cov = e.cov_uncorrelated;
+      e.cov = p > 0.0 ? std::sqrt(decaying_correlation_cov2(level_covs, o.level_correlation))
+                      : std::numeric_limits<double>::infinity();
       e.complete = beyond_zero > 0;
       break;
     }
@@ -142,25 +163,21 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     }
     std::int64_t accepted = 0;
     level_runs = 0;
+    if (o.proposal == SubsetProposal::AdaptiveConditional) conditional.start_level(current);
     for (std::int64_t s = 1; s < length; ++s) {
       Eigen::MatrixXd candidates(d, chains);
       std::vector<Eigen::Index> moved;
       for (std::int64_t c = 0; c < chains; ++c) {
         std::mt19937_64& rng = streams[static_cast<std::size_t>(c)];
-        bool changed = false;
-        for (int k = 0; k < d; ++k) {
-          const double from = current(k, c);
-          const double to = from + o.proposal_spread * standard_normal_draw(rng);
-          const double ratio = std::exp(-0.5 * (to * to - from * from));
-          if (to_unit_interval(rng()) < ratio) {
-            candidates(k, c) = to;
-            changed = true;
-          } else {
-            candidates(k, c) = from;
-          }
+        bool changed = true;
+        if (o.proposal == SubsetProposal::AdaptiveConditional) {
+          candidates.col(c) = conditional.propose(current.col(c), rng);
+        } else {
+          candidates.col(c) = componentwise_metropolis(current.col(c), o.proposal_spread, rng, &changed);
         }
         if (changed) moved.push_back(static_cast<Eigen::Index>(c));
       }
+      std::int64_t accepted_now = 0;
       Eigen::MatrixXd batch(d, static_cast<Eigen::Index>(moved.size()));
       for (std::size_t m = 0; m < moved.size(); ++m) batch.col(static_cast<Eigen::Index>(m)) = candidates.col(moved[m]);
       if (batch.cols() > 0) {
@@ -175,10 +192,12 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
           if (bv.g(static_cast<Eigen::Index>(m)) > threshold) {
             current.col(c) = batch.col(static_cast<Eigen::Index>(m));
             current_values(c) = bv.g(static_cast<Eigen::Index>(m));
-            ++accepted;
+            ++accepted_now;
           }
         }
       }
+      accepted += accepted_now;
+      if (o.proposal == SubsetProposal::AdaptiveConditional) conditional.adapt(accepted_now, batch.cols());
       for (std::int64_t c = 0; c < chains; ++c) {
         states.col(c * length + s) = current.col(c);
         state_values(c * length + s) = current_values(c);
@@ -186,10 +205,11 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     }
     e.runs += level_runs;
     acceptance = static_cast<double>(accepted) / static_cast<double>(chains * (length - 1));
+    scale = o.proposal == SubsetProposal::AdaptiveConditional ? conditional.scale() : o.proposal_spread;
     z = std::move(states);
     values = std::move(state_values);
   }
-  const ProbabilityInterval interval = lognormal_interval(e.probability, e.cov_correlated, o.confidence);
+  const ProbabilityInterval interval = lognormal_interval(e.probability, e.cov, o.confidence);
   e.lower = interval.lower;
   e.upper = interval.upper;
   return e;

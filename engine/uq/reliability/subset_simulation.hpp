@@ -4,6 +4,7 @@
 
 #include "hps/uq/reliability/limit_state.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
+#include "hps/uq/reliability/subset_proposal.hpp"
 
 namespace hps::uq::reliability {
 
@@ -11,14 +12,19 @@ struct SubsetOptions {
   // N: points per level, a multiple of 1/p0 (p0 N chains of 1/p0 states).
   std::int64_t samples_per_level = 1000;
   double p0 = 0.1;  // the conditional probability of each intermediate level; 1/p0 an integer
-  // The modified Metropolis proposal: per component, ẑ_k = z_k + spread·N(0, 1),
-  // kept with probability min(1, φ(ẑ_k)/φ(z_k)).
-  double proposal_spread = 1.0;
+  // How the chains move (subset_proposal.hpp).
+  SubsetProposal proposal = SubsetProposal::AdaptiveConditional;
+  double proposal_spread = 1.0;  // component-wise Metropolis's spread
   int max_levels = 12;             // ends at p0^max_levels at the least
   std::int64_t max_runs = 100000;  // a level that would pass it is not started
   double confidence = 0.95;
   std::uint64_t seed = 1;
   std::int64_t max_recorded_hits = 1000;
+  // ρ̄, the correlation assumed between the estimates of two successive
+  // levels, for the CoV of the interval: levels i and j correlate by
+  // ρ̄^{|i−j|} (each level's chains start at the points of the one before),
+  // δ² = Σ_i Σ_j ρ̄^{|i−j|} δ_i δ_j; 0 gives Au & Beck's √Σ δ_j², 1 their Σ δ_j.
+  double level_correlation = 0.4;
 };
 
 // Subset simulation (Au & Beck 2001): P = p0^m · P(g > 0 | g > b_m), with the
@@ -28,11 +34,13 @@ struct SubsetOptions {
 // chain) and the chains' closed loops of one step are one batch, so the
 // estimate does not depend on the thread count. Per level δ_j² = (1 − p_j)/
 // (p_j N)(1 + γ_j), γ_j from the chains' indicator correlation. Au & Beck's
-// CoV √Σ δ_j² (RiskEstimate::cov) takes the levels as uncorrelated, which
-// they are not (each level's chains start at the previous level's points):
-// its intervals are too narrow (BENCHMARKS.md). The interval is lognormal
-// (binomial_interval.hpp) from their bound for fully correlated levels,
-// Σ δ_j (RiskEstimate::cov_correlated), which is conservative.
+// CoV √Σ δ_j² (RiskEstimate::cov_uncorrelated) takes the levels as
+// uncorrelated, which they are not (each level's chains start at the
+// previous level's points): its intervals are too narrow; their bound Σ δ_j
+// (cov_correlated) too wide (BENCHMARKS.md). RiskEstimate::cov takes
+// successive levels as correlated by level_correlation, and the interval is
+// the lognormal one of it (binomial_interval.hpp). The chains' λ (adaptive
+// conditional sampling) is updated from each step's batch in chain order.
 // When max_runs or max_levels stops it before p0 N points of a level hit,
 // the last level's share of hits is the conditional estimate (with its
 // larger CoV); with none, the estimate is 0 and incomplete.

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include <boost/math/distributions/normal.hpp>
 
@@ -98,7 +99,8 @@ TEST(SubsetSimulation, PlaneAtOneInAMillion) {
   EXPECT_GE(e.levels.size(), 6u);
   EXPECT_LE(e.levels.size(), 7u);
   EXPECT_LE(e.runs, 1000 + 900 * static_cast<long long>(e.levels.size() - 1));
-  EXPECT_LT(e.cov, 0.5);
+  EXPECT_LT(e.cov_uncorrelated, 0.5);
+  EXPECT_LT(e.cov, 0.7);
   for (const rel::EventHit& h : e.hit_samples) EXPECT_GT(h.z(0) + h.z(1) - beta * std::sqrt(2.0), 0.0);
 }
 
@@ -112,28 +114,100 @@ TEST(SubsetSimulation, UnionOfTwoRegions) {
   expect_consistent(e, 2.0 * phi_upper(beta));
 }
 
-TEST(SubsetSimulation, IntervalCoverage) {
-  const double beta = 3.090232306167813;  // P = 1e-3
-  auto g = plane(beta);
-  int covered = 0, covered_uncorrelated = 0;
-  const int repetitions = 200;
-  for (int r = 0; r < repetitions; ++r) {
-    rel::SubsetOptions o;
-    o.samples_per_level = 500;
-    o.seed = 100 + static_cast<std::uint64_t>(r);
+// What R repetitions of a subset simulation show against the exact P.
+struct SubsetRepetitions {
+  int covered = 0, covered_uncorrelated = 0, covered_correlated = 0;
+  double mean = 0.0, observed_cov = 0.0, mean_cov = 0.0, mean_acceptance = 0.0;
+};
+
+SubsetRepetitions repeat_subset(rel::LimitState& g, double truth, rel::SubsetOptions o, int repetitions,
+                                std::uint64_t first_seed) {
+  SubsetRepetitions r;
+  double sum2 = 0.0;
+  int levels = 0;
+  const auto inside = [truth](double p, double cov) {
+    const auto i = rel::lognormal_interval(p, cov, 0.95);
+    return i.lower <= truth && truth <= i.upper;
+  };
+  for (int k = 0; k < repetitions; ++k) {
+    o.seed = first_seed + static_cast<std::uint64_t>(k);
     const rel::RiskEstimate e = rel::estimate_subset(g, o);
-    covered += e.lower <= 1e-3 && 1e-3 <= e.upper;
-    const auto narrow = rel::lognormal_interval(e.probability, e.cov, 0.95);
-    covered_uncorrelated += narrow.lower <= 1e-3 && 1e-3 <= narrow.upper;
-    EXPECT_GE(e.cov_correlated, e.cov);
+    r.covered += e.lower <= truth && truth <= e.upper;
+    r.covered_uncorrelated += inside(e.probability, e.cov_uncorrelated);
+    r.covered_correlated += inside(e.probability, e.cov_correlated);
+    EXPECT_LE(e.cov_uncorrelated, e.cov);
+    EXPECT_LE(e.cov, e.cov_correlated);
+    r.mean += e.probability / repetitions;
+    sum2 += e.probability * e.probability;
+    r.mean_cov += e.cov / repetitions;
+    for (std::size_t l = 1; l < e.levels.size(); ++l, ++levels) r.mean_acceptance += e.levels[l].acceptance;
   }
-  // The interval (from the bound for fully correlated levels) is
-  // conservative: at least its 95 %, with room for 200 repetitions' own
-  // spread (σ ≈ 1.5 %).
-  EXPECT_GE(covered, static_cast<int>(0.93 * repetitions));
-  // The uncorrelated-levels CoV alone would give narrower intervals: the
-  // bound is the wider of the two.
-  EXPECT_GE(covered, covered_uncorrelated);
+  r.observed_cov = std::sqrt(sum2 / repetitions - r.mean * r.mean) / r.mean;
+  r.mean_acceptance /= levels;
+  return r;
+}
+
+// The interval's coverage where P is exact, at 1e-3 with 500 and 800 points
+// per level (1,600–2,600 evaluations), at 1e-6, on a union of two regions
+// and on a curved limit state: 95 % intervals hold the truth in 90–99 % of
+// 400 repetitions (σ ≈ 1.1 %) — neither too narrow nor too wide — while
+// the levels-uncorrelated CoV alone is too narrow somewhere and the
+// fully-correlated bound too wide everywhere.
+TEST(SubsetSimulation, IntervalCoverage) {
+  const double beta3 = 3.090232306167813;  // P = 1e-3
+  const double beta6 = 4.753424308822899;  // P = 1e-6
+  // g = ξ1 − 3 − ξ2²/2: P = ∫ φ(x) Φ̄(3 + x²/2) dx (trapezoidal rule on [−10, 10], converged).
+  double curved_truth = 0.0;
+  for (int i = 0; i <= 20000; ++i) {
+    const double x = -10.0 + 20.0 * i / 20000.0, w = (i == 0 || i == 20000) ? 0.5 : 1.0;
+    curved_truth += w * 0.001 * std::exp(-0.5 * x * x) / std::sqrt(2.0 * std::numbers::pi) * phi_upper(3.0 + 0.5 * x * x);
+  }
+  auto curved = rel::FunctionLimitState(2, [](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    return z(0) - 3.0 - 0.5 * z(1) * z(1);
+  });
+  auto plane3 = plane(beta3), plane6 = plane(beta6);
+  auto union3 = two_sided(3.2905267314918945);  // 2Φ(−β) = 1e-3
+  struct Case {
+    const char* name;
+    rel::LimitState* g;
+    double truth;
+    std::int64_t n;
+  };
+  const int repetitions = 400;
+  int too_narrow = 0;
+  for (const Case& c : {Case{"plane 1e-3, N 500", &plane3, 1e-3, 500}, Case{"plane 1e-3, N 800", &plane3, 1e-3, 800},
+                        Case{"plane 1e-6, N 1000", &plane6, 1e-6, 1000}, Case{"union 1e-3, N 800", &union3, 1e-3, 800},
+                        Case{"curved 6.4e-4, N 800", &curved, curved_truth, 800}}) {
+    SCOPED_TRACE(c.name);
+    rel::SubsetOptions o;
+    o.samples_per_level = c.n;
+    const SubsetRepetitions r = repeat_subset(*c.g, c.truth, o, repetitions, 100);
+    EXPECT_GE(r.covered, static_cast<int>(0.90 * repetitions)) << r.covered;
+    EXPECT_LE(r.covered, static_cast<int>(0.99 * repetitions)) << r.covered;
+    EXPECT_GE(r.covered_correlated, static_cast<int>(0.99 * repetitions)) << r.covered_correlated;
+    too_narrow += r.covered_uncorrelated < static_cast<int>(0.93 * repetitions);
+    // Unbiased to within 3.5 standard errors; the reported CoV at least the
+    // observed one and not twice it.
+    EXPECT_NEAR(r.mean, c.truth, 3.5 * r.observed_cov * c.truth / std::sqrt(repetitions));
+    EXPECT_GE(r.mean_cov, 0.95 * r.observed_cov);
+    EXPECT_LE(r.mean_cov, 2.0 * r.observed_cov);
+  }
+  EXPECT_GE(too_narrow, 1);
+}
+
+// Adaptive conditional sampling against component-wise Metropolis (unit
+// spread) with the same points per level: its chains accept about the
+// 0.44 it steers for and decorrelate faster, so its estimates spread less
+// — at 1e-6 by much.
+TEST(SubsetSimulation, AdaptiveConditionalSamplingSpreadsLessThanComponentwiseMetropolis) {
+  auto plane6 = plane(4.753424308822899);
+  rel::SubsetOptions adaptive, metropolis;
+  adaptive.samples_per_level = metropolis.samples_per_level = 1000;
+  metropolis.proposal = rel::SubsetProposal::ComponentwiseMetropolis;
+  const SubsetRepetitions a = repeat_subset(plane6, 1e-6, adaptive, 300, 500);
+  const SubsetRepetitions m = repeat_subset(plane6, 1e-6, metropolis, 300, 500);
+  EXPECT_LT(a.observed_cov, 0.7 * m.observed_cov) << a.observed_cov << " " << m.observed_cov;
+  EXPECT_NEAR(a.mean_acceptance, rel::ConditionalSampler::kTargetAcceptance, 0.08);
 }
 
 // A closed-loop event is a union (over instants, over directions): the same

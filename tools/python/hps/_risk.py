@@ -24,6 +24,7 @@ class SubsetLevel:
     gamma: float        # the chains' correlation factor
     acceptance: float   # NaN for level 0
     runs: int
+    proposal_scale: float = math.nan  # the chains' λ at the level's end (NaN for level 0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,7 +88,8 @@ def _event_risk(entry, hits, parameters):
     surrogate = entry.get("surrogate")
     levels = tuple(SubsetLevel(-math.inf if l["threshold"] is None else l["threshold"],
                                l["probability"], l["gamma"],
-                               math.nan if l["acceptance"] is None else l["acceptance"], l["runs"])
+                               math.nan if l["acceptance"] is None else l["acceptance"], l["runs"],
+                               math.nan if l.get("proposal_scale") is None else l["proposal_scale"])
                    for l in entry.get("levels", []))
     return EventRisk(
         name=entry["name"], quantity=entry["quantity"], direction=direction, level=entry[direction],
