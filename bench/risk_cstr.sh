@@ -12,6 +12,7 @@
 #
 #   nice -n 5 bench/risk_cstr.sh
 #   STAGES="coverage" REFERENCE=1.23e-3 REPEAT=20 bench/risk_cstr.sh
+#   KEEP=DIR keeps the coverage stages' risk.json files in DIR.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -69,6 +70,10 @@ for stage in $stages; do
         "$hps" risk "$scenario" --event overheat "${method[@]}" \
           --seed $((1000 + r)) --threads "$threads" --out "$out/${stage}_$r" >/dev/null
       done
+      if [[ -n ${KEEP:-} ]]; then  # the estimates' risk.json, to hold against another reference later
+        mkdir -p "$KEEP"
+        for ((r = 0; r < repeat; r++)); do cp "$out/${stage}_$r/risk.json" "$KEEP/${stage}_$r.json"; done
+      fi
       /usr/bin/python3 - "$out" "$repeat" "$reference" "$stage" <<'PY'
 import json, sys, statistics
 out, repeat, ref, stage = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
