@@ -45,9 +45,18 @@ Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const Risk
   return s;
 }
 
+// Σ_i Σ_j ρ̄^{|i−j|} over m levels: the CoV² of m levels of δ_j each, in
+// units of δ_j², with successive levels correlated by ρ̄ as the interval takes them.
+double correlated_levels_factor(int m, double rho) {
+  double sum = m;
+  for (int k = 1; k < m; ++k) sum += 2.0 * (m - k) * std::pow(rho, k);
+  return sum;
+}
+
 std::int64_t subset_level_size(double p, double target_cov, int* levels) {
   *levels = std::max(1, static_cast<int>(std::ceil(std::log(p) / std::log(kSubsetP0) - 1e-9)));
-  const double n = *levels * (1.0 - kSubsetP0) * (1.0 + kTypicalChainCorrelation) / (kSubsetP0 * target_cov * target_cov);
+  const double factor = correlated_levels_factor(*levels, SubsetOptions{}.level_correlation);
+  const double n = factor * (1.0 - kSubsetP0) * (1.0 + kTypicalChainCorrelation) / (kSubsetP0 * target_cov * target_cov);
   return std::max<std::int64_t>(100, 10 * static_cast<std::int64_t>(std::ceil(n / 10.0)));
 }
 

@@ -59,8 +59,9 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 // true closed loops. auto: with the surrogate's estimate p̃ and the weight
 // spread it predicts, the loops each method needs for target_cov are
 //   Monte Carlo (1 − p̃)/(p̃ δ²);
-//   subset m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
-//     (γ̄ = 2: a typical chain correlation);
+//   subset c_m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
+//     (γ̄ = 2: a typical chain correlation; c_m = Σ_i Σ_j ρ̄^{|i−j|}, the
+//     levels correlated as subset simulation's interval takes them);
 //   importance sampling unit_cov2/δ² (fit_biasing_density);
 // it runs the cheapest (subset simulation when the surrogate sees no event),
 // with at most the runs left under max_runs. Throws one InvalidSetting
