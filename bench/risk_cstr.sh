@@ -4,7 +4,7 @@
 #   reference  a 100,000-loop Monte Carlo of the 1e-3 event "overheat";
 #   estimates  subset simulation and importance sampling of it, ≤ 3,000 loops each;
 #   rare       both on the rare event "cooling_demand", ≤ 10,000 loops each;
-#   coverage   REPEAT (50) subset estimates of "overheat" with other seeds:
+#   coverage   REPEAT (50) subset estimates of "overheat" (LEVEL_RUNS, 1000, per level) with other seeds:
 #              how often the 95 % interval holds the reference;
 #   coverage_importance  the same for importance sampling at IMPORTANCE_RUNS
 #              (500) loops each (its own surrogate fit and biasing density per seed).
@@ -51,7 +51,7 @@ for stage in $stages; do
       reference=$(/usr/bin/python3 -c "import json; print(json.load(open('$out/reference/risk.json'))['events'][0]['probability'])")
       ;;
     estimates)
-      risk subset_3000 --event overheat --method subset --level-runs 800 --max-runs 3000 --seed 2
+      risk subset_3000 --event overheat --method subset --level-runs 1000 --max-runs 3000 --seed 2
       risk importance_3000 --event overheat --method importance --max-runs 3000 --seed 2
       risk auto --event overheat --method auto --max-runs 3000 --seed 2
       ;;
@@ -62,7 +62,7 @@ for stage in $stages; do
     coverage | coverage_importance)
       [[ -n "$reference" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
       if [[ $stage == coverage ]]; then
-        method=(--method subset --level-runs 800 --max-runs 3000)
+        method=(--method subset --level-runs "${LEVEL_RUNS:-1000}" --max-runs 3000)
       else
         method=(--method importance --max-runs "$importance_runs")
       fi
@@ -86,7 +86,7 @@ print(f"{stage}: {inside}/{repeat} {est[0]['method']} intervals hold the referen
       f"observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
       f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
 if stage == "coverage":  # the intervals subset simulation's two CoVs and their mixtures would give
-    import math
+    import math, os
     def held(cov2):
         return sum(e["probability"] * math.exp(-1.959964 * math.sqrt(math.log1p(c2))) <= ref <=
                    e["probability"] * math.exp(1.959964 * math.sqrt(math.log1p(c2))) for e, c2 in zip(est, cov2))
@@ -96,8 +96,9 @@ if stage == "coverage":  # the intervals subset simulation's two CoVs and their 
     print(f"  mean CoV: levels uncorrelated {statistics.mean(math.sqrt(x) for x in a):.3f}, "
           f"fully correlated {statistics.mean(math.sqrt(x) for x in b):.3f}; the level correlation the observed "
           f"CoV implies {(obs2 - statistics.mean(a)) / (statistics.mean(b) - statistics.mean(a)):.3f}")
-    def level_covs(e):  # δ_j of each level, from its p_j and γ_j (N = 800 points per level)
-        return [math.sqrt((1 - l["probability"]) / (l["probability"] * 800) * (1 + l["gamma"])) for l in e["levels"]]
+    level_runs = int(os.environ.get("LEVEL_RUNS", "1000"))
+    def level_covs(e):  # δ_j of each level, from its p_j and γ_j (N points per level)
+        return [math.sqrt((1 - l["probability"]) / (l["probability"] * level_runs) * (1 + l["gamma"])) for l in e["levels"]]
     for rho in (0.0, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0):  # levels i, j correlated by rho^|i-j|
         c2 = [sum(rho ** abs(i - j) * a_ * b_ for i, a_ in enumerate(d) for j, b_ in enumerate(d))
               for d in map(level_covs, est)]
