@@ -4,7 +4,7 @@
 #   reference  a 100,000-loop Monte Carlo of the 1e-3 event "overheat";
 #   estimates  subset simulation and importance sampling of it, ≤ 3,000 loops each;
 #   rare       both on the rare event "cooling_demand", ≤ 10,000 loops each;
-#   coverage   REPEAT (50) subset estimates of "overheat" with other seeds:
+#   coverage   REPEAT (50) subset estimates of "overheat" (LEVEL_RUNS, 1000, per level) with other seeds:
 #              how often the 95 % interval holds the reference;
 #   coverage_importance  the same for importance sampling at IMPORTANCE_RUNS
 #              (500) loops each (its own surrogate fit and biasing density per seed).
@@ -12,6 +12,7 @@
 #
 #   nice -n 5 bench/risk_cstr.sh
 #   STAGES="coverage" REFERENCE=1.23e-3 REPEAT=20 bench/risk_cstr.sh
+#   KEEP=DIR keeps the coverage stages' risk.json files in DIR.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -50,7 +51,7 @@ for stage in $stages; do
       reference=$(/usr/bin/python3 -c "import json; print(json.load(open('$out/reference/risk.json'))['events'][0]['probability'])")
       ;;
     estimates)
-      risk subset_3000 --event overheat --method subset --level-runs 800 --max-runs 3000 --seed 2
+      risk subset_3000 --event overheat --method subset --level-runs 1000 --max-runs 3000 --seed 2
       risk importance_3000 --event overheat --method importance --max-runs 3000 --seed 2
       risk auto --event overheat --method auto --max-runs 3000 --seed 2
       ;;
@@ -61,7 +62,7 @@ for stage in $stages; do
     coverage | coverage_importance)
       [[ -n "$reference" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
       if [[ $stage == coverage ]]; then
-        method=(--method subset --level-runs 800 --max-runs 3000)
+        method=(--method subset --level-runs "${LEVEL_RUNS:-1000}" --max-runs 3000)
       else
         method=(--method importance --max-runs "$importance_runs")
       fi
@@ -69,6 +70,10 @@ for stage in $stages; do
         "$hps" risk "$scenario" --event overheat "${method[@]}" \
           --seed $((1000 + r)) --threads "$threads" --out "$out/${stage}_$r" >/dev/null
       done
+      if [[ -n ${KEEP:-} ]]; then  # the estimates' risk.json, to hold against another reference later
+        mkdir -p "$KEEP"
+        for ((r = 0; r < repeat; r++)); do cp "$out/${stage}_$r/risk.json" "$KEEP/${stage}_$r.json"; done
+      fi
       /usr/bin/python3 - "$out" "$repeat" "$reference" "$stage" <<'PY'
 import json, sys, statistics
 out, repeat, ref, stage = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
@@ -77,8 +82,27 @@ inside = sum(e["interval"][0] <= ref <= e["interval"][1] for e in est)
 p = [e["probability"] for e in est]
 covs = [e["cov"] for e in est if e["cov"] is not None]
 print(f"{stage}: {inside}/{repeat} {est[0]['method']} intervals hold the reference {ref:.4g}; "
-      f"estimates mean {statistics.mean(p):.4g}, observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
+      f"estimates mean {statistics.mean(p):.4g} (s.e. {statistics.stdev(p) / repeat ** 0.5:.2g}), "
+      f"observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
       f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
+if stage == "coverage":  # the intervals subset simulation's two CoVs and their mixtures would give
+    import math, os
+    def held(cov2):
+        return sum(e["probability"] * math.exp(-1.959964 * math.sqrt(math.log1p(c2))) <= ref <=
+                   e["probability"] * math.exp(1.959964 * math.sqrt(math.log1p(c2))) for e, c2 in zip(est, cov2))
+    a = [e["cov_uncorrelated_levels"] ** 2 for e in est]
+    b = [e["cov_correlated_levels"] ** 2 for e in est]
+    obs2 = (statistics.stdev(p) / statistics.mean(p)) ** 2
+    print(f"  mean CoV: levels uncorrelated {statistics.mean(math.sqrt(x) for x in a):.3f}, "
+          f"fully correlated {statistics.mean(math.sqrt(x) for x in b):.3f}; the level correlation the observed "
+          f"CoV implies {(obs2 - statistics.mean(a)) / (statistics.mean(b) - statistics.mean(a)):.3f}")
+    level_runs = int(os.environ.get("LEVEL_RUNS", "1000"))
+    def level_covs(e):  # δ_j of each level, from its p_j and γ_j (N points per level)
+        return [math.sqrt((1 - l["probability"]) / (l["probability"] * level_runs) * (1 + l["gamma"])) for l in e["levels"]]
+    for rho in (0.0, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0):  # levels i, j correlated by rho^|i-j|
+        c2 = [sum(rho ** abs(i - j) * a_ * b_ for i, a_ in enumerate(d) for j, b_ in enumerate(d))
+              for d in map(level_covs, est)]
+        print(f"  intervals with successive levels correlated by {rho}: {held(c2)}/{repeat}")
 PY
       ;;
     *) echo "risk_cstr: unknown stage $stage" >&2; exit 2 ;;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "hps/invalid_setting.hpp"
@@ -9,6 +10,7 @@
 #include "hps/uq/reliability/batch_spread.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
 #include "hps/uq/reliability/risk_journal.hpp"
+#include "hps/uq/reliability/risk_shard.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -37,6 +39,11 @@ struct RiskOptions {
   // shared among them (batch_spread.hpp); the surrogate's gPC study runs
   // whole on each. Null: one process. Not owned.
   BatchSpread* spread = nullptr;
+  // One shard of the estimate (risk_shard.hpp): only its batches of closed
+  // loops run, each appended to `journal` (which must be given; no replay),
+  // and the estimate returned is not the event's — merging the shards'
+  // journals and replaying them is. Monte Carlo and importance sampling only.
+  std::optional<RiskShard> shard;
 };
 
 // Every problem of `options`, keyed "risk.<field>"; empty when usable.
@@ -52,8 +59,9 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 // true closed loops. auto: with the surrogate's estimate p̃ and the weight
 // spread it predicts, the loops each method needs for target_cov are
 //   Monte Carlo (1 − p̃)/(p̃ δ²);
-//   subset m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
-//     (γ̄ = 2: a typical chain correlation);
+//   subset c_m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
+//     (γ̄ = 2: a typical chain correlation; c_m = Σ_i Σ_j ρ̄^{|i−j|}, the
+//     levels correlated as subset simulation's interval takes them);
 //   importance sampling unit_cov2/δ² (fit_biasing_density);
 // it runs the cheapest (subset simulation when the surrogate sees no event),
 // with at most the runs left under max_runs. Throws one InvalidSetting
