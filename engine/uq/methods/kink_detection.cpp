@@ -92,4 +92,14 @@ Eigen::MatrixXd axial_pilot(int dim) {
   return z;
 }
 
+void describe_split(const KinkSplit& split, const mpc::ModelInfo& info, RunSummary::KinkReport& report) {
+  report.used = true;
+  report.found = split.found;
+  if (!split.found) return;
+  report.input = info.input_names[static_cast<std::size_t>(split.input)];
+  report.bound = split.upper ? "upper" : "lower";
+  report.switch_step = split.offset_and_gradient(0);
+  report.direction.assign(split.direction.data(), split.direction.data() + split.direction.size());
+}
+
 }  // namespace hps::uq

@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include "hps/mpc/model.hpp"
+#include "hps/uq/study/run_summary.hpp"
 #include "hps/uq/study/sample_result.hpp"
 
 namespace hps::uq {
@@ -50,5 +52,9 @@ double switch_time(const Eigen::VectorXd& distance, double tolerance);
 // The axial pilot of the split in many dimensions, in standard normal
 // coordinates, dim × (2·dim + 1): z = 0 and z = ±√2 e_i.
 Eigen::MatrixXd axial_pilot(int dim);
+
+// The report's account of what the pilot found: used, found, and where
+// found the input (by the model's names), the bound, the switch step and n.
+void describe_split(const KinkSplit& split, const mpc::ModelInfo& info, RunSummary::KinkReport& report);
 
 }  // namespace hps::uq

@@ -130,14 +130,7 @@ Result run_kink_gpc(const Scenario& scenario, const RunOptions& options, RunSumm
 
   study.reduce(result, s);
 
-  s.kinks.used = true;
-  s.kinks.found = split.found;
-  if (split.found) {
-    s.kinks.input = scenario.model->info().input_names[static_cast<std::size_t>(split.input)];
-    s.kinks.bound = split.upper ? "upper" : "lower";
-    s.kinks.switch_step = split.offset_and_gradient(0);
-    s.kinks.direction.assign(split.direction.data(), split.direction.data() + split.direction.size());
-  }
+  describe_split(split, scenario.model->info(), s.kinks);
   s.kinks.cuts = cuts;
   s.kinks.points_along = along;
   s.kinks.points_across = g.points_across;

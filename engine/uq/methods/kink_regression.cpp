@@ -46,7 +46,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
             g.max_runs, threads, s.solver);
   BatchStudy study(scenario, options, threads);
   const SlabRuns split_runs = run_slabs(scenario, options, study, g.max_runs);
-  const KinkSplit& split = split_runs.split;
   const std::vector<Slab>& slabs = split_runs.slabs;
   const std::vector<SlabDesign>& designs = split_runs.designs;
   const Eigen::MatrixXd& values = split_runs.values;
@@ -137,18 +136,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   result.first_invalid_instant = valid ? -1 : 0;
   s.moments_valid = result.mean.allFinite();
 
-  s.kinks.used = true;
-  s.kinks.per_slab_regression = true;
-  s.kinks.found = split.found;
-  if (split.found) {
-    s.kinks.input = scenario.model->info().input_names[static_cast<std::size_t>(split.input)];
-    s.kinks.bound = split.upper ? "upper" : "lower";
-    s.kinks.switch_step = split.offset_and_gradient(0);
-    s.kinks.direction.assign(split.direction.data(), split.direction.data() + split.direction.size());
-  }
-  for (std::size_t k = 0; k + 1 < slabs.size(); ++k) s.kinks.cuts.push_back(slabs[k].upper);
-  for (const Slab& slab : slabs) s.kinks.points_along.push_back(static_cast<int>(slab.runs));
-  s.kinks.pilot_runs = pilot_runs;
+  s.kinks = slab_report(scenario, split_runs);
   log->info("gpc split at kinks: {} cuts, {} pilot + {} closed loops in the slabs", s.kinks.cuts.size(), pilot_runs,
             total);
   if (summary) *summary = s;

@@ -162,4 +162,14 @@ SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStu
   return out;
 }
 
+RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs) {
+  RunSummary::KinkReport report;
+  describe_split(runs.split, scenario.model->info(), report);
+  report.per_slab_regression = true;
+  for (std::size_t k = 0; k + 1 < runs.slabs.size(); ++k) report.cuts.push_back(runs.slabs[k].upper);
+  for (const Slab& slab : runs.slabs) report.points_along.push_back(static_cast<int>(slab.runs));
+  report.pilot_runs = runs.pilot_xi.cols();
+  return report;
+}
+
 }  // namespace hps::uq

@@ -16,6 +16,7 @@
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/study/run_options.hpp"
+#include "hps/uq/study/run_summary.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq {
@@ -52,5 +53,9 @@ struct SlabRuns {
 // place. No switch: one slab, the plain design of regression_gpc.hpp in the
 // germs. The study keeps every run, the pilot's first.
 SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStudy& study, std::int64_t runs);
+
+// The report of such a split: what the pilot found, the cuts, each slab's
+// closed loops and the pilot's.
+RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs);
 
 }  // namespace hps::uq

@@ -139,19 +139,8 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   if (!options.keep_samples) result.samples.clear();
   s.moments_valid = result.mean.allFinite();
 
-  s.kinks.used = true;
-  s.kinks.per_slab_regression = true;
+  s.kinks = slab_report(scenario, runs);
   s.kinks.strata_for_control_variate = true;
-  s.kinks.found = runs.split.found;
-  if (runs.split.found) {
-    s.kinks.input = scenario.model->info().input_names[static_cast<std::size_t>(runs.split.input)];
-    s.kinks.bound = runs.split.upper ? "upper" : "lower";
-    s.kinks.switch_step = runs.split.offset_and_gradient(0);
-    s.kinks.direction.assign(runs.split.direction.data(), runs.split.direction.data() + runs.split.direction.size());
-  }
-  for (std::size_t k = 0; k + 1 < runs.slabs.size(); ++k) s.kinks.cuts.push_back(runs.slabs[k].upper);
-  for (const Slab& slab : runs.slabs) s.kinks.points_along.push_back(static_cast<int>(slab.runs));
-  s.kinks.pilot_runs = pilot_runs;
   if (summary) *summary = s;
   return result;
 }
