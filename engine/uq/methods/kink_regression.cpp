@@ -59,26 +59,19 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // 3. A sparse expansion per slab, in its own coordinates.
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
   const Eigen::Index outputs = values.rows();
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), second = Eigen::VectorXd::Zero(outputs);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs);
   std::vector<SlabMoments> per_slab;
   bool valid = true;
   for (std::size_t k = 0; k < slabs.size(); ++k) {
-    std::vector<Eigen::Index> kept;
-    for (Eigen::Index j = 0; j < slabs[k].runs; ++j) {
-      if (good(slabs[k].first + j)) kept.push_back(j);
-    }
-    if (kept.size() < 10) {
-      log->warn("split at kinks: only {} of {} closed loops of slab {} succeeded; no moments", kept.size(),
+    const SlabSample sample = slab_sample(split_runs, study.runs(), k);
+    if (sample.values.cols() < kMinimumSlabSuccesses) {
+      log->warn("split at kinks: only {} of {} closed loops of slab {} succeeded; no moments", sample.values.cols(),
                 slabs[k].runs, k);
       valid = false;
       break;
     }
-    Eigen::MatrixXd x(dim, static_cast<Eigen::Index>(kept.size())), y(outputs, static_cast<Eigen::Index>(kept.size()));
-    for (std::size_t m = 0; m < kept.size(); ++m) {
-      x.col(static_cast<Eigen::Index>(m)) = designs[k].coordinates.col(kept[m]);
-      y.col(static_cast<Eigen::Index>(m)) = values.col(slabs[k].first - pilot_runs + kept[m]);
-    }
-    const SparseStudyFit fit = fit_closed_loops(designs[k].germs, x, y, study.quantities(), g, parallel_for);
+    const SparseStudyFit fit =
+        fit_closed_loops(designs[k].germs, sample.coordinates, sample.values, study.quantities(), g, parallel_for);
     const chaos::ControlVariateEstimate& cv = fit.moments;
     SlabMoments m{fit.fit.expansion.mean(), fit.fit.expansion.variance(), Eigen::VectorXd(), Eigen::VectorXd()};
     m.mean_error = (m.mean - cv.mean).cwiseAbs() + 2.0 * cv.mean_standard_error;

@@ -162,6 +162,24 @@ SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStu
   return out;
 }
 
+SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& study_runs, std::size_t k) {
+  const Slab& slab = runs.slabs[k];
+  const Eigen::Index pilot_runs = runs.pilot_xi.cols();
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index j = 0; j < slab.runs; ++j) {
+    const SampleResult& r = study_runs[static_cast<std::size_t>(slab.first + j)];
+    if (!r.failed && r.values.allFinite()) kept.push_back(j);
+  }
+  const auto m = static_cast<Eigen::Index>(kept.size());
+  SlabSample out{Eigen::MatrixXd(runs.xi.rows(), m), Eigen::MatrixXd(runs.values.rows(), m)};
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Eigen::Index j = kept[static_cast<std::size_t>(i)];
+    out.coordinates.col(i) = runs.designs[k].coordinates.col(j);
+    out.values.col(i) = runs.values.col(slab.first - pilot_runs + j);
+  }
+  return out;
+}
+
 RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs) {
   RunSummary::KinkReport report;
   describe_split(runs.split, scenario.model->info(), report);

@@ -54,6 +54,15 @@ struct SlabRuns {
 // germs. The study keeps every run, the pilot's first.
 SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStudy& study, std::int64_t runs);
 
+// Slab k's closed loops that succeeded (not failed, every value finite):
+// their coordinates in the slab's design and their values, one column each.
+struct SlabSample {
+  Eigen::MatrixXd coordinates, values;
+};
+SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& study_runs, std::size_t k);
+// A slab with fewer successful closed loops than this gives no moments.
+inline constexpr int kMinimumSlabSuccesses = 10;
+
 // The report of such a split: what the pilot found, the cuts, each slab's
 // closed loops and the pilot's.
 RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs);

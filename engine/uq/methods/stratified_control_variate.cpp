@@ -18,7 +18,6 @@ namespace hps::uq {
 
 Result run_stratified_control_variate(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   require_valid_study(scenario, options);
-  const int dim = scenario.dimension();
   if (options.method != Method::MonteCarlo || !options.mc.control_variate || !options.mc.stratified) {
     throw InvalidSetting("study.mc.control_variate", "expected Monte Carlo with a stratified control variate");
   }
@@ -34,7 +33,6 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   BatchStudy study(scenario, options, threads);
   const SlabRuns runs = run_slabs(scenario, options, study, options.mc.samples);
   study.probe_noise(s);
-  const Eigen::Index pilot_runs = runs.pilot_xi.cols();
   const Eigen::Index outputs = runs.values.rows();
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
 
@@ -46,25 +44,16 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   Eigen::Index used = 0, largest = 0;
   for (std::size_t k = 0; k < runs.slabs.size(); ++k) {
     const Slab& slab = runs.slabs[k];
-    std::vector<Eigen::Index> kept;
-    for (Eigen::Index j = 0; j < slab.runs; ++j) {
-      const SampleResult& r = study.runs()[static_cast<std::size_t>(slab.first + j)];
-      if (!r.failed && r.values.allFinite()) kept.push_back(j);
-    }
-    if (kept.size() < static_cast<std::size_t>(kMinimumSlabRuns) / 2) {
-      log->warn("stratified control variate: only {} of {} closed loops of stratum {} succeeded; no moments",
-                kept.size(), slab.runs, k);
+    SlabSample sample = slab_sample(runs, study.runs(), k);
+    const Eigen::Index m = sample.values.cols();
+    if (m < kMinimumSlabSuccesses) {
+      log->warn("stratified control variate: only {} of {} closed loops of stratum {} succeeded; no moments", m,
+                slab.runs, k);
       valid = false;
       break;
     }
-    const auto m = static_cast<Eigen::Index>(kept.size());
-    Eigen::MatrixXd x(dim, m), y(outputs, m);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      x.col(i) = runs.designs[k].coordinates.col(kept[static_cast<std::size_t>(i)]);
-      y.col(i) = runs.values.col(slab.first - pilot_runs + kept[static_cast<std::size_t>(i)]);
-    }
-    const SparseStudyFit fit = fit_closed_loops(runs.designs[k].germs, x, y, study.quantities(), options.gpc,
-                                                parallel_for);
+    const SparseStudyFit fit = fit_closed_loops(runs.designs[k].germs, sample.coordinates, sample.values,
+                                                study.quantities(), options.gpc, parallel_for);
     if (m > largest) {  // the report shows the largest stratum's fits
       largest = m;
       s.sparse_fits = sparse_fit_report(fit, scenario.quantity_names());
@@ -72,7 +61,7 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
     per_slab.push_back(fit.moments);
     mean += slab.mass * fit.moments.mean;
     mean_se2 += (slab.mass * slab.mass * fit.moments.mean_standard_error.array().square()).matrix();
-    slab_values.push_back(std::move(y));
+    slab_values.push_back(std::move(sample.values));
     used += m;
   }
 
