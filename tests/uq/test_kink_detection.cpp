@@ -99,7 +99,7 @@ TEST(KinkGpc, ManyParametersNeedNoCornerPilot) {
   RunOptions options;
   options.method = Method::Gpc;
   options.gpc.algorithm = GpcAlgorithm::KinkSplit;
-  options.gpc.max_runs = 2 * 13 + 1 + kMinimumSlabRuns;
+  options.gpc.max_runs = minimum_slab_split_runs(13);
   EXPECT_TRUE(validate(options, 13).empty());
   options.gpc.max_runs -= 1;
   std::vector<SettingProblem> problems = validate(options, 13);

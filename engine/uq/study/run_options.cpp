@@ -32,7 +32,7 @@ std::string one_process_study(const RunOptions& options) {
 
 RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::string* why) {
   if (options.method == Method::MonteCarlo && options.mc.control_variate && !options.mc.sobol &&
-      dimension >= kKinkRegressionDimension && options.mc.samples >= 2 * dimension + 1 + kMinimumSlabRuns) {
+      dimension >= kKinkRegressionDimension && options.mc.samples >= minimum_slab_split_runs(dimension)) {
     RunOptions resolved = options;
     resolved.mc.stratified = true;
     if (why) {
@@ -68,7 +68,7 @@ RunOptions resolve_algorithm(const RunOptions& options, int dimension, std::stri
       *why = std::to_string(dimension) + " parameter(s): a tensor Gauss grid of " + std::to_string(points) +
              " points each fits in " + std::to_string(options.gpc.max_runs) + " closed loops";
     }
-  } else if (dimension >= kKinkRegressionDimension && g.max_runs >= 2 * dimension + 1 + kMinimumSlabRuns) {
+  } else if (dimension >= kKinkRegressionDimension && g.max_runs >= minimum_slab_split_runs(dimension)) {
     g.algorithm = GpcAlgorithm::KinkSplit;
     if (why) {
       *why = std::to_string(dimension) + " parameters: a tensor grid of 6 points each would need more than " +

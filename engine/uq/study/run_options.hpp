@@ -126,6 +126,10 @@ struct CheckpointOptions {
 inline constexpr int kKinkRegressionDimension = 3;
 inline constexpr int kMinimumSlabRuns = 20;
 
+// The closed loops the axial pilot (2d + 1 runs) and one slab need: below
+// this budget no split at kinks or stratified control variate is possible.
+constexpr int minimum_slab_split_runs(int dimension) { return 2 * dimension + 1 + kMinimumSlabRuns; }
+
 // One uncertainty study: options in (Ceres style), a RunSummary out.
 struct RunOptions {
   Method method = Method::Gpc;

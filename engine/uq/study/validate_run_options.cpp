@@ -45,10 +45,10 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
   }
   if (options.mc.stratified &&
       (!options.mc.control_variate || dimension < kKinkRegressionDimension ||
-       options.mc.samples < 2 * dimension + 1 + kMinimumSlabRuns)) {
+       options.mc.samples < minimum_slab_split_runs(dimension))) {
     fail("study.mc.stratified", "expected a control variate with at least " +
                                     std::to_string(kKinkRegressionDimension) + " parameters and " +
-                                    std::to_string(2 * dimension + 1 + kMinimumSlabRuns) +
+                                    std::to_string(minimum_slab_split_runs(dimension)) +
                                     " samples (an axial pilot and one stratum), as resolve_algorithm sets it");
   }
   if (options.mc.stratified && options.mc.sampling != Sampling::Random) {
@@ -61,8 +61,8 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
   if (g.algorithm == GpcAlgorithm::Regression && g.max_runs < 10) {
     fail("study.gpc.max_runs", "expected at least 10 closed loops for a sparse regression");
   }
-  if (kinks_by_regression && g.max_runs < 2 * dimension + 1 + kMinimumSlabRuns) {
-    fail("study.gpc.max_runs", "expected at least " + std::to_string(2 * dimension + 1 + kMinimumSlabRuns) +
+  if (kinks_by_regression && g.max_runs < minimum_slab_split_runs(dimension)) {
+    fail("study.gpc.max_runs", "expected at least " + std::to_string(minimum_slab_split_runs(dimension)) +
                                    " closed loops for the split at kinks in " + std::to_string(dimension) +
                                    " parameters (an axial pilot of " + std::to_string(2 * dimension + 1) +
                                    ", then at least " + std::to_string(kMinimumSlabRuns) + " per slab)");
