@@ -70,7 +70,7 @@ Result apply_control_variate(const Scenario& scenario, const RunOptions& options
     }
     s.mean_variance_reduction = median_variance_reduction(mean_ratio);
     s.variance_variance_reduction = median_variance_reduction(variance_ratio);
-    s.sparse_fits = sparse_fit_report(fit, result.quantities);
+    s.sparse_fits = sparse_fit_report(fit.fit, result.quantities);
   } else {
     engine_log()->warn("control variate: only {} samples succeeded (at least 20 needed); plain Monte Carlo reported",
                        n);

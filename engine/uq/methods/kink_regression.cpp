@@ -118,10 +118,10 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
       y_all.col(column) = values.col(c - pilot_runs);
     }
   }
-  const SparseStudyFit surrogate = fit_closed_loops(germs, x_all, y_all, study.quantities(), g, parallel_for);
-  study.set_from_expansion(result, surrogate.fit.expansion,
-                           chaos::sampled_higher_moments(surrogate.fit.expansion, chaos::kSampledMomentPoints,
-                                                         parallel_for));
+  const chaos::SparseExpansionFit surrogate = fit_surrogate(germs, x_all, y_all, study.quantities(), g, parallel_for);
+  study.set_from_expansion(
+      result, surrogate.expansion,
+      chaos::sampled_higher_moments(surrogate.expansion, chaos::kSampledMomentPoints, parallel_for));
   s.sparse_fits = sparse_fit_report(surrogate, result.quantities);
   result.used_samples = total;
   study.reduce(result, s);

@@ -87,7 +87,7 @@ Result run_regression_gpc(const Scenario& scenario, const RunOptions& options, R
         reshape((expansion.variance() - cv.variance).cwiseAbs() + 2.0 * cv.variance_standard_error);
     study.set_from_expansion(result, expansion,
                              chaos::sampled_higher_moments(expansion, chaos::kSampledMomentPoints, parallel_for));
-    s.sparse_fits = sparse_fit_report(fit, result.quantities);
+    s.sparse_fits = sparse_fit_report(fit.fit, result.quantities);
     if (static_cast<Eigen::Index>(good.size()) < n) {
       log->warn("sparse regression: fitted to the {} of {} closed loops that succeeded", good.size(), n);
     }

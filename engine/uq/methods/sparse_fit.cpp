@@ -16,16 +16,31 @@ chaos::ParallelFor parallel_for_on_threads(int threads) {
   };
 }
 
-SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
-                                const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
-                                const chaos::ParallelFor& parallel_for) {
-  std::vector<int> group(static_cast<std::size_t>(values.rows()));
+namespace {
+
+std::vector<int> groups_of_outputs(Eigen::Index outputs, int quantities) {
+  std::vector<int> group(static_cast<std::size_t>(outputs));
   for (std::size_t o = 0; o < group.size(); ++o) group[o] = static_cast<int>(o) % quantities;
+  return group;
+}
+
+}  // namespace
+
+chaos::SparseExpansionFit fit_surrogate(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
+                                        const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
+                                        const chaos::ParallelFor& parallel_for) {
   chaos::SparseExpansionOptions sparse;
   sparse.max_degree = options.max_degree;
   sparse.q = options.q;
   sparse.parallel_for = parallel_for;
-  SparseStudyFit out{chaos::fit_sparse_expansion(germs, xi, values, group, sparse), {}};
+  return chaos::fit_sparse_expansion(germs, xi, values, groups_of_outputs(values.rows(), quantities), sparse);
+}
+
+SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
+                                const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
+                                const chaos::ParallelFor& parallel_for) {
+  const std::vector<int> group = groups_of_outputs(values.rows(), quantities);
+  SparseStudyFit out{fit_surrogate(germs, xi, values, quantities, options, parallel_for), {}};
 
   const Eigen::Index n = xi.cols();
   std::vector<int> fold(static_cast<std::size_t>(n));
@@ -51,10 +66,10 @@ SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eig
   return out;
 }
 
-std::vector<RunSummary::SparseFit> sparse_fit_report(const SparseStudyFit& fit, const std::vector<std::string>& names) {
+std::vector<RunSummary::SparseFit> sparse_fit_report(const chaos::SparseExpansionFit& fit, const std::vector<std::string>& names) {
   std::vector<RunSummary::SparseFit> report;
-  for (std::size_t q = 0; q < fit.fit.groups.size() && q < names.size(); ++q) {
-    const chaos::SparseGroupFit& g = fit.fit.groups[q];
+  for (std::size_t q = 0; q < fit.groups.size() && q < names.size(); ++q) {
+    const chaos::SparseGroupFit& g = fit.groups[q];
     report.push_back({names[q], g.degree, static_cast<int>(g.terms.size()), g.components, g.loo_error});
   }
   return report;

@@ -37,10 +37,17 @@ SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eig
                                 const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
                                 const chaos::ParallelFor& parallel_for);
 
+// The expansion alone, where no moments are taken from the control variate
+// (the split at kinks' surrogate of every run): the same terms and
+// coefficients as fit_closed_loops' `fit`, without the five refits.
+chaos::SparseExpansionFit fit_surrogate(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
+                                        const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
+                                        const chaos::ParallelFor& parallel_for);
+
 // A ParallelFor on `threads` oneTBB workers (at least one), for the fits.
 chaos::ParallelFor parallel_for_on_threads(int threads);
 
 // The fit per quantity, for the summary.
-std::vector<RunSummary::SparseFit> sparse_fit_report(const SparseStudyFit& fit, const std::vector<std::string>& names);
+std::vector<RunSummary::SparseFit> sparse_fit_report(const chaos::SparseExpansionFit& fit, const std::vector<std::string>& names);
 
 }  // namespace hps::uq

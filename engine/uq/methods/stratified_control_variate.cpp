@@ -56,7 +56,7 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
                                                 study.quantities(), options.gpc, parallel_for);
     if (m > largest) {  // the report shows the largest stratum's fits
       largest = m;
-      s.sparse_fits = sparse_fit_report(fit, scenario.quantity_names());
+      s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
     }
     per_slab.push_back(fit.moments);
     mean += slab.mass * fit.moments.mean;
