@@ -6,7 +6,7 @@ hps_add_test(test_uq_kink_regression test_kink_regression.cpp)
 hps_add_test(test_uq_regression_gpc test_regression_gpc.cpp)
 hps_add_test(test_uq_stratified_control_variate test_stratified_control_variate.cpp)
 hps_add_test(test_uq_sobol_mc test_sobol_mc.cpp)
-hps_add_test(test_uq_reliability reliability/test_binomial_interval.cpp reliability/test_estimators.cpp
+hps_add_test(test_uq_reliability reliability/test_binomial_interval.cpp reliability/test_estimators.cpp reliability/test_pareto_tail.cpp
   reliability/test_risk_journal.cpp reliability/test_risk_shard.cpp
   test_event.cpp reliability/test_closed_loop_risk.cpp)
 # Each reliability test file keeps its own helpers in an anonymous namespace.

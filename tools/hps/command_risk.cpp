@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "hps/uq/reliability/pareto_tail.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/event_risks.hpp"
 
@@ -29,6 +30,11 @@ void print_event_risk(const EventRisk& r) {
   if (e.surrogate_probability >= 0.0) {
     std::printf("  surrogate: P ~ %.4g from its %lld closed loops\n", e.surrogate_probability,
                 static_cast<long long>(e.surrogate_runs));
+  }
+  if (e.pareto_k >= rel::kUnreliableParetoShape) {
+    std::printf("  warning: the importance weights are heavy-tailed (Pareto k = %.2f >= %.1f): the CoV and the interval "
+                "understate the error; use --method subset\n",
+                e.pareto_k, rel::kUnreliableParetoShape);
   }
   if (e.zero_failure) std::printf("  no loop hit: P <= %.4g with %g %% confidence\n", e.upper, 100.0 * e.confidence);
   if (!e.complete) std::printf("  incomplete: the run budget ended before a level hit the event\n");

@@ -38,6 +38,7 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
     j["cov_uncorrelated_levels"] = finite_or_null(e.cov_uncorrelated);
     j["cov_correlated_levels"] = finite_or_null(e.cov_correlated);
   }
+  if (e.method == rel::RiskMethod::Importance) j["pareto_k"] = finite_or_null(e.pareto_k);
   j["runs"] = e.runs;
   j["hits"] = e.hits;
   j["failed_runs"] = e.failed_runs;

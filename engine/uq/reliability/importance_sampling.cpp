@@ -6,20 +6,40 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
 #include "hps/uq/reliability/binomial_interval.hpp"
+#include "hps/uq/reliability/pareto_tail.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
 
 namespace hps::uq::reliability {
 namespace {
+
+// The surrogate's streams: one per cross-entropy iteration (fewer than
+// these), then the widening's and the final check's.
+constexpr std::uint64_t kWideningStream = 999, kCheckStream = 1000;
 
 // log φ(z) − log h(z) for the columns of z.
 Eigen::VectorXd log_weights(const BiasingDensity& h, const Eigen::MatrixXd& z) {
   Eigen::VectorXd w(z.cols());
   for (Eigen::Index i = 0; i < z.cols(); ++i) w(i) = log_standard_normal_density(z.col(i)) - h.log_density(z.col(i));
   return w;
+}
+
+// The Gaussian of the columns of ze weighted by exp(lw) (the cross-entropy
+// update), with a floor that keeps it proper when the points lie on a line.
+BiasingDensity weighted_gaussian(const Eigen::MatrixXd& ze, const Eigen::VectorXd& lw) {
+  const Eigen::Index d = ze.rows();
+  const Eigen::VectorXd w = (lw.array() - lw.maxCoeff()).exp().matrix();
+  const double total = w.sum();
+  const Eigen::VectorXd mean = ze * w / total;
+  const Eigen::MatrixXd centred = ze.colwise() - mean;
+  Eigen::MatrixXd covariance = centred * w.asDiagonal() * centred.transpose() / total;
+  covariance += 1e-6 * Eigen::MatrixXd::Identity(d, d);
+  return BiasingDensity(mean, covariance);
 }
 
 Eigen::MatrixXd draw_points(const BiasingDensity& h, std::uint64_t seed, StreamFamily family, std::uint64_t level,
@@ -58,8 +78,10 @@ Eigen::VectorXd BiasingDensity::draw(std::mt19937_64& rng) const {
 
 BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
   const int d = cheap.dimension();
-  if (o.samples < 10 || !(o.elite_fraction > 0.0 && o.elite_fraction < 1.0)) {
-    throw std::invalid_argument("biasing fit: expected samples >= 10 and 0 < elite_fraction < 1");
+  if (o.samples < 10 || !(o.elite_fraction > 0.0 && o.elite_fraction < 1.0) || !(o.widening >= 1.0) ||
+      o.max_iterations < 1 || static_cast<std::uint64_t>(o.max_iterations) >= kWideningStream) {
+    throw std::invalid_argument(
+        "biasing fit: expected samples >= 10, 0 < elite_fraction < 1, widening >= 1 and 1 <= max_iterations < 999");
   }
   BiasingFit fit;
   fit.density = BiasingDensity::standard(d);
@@ -79,16 +101,37 @@ BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
     }
     Eigen::MatrixXd ze(d, static_cast<Eigen::Index>(elites.size()));
     for (std::size_t k = 0; k < elites.size(); ++k) ze.col(static_cast<Eigen::Index>(k)) = z.col(elites[k]);
-    Eigen::VectorXd lw = log_weights(fit.density, ze);
-    const Eigen::VectorXd w = (lw.array() - lw.maxCoeff()).exp().matrix();
-    const double total = w.sum();
-    const Eigen::VectorXd mean = ze * w / total;
-    const Eigen::MatrixXd centred = ze.colwise() - mean;
-    Eigen::MatrixXd covariance = centred * w.asDiagonal() * centred.transpose() / total;
-    // A floor keeps the density proper when the elites lie on a line.
-    covariance += 1e-6 * Eigen::MatrixXd::Identity(d, d);
-    fit.density = BiasingDensity(mean, covariance);
+    fit.density = weighted_gaussian(ze, log_weights(fit.density, ze));
     fit.iterations = it + 1;
+  }
+  // The surrogate's event, enlarged to the level b < 0 at which the surrogate
+  // gives it `widening` times its own probability: where the surrogate
+  // places the limit surface too far out, the true event's points nearer the
+  // origin would otherwise get weights φ/h that no sample of h shows until
+  // one dominates the estimate.
+  if (fit.reached_event && o.widening > 1.0) {
+    const Eigen::MatrixXd z = draw_points(fit.density, o.seed, StreamFamily::Surrogate, kWideningStream, 0, o.samples);
+    const Eigen::VectorXd g = cheap.evaluate(z).g;
+    const Eigen::VectorXd lw = log_weights(fit.density, z);
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(o.samples));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return g(a) > g(b); });
+    double inside = 0.0;
+    for (Eigen::Index i : order) {
+      if (g(i) > 0.0) inside += std::exp(lw(i));
+    }
+    std::vector<Eigen::Index> kept;
+    double mass = 0.0;
+    for (Eigen::Index i : order) {
+      if (!std::isfinite(g(i)) || (g(i) <= 0.0 && mass >= o.widening * inside)) break;
+      mass += std::exp(lw(i));
+      kept.push_back(i);
+    }
+    if (static_cast<std::int64_t>(kept.size()) >= d + 2) {
+      Eigen::MatrixXd ze(d, static_cast<Eigen::Index>(kept.size()));
+      for (std::size_t k = 0; k < kept.size(); ++k) ze.col(static_cast<Eigen::Index>(k)) = z.col(kept[k]);
+      fit.density = weighted_gaussian(ze, log_weights(fit.density, ze));
+    }
   }
   // A density narrower than φ across the limit surface gives the points deep
   // inside the event weights φ/h that grow without bound; with no
@@ -100,7 +143,7 @@ BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
                                  eigen.eigenvectors() * floored.asDiagonal() * eigen.eigenvectors().transpose());
   }
   // The cheap limit state's P and the spread of the weights, on fresh points.
-  const Eigen::MatrixXd z = draw_points(fit.density, o.seed, StreamFamily::Surrogate, 1000, 0, o.samples);
+  const Eigen::MatrixXd z = draw_points(fit.density, o.seed, StreamFamily::Surrogate, kCheckStream, 0, o.samples);
   const Eigen::VectorXd g = cheap.evaluate(z).g;
   const Eigen::VectorXd lw = log_weights(fit.density, z);
   double sum = 0.0, sum2 = 0.0;
@@ -124,6 +167,7 @@ RiskEstimate estimate_importance(LimitState& g, const BiasingDensity& h, const I
   e.confidence = o.confidence;
   e.interval_kind = "lognormal";
   double sum = 0.0, sum2 = 0.0;
+  std::vector<double> hit_weights;
   for (std::int64_t first = 0; first < o.runs; first += o.batch) {
     const std::int64_t n = std::min(o.batch, o.runs - first);
     const Eigen::MatrixXd z = draw_points(h, o.seed, StreamFamily::Importance, 0, first, n);
@@ -135,6 +179,7 @@ RiskEstimate estimate_importance(LimitState& g, const BiasingDensity& h, const I
       const double w = std::exp(lw(i));
       sum += w;
       sum2 += w * w;
+      hit_weights.push_back(w);
       ++e.hits;
       if (static_cast<std::int64_t>(e.hit_samples.size()) < o.max_recorded_hits) {
         e.hit_samples.push_back({z.col(i), g.parameters(z.col(i)), v.time(i), v.g(i)});
@@ -149,6 +194,7 @@ RiskEstimate estimate_importance(LimitState& g, const BiasingDensity& h, const I
   const ProbabilityInterval interval = lognormal_interval(e.probability, e.cov, o.confidence);
   e.lower = interval.lower;
   e.upper = interval.upper;
+  e.pareto_k = pareto_tail_shape(std::move(hit_weights));
   return e;
 }
 

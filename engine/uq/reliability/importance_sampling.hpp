@@ -31,13 +31,18 @@ class BiasingDensity {
 // the cross-entropy method. Each iteration samples the current density,
 // takes the elite_fraction of points with the largest g̃ (or every point with
 // g̃ > 0 once there are that many), and refits the Gaussian to them weighted
-// by φ/h, until the elite level reaches the event. The final density keeps
-// the fit's mean and its covariance with every eigenvalue raised to at least
-// 1, so that it is nowhere narrower than the standard normal.
+// by φ/h, until the elite level reaches the event. A last update fits it to
+// the event enlarged until the cheap limit state gives it `widening` times
+// its probability, so that a surrogate that underestimates P by up to that
+// factor still has the true event inside the density's bulk. The final
+// density keeps the fit's mean and its covariance with every eigenvalue
+// raised to at least 1, so that it is nowhere narrower than the standard
+// normal.
 struct BiasingOptions {
   std::int64_t samples = 20000;  // surrogate points per iteration
   double elite_fraction = 0.1;
   int max_iterations = 30;
+  double widening = 3.0;  // ≥ 1; 1: the surrogate's event itself
   std::uint64_t seed = 1;
 };
 

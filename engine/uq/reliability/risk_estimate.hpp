@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,10 @@ struct RiskEstimate {
   // The surrogate's own estimate and the runs of its fit (importance sampling, auto).
   double surrogate_probability = -1.0;  // < 0: none
   std::int64_t surrogate_runs = 0;
+  // Importance sampling: the Pareto shape k̂ of the hits' largest weights
+  // (pareto_tail.hpp); at 0.7 or more the CoV and the interval are not to be
+  // trusted. NaN for the other methods and below 25 hits.
+  double pareto_k = std::numeric_limits<double>::quiet_NaN();
   // auto: the method chosen and the loops each was predicted to need.
   std::string choice;
   std::vector<EventHit> hit_samples;  // the first max_recorded_hits

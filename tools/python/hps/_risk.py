@@ -51,6 +51,7 @@ class EventRisk:
     surrogate_runs: int
     cov_uncorrelated_levels: float | None  # subset simulation
     cov_correlated_levels: float | None
+    pareto_k: float | None           # importance sampling: the weights' tail (>= 0.7: CoV not to be trusted)
     levels: tuple                    # SubsetLevel per level (subset simulation)
     parameters: tuple                # the uncertain parameters' names
     hit_theta: np.ndarray            # (hits recorded, parameters): θ
@@ -102,6 +103,7 @@ def _event_risk(entry, hits, parameters):
         cov_uncorrelated_levels=(_number(entry["cov_uncorrelated_levels"])
                                  if "cov_uncorrelated_levels" in entry else None),
         cov_correlated_levels=_number(entry["cov_correlated_levels"]) if "cov_correlated_levels" in entry else None,
+        pareto_k=_number(entry["pareto_k"]) if "pareto_k" in entry else None,
         levels=levels, parameters=tuple(parameters),
         hit_theta=np.asarray(hits["theta"]), hit_z=np.asarray(hits["z"]),
         hit_time=np.asarray(hits["time"]), hit_margin=np.asarray(hits["margin"]))
