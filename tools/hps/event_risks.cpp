@@ -37,6 +37,7 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   if (e.method == rel::RiskMethod::Subset) {
     j["cov_uncorrelated_levels"] = finite_or_null(e.cov_uncorrelated);
     j["cov_correlated_levels"] = finite_or_null(e.cov_correlated);
+    j["cov_genealogy"] = finite_or_null(e.cov_genealogy);
   }
   j["runs"] = e.runs;
   j["hits"] = e.hits;
@@ -53,7 +54,9 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
                         {"gamma", l.gamma},
                         {"acceptance", finite_or_null(l.acceptance)},
                         {"proposal_scale", finite_or_null(l.proposal_scale)},
-                        {"runs", l.runs}});
+                        {"runs", l.runs},
+                        {"cov_genealogy", l.genealogy_cov},
+                        {"correlation_with_previous", l.correlation_with_previous}});
     }
     j["levels"] = levels;
   }

@@ -31,6 +31,11 @@ struct SubsetLevel {
   // spread, or adaptive conditional sampling's λ (NaN for level 0).
   double proposal_scale = 0.0;
   std::int64_t runs = 0;     // closed loops evaluated at this level
+  // From the chains' family tree (subset_genealogy.hpp): δ_j with the
+  // correlation of a chain's states and of sibling chains, and the
+  // correlation with level j − 1's estimate (0 for level 0).
+  double genealogy_cov = 0.0;
+  double correlation_with_previous = 0.0;
 };
 
 // What an estimator says about P(event), and what it cost.
@@ -44,6 +49,9 @@ struct RiskEstimate {
   // √Σ_j δ_j², and their bound for fully correlated levels, Σ_j δ_j; cov,
   // which its interval comes from, lies between (subset_simulation.hpp).
   double cov_uncorrelated = 0.0, cov_correlated = 0.0;
+  // Subset simulation: the CoV the chains' family tree shows (subset_genealogy.hpp),
+  // a diagnostic; on the CSTR the estimates spread more than it says (BENCHMARKS.md).
+  double cov_genealogy = 0.0;
   std::int64_t runs = 0;   // closed loops (limit-state evaluations) used, surrogate fit included
   std::int64_t hits = 0;   // of those, where the event happened
   std::int64_t failed_runs = 0;

@@ -8,6 +8,7 @@
 
 #include "hps/uq/reliability/binomial_interval.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
+#include "hps/uq/reliability/subset_genealogy.hpp"
 #include "hps/uq/reliability/subset_proposal.hpp"
 #include "hps/uq/study/sample_plan.hpp"
 
@@ -102,6 +103,7 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
   double acceptance = std::numeric_limits<double>::quiet_NaN();
   double scale = std::numeric_limits<double>::quiet_NaN();
   ConditionalSampler conditional;
+  SubsetGenealogy genealogy(n);
 
   for (int level = 0;; ++level) {
     SubsetLevel record;
@@ -129,6 +131,7 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     record.gamma = level == 0 ? 0.0 : chain_correlation_factor(hit, chains, length, p);
     e.levels.push_back(record);
     if (p > 0.0) {
+      genealogy.add_level(hit, p);
       log_probability += std::log(p);
       const double level_cov2 = (1.0 - p) / (p * static_cast<double>(n)) * (1.0 + record.gamma);
       cov2 += level_cov2;
@@ -141,6 +144,11 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
       e.cov_correlated = p > 0.0 ? cov_sum : std::numeric_limits<double>::infinity();
       e.cov = p > 0.0 ? std::sqrt(decaying_correlation_cov2(level_covs, o.level_correlation))
                       : std::numeric_limits<double>::infinity();
+      e.cov_genealogy = p > 0.0 ? genealogy.cov() : std::numeric_limits<double>::infinity();
+      for (std::size_t l = 0; l < genealogy.level_covs().size() && l < e.levels.size(); ++l) {
+        e.levels[l].genealogy_cov = genealogy.level_covs()[l];
+        if (l > 0) e.levels[l].correlation_with_previous = genealogy.successive_correlations()[l - 1];
+      }
       e.complete = beyond_zero > 0;
       break;
     }
@@ -152,6 +160,7 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o) {
     Eigen::MatrixXd current(d, chains);
     Eigen::VectorXd current_values(chains);
     std::vector<std::mt19937_64> streams;
+    genealogy.start_chains(std::vector<std::int64_t>(order.begin(), order.begin() + chains), length);
     for (std::int64_t c = 0; c < chains; ++c) {
       const std::int64_t seed_point = order[static_cast<std::size_t>(c)];
       current.col(c) = z.col(seed_point);

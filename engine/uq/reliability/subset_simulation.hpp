@@ -39,7 +39,11 @@ struct SubsetOptions {
 // previous level's points): its intervals are too narrow; their bound Σ δ_j
 // (cov_correlated) too wide (BENCHMARKS.md). RiskEstimate::cov takes
 // successive levels as correlated by level_correlation, and the interval is
-// the lognormal one of it (binomial_interval.hpp). The chains' λ (adaptive
+// the lognormal one of it (binomial_interval.hpp). RiskEstimate::cov_genealogy
+// and each level's genealogy_cov and correlation_with_previous are what the
+// chains' family tree measures instead (subset_genealogy.hpp): the correlation
+// it finds between levels is far below level_correlation, which is set from
+// the spread of repeated estimates (BENCHMARKS.md). The chains' λ (adaptive
 // conditional sampling) is updated from each step's batch in chain order.
 // When max_runs or max_levels stops it before p0 N points of a level hit,
 // the last level's share of hits is the conditional estimate (with its

@@ -118,6 +118,7 @@ TEST(SubsetSimulation, UnionOfTwoRegions) {
 struct SubsetRepetitions {
   int covered = 0, covered_uncorrelated = 0, covered_correlated = 0;
   double mean = 0.0, observed_cov = 0.0, mean_cov = 0.0, mean_acceptance = 0.0;
+  double mean_genealogy_cov = 0.0;
 };
 
 SubsetRepetitions repeat_subset(rel::LimitState& g, double truth, rel::SubsetOptions o, int repetitions,
@@ -140,6 +141,7 @@ SubsetRepetitions repeat_subset(rel::LimitState& g, double truth, rel::SubsetOpt
     r.mean += e.probability / repetitions;
     sum2 += e.probability * e.probability;
     r.mean_cov += e.cov / repetitions;
+    r.mean_genealogy_cov += e.cov_genealogy / repetitions;
     for (std::size_t l = 1; l < e.levels.size(); ++l, ++levels) r.mean_acceptance += e.levels[l].acceptance;
   }
   r.observed_cov = std::sqrt(sum2 / repetitions - r.mean * r.mean) / r.mean;
@@ -191,6 +193,10 @@ TEST(SubsetSimulation, IntervalCoverage) {
     EXPECT_NEAR(r.mean, c.truth, 3.5 * r.observed_cov * c.truth / std::sqrt(repetitions));
     EXPECT_GE(r.mean_cov, 0.95 * r.observed_cov);
     EXPECT_LE(r.mean_cov, 2.0 * r.observed_cov);
+    // Where the chains' family tree is all the estimates share, the CoV it
+    // measures is the observed spread (±15 %; the observed CoV of 400 is
+    // itself within about ±4 %).
+    EXPECT_NEAR(r.mean_genealogy_cov, r.observed_cov, 0.15 * r.observed_cov);
   }
   EXPECT_GE(too_narrow, 1);
 }
