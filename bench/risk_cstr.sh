@@ -7,7 +7,10 @@
 #   coverage   REPEAT (50) subset estimates of "overheat" (LEVEL_RUNS, 1000, per level) with other seeds:
 #              how often the 95 % interval holds the reference;
 #   coverage_importance  the same for importance sampling at IMPORTANCE_RUNS
-#              (500) loops each (its own surrogate fit and biasing density per seed).
+#              (500) loops each (its own surrogate fit and biasing density per seed);
+#   coverage_rare  REPEAT_RARE (30) subset estimates of "cooling_demand" (seeds 3000..,
+#              RARE_LEVEL_RUNS, 2000, per level, ≤ 10,000 loops) against REFERENCE_RARE
+#              (1.589e-5, importance sampling's 3,000-loop estimate, CoV 0.04).
 # Each stage prints its numbers; STAGES picks some (default all).
 #
 #   nice -n 5 bench/risk_cstr.sh
@@ -18,7 +21,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 hps=${HPS:-build/release/tools/hps}
 scenario=models/cstr_risk.toml
-stages=${STAGES:-reference estimates rare coverage coverage_importance}
+stages=${STAGES:-reference estimates rare coverage coverage_importance coverage_rare}
 importance_runs=${IMPORTANCE_RUNS:-500}
 repeat=${REPEAT:-50}
 threads=${THREADS:-2}
@@ -59,22 +62,26 @@ for stage in $stages; do
       risk rare_subset --event cooling_demand --method subset --level-runs 2000 --max-runs 10000 --seed 2
       risk rare_importance --event cooling_demand --method importance --max-runs 3000 --seed 2
       ;;
-    coverage | coverage_importance)
-      [[ -n "$reference" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
+    coverage | coverage_importance | coverage_rare)
+      event=overheat first_seed=1000 against=$reference count=$repeat
       if [[ $stage == coverage ]]; then
         method=(--method subset --level-runs "${LEVEL_RUNS:-1000}" --max-runs 3000)
-      else
+      elif [[ $stage == coverage_importance ]]; then
         method=(--method importance --max-runs "$importance_runs")
+      else
+        event=cooling_demand first_seed=3000 against=${REFERENCE_RARE:-1.589e-5} count=${REPEAT_RARE:-30}
+        method=(--method subset --level-runs "${RARE_LEVEL_RUNS:-2000}" --max-runs 10000)
       fi
-      for ((r = 0; r < repeat; r++)); do
-        "$hps" risk "$scenario" --event overheat "${method[@]}" \
-          --seed $((1000 + r)) --threads "$threads" --out "$out/${stage}_$r" >/dev/null
+      [[ -n "$against" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
+      for ((r = 0; r < count; r++)); do
+        "$hps" risk "$scenario" --event "$event" "${method[@]}" \
+          --seed $((first_seed + r)) --threads "$threads" --out "$out/${stage}_$r" >/dev/null
       done
       if [[ -n ${KEEP:-} ]]; then  # the estimates' risk.json, to hold against another reference later
         mkdir -p "$KEEP"
-        for ((r = 0; r < repeat; r++)); do cp "$out/${stage}_$r/risk.json" "$KEEP/${stage}_$r.json"; done
+        for ((r = 0; r < count; r++)); do cp "$out/${stage}_$r/risk.json" "$KEEP/${stage}_$r.json"; done
       fi
-      /usr/bin/python3 - "$out" "$repeat" "$reference" "$stage" <<'PY'
+      /usr/bin/python3 - "$out" "$count" "$against" "$stage" <<'PY'
 import json, sys, statistics
 out, repeat, ref, stage = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 est = [json.load(open(f"{out}/{stage}_{r}/risk.json"))["events"][0] for r in range(repeat)]
@@ -85,7 +92,7 @@ print(f"{stage}: {inside}/{repeat} {est[0]['method']} intervals hold the referen
       f"estimates mean {statistics.mean(p):.4g} (s.e. {statistics.stdev(p) / repeat ** 0.5:.2g}), "
       f"observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
       f"mean reported CoV {statistics.mean(covs):.3f}, loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
-if stage == "coverage":  # the intervals subset simulation's two CoVs and their mixtures would give
+if stage != "coverage_importance":  # the intervals subset simulation's CoVs and their mixtures would give
     import math, os
     def held(cov2):
         return sum(e["probability"] * math.exp(-1.959964 * math.sqrt(math.log1p(c2))) <= ref <=
@@ -96,7 +103,11 @@ if stage == "coverage":  # the intervals subset simulation's two CoVs and their 
     print(f"  mean CoV: levels uncorrelated {statistics.mean(math.sqrt(x) for x in a):.3f}, "
           f"fully correlated {statistics.mean(math.sqrt(x) for x in b):.3f}; the level correlation the observed "
           f"CoV implies {(obs2 - statistics.mean(a)) / (statistics.mean(b) - statistics.mean(a)):.3f}")
-    level_runs = int(os.environ.get("LEVEL_RUNS", "1000"))
+    level_runs = est[0]["levels"][0]["runs"]  # N: level 0 runs N loops
+    g = [e["cov_genealogy"] for e in est]
+    print(f"  the chains' family tree: mean CoV {statistics.mean(g):.3f}, intervals {held([x * x for x in g])}/{repeat}, "
+          f"mean correlation of successive levels "
+          f"{statistics.mean(l['correlation_with_previous'] for e in est for l in e['levels'][1:]):.3f}")
     def level_covs(e):  # δ_j of each level, from its p_j and γ_j (N points per level)
         return [math.sqrt((1 - l["probability"]) / (l["probability"] * level_runs) * (1 + l["gamma"])) for l in e["levels"]]
     for rho in (0.0, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0):  # levels i, j correlated by rho^|i-j|
