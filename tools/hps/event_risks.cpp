@@ -37,6 +37,7 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   if (e.method == rel::RiskMethod::Subset) {
     j["cov_uncorrelated_levels"] = finite_or_null(e.cov_uncorrelated);
     j["cov_correlated_levels"] = finite_or_null(e.cov_correlated);
+    j["cov_genealogy"] = finite_or_null(e.cov_genealogy);
   }
   if (e.method == rel::RiskMethod::Importance) j["pareto_k"] = finite_or_null(e.pareto_k);
   j["runs"] = e.runs;
@@ -54,7 +55,9 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
                         {"gamma", l.gamma},
                         {"acceptance", finite_or_null(l.acceptance)},
                         {"proposal_scale", finite_or_null(l.proposal_scale)},
-                        {"runs", l.runs}});
+                        {"runs", l.runs},
+                        {"cov_genealogy", l.genealogy_cov},
+                        {"correlation_with_previous", l.correlation_with_previous}});
     }
     j["levels"] = levels;
   }
