@@ -14,10 +14,11 @@ QpProblem::QpProblem(const QpDimensions& dims)
       d(Eigen::VectorXd::Zero(dims.num_inequalities)),
       lower(Eigen::VectorXd::Constant(dims.num_variables, -infinity())),
       upper(Eigen::VectorXd::Constant(dims.num_variables, infinity())),
-      block_sizes(dims.block_sizes) {}
+      block_sizes(dims.block_sizes),
+      row_block_size(dims.row_block_size) {}
 
 QpDimensions QpProblem::dimensions() const {
-  return {num_variables(), num_equalities(), num_inequalities(), block_sizes};
+  return {num_variables(), num_equalities(), num_inequalities(), block_sizes, row_block_size};
 }
 
 double QpProblem::objective(const Eigen::VectorXd& z) const {
@@ -39,6 +40,10 @@ const char* check_dimensions(const QpProblem& p) {
     }
     if (sum != n) return "the block sizes do not sum to n";
   }
+  if (p.row_block_size < 0) return "the row block size is negative";
+  if (p.row_block_size > 0 &&
+      (p.block_sizes.empty() || p.A.rows() != p.row_block_size * static_cast<Eigen::Index>(p.block_sizes.size())))
+    return "a row block size needs block sizes and m_e = row block size x the number of blocks";
   return nullptr;
 }
 
@@ -60,6 +65,24 @@ bool is_block_diagonal(const Eigen::MatrixXd& H, const std::vector<int>& block_s
   return true;
 }
 
+bool is_row_coupled(const Eigen::MatrixXd& A, const std::vector<int>& block_sizes, int r) {
+  const Eigen::Index blocks = static_cast<Eigen::Index>(block_sizes.size());
+  if (r <= 0 || A.rows() != r * blocks) return false;
+  Eigen::Index offset = 0;
+  for (Eigen::Index j = 0; j < blocks; ++j) {
+    const int size = block_sizes[j];
+    for (Eigen::Index k = 0; k < blocks; ++k) {
+      if (k == j) continue;
+      const double d = size >= r ? A(k * r, offset) : 0.0;
+      for (int c = 0; c < size; ++c)
+        for (int i = 0; i < r; ++i)
+          if (!(A(k * r + i, offset + c) == (c == i ? d : 0.0))) return false;
+    }
+    offset += size;
+  }
+  return offset == A.cols();
+}
+
 const char* validate(const QpProblem& p) {
   if (const char* why = check_dimensions(p)) return why;
   if (!p.H.allFinite() || !p.g.allFinite()) return "H or g has a non-finite entry";
@@ -70,6 +93,8 @@ const char* validate(const QpProblem& p) {
   if ((p.H - p.H.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) return "H is not symmetric";
   if (!p.block_sizes.empty() && !is_block_diagonal(p.H, p.block_sizes))
     return "H has nonzero entries outside the declared diagonal blocks";
+  if (p.row_block_size > 0 && !is_row_coupled(p.A, p.block_sizes, p.row_block_size))
+    return "A is not D x [I 0] off its diagonal blocks (the declared row block size)";
   return nullptr;
 }
 

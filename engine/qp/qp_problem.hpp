@@ -21,6 +21,15 @@ struct QpDimensions {
   /// diagonal blocks of H, in order, summing to n (one block per
   /// collocation node in the MPC).
   std::vector<int> block_sizes;
+  /// 0: A is a general dense matrix. r > 0 (with block_sizes): A's m_e rows
+  /// are one block of r rows per block of H, and A couples the blocks
+  /// through one matrix D only: off the diagonal blocks, block (k, j) of A
+  /// is D_kj times the first r columns of the identity (zero when block j
+  /// has fewer than r variables); the diagonal blocks are general. The LGL
+  /// transcription's defect Jacobian has this form (r = nx, D the
+  /// differentiation matrix); the active-set solver forms its Schur
+  /// complement from it when there are many blocks.
+  int row_block_size = 0;
 
   friend bool operator==(const QpDimensions&, const QpDimensions&) = default;
 };
@@ -46,6 +55,8 @@ struct QpProblem {
   /// diagonal blocks of H are read by the structured solver path; entries
   /// outside them must be zero (checked when QpOptions::validate_input).
   std::vector<int> block_sizes;
+  /// Optional hint, see QpDimensions::row_block_size (checked by validate()).
+  int row_block_size = 0;
 
   QpProblem() = default;
   /// All data zero, no bounds.
@@ -66,12 +77,18 @@ const char* check_dimensions(const QpProblem& problem);
 
 /// nullptr when the problem is well formed for the solver: consistent sizes,
 /// finite H, g, A, b, C, d, no NaN bounds, H symmetric (to 1e-12 relative)
-/// and, with a block hint, zero outside the blocks. Else why not. O(n²).
+/// and, with a block hint, zero outside the blocks; with a row block size,
+/// A of that form. Else why not. O(n²).
 const char* validate(const QpProblem& problem);
 
 /// True when every entry of H outside the diagonal blocks has magnitude
 /// ≤ tolerance. Blocks must sum to H's size (false otherwise).
 bool is_block_diagonal(const Eigen::MatrixXd& H, const std::vector<int>& block_sizes,
                        double tolerance = 0.0);
+
+/// True when A has the form QpDimensions::row_block_size describes, exactly:
+/// rows in blocks of r beside the blocks of block_sizes, and off the
+/// diagonal blocks only the entries D_kj [I_r 0], equal within each block.
+bool is_row_coupled(const Eigen::MatrixXd& A, const std::vector<int>& block_sizes, int row_block_size);
 
 }  // namespace hps::qp

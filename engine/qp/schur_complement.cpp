@@ -158,6 +158,11 @@ void SchurComplement::form() {
   shift_.setZero();
 }
 
+Eigen::MatrixXd& SchurComplement::formed_elsewhere() {
+  shift_.setZero();
+  return s_;
+}
+
 bool SchurComplement::factor() {
   double* s = s_.data();
   const Eigen::Index ld = s_.outerStride();

@@ -50,10 +50,14 @@ class SchurComplement {
   /// On entry v holds r; on exit v = S⁻¹(W t − r), and t ← t − Wᵀ v.
   void eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v);
 
- private:
-  // x ← S⁻¹ x with the factor (m entries).
+  /// For a caller that forms S its own way instead of form() (from A's
+  /// structure: CoupledSchur): S's storage, m × m, whose lower triangle it
+  /// writes before factor(). Sets diagonal_shift() to zero.
+  Eigen::MatrixXd& formed_elsewhere();
+  /// x ← S⁻¹ x with the factor (m entries).
   void solve_in_place(double* x) const;
 
+ private:
   int m_ = 0, n_ = 0;
   Eigen::MatrixXd w_;         // m × n
   Eigen::MatrixXd s_;         // m × m: S, then L (lower triangles)

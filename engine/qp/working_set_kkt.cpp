@@ -11,15 +11,23 @@ namespace {
 // set, not merely an ill-conditioned one (those keep ~1e-8 and more).
 constexpr double kDependentRow = 1e-12;
 
+// From this many blocks on, S comes from A's coupling structure when the
+// problem declares one. Below it the dense W Wᵀ costs about as much, and
+// its sums keep their order (the paper's plants have 4 and 10 nodes).
+constexpr std::size_t kCoupledRouteBlocks = 16;
+
 }  // namespace
 
 WorkingSetKkt::WorkingSetKkt(const QpDimensions& dims)
     : n_(dims.num_variables),
       me_(dims.num_equalities),
       mi_(dims.num_inequalities),
+      coupled_route_(dims.row_block_size > 0 && dims.block_sizes.size() >= kCoupledRouteBlocks),
       blocks_(dims.num_variables, dims.block_sizes),  // without a hint H is one dense block
-      schur_(dims.num_equalities + dims.num_inequalities, dims.num_variables) {
+      schur_(dims.num_equalities + dims.num_inequalities, coupled_route_ ? 0 : dims.num_variables) {
+  if (coupled_route_) coupled_ = CoupledSchur(dims);
   t_.setZero(n_);
+  product_.setZero(me_ + mi_);
 }
 
 void WorkingSetKkt::multiply_hessian(const QpProblem& problem, const Eigen::VectorXd& x,
@@ -40,6 +48,12 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
   if (!positive_definite) return false;
   const int m = me_ + mi_;
   if (m == 0) return true;
+  if (coupled_route_) {
+    coupled_.form(problem, blocks_, fixed, row_active, schur_.formed_elsewhere());
+    for (int j = 0; j < mi_; ++j)
+      if (!row_active(j)) schur_.diagonal_shift()(me_ + j) = 1.0;
+    return schur_.factor() && schur_.smallest_pivot_ratio() > kDependentRow;
+  }
   Eigen::MatrixXd& W = schur_.w();
   // Column by column (a plain copy: the rows of A are W's first me_ of m).
   for (int k = 0; k < n_ && me_ > 0; ++k) std::copy_n(problem.A.col(k).data(), me_, W.col(k).data());
@@ -65,7 +79,13 @@ double WorkingSetKkt::solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rv
   t_ = rx;
   blocks_.forward_substitute(t_);
   const double norm2 = t_.squaredNorm();
-  if (m > 0) {
+  if (m > 0 && coupled_route_) {
+    // v = S⁻¹(W t − rv), t ← t − Wᵀ v, as SchurComplement::eliminate.
+    coupled_.multiply(t_, product_.data());
+    v = product_ - rv;
+    schur_.solve_in_place(v.data());
+    coupled_.subtract_transposed(v.data(), t_);
+  } else if (m > 0) {
     v = rv;
     schur_.eliminate(t_, v);
   }

@@ -3,6 +3,7 @@
 // (internal to the active-set solver).
 
 #include "hps/qp/block_cholesky.hpp"
+#include "hps/qp/coupled_schur.hpp"
 #include "hps/qp/qp_problem.hpp"
 #include "hps/qp/schur_complement.hpp"
 
@@ -28,6 +29,10 @@ namespace hps::qp::detail {
 /// variables or the active rows are (numerically) dependent on them: the
 /// active-set method then has to choose another working set.
 ///
+/// With a row block size (QpDimensions::row_block_size) and many blocks,
+/// S is formed from A's coupling structure (CoupledSchur) instead of from
+/// W, and W is never formed.
+///
 /// Sizes are fixed by the constructor (the inactive rows keep S's size);
 /// factor() and solve() allocate nothing.
 class WorkingSetKkt {
@@ -49,9 +54,11 @@ class WorkingSetKkt {
 
  private:
   int n_ = 0, me_ = 0, mi_ = 0;
+  bool coupled_route_ = false;
   BlockCholesky blocks_;   // K̃'s blocks
-  SchurComplement schur_;  // W: (m_e + m_i) × n
-  Eigen::VectorXd t_;
+  SchurComplement schur_;  // W: (m_e + m_i) × n on the dense route
+  CoupledSchur coupled_;   // the coupled route's factors of W
+  Eigen::VectorXd t_, product_;
 };
 
 }  // namespace hps::qp::detail

@@ -6,6 +6,7 @@ target_include_directories(hps_test_reference_qp PUBLIC ${PROJECT_SOURCE_DIR})
 hps_add_test(test_qp
   test_active_set.cpp
   test_closed_form.cpp
+  test_coupled_schur.cpp
   test_dense_product.cpp
   test_random.cpp
   test_schur_complement.cpp

@@ -12,7 +12,9 @@ namespace hps::mpc {
 namespace {
 
 qp::QpDimensions qp_dimensions(const LglTranscription& nlp) {
-  return {nlp.variable_count(), nlp.defect_count(), 1, nlp.block_sizes()};
+  // The defect Jacobian is D ⊗ [I 0] off its node blocks (one row block of
+  // nx defects per node).
+  return {nlp.variable_count(), nlp.defect_count(), 1, nlp.block_sizes(), nlp.nx()};
 }
 
 bool is_zero(const NlpMultipliers& m) {
