@@ -56,9 +56,9 @@ void ActiveSetSolver::guess_working_set(const QpProblem& p, const QpSolution& gu
     row_active_(j) = guess.lambda(j) > p.d(j) - p.C.row(j).dot(guess.z) ? 1 : 0;
 }
 
-bool ActiveSetSolver::factor(const QpProblem& problem, QpSummary& summary) {
+bool ActiveSetSolver::factor(const QpProblem& problem, QpSummary& summary, bool after_change) {
   ++summary.factorizations;
-  return kkt_.factor(problem, fixed_, row_active_);
+  return kkt_.factor(problem, fixed_, row_active_, after_change);
 }
 
 void ActiveSetSolver::stationarity(const QpProblem& p, const Eigen::VectorXd& z, const Eigen::VectorXd& y,
@@ -242,7 +242,7 @@ QpSummary ActiveSetSolver::solve(const QpOptions& options, const QpProblem& prob
   const char* const singular = "singular working set after a change (H not positive definite?)";
   auto change = [&]() {
     ++summary.iterations;
-    return factor(problem, summary);
+    return factor(problem, summary, true);
   };
   for (;;) {
     if (summary.iterations >= options.max_iterations) {

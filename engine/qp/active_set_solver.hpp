@@ -70,7 +70,8 @@ class ActiveSetSolver {
 
   void guess_working_set(const QpProblem& problem, const QpSolution& guess, double infinity);
   void cold_working_set();
-  bool factor(const QpProblem& problem, QpSummary& summary);
+  // after_change: one working-set change since the last factor (may update).
+  bool factor(const QpProblem& problem, QpSummary& summary, bool after_change = false);
   // z and all multipliers: the minimizer on the working set.
   void solve_working_set(const QpProblem& problem);
   // out = H z + Aᵀ y + Cᵀ λ at the iterate (z_, y_, λ_). H z and Aᵀ y are

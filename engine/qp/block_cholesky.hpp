@@ -31,18 +31,23 @@ class BlockCholesky {
   /// as soon as a block is not numerically positive definite.
   template <class Prepare>
   bool factor(const Eigen::MatrixXd& H, Prepare&& prepare) {
-    const Eigen::Index ld = factors_.outerStride(), ldh = H.outerStride();
-    for (std::size_t k = 0; k < sizes_.size(); ++k) {
-      const int o = offsets_[k], s = sizes_[k];
-      // A plain copy: Eigen's dynamic-size block assignment costs several
-      // times its arithmetic at 4 × 4.
-      for (int j = 0; j < s; ++j)
-        for (int i = 0; i < s; ++i) factors_.data()[o + i + j * ld] = H.data()[o + i + (o + j) * ldh];
-      auto block = factors_.block(o, 0, s, s);
-      prepare(o, block);
-      if (!kernels::cholesky_in_place(&factors_(o, 0), factors_.outerStride(), s, &inverse_diagonal_[o])) return false;
-    }
+    for (std::size_t k = 0; k < sizes_.size(); ++k)
+      if (!factor_block(k, H, prepare)) return false;
     return true;
+  }
+
+  /// factor() for block k alone.
+  template <class Prepare>
+  bool factor_block(std::size_t k, const Eigen::MatrixXd& H, Prepare&& prepare) {
+    const Eigen::Index ld = factors_.outerStride(), ldh = H.outerStride();
+    const int o = offsets_[k], s = sizes_[k];
+    // A plain copy: Eigen's dynamic-size block assignment costs several
+    // times its arithmetic at 4 × 4.
+    for (int j = 0; j < s; ++j)
+      for (int i = 0; i < s; ++i) factors_.data()[o + i + j * ld] = H.data()[o + i + (o + j) * ldh];
+    auto block = factors_.block(o, 0, s, s);
+    prepare(o, block);
+    return kernels::cholesky_in_place(&factors_(o, 0), factors_.outerStride(), s, &inverse_diagonal_[o]);
   }
 
   /// x ← L⁻¹ x.

@@ -106,24 +106,9 @@ void CoupledSchur::form(const QpProblem& problem, const BlockCholesky& factor, c
   }
   dt_ = d_.transpose();
 
-  // X_j, Y_j and the C rows of W: the working set's rows, then ← · L_j⁻ᵀ.
-  const Eigen::MatrixXd& factors = factor.factors();
-  const Eigen::Index ldl = factors.outerStride();
   for (int j = 0; j < nodes; ++j) {
     const int o = offsets_[j], size = sizes_[j];
-    for (int c = 0; c < size; ++c) {
-      const bool free = fixed(o + c) == 0;
-      for (int i = 0; i < r; ++i) {
-        x_(i, o + c) = free && coupled_[j] && c == i ? 1.0 : 0.0;
-        y_(i, o + c) = free ? a(j * r + i, o + c) : 0.0;
-      }
-      for (int i = 0; i < mi_; ++i) wc_(i, o + c) = free && row_active(i) ? problem.C(i, o + c) : 0.0;
-    }
-    const double* l = &factors(o, 0);
-    const double* inverse = &factor.inverse_diagonal()[o];
-    kernels::right_solve_transposed(l, ldl, inverse, size, x_.col(o).data(), x_.outerStride(), r);
-    kernels::right_solve_transposed(l, ldl, inverse, size, y_.col(o).data(), y_.outerStride(), r);
-    if (mi_ > 0) kernels::right_solve_transposed(l, ldl, inverse, size, wc_.col(o).data(), wc_.outerStride(), mi_);
+    refresh_block(j, problem, factor, fixed, row_active);
     for (int b = 0; b < r; ++b) {
       for (int i = 0; i < r; ++i) {
         p_(j, i * r + b) = row_dot(x_, i, x_, b, o, size);
@@ -183,6 +168,47 @@ void CoupledSchur::form(const QpProblem& problem, const BlockCholesky& factor, c
       for (int k = 0; k < nodes; ++k) s(me_ + c, k * r + i) = column_(k) + coupled_part_(k, i);
     }
     for (int other = 0; other <= c; ++other) s(me_ + c, me_ + other) = wc_.row(c).dot(wc_.row(other));
+  }
+}
+
+void CoupledSchur::refresh_block(int j, const QpProblem& problem, const BlockCholesky& factor,
+                                 const Eigen::VectorXi& fixed, const Eigen::VectorXi& row_active) {
+  // The working set's rows in block j, then ← · L_j⁻ᵀ.
+  const int r = r_, o = offsets_[j], size = sizes_[j];
+  const Eigen::MatrixXd& a = problem.A;
+  for (int c = 0; c < size; ++c) {
+    const bool free = fixed(o + c) == 0;
+    for (int i = 0; i < r; ++i) {
+      x_(i, o + c) = free && coupled_[j] && c == i ? 1.0 : 0.0;
+      y_(i, o + c) = free ? a(j * r + i, o + c) : 0.0;
+    }
+    for (int i = 0; i < mi_; ++i) wc_(i, o + c) = free && row_active(i) ? problem.C(i, o + c) : 0.0;
+  }
+  const Eigen::MatrixXd& factors = factor.factors();
+  const Eigen::Index ldl = factors.outerStride();
+  const double* l = &factors(o, 0);
+  const double* inverse = &factor.inverse_diagonal()[o];
+  kernels::right_solve_transposed(l, ldl, inverse, size, x_.col(o).data(), x_.outerStride(), r);
+  kernels::right_solve_transposed(l, ldl, inverse, size, y_.col(o).data(), y_.outerStride(), r);
+  if (mi_ > 0) kernels::right_solve_transposed(l, ldl, inverse, size, wc_.col(o).data(), wc_.outerStride(), mi_);
+}
+
+void CoupledSchur::block_product(int j, const double* q, Eigen::VectorXd& out) const {
+  // W_kj q = D_kj X_j q + δ_kj Y_j q; the C rows W_c,j q.
+  const int r = r_, o = offsets_[j], size = sizes_[j];
+  for (int i = 0; i < r; ++i) {
+    double xq = 0.0, yq = 0.0;
+    for (int c = 0; c < size; ++c) {
+      xq += x_(i, o + c) * q[c];
+      yq += y_(i, o + c) * q[c];
+    }
+    for (int k = 0; k < nodes_; ++k) out(k * r + i) = d_(k, j) * xq;
+    out(j * r + i) += yq;
+  }
+  for (int e = 0; e < mi_; ++e) {
+    double sum = 0.0;
+    for (int c = 0; c < size; ++c) sum += wc_(e, o + c) * q[c];
+    out(me_ + e) = sum;
   }
 }
 

@@ -47,6 +47,14 @@ class CoupledSchur {
   void form(const QpProblem& problem, const BlockCholesky& factor, const Eigen::VectorXi& fixed,
             const Eigen::VectorXi& row_active, Eigen::MatrixXd& s);
 
+  /// Block j's X_j, Y_j and C rows of W again, after block j of the factor
+  /// changed (a variable of it fixed or freed; S is then updated by the
+  /// caller).
+  void refresh_block(int j, const QpProblem& problem, const BlockCholesky& factor, const Eigen::VectorXi& fixed,
+                     const Eigen::VectorXi& row_active);
+  /// out = W_j q for block j's columns of W (q: size of block j).
+  void block_product(int j, const double* q, Eigen::VectorXd& out) const;
+
   /// out = W t (m_e + m_i entries), with the W of the last form().
   void multiply(const Eigen::VectorXd& t, double* out);
   /// t ← t − Wᵀ v.

@@ -199,6 +199,32 @@ void SchurComplement::solve_in_place(double* x) const {
   }
 }
 
+bool SchurComplement::rank_one_update(Eigen::VectorXd& u, double sign, double min_ratio) {
+  // Givens-like sweep over the columns (LINPACK's dchud / dchdd), each
+  // column's update a contiguous loop.
+  double* l = s_.data();
+  const Eigen::Index ld = s_.outerStride();
+  double* x = u.data();
+  for (int k = 0; k < m_; ++k) diagonal_(k) += sign * x[k] * x[k];
+  for (int k = 0; k < m_; ++k) {
+    if (x[k] == 0.0) continue;  // column k stays, and so does what is left of u
+    double* column = l + k * ld;
+    const double pivot = column[k];
+    const double square = pivot * pivot + sign * x[k] * x[k];
+    if (!(square > min_ratio * diagonal_(k)) || !(square > 0.0)) return false;
+    const double updated = std::sqrt(square);
+    const double c = updated / pivot, s = x[k] / pivot, inverse_c = pivot / updated;
+    column[k] = updated;
+    inverse_pivot_(k) = 1.0 / updated;
+    for (int i = k + 1; i < m_; ++i) {
+      const double entry = (column[i] + sign * s * x[i]) * inverse_c;
+      x[i] = c * x[i] - s * entry;
+      column[i] = entry;
+    }
+  }
+  return true;
+}
+
 void SchurComplement::eliminate(Eigen::VectorXd& t, Eigen::VectorXd& v) {
   multiply(w_, t, product_);
   v = product_ - v;

@@ -57,6 +57,12 @@ class SchurComplement {
   /// x ← S⁻¹ x with the factor (m entries).
   void solve_in_place(double* x) const;
 
+  /// The factor of S + sign · u uᵀ (sign ±1) from the factor of S, in
+  /// O(m²), u destroyed. False when a pivot of the result is not positive,
+  /// or below the fraction min_ratio of its diagonal entry (as
+  /// smallest_pivot_ratio()): the factor is then junk, factor anew.
+  bool rank_one_update(Eigen::VectorXd& u, double sign, double min_ratio);
+
  private:
   int m_ = 0, n_ = 0;
   Eigen::MatrixXd w_;         // m × n

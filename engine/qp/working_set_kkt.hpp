@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace hps::qp::detail {
 
 /// For a working set — some variables fixed (at a bound), some general rows
@@ -41,8 +43,13 @@ class WorkingSetKkt {
   explicit WorkingSetKkt(const QpDimensions& dims);
 
   /// fixed(i) != 0: variable i is fixed; row_active(j) != 0: C row j active.
-  /// False when the system is singular (see above).
-  bool factor(const QpProblem& problem, const Eigen::VectorXi& fixed, const Eigen::VectorXi& row_active);
+  /// False when the system is singular (see above). after_change: the
+  /// problem is the one of the last successful factor() and the working
+  /// set differs from it by one change; on the coupled route a variable
+  /// fixed or freed then updates the factor of S (rank one) instead of
+  /// forming it anew.
+  bool factor(const QpProblem& problem, const Eigen::VectorXi& fixed, const Eigen::VectorXi& row_active,
+              bool after_change = false);
 
   /// Solves for rx (n) and rv (m_e + m_i: equalities, then C rows) into x
   /// and v. Returns ‖L⁻¹ rx‖², i.e. rxᵀ K̃⁻¹ rx (the active-set method's
@@ -59,6 +66,14 @@ class WorkingSetKkt {
   SchurComplement schur_;  // W: (m_e + m_i) × n on the dense route
   CoupledSchur coupled_;   // the coupled route's factors of W
   Eigen::VectorXd t_, product_;
+  // The coupled route's updates: the working set of the factor at hand.
+  bool update(const QpProblem& problem, int variable, const Eigen::VectorXi& fixed,
+              const Eigen::VectorXi& row_active);
+  bool factor_anew(const QpProblem& problem, const Eigen::VectorXi& fixed, const Eigen::VectorXi& row_active);
+  bool factored_ = false;
+  Eigen::VectorXi factored_fixed_, factored_rows_;
+  std::vector<int> block_of_;      // variable → its block
+  Eigen::VectorXd unit_, update_;  // L_j⁻¹ e_i; the update of S
 };
 
 }  // namespace hps::qp::detail
