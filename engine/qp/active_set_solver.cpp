@@ -1,7 +1,5 @@
 #include "hps/qp/active_set_solver.hpp"
 
-#include "hps/qp/dense_product.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -62,16 +60,16 @@ bool ActiveSetSolver::factor(const QpProblem& problem, QpSummary& summary, bool 
 }
 
 void ActiveSetSolver::stationarity(const QpProblem& p, const Eigen::VectorXd& z, const Eigen::VectorXd& y,
-                                   const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const {
+                                   const Eigen::VectorXd& lambda, Eigen::VectorXd& out) {
   kkt_.multiply_hessian(p, z, out);
-  if (dims_.num_equalities > 0) out.noalias() += p.A.transpose() * y;
+  if (dims_.num_equalities > 0) kkt_.transposed_equalities(p, y, out, true);
   if (dims_.num_inequalities > 0) out.noalias() += p.C.transpose() * lambda;
 }
 
 void ActiveSetSolver::update_iterate_products(const QpProblem& p) {
   if (products_current_) return;
   kkt_.multiply_hessian(p, z_, hz_iterate_);
-  if (dims_.num_equalities > 0) aty_.noalias() = p.A.transpose() * y_;
+  if (dims_.num_equalities > 0) kkt_.transposed_equalities(p, y_, aty_, false);
   products_current_ = true;
 }
 
@@ -96,7 +94,7 @@ void ActiveSetSolver::solve_working_set(const QpProblem& p) {
   else hz_.setZero();
   rx_ = -(p.g + hz_);
   if (me > 0) {
-    if (any_fixed) detail::multiply(p.A, fixed_value_, rv_.head(me));
+    if (any_fixed) kkt_.multiply_equalities(p, fixed_value_, rv_.head(me));
     else rv_.head(me).setZero();
     rv_.head(me) = p.b - rv_.head(me);
   }
@@ -334,7 +332,7 @@ void ActiveSetSolver::refine(const QpProblem& p) {
   for (Eigen::Index i = 0; i < fixed_.size(); ++i)
     if (fixed_(i) != 0) rx_(i) = 0.0;
   if (me > 0) {
-    detail::multiply(p.A, z_, rv_.head(me));
+    kkt_.multiply_equalities(p, z_, rv_.head(me));
     rv_.head(me) = p.b - rv_.head(me);
   }
   for (int j = 0; j < mi; ++j) rv_(me + j) = row_active_(j) ? p.d(j) - p.C.row(j).dot(z_) : 0.0;
@@ -354,7 +352,7 @@ void ActiveSetSolver::measure(const QpProblem& p, QpSummary& summary) {
   const Eigen::VectorXd& hz = hz_iterate_;
   double primal = 0.0, gap = 0.0;
   if (me > 0) {
-    detail::multiply(p.A, z_, rv_.head(me));
+    kkt_.multiply_equalities(p, z_, rv_.head(me));
     const double scale = std::max({1.0, max_abs(p.b), rv_.head(me).lpNorm<Eigen::Infinity>()});
     primal = (rv_.head(me) - p.b).lpNorm<Eigen::Infinity>() / scale;
   }

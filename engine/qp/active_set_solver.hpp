@@ -84,7 +84,7 @@ class ActiveSetSolver {
   void update_iterate_products(const QpProblem& problem);
   // Multipliers of the fixed variables from the stationarity rows of v.
   void stationarity(const QpProblem& problem, const Eigen::VectorXd& z, const Eigen::VectorXd& y,
-                    const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
+                    const Eigen::VectorXd& lambda, Eigen::VectorXd& out);
   // The working-set inequality with the most negative multiplier below
   // −threshold, or index −1.
   Constraint most_negative(double threshold) const;

@@ -212,6 +212,44 @@ void CoupledSchur::block_product(int j, const double* q, Eigen::VectorXd& out) c
   }
 }
 
+void CoupledSchur::multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z, double* out) {
+  const int r = r_, nodes = nodes_;
+  const Eigen::MatrixXd& a = problem.A;
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < nodes; ++j) node_column_(j) = coupled_[j] ? z(offsets_[j] + i) : 0.0;
+    detail::multiply(d_, node_column_, column_);
+    for (int k = 0; k < nodes; ++k) out[k * r + i] = column_(k);
+  }
+  for (int k = 0; k < nodes; ++k) {
+    const int o = offsets_[k];
+    for (int c = 0; c < sizes_[k]; ++c) {
+      const double zc = z(o + c);
+      const double* column = a.col(o + c).data() + k * r;
+      for (int i = 0; i < r; ++i) out[k * r + i] += column[i] * zc;
+    }
+  }
+}
+
+void CoupledSchur::add_transposed_equalities(const QpProblem& problem, const double* y, Eigen::VectorXd& out) {
+  const int r = r_, nodes = nodes_;
+  const Eigen::MatrixXd& a = problem.A;
+  for (int i = 0; i < r; ++i) {
+    for (int k = 0; k < nodes; ++k) node_column_(k) = y[k * r + i];
+    detail::multiply(dt_, node_column_, column_);  // (Dᵀ y)_j, row i of each block
+    node_.col(i) = column_;
+  }
+  for (int j = 0; j < nodes; ++j) {
+    const int o = offsets_[j];
+    for (int c = 0; c < sizes_[j]; ++c) {
+      const double* column = a.col(o + c).data() + j * r;
+      double sum = 0.0;
+      for (int i = 0; i < r; ++i) sum += column[i] * y[j * r + i];
+      if (coupled_[j] && c < r) sum += node_(j, c);
+      out(o + c) += sum;
+    }
+  }
+}
+
 void CoupledSchur::multiply(const Eigen::VectorXd& t, double* out) {
   const int r = r_, nodes = nodes_;
   for (int j = 0; j < nodes; ++j) {

@@ -55,6 +55,11 @@ class CoupledSchur {
   /// out = W_j q for block j's columns of W (q: size of block j).
   void block_product(int j, const double* q, Eigen::VectorXd& out) const;
 
+  /// out = A z (m_e entries) and out += Aᵀ y from D (of the last form())
+  /// and A's diagonal blocks: ~N² r + n r multiply-adds against m_e n.
+  void multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z, double* out);
+  void add_transposed_equalities(const QpProblem& problem, const double* y, Eigen::VectorXd& out);
+
   /// out = W t (m_e + m_i entries), with the W of the last form().
   void multiply(const Eigen::VectorXd& t, double* out);
   /// t ← t − Wᵀ v.

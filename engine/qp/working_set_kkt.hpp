@@ -56,6 +56,12 @@ class WorkingSetKkt {
   /// yardstick for a direction that vanishes).
   double solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rv, Eigen::VectorXd& x, Eigen::VectorXd& v);
 
+  /// out = A z (m_e), and out = Aᵀ y or out += Aᵀ y: dense on the dense
+  /// route (detail::multiply, Eigen's product), from the coupling on the
+  /// coupled route (after a factor() of the same problem).
+  void multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z, Eigen::Ref<Eigen::VectorXd> out);
+  void transposed_equalities(const QpProblem& problem, const Eigen::VectorXd& y, Eigen::VectorXd& out, bool add);
+
   /// out = H x on the diagonal blocks only (H is block diagonal by hint).
   void multiply_hessian(const QpProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
 

@@ -1,11 +1,14 @@
 // The Schur complement from the coupling structure A = D ⊗ [I_r 0] + block
 // diagonal: against the dense W Wᵀ of Eigen's Cholesky factors and
-// triangular solves, for random working sets; the active-set solver with
-// and without the structure hint on MPC-shaped QPs; validate() on a matrix
-// without the structure.
+// triangular solves, for random working sets (and A z, Aᵀ y from the
+// structure); the rank-one update of S's
+// factor against Eigen's LLT; the active-set solver with and without the
+// structure hint (updates of the factor included) on MPC-shaped QPs;
+// validate() on a matrix without the structure.
 
 #include "hps/qp/active_set_solver.hpp"
 #include "hps/qp/coupled_schur.hpp"
+#include "hps/qp/schur_complement.hpp"
 #include "tests/qp/mpc_like_qp.hpp"
 
 #include <Eigen/Cholesky>
@@ -130,6 +133,17 @@ TEST(CoupledSchur, FormsAndMultipliesAsTheDenseComplement) {
       const Eigen::VectorXd expected_reduced = t - w.transpose() * v;
       EXPECT_LE((reduced - expected_reduced).lpNorm<Eigen::Infinity>(),
                 1e-12 * std::max(1.0, expected_reduced.lpNorm<Eigen::Infinity>()));
+
+      const int me = s.problem.num_equalities();
+      Eigen::VectorXd az(me);
+      schur.multiply_equalities(s.problem, t, az.data());
+      const Eigen::VectorXd expected_az = s.problem.A * t;
+      EXPECT_LE((az - expected_az).lpNorm<Eigen::Infinity>(), 1e-12 * std::max(1.0, expected_az.lpNorm<Eigen::Infinity>()));
+      Eigen::VectorXd aty = t;
+      schur.add_transposed_equalities(s.problem, v.data(), aty);
+      const Eigen::VectorXd expected_aty = t + s.problem.A.transpose() * v.head(me);
+      EXPECT_LE((aty - expected_aty).lpNorm<Eigen::Infinity>(),
+                1e-12 * std::max(1.0, expected_aty.lpNorm<Eigen::Infinity>()));
     }
   }
 }
@@ -146,6 +160,42 @@ TEST(CoupledSchur, ValidateRejectsAnEntryOutsideTheStructure) {
   s = random_structured(rng, 2, {1, 3, 3, 3}, 1);
   s.problem.A(2, 0) = 0.5;  // block 0 has fewer than r variables: no coupling
   EXPECT_NE(validate(s.problem), nullptr);
+}
+
+// The rank-one update and downdate of S's factor against Eigen's LLT of
+// S ± u uᵀ, and a downdate that leaves S indefinite.
+TEST(CoupledSchur, RankOneUpdateOfTheFactorMatchesEigen) {
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal;
+  for (const int m : {1, 7, 20, 65}) {
+    SCOPED_TRACE(::testing::Message() << "m = " << m);
+    SchurComplement schur(m, m + 5);
+    schur.w() = Eigen::MatrixXd::NullaryExpr(m, m + 5, [&] { return normal(rng); });
+    schur.form();
+    Eigen::MatrixXd s = schur.lower().selfadjointView<Eigen::Lower>();
+    ASSERT_TRUE(schur.factor());
+    for (const double sign : {1.0, -1.0}) {
+      // u = L y with ‖y‖ = 1/2: S − u uᵀ = L (I − y yᵀ) Lᵀ stays positive definite.
+      Eigen::VectorXd y = Eigen::VectorXd::NullaryExpr(m, [&] { return normal(rng); });
+      y *= 0.5 / y.norm();
+      const Eigen::MatrixXd l = schur.lower().triangularView<Eigen::Lower>();
+      Eigen::VectorXd u = l * y;
+      s += sign * u * u.transpose();
+      ASSERT_TRUE(schur.rank_one_update(u, sign, 1e-12));
+      const Eigen::MatrixXd expected = s.llt().matrixL();
+      const Eigen::MatrixXd updated = schur.lower().triangularView<Eigen::Lower>();
+      EXPECT_LE((updated - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
+      Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(m, [&] { return normal(rng); });
+      const Eigen::VectorXd solution = s.llt().solve(x);
+      schur.solve_in_place(x.data());
+      EXPECT_LE((x - solution).lpNorm<Eigen::Infinity>(), 1e-10 * solution.lpNorm<Eigen::Infinity>());
+    }
+    // ‖y‖ = 3/2: S − u uᵀ is indefinite.
+    Eigen::VectorXd y = Eigen::VectorXd::NullaryExpr(m, [&] { return normal(rng); });
+    y *= 1.5 / y.norm();
+    Eigen::VectorXd u = Eigen::MatrixXd(schur.lower().triangularView<Eigen::Lower>()) * y;
+    EXPECT_FALSE(schur.rank_one_update(u, -1.0, 1e-12));
+  }
 }
 
 // MPC-shaped QPs large enough for the structured route: the same solution
