@@ -76,7 +76,7 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
     }
   }
   factored_ = factor_anew(problem, fixed, row_active);
-  if (factored_) {
+  if (factored_ && coupled_route_) {
     factored_fixed_ = fixed;
     factored_rows_ = row_active;
   }
