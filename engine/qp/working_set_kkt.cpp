@@ -1,7 +1,5 @@
 #include "hps/qp/working_set_kkt.hpp"
 
-#include "hps/qp/dense_product.hpp"
-
 #include <algorithm>
 
 namespace hps::qp::detail {
@@ -81,24 +79,6 @@ bool WorkingSetKkt::factor(const QpProblem& problem, const Eigen::VectorXi& fixe
     factored_rows_ = row_active;
   }
   return factored_;
-}
-
-void WorkingSetKkt::multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z,
-                                        Eigen::Ref<Eigen::VectorXd> out) {
-  if (coupled_route_) coupled_.multiply_equalities(problem, z, out.data());
-  else detail::multiply(problem.A, z, out);
-}
-
-void WorkingSetKkt::transposed_equalities(const QpProblem& problem, const Eigen::VectorXd& y, Eigen::VectorXd& out,
-                                          bool add) {
-  if (coupled_route_) {
-    if (!add) out.setZero();
-    coupled_.add_transposed_equalities(problem, y.data(), out);
-  } else if (add) {
-    out.noalias() += problem.A.transpose() * y;
-  } else {
-    out.noalias() = problem.A.transpose() * y;
-  }
 }
 
 bool WorkingSetKkt::update(const QpProblem& problem, int i, const Eigen::VectorXi& fixed,

@@ -4,6 +4,7 @@
 
 #include "hps/qp/block_cholesky.hpp"
 #include "hps/qp/coupled_schur.hpp"
+#include "hps/qp/dense_product.hpp"
 #include "hps/qp/qp_problem.hpp"
 #include "hps/qp/schur_complement.hpp"
 
@@ -59,8 +60,22 @@ class WorkingSetKkt {
   /// out = A z (m_e), and out = Aᵀ y or out += Aᵀ y: dense on the dense
   /// route (detail::multiply, Eigen's product), from the coupling on the
   /// coupled route (after a factor() of the same problem).
-  void multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z, Eigen::Ref<Eigen::VectorXd> out);
-  void transposed_equalities(const QpProblem& problem, const Eigen::VectorXd& y, Eigen::VectorXd& out, bool add);
+  /// (Inline, so that the dense route's products are the expressions they
+  /// were in the solver.)
+  void multiply_equalities(const QpProblem& problem, const Eigen::VectorXd& z, Eigen::Ref<Eigen::VectorXd> out) {
+    if (coupled_route_) coupled_.multiply_equalities(problem, z, out.data());
+    else multiply(problem.A, z, out);
+  }
+  void transposed_equalities(const QpProblem& problem, const Eigen::VectorXd& y, Eigen::VectorXd& out, bool add) {
+    if (coupled_route_) {
+      if (!add) out.setZero();
+      coupled_.add_transposed_equalities(problem, y.data(), out);
+    } else if (add) {
+      out.noalias() += problem.A.transpose() * y;
+    } else {
+      out.noalias() = problem.A.transpose() * y;
+    }
+  }
 
   /// out = H x on the diagonal blocks only (H is block diagonal by hint).
   void multiply_hessian(const QpProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
