@@ -70,7 +70,8 @@ class ActiveSetSolver {
 
   void guess_working_set(const QpProblem& problem, const QpSolution& guess, double infinity);
   void cold_working_set();
-  bool factor(const QpProblem& problem, QpSummary& summary);
+  // after_change: one working-set change since the last factor (may update).
+  bool factor(const QpProblem& problem, QpSummary& summary, bool after_change = false);
   // z and all multipliers: the minimizer on the working set.
   void solve_working_set(const QpProblem& problem);
   // out = H z + Aᵀ y + Cᵀ λ at the iterate (z_, y_, λ_). H z and Aᵀ y are
@@ -83,7 +84,7 @@ class ActiveSetSolver {
   void update_iterate_products(const QpProblem& problem);
   // Multipliers of the fixed variables from the stationarity rows of v.
   void stationarity(const QpProblem& problem, const Eigen::VectorXd& z, const Eigen::VectorXd& y,
-                    const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
+                    const Eigen::VectorXd& lambda, Eigen::VectorXd& out);
   // The working-set inequality with the most negative multiplier below
   // −threshold, or index −1.
   Constraint most_negative(double threshold) const;
