@@ -117,7 +117,7 @@ BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
     std::iota(order.begin(), order.end(), Eigen::Index{0});
     std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return g(a) > g(b); });
     double inside = 0.0;
-    for (Eigen::Index i : order) {
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
       if (g(i) > 0.0) inside += std::exp(lw(i));
     }
     std::vector<Eigen::Index> kept;
@@ -129,8 +129,12 @@ BiasingFit fit_biasing_density(LimitState& cheap, const BiasingOptions& o) {
     }
     if (static_cast<std::int64_t>(kept.size()) >= d + 2) {
       Eigen::MatrixXd ze(d, static_cast<Eigen::Index>(kept.size()));
-      for (std::size_t k = 0; k < kept.size(); ++k) ze.col(static_cast<Eigen::Index>(k)) = z.col(kept[k]);
-      fit.density = weighted_gaussian(ze, log_weights(fit.density, ze));
+      Eigen::VectorXd lwe(static_cast<Eigen::Index>(kept.size()));
+      for (std::size_t k = 0; k < kept.size(); ++k) {
+        ze.col(static_cast<Eigen::Index>(k)) = z.col(kept[k]);
+        lwe(static_cast<Eigen::Index>(k)) = lw(kept[k]);
+      }
+      fit.density = weighted_gaussian(ze, lwe);
     }
   }
   // A density narrower than φ across the limit surface gives the points deep
