@@ -7,4 +7,4 @@ target_link_libraries(hps_models PUBLIC hps::engine
   PRIVATE $<BUILD_INTERFACE:hps_warnings> $<BUILD_INTERFACE:hps_local_binding>)
 target_sources(hps_models PRIVATE registry.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES registry.hpp cstr.hpp van_der_pol.hpp cart_pole.hpp
-  oscillator_chain.hpp long_oscillator_chain.hpp)
+  chain_oscillator.hpp oscillator_chain.hpp long_oscillator_chain.hpp)

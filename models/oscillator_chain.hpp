@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "hps/models/chain_oscillator.hpp"
 #include "hps/mpc/model.hpp"
 
 namespace hps::models {
@@ -9,9 +10,8 @@ namespace hps::models {
 // Five Van der Pol oscillators in a chain, neighbours coupled by springs,
 // each driven by its own input (nx = 10, nu = 5), with 20 parameters: each
 // oscillator's stiffness a_k, damping b_k and input gain g_k, the four
-// couplings c_k between neighbours and the common nonlinearity mu:
-//   ẋ_k = b_k v_k,
-//   v̇_k = −a_k x_k + Σ_neighbours c (x_j − x_k) + g_k u_k + mu (1 − a_k² x_k²) b_k v_k.
+// couplings c_k between neighbours and the common nonlinearity mu (the
+// rates in chain_oscillator.hpp).
 // The origin is an unstable equilibrium at u = 0 for every θ. Time unit: s.
 struct OscillatorChain {
   static constexpr int oscillators = 5;
@@ -22,13 +22,7 @@ struct OscillatorChain {
     i.name = "oscillator_chain";
     i.description = "5 coupled Van der Pol oscillators with 20 parameters (stiffness, damping, gain, coupling, mu)";
     i.time_unit = "s";
-    for (int k = 0; k < oscillators; ++k) {
-      const std::string n = std::to_string(k);
-      i.state_names.insert(i.state_names.end(), {"x" + n, "v" + n});
-      i.state_units.insert(i.state_units.end(), {"-", "-"});
-      i.input_names.push_back("u" + n);
-      i.input_units.push_back("-");
-    }
+    name_chain_oscillators(i, oscillators);
     for (const char* family : {"a", "b", "g"}) {
       for (int k = 0; k < oscillators; ++k) i.parameter_names.push_back(family + std::to_string(k));
     }
@@ -50,14 +44,11 @@ struct OscillatorChain {
     constexpr int m = oscillators;
     const S mu = theta(4 * m - 1);
     mpc::Vec<S, nx> f;
+    const S unused(0.0);  // the missing neighbour's spring at either end
     for (int k = 0; k < m; ++k) {
-      const S a = theta(k), b = theta(m + k), g = theta(2 * m + k);
-      const S position = x(2 * k), velocity = x(2 * k + 1);
-      S spring = S(0.0);
-      if (k > 0) spring += theta(3 * m + k - 1) * (x(2 * k - 2) - position);
-      if (k + 1 < m) spring += theta(3 * m + k) * (x(2 * k + 2) - position);
-      f(2 * k) = b * velocity;
-      f(2 * k + 1) = -a * position + spring + g * u(k) + mu * (1.0 - a * a * position * position) * b * velocity;
+      const S& c_left = k > 0 ? theta(3 * m + k - 1) : unused;
+      const S& c_right = k + 1 < m ? theta(3 * m + k) : unused;
+      chain_oscillator_rates(k, m, x, u(k), theta(k), theta(m + k), theta(2 * m + k), c_left, c_right, mu, f);
     }
     return f;
   }

@@ -385,17 +385,14 @@ class SecondOrderScalar {
     SecondOrderScalar r(a.value_ * b.value_);
     const IndexBand gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
     const IndexBand band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_over(band, gradient_scratch_a);
-    const double* bg = b.gradient_over(band, gradient_scratch_b);
-    const double* ah = a.hessian_over(band, scratch_a);
-    const double* bh = b.hessian_over(band, scratch_b);
-    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = a.value_ * bg[i] + b.value_ * ag[i];
+    const BandedOperands o(a, b, band);
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) {
+      r.gradient_.at[i] = a.value_ * o.bg[i] + b.value_ * o.ag[i];
+    }
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        r.hessian_.at[p] = a.value_ * bh[p] + b.value_ * ah[p] + ag[i] * bg[j] + ag[j] * bg[i];
+        r.hessian_.at[p] = a.value_ * o.bh[p] + b.value_ * o.ah[p] + o.ag[i] * o.bg[j] + o.ag[j] * o.bg[i];
       }
     }
     return r;
@@ -407,20 +404,15 @@ class SecondOrderScalar {
     if (b.constant()) return a.scaled(inverse);
     q.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
     const IndexBand band = q.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), q.bands_.gradient);
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_over(band, gradient_scratch_a);
-    const double* bg = b.gradient_over(band, gradient_scratch_b);
-    const double* ah = a.hessian_over(band, scratch_a);
-    const double* bh = b.hessian_over(band, scratch_b);
+    const BandedOperands o(a, b, band);
     // Over the Hessian's band (zeros outside the gradient's), which the
     // Hessian's terms read.
-    for (int i = band.lo; i < band.hi; ++i) q.gradient_.at[i] = (ag[i] - q.value_ * bg[i]) * inverse;
+    for (int i = band.lo; i < band.hi; ++i) q.gradient_.at[i] = (o.ag[i] - q.value_ * o.bg[i]) * inverse;
     const double* qg = q.gradient_.at.data();
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        q.hessian_.at[p] = (ah[p] - q.value_ * bh[p] - bg[i] * qg[j] - qg[i] * bg[j]) * inverse;
+        q.hessian_.at[p] = (o.ah[p] - q.value_ * o.bh[p] - o.bg[i] * qg[j] - qg[i] * o.bg[j]) * inverse;
       }
     }
     return q;
@@ -432,18 +424,13 @@ class SecondOrderScalar {
     if (a.constant() && b.constant()) return r;
     const IndexBand gradient_band = r.bands_.gradient = hull(a.bands_.gradient, b.bands_.gradient);
     const IndexBand band = r.bands_.hessian = hull(hull(a.bands_.hessian, b.bands_.hessian), gradient_band);
-    Gradient gradient_scratch_a, gradient_scratch_b;
-    Triangle scratch_a, scratch_b;
-    const double* ag = a.gradient_over(band, gradient_scratch_a);
-    const double* bg = b.gradient_over(band, gradient_scratch_b);
-    const double* ah = a.hessian_over(band, scratch_a);
-    const double* bh = b.hessian_over(band, scratch_b);
-    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = fa * ag[i] + fb * bg[i];
+    const BandedOperands o(a, b, band);
+    for (int i = gradient_band.lo; i < gradient_band.hi; ++i) r.gradient_.at[i] = fa * o.ag[i] + fb * o.bg[i];
     for (int i = band.lo; i < band.hi; ++i) {
       for (int j = band.lo; j <= i; ++j) {
         const std::size_t p = packed(i, j);
-        r.hessian_.at[p] = fa * ah[p] + fb * bh[p] + faa * ag[i] * ag[j] + fbb * bg[i] * bg[j] +
-                           fab * (ag[i] * bg[j] + bg[i] * ag[j]);
+        r.hessian_.at[p] = fa * o.ah[p] + fb * o.bh[p] + faa * o.ag[i] * o.ag[j] + fbb * o.bg[i] * o.bg[j] +
+                           fab * (o.ag[i] * o.bg[j] + o.bg[i] * o.ag[j]);
       }
     }
     return r;
@@ -504,6 +491,19 @@ class SecondOrderScalar {
     for (int i = band.lo; i < band.hi; ++i) scratch[i] = i >= own.lo && i < own.hi ? gradient_.at[i] : 0.0;
     return scratch.data();
   }
+
+  // Two operands' gradients and Hessians over one band (gradient_over,
+  // hessian_over), as the binary operations read them.
+  struct BandedOperands {
+    BandedOperands(const SecondOrderScalar& a, const SecondOrderScalar& b, IndexBand band)
+        : ag(a.gradient_over(band, gradient_scratch_a)),
+          bg(b.gradient_over(band, gradient_scratch_b)),
+          ah(a.hessian_over(band, scratch_a)),
+          bh(b.hessian_over(band, scratch_b)) {}
+    Gradient gradient_scratch_a, gradient_scratch_b;
+    Triangle scratch_a, scratch_b;
+    const double *ag, *bg, *ah, *bh;
+  };
 
   void widen_gradient(IndexBand band) {
     const IndexBand own = bands_.gradient;
