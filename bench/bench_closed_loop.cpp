@@ -56,6 +56,18 @@ void register_benchmarks() {
     const std::string name = std::string("ClosedLoop/") + file.name + "/sqp-interior-point";
     auto* b = benchmark::RegisterBenchmark(name.c_str(), [s = ipm](benchmark::State& state) { closed_loop(state, s); });
     hps::bench::report_medians(b, 5)->Unit(benchmark::kMillisecond);
+    // The plant watching its last state between instants (an event with
+    // check = "integration"): on the dense output, and at the accepted steps only.
+    for (const bool interpolate : {true, false}) {
+      hps::uq::Scenario watched = hps::bench::with_backend(loaded, hps::mpc::SolverKind::Sqp);
+      watched.mpc.plant_watch.state = watched.model->nx() - 1;
+      watched.mpc.plant_watch.interpolate = interpolate;
+      const std::string watch_name =
+          std::string("ClosedLoop/") + file.name + (interpolate ? "/sqp-watching-dense" : "/sqp-watching-steps");
+      auto* w = benchmark::RegisterBenchmark(watch_name.c_str(),
+                                             [s = watched](benchmark::State& state) { closed_loop(state, s); });
+      hps::bench::report_medians(w, 5)->Unit(benchmark::kMillisecond);
+    }
   }
 }
 

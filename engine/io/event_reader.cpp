@@ -1,6 +1,8 @@
 #include "hps/io/event_reader.hpp"
 
+#include <optional>
 #include <set>
+#include <string>
 
 namespace hps::io {
 
@@ -41,6 +43,14 @@ std::vector<uq::Event> read_events(TomlSection& top, const uq::Scenario& scenari
       }
       e.window_start = w(0);
       e.window_end = w(1);
+    }
+    if (const std::optional<std::string> check = s.optional_string("check")) {
+      if (*check == "integration") {
+        e.check = uq::EventCheck::Integration;
+      } else if (*check != "instants") {
+        s.fail("check", "expected \"instants\" (the sample instants only) or \"integration\" (also between them, on "
+                        "the plant's integration grid), got \"" + *check + "\"");
+      }
     }
     s.finish();
     events.push_back(std::move(e));

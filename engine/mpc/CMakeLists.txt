@@ -7,7 +7,7 @@ target_sources(hps_engine PRIVATE
     model.hpp autodiff_model.hpp mpc_problem.hpp linear_control.hpp terminal.hpp
     lgl_transcription.hpp mpc_options.hpp sqp_options.hpp slsqp_options.hpp mpc_summary.hpp nlp_backend.hpp nlp_backends.hpp
     nlp_multipliers.hpp
-    plant.hpp
+    plant.hpp plant_watch.hpp
     mpc_controller.hpp closed_loop.hpp model_registry.hpp setting_checks.hpp steady_state.hpp
     equation_model.hpp)
 add_subdirectory(sqp)

@@ -21,6 +21,12 @@ struct ClosedLoopResult {
   TerminalIngredients terminal;
   MpcSummary summary;
 
+  // With MpcOptions::plant_watch: entry k > 0 is the watched state's
+  // extremum over [t_{k−1}, t_k] inside the watch's time range (NaN when
+  // none of the interval is in it, and from a failed step on), with its loop
+  // time; entry 0 is x(t_0) when t_0 is in the range. Empty without a watch.
+  Eigen::VectorXd watched, watched_times;
+
   // A failed sample keeps what it had: values from failed_step on are NaN.
   bool failed = false;
   int failed_step = -1;
@@ -40,12 +46,14 @@ class ClosedLoop {
   const MpcProblem& problem() const { return problem_; }
   const Model& model() const { return *model_; }
   MpcController& controller() { return controller_; }
+  const PlantWatch& watch() const { return watch_; }
 
  private:
   std::shared_ptr<const Model> model_;
   MpcProblem problem_;
   MpcController controller_;
   Plant plant_;
+  PlantWatch watch_;
 };
 
 }  // namespace hps::mpc

@@ -21,6 +21,9 @@ std::vector<SettingProblem> validate(const MpcOptions& o) {
   require_count(problems, o.max_iterations, 1000000, "solver.max_iterations");
   require_positive(problems, o.feasibility_tolerance, "solver.feasibility_tolerance");
   require_positive(problems, o.plant_tolerance, "solver.plant_tolerance");
+  if (o.plant_watch.state < -1 || !(o.plant_watch.from <= o.plant_watch.to)) {
+    problems.push_back({"solver.plant_watch", "a state index (or -1: none) and a time range from <= to"});
+  }
   for (SettingProblem& p : validate(o.sqp)) problems.push_back(std::move(p));
   return problems;
 }

@@ -6,6 +6,7 @@
 
 #include "hps/invalid_setting.hpp"
 
+#include "hps/mpc/plant_watch.hpp"
 #include "hps/mpc/slsqp_options.hpp"
 #include "hps/mpc/sqp_options.hpp"
 
@@ -65,6 +66,10 @@ struct MpcOptions {
   // Absolute and relative error tolerance of the plant integrator (dopri5)
   // per sample interval.
   double plant_tolerance = 1e-12;
+  // A state whose extremum between the sample instants the plant also
+  // reports (ClosedLoopResult::watched). Not read from a scenario file: the
+  // risk study sets it for an event checked on the integration grid.
+  PlantWatch plant_watch;
 };
 
 // How the controller solves an attempt of an MPC step. The controller builds

@@ -22,6 +22,28 @@ uq::Scenario parse(const std::string& events) { return parse_scenario(base + eve
 
 int base_lines() { return static_cast<int>(std::count(base.begin(), base.end(), '\n')); }
 
+TEST(ScenarioEvents, CheckedAtTheInstantsUnlessAskedForTheIntegrationGrid) {
+  const uq::Scenario s = parse(R"([[events]]
+name = "a"
+quantity = "x1"
+above = 1.0
+[[events]]
+name = "b"
+quantity = "x1"
+above = 1.0
+check = "instants"
+[[events]]
+name = "c"
+quantity = "x2"
+below = -1.0
+check = "integration"
+)");
+  ASSERT_EQ(s.events.size(), 3u);
+  EXPECT_EQ(s.events[0].check, uq::EventCheck::Instants);
+  EXPECT_EQ(s.events[1].check, uq::EventCheck::Instants);
+  EXPECT_EQ(s.events[2].check, uq::EventCheck::Integration);
+}
+
 TEST(ScenarioEvents, NoneByDefault) { EXPECT_TRUE(parse("").events.empty()); }
 
 TEST(ScenarioEvents, ReadsSeveral) {
@@ -91,6 +113,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "events[0].window", "0 <= t0 <= t1 <= the final time", 5},
         BadEvent{"window_past_the_end", "[[events]]\nname = \"a\"\nquantity = \"x1\"\nabove = 1.0\nwindow = [0.0, 2.0]\n",
                  "events[0].window", "the final time", 5},
+        BadEvent{"unknown_check", "[[events]]\nname = \"a\"\nquantity = \"x1\"\nabove = 1.0\ncheck = \"steps\"\n",
+                 "events[0].check",
+                 "expected \"instants\" (the sample instants only) or \"integration\" (also between them, on the "
+                 "plant's integration grid), got \"steps\"",
+                 5},
+        BadEvent{"check_not_a_string", "[[events]]\nname = \"a\"\nquantity = \"x1\"\nabove = 1.0\ncheck = true\n",
+                 "events[0].check", "expected a string", 5},
         BadEvent{"misspelt_key",
                  "[[events]]\nname = \"a\"\nquantity = \"x1\"\nabove = 1.0\n[[events]]\nname = \"b\"\nquantity = \"x1\"\n"
                  "below = 1.0\nwindw = [0.0, 0.5]\n",

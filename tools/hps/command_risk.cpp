@@ -21,6 +21,7 @@ void print_event_risk(const EventRisk& r) {
   std::printf("%s (%s %s %g", event.name.c_str(), event.quantity.c_str(), hps::uq::direction_name(event.direction),
               event.level);
   if (std::isfinite(event.window_start)) std::printf(", t in [%g, %g]", event.window_start, event.window_end);
+  if (event.check != hps::uq::EventCheck::Instants) std::printf(", on the integration grid");
   std::printf("): P = %.4g, %g %% interval [%.4g, %.4g] (%s), CoV %.3g, %lld closed loops (%lld hit", e.probability,
               100.0 * e.confidence, e.lower, e.upper, e.interval_kind.c_str(), e.cov, static_cast<long long>(e.runs),
               static_cast<long long>(e.hits));

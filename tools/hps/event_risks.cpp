@@ -27,6 +27,7 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   j["quantity"] = event.quantity;
   j[hps::uq::direction_name(event.direction)] = event.level;
   if (std::isfinite(event.window_start)) j["window"] = {event.window_start, event.window_end};
+  if (event.check != uq::EventCheck::Instants) j["check"] = uq::check_name(event.check);
   j["method"] = rel::risk_method_name(e.method);
   if (!e.choice.empty()) j["choice"] = e.choice;
   j["probability"] = e.probability;

@@ -17,14 +17,15 @@ struct ClosedLoopLimitState::Workers {
 };
 
 ClosedLoopLimitState::ClosedLoopLimitState(const Scenario& scenario, const Event& event, int threads)
-    : scenario_(scenario),
+    : scenario_(scenario_for_event(scenario, event)),
       event_(event),
-      quantities_(static_cast<int>(scenario.quantity_names().size())),
+      watched_(checks_between_instants(event, scenario)),
+      quantities_(static_cast<int>(scenario_.quantity_names().size())),
       workers_(std::make_unique<Workers>(threads)) {
-  for (const UncertainParameter& p : scenario.uncertain) germs_.push_back(p.distribution.germ());
-  const int instants = scenario.problem.steps() + 1;
+  for (const UncertainParameter& p : scenario_.uncertain) germs_.push_back(p.distribution.germ());
+  const int instants = scenario_.problem.steps() + 1;
   times_.resize(instants);
-  for (int k = 0; k < instants; ++k) times_(k) = scenario.problem.time_of_step(k);
+  for (int k = 0; k < instants; ++k) times_(k) = scenario_.problem.time_of_step(k);
 }
 
 ClosedLoopLimitState::~ClosedLoopLimitState() = default;
@@ -48,7 +49,7 @@ LimitStateValues ClosedLoopLimitState::evaluate(const Eigen::MatrixXd& z) {
       sample.xi = germs_from_standard_normal(germs_, z.col(i));
       sample.theta = scenario_.theta_from_germ(sample.xi);
       const SampleResult r = run_sample_safely(*loop, sample, quantities_, instants);
-      const EventMargin m = worst_margin(event_, r.values, times_);
+      const EventMargin m = loop_margin(event_, watched_, r.values, times_, r.watched_times);
       v.g(i) = m.margin;
       v.time(i) = m.time;
       failed[static_cast<std::size_t>(i)] = r.failed;

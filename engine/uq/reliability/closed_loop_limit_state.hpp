@@ -5,18 +5,20 @@
 
 #include "hps/chaos/germ.hpp"
 #include "hps/uq/study/event.hpp"
+#include "hps/uq/study/event_between_instants.hpp"
 #include "hps/uq/reliability/limit_state.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
 
 // g(z) = the event's worst margin over its window in the closed loop at
-// θ(ξ(z)): a batch of points runs on a TBB arena of `threads` workers, each
+// θ(ξ(z)) (at the instants, or on the integration grid too:
+// event_between_instants.hpp): a batch of points runs on a TBB arena of `threads` workers, each
 // with its own closed loop (a closed loop does not depend on what its worker
 // ran before), so the values are the same for any thread count.
 class ClosedLoopLimitState final : public LimitState {
  public:
-  // The scenario must outlive this; threads ≥ 1.
+  // threads ≥ 1.
   ClosedLoopLimitState(const Scenario& scenario, const Event& event, int threads);
   ~ClosedLoopLimitState() override;
 
@@ -29,8 +31,9 @@ class ClosedLoopLimitState final : public LimitState {
 
  private:
   struct Workers;
-  const Scenario& scenario_;
+  Scenario scenario_;  // scenario_for_event's
   Event event_;
+  bool watched_;
   std::vector<chaos::Germ> germs_;
   Eigen::VectorXd times_;
   int quantities_;

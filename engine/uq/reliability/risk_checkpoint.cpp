@@ -26,7 +26,8 @@ StudyIdentity risk_identity(const RiskOptions& o, const std::vector<const Event*
   };
   for (const Event* e : events) {
     id.emplace_back("events." + e->name, e->quantity + " " + direction_name(e->direction) + " " + exact_text(e->level) +
-                                             " in [" + exact_text(e->window_start) + ", " + exact_text(e->window_end) + "]");
+                                             " in [" + exact_text(e->window_start) + ", " + exact_text(e->window_end) + "]" +
+                                             (e->check == EventCheck::Integration ? " on the integration grid" : ""));
   }
   return id;
 }

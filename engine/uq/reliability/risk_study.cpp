@@ -32,11 +32,15 @@ Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const Risk
   study.noise_probes = 0;
   study.observer = nullptr;
   RunSummary summary;
-  const Result result = run(scenario, study, &summary);
+  // Fitted on loops that watch what the event's closed loops watch, so that
+  // the surrogate models the same worst margin.
+  const Scenario watching = scenario_for_event(scenario, event);
+  const Result result = run(watching, study, &summary);
   if (!result.expansion) throw std::runtime_error("the gPC study gave no expansion to build a surrogate on");
   std::vector<chaos::Germ> germs;
   for (const UncertainParameter& p : scenario.uncertain) germs.push_back(p.distribution.germ());
-  SurrogateLimitState cheap(*result.expansion, germs, event, static_cast<int>(result.quantities.size()), result.times);
+  SurrogateLimitState cheap(*result.expansion, germs, event, static_cast<int>(result.quantities.size()), result.times,
+                            checks_between_instants(event, scenario));
   BiasingOptions biasing;
   biasing.seed = o.seed;
   Surrogate s;

@@ -7,12 +7,13 @@
 namespace hps::uq::reliability {
 
 SurrogateLimitState::SurrogateLimitState(chaos::Expansion expansion, std::vector<chaos::Germ> germs,
-                                         const Event& event, int quantities, Eigen::VectorXd times)
+                                         const Event& event, int quantities, Eigen::VectorXd times, bool watched)
     : expansion_(std::move(expansion)),
       germs_(std::move(germs)),
       event_(event),
       quantities_(quantities),
-      times_(std::move(times)) {}
+      times_(std::move(times)),
+      watched_(watched) {}
 
 LimitStateValues SurrogateLimitState::evaluate(const Eigen::MatrixXd& z) {
   LimitStateValues v;
@@ -26,7 +27,7 @@ LimitStateValues SurrogateLimitState::evaluate(const Eigen::MatrixXd& z) {
     for (Eigen::Index i = 0; i < n; ++i) xi.col(i) = germs_from_standard_normal(germs_, z.col(first + i));
     const Eigen::MatrixXd y = expansion_.evaluate_batch(xi);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const EventMargin m = worst_margin_flat(event_, y.col(i), quantities_, times_);
+      const EventMargin m = loop_margin_flat(event_, watched_, y.col(i), quantities_, times_);
       v.g(first + i) = m.margin;
       v.time(first + i) = m.time;
     }

@@ -38,4 +38,6 @@ EventMargin worst_margin_flat(const Event& event, const Eigen::Ref<const Eigen::
 
 const char* direction_name(EventDirection direction) { return direction == EventDirection::Above ? "above" : "below"; }
 
+const char* check_name(EventCheck check) { return check == EventCheck::Integration ? "integration" : "instants"; }
+
 }  // namespace hps::uq

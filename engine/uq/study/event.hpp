@@ -1,8 +1,10 @@
 #pragma once
 
 // A closed-loop event: one quantity (a state, in deviation coordinates, or an
-// input) above or below a level at some recorded instant of a time window.
-// Plain data, so that the Scenario can carry its events.
+// input) above or below a level at some recorded instant of a time window,
+// or, checked on the integration grid, at any time of the window the plant's
+// integrator sees (event_between_instants.hpp). Plain data, so that the
+// Scenario can carry its events.
 
 #include <limits>
 #include <string>
@@ -12,6 +14,12 @@
 namespace hps::uq {
 
 enum class EventDirection { Above, Below };
+
+// Where the quantity is compared with the level: at the sample instants t_k
+// only, or also between them on the plant integrator's grid (its accepted
+// steps and the extremum of its dense output between them). An input is held
+// between instants: both are the same for it.
+enum class EventCheck { Instants, Integration };
 
 struct Event {
   std::string name;
@@ -23,6 +31,7 @@ struct Event {
   // count; the default is the whole loop.
   double window_start = -std::numeric_limits<double>::infinity();
   double window_end = std::numeric_limits<double>::infinity();
+  EventCheck check = EventCheck::Instants;
 };
 
 // The event's worst margin over its window and where it is: margin > 0 ⇔ the
@@ -48,5 +57,6 @@ EventMargin worst_margin_flat(const Event& event, const Eigen::Ref<const Eigen::
 inline bool in_window(const Event& event, double t) { return t >= event.window_start && t <= event.window_end; }
 
 const char* direction_name(EventDirection direction);
+const char* check_name(EventCheck check);
 
 }  // namespace hps::uq

@@ -1,6 +1,7 @@
 #include "hps/uq/study/run_sample.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -17,8 +18,21 @@ SampleResult run_sample(mpc::ClosedLoop& loop, const Sample& sample) {
   const auto start = std::chrono::steady_clock::now();
   const mpc::ClosedLoopResult r = loop.run(sample.theta);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.values.resize(r.states.rows() + r.inputs.rows(), r.times.size());
-  out.values << r.states, r.inputs;
+  if (r.watched.size() == 0) {
+    out.values.resize(r.states.rows() + r.inputs.rows(), r.times.size());
+    out.values << r.states, r.inputs;
+  } else {
+    // A finite filler where nothing of an interval is watched, so that a gPC
+    // fit sees a value; the event's margin skips those instants.
+    const int i = loop.watch().state;
+    Eigen::RowVectorXd watched = r.watched.transpose();
+    for (Eigen::Index k = 0; k < watched.size(); ++k) {
+      if (std::isnan(watched(k))) watched(k) = r.states(i, k);
+    }
+    out.values.resize(r.states.rows() + r.inputs.rows() + 1, r.times.size());
+    out.values << r.states, r.inputs, watched;
+    out.watched_times = r.watched_times;
+  }
   out.failed = r.failed;
   out.failed_step = r.failed_step;
   out.failure = r.failure;

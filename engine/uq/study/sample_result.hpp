@@ -13,8 +13,12 @@ struct SampleResult {
   Eigen::VectorXd xi, theta;
   double weight = 0.0;
   // quantities × instants: states (deviation) then inputs, at t_k = kΔt.
-  // NaN from the failed instant on when the sample failed.
+  // NaN from the failed instant on when the sample failed. With the MPC
+  // options' plant watch, one more row: the watched state's extremum over
+  // [t_{k−1}, t_k] (ClosedLoopResult::watched), x(t_k) where none of the
+  // interval is watched; watched_times holds where each extremum is.
   Eigen::MatrixXd values;
+  Eigen::VectorXd watched_times;
 
   bool failed = false;
   int failed_step = -1;

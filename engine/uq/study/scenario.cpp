@@ -47,6 +47,10 @@ std::vector<std::string> Scenario::quantity_names() const {
   std::vector<std::string> names = model->info().state_names;
   const auto& inputs = model->info().input_names;
   names.insert(names.end(), inputs.begin(), inputs.end());
+  const mpc::PlantWatch& watch = mpc.plant_watch;
+  if (watch.active() && watch.state < static_cast<int>(model->info().state_names.size())) {
+    names.push_back(model->info().state_names[watch.state] + (watch.maximum ? " max" : " min") + " between instants");
+  }
   return names;
 }
 

@@ -49,7 +49,9 @@ struct Scenario {
   Eigen::VectorXd theta_from_germ(const Eigen::Ref<const Eigen::VectorXd>& xi) const;
   // θ for a point of the unit cube (quantiles; Monte Carlo and LHS).
   Eigen::VectorXd theta_from_unit(const Eigen::Ref<const Eigen::VectorXd>& u) const;
-  // Names of the reported quantities: states then inputs.
+  // Names of the reported quantities: states then inputs, then, with
+  // mpc.plant_watch, the watched state's extremum between instants (a row of
+  // SampleResult::values; event_between_instants.hpp).
   std::vector<std::string> quantity_names() const;
 
   // Every problem, keyed as in the scenario file (e.g. "mpc.Q",

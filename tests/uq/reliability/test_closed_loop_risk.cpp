@@ -111,4 +111,38 @@ TEST(ClosedLoopRisk, MarginIsTheLoopsWorstExcess) {
   EXPECT_EQ(g.parameters(z.col(0)), s.nominal_theta);
 }
 
+// On the integration grid: the loops' instants are the same bits (the watch
+// only observes the plant's steps), so the margin is never below the
+// instants'; the same bits on one and two threads, for the margins and for an
+// estimate.
+TEST(ClosedLoopRisk, IntegrationGridMarginSameBitsAndNeverBelowTheInstants) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  const hps::uq::Event at_instants = warm_after_start(s);
+  hps::uq::Event between = at_instants;
+  between.check = hps::uq::EventCheck::Integration;
+  Eigen::MatrixXd z(2, 6);
+  z << 0.0, 1.5, -0.7, 2.2, 0.3, -1.9,  //
+      0.0, -1.0, 0.4, 1.1, -2.0, 0.8;
+  rel::ClosedLoopLimitState instants(s, at_instants, 1), one(s, between, 1), two(s, between, 2);
+  const rel::LimitStateValues vi = instants.evaluate(z), v1 = one.evaluate(z), v2 = two.evaluate(z);
+  EXPECT_EQ(v1.g, v2.g);
+  EXPECT_EQ(v1.time, v2.time);
+  for (Eigen::Index i = 0; i < z.cols(); ++i) {
+    EXPECT_GE(v1.g(i), vi.g(i));
+    EXPECT_LT(v1.g(i) - vi.g(i), 0.5) << "T moves little within 0.025 min";
+    EXPECT_TRUE(v1.time(i) >= s.problem.sample_time && v1.time(i) <= s.problem.final_time);
+  }
+  rel::RiskOptions o;
+  o.method = rel::RiskMethod::Subset;
+  o.samples_per_level = 100;
+  o.max_runs = 300;
+  o.seed = 4;
+  o.threads = 1;
+  const rel::RiskEstimate a = rel::estimate_risk(s, between, o);
+  o.threads = 2;
+  const rel::RiskEstimate b = rel::estimate_risk(s, between, o);
+  EXPECT_GT(a.hits, 0);
+  expect_same(a, b);
+}
+
 }  // namespace

@@ -36,6 +36,7 @@ class EventRisk:
     direction: str                   # "above" or "below"
     level: float
     window: tuple | None             # (t0, t1), or None: the whole loop
+    check: str                       # "instants" or "integration" (also between instants)
     method: str                      # "mc", "subset" or "importance" (what ran)
     probability: float
     interval: tuple                  # (lower, upper) at `confidence`
@@ -95,7 +96,8 @@ def _event_risk(entry, hits, parameters):
                    for l in entry.get("levels", []))
     return EventRisk(
         name=entry["name"], quantity=entry["quantity"], direction=direction, level=entry[direction],
-        window=None if window is None else tuple(window), method=entry["method"],
+        window=None if window is None else tuple(window), check=entry.get("check", "instants"),
+        method=entry["method"],
         probability=entry["probability"], interval=tuple(entry["interval"]), interval_kind=entry["interval_kind"],
         confidence=entry["confidence"], cov=_number(entry["cov"]), runs=entry["runs"], hits=entry["hits"],
         failed_runs=entry["failed_runs"], complete=entry["complete"], choice=entry.get("choice"),
