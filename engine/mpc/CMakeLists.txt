@@ -1,6 +1,6 @@
 target_sources(hps_engine PRIVATE
     model.cpp mpc_problem.cpp linear_control.cpp terminal.cpp lgl_transcription.cpp
-    mpc_options.cpp mpc_summary.cpp plant.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
+    mpc_options.cpp mpc_summary.cpp plant.cpp plant_watching.cpp mpc_controller.cpp closed_loop.cpp model_registry.cpp
     setting_checks.cpp sqp_options.cpp
     steady_state.cpp equation_model.cpp
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES
