@@ -1,5 +1,6 @@
 #include "hps/mpc/closed_loop.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -65,7 +66,11 @@ ClosedLoopResult ClosedLoop::run(const Eigen::VectorXd& theta) {
         return r;
       }
       r.inputs.col(k) = controller_.first_input();
-      if (k < steps && !watch_.active()) {
+      // An interval outside the watch's range needs no watching (the state
+      // reached is the same bits either way).
+      const bool watched = k < steps && watch_.active() &&
+                           std::max(watch_.from, r.times(k)) <= std::min(watch_.to, r.times(k + 1));
+      if (k < steps && !watched) {
         plant_.advance(x, r.inputs.col(k), theta, problem_.sample_time);
       } else if (k < steps) {
         const WatchedExtremum e =
