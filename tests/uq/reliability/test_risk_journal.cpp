@@ -173,6 +173,11 @@ TEST(RiskCheckpoint, IdentityNamesTheOptionsAndEvents) {
   EXPECT_TRUE(has("risk.method", "auto"));
   EXPECT_TRUE(has("events.warm", "T above 3.7000000000000002 in [-inf, inf]"));
   for (const auto& [k, v] : id) EXPECT_NE(k, "risk.threads");  // the bits do not depend on it
+  // Checked between instants, it is another event: a checkpoint of the
+  // instants' estimate cannot resume it.
+  e.check = hps::uq::EventCheck::Integration;
+  const hps::uq::StudyIdentity between = rel::risk_identity(o, {&e});
+  EXPECT_NE(hps::uq::identity_difference(id, between), "");
 }
 
 }  // namespace
