@@ -230,3 +230,15 @@ def test_the_surrogate_models_the_margin_between_instants(tmp_path):
     assert trough["surrogate"]["probability"] > 0.2
     assert trough["surrogate"]["probability"] == pytest.approx(reference["probability"], abs=0.05)
     assert trough["interval"][0] <= reference["interval"][1] and reference["interval"][0] <= trough["interval"][1]
+
+
+def test_python_gives_the_programs_numbers_and_the_check(tmp_path):
+    import hps
+
+    path = scenario_file(tmp_path, gain=1.0, level=-0.2)
+    risk(path, tmp_path / "cli", "--max-runs", "6")
+    cli = json.loads((tmp_path / "cli" / "risk.json").read_text())
+    ours = hps.risk(str(path), method="mc", max_runs=6, seed=5, threads=1)
+    assert ours.document == cli
+    assert ours["trough"].check == "integration" and ours["trough_at_instants"].check == "instants"
+    assert list(ours["trough"].hit_time) == [h["time"] for h in cli["events"][0]["hit_samples"]]
