@@ -8,8 +8,8 @@ add_library(hps::engine ALIAS hps_engine)
 set_target_properties(hps_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME hps_engine
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} INSTALL_RPATH "$ORIGIN")
 target_compile_features(hps_engine PUBLIC cxx_std_20)
-target_sources(hps_engine PRIVATE version.cpp log.cpp formatted.cpp simd_clones.hpp
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES version.hpp log.hpp formatted.hpp invalid_setting.hpp)
+target_sources(hps_engine PRIVATE version.cpp log.cpp formatted.cpp huge_page_buffer.cpp simd_clones.hpp
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/engine FILES version.hpp log.hpp formatted.hpp invalid_setting.hpp huge_page_buffer.hpp)
 target_include_directories(hps_engine PUBLIC $<BUILD_INTERFACE:${HPS_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hps_engine
   PUBLIC Eigen3::Eigen spdlog::spdlog Boost::headers nlohmann_json::nlohmann_json

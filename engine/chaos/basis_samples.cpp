@@ -128,7 +128,7 @@ BasisSamples::BasisSamples(const PolynomialBasis& basis, Eigen::Index samples) :
     rows_ += max_degree_.back() + 1;
   }
   const Index tiles = (samples + kTileSamples - 1) / kTileSamples;
-  blocks_.reset(new double[static_cast<std::size_t>(tiles * rows_ * kTileSamples)]);  // uninitialized
+  blocks_ = HugePageBuffer(static_cast<std::size_t>(tiles * rows_ * kTileSamples));  // uninitialized
   const MultiIndexSet::IndexMatrix& alpha = basis.indices().indices();
   term_start_.push_back(0);
   for (Index k = 0; k < alpha.rows(); ++k) {
@@ -153,7 +153,7 @@ void BasisSamples::set_samples(Eigen::Index first, const Eigen::Ref<const Eigen:
     for (Index i = 0; i < xi.cols(); ++i) {
       const Index s = first + i;
       orthonormal_values(basis_.germs()[du], xi(d, i), max_degree_[du], values);
-      double* block = blocks_.get() + (s / kTileSamples) * rows_ * kTileSamples + s % kTileSamples;
+      double* block = blocks_.data() + (s / kTileSamples) * rows_ * kTileSamples + s % kTileSamples;
       for (int j = 0; j <= max_degree_[du]; ++j) block[(first_row_[du] + j) * kTileSamples] = values(j);
     }
   }
@@ -177,7 +177,7 @@ void BasisSamples::evaluate(Eigen::Index first, const Eigen::Ref<const Eigen::Ma
   tile.resize(static_cast<std::size_t>(terms * kTileSamples));
   for (Index s0 = 0; s0 < values.rows(); s0 += kTileSamples) {
     const Index n = std::min<Index>(kTileSamples, values.rows() - s0);
-    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, term_start_.data(),
+    build_tile(blocks_.data() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, term_start_.data(),
                term_rows_.data(), terms, n, tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, terms,
             c.cols());
@@ -209,7 +209,7 @@ void BasisSamples::evaluate_terms(Eigen::Index first, const std::vector<int>& te
   tile.resize(static_cast<std::size_t>(std::max<Index>(count, 1) * kTileSamples));
   for (Index s0 = 0; s0 < values.rows(); s0 += kTileSamples) {
     const Index n = std::min<Index>(kTileSamples, values.rows() - s0);
-    build_tile(blocks_.get() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, start.data(), rows.data(), count,
+    build_tile(blocks_.data() + ((first + s0) / kTileSamples) * rows_ * kTileSamples, start.data(), rows.data(), count,
                n, tile.data());
     product(tile.data(), kTileSamples, c.data(), c.outerStride(), values.data() + s0, values.outerStride(), n, count,
             c.cols());

@@ -12,10 +12,10 @@
 // bits whatever the machine, the tiling or the thread.
 
 #include <Eigen/Core>
-#include <memory>
 #include <vector>
 
 #include "hps/chaos/polynomial_basis.hpp"
+#include "hps/huge_page_buffer.hpp"
 
 namespace hps::chaos {
 
@@ -72,7 +72,7 @@ class BasisSamples {
   // t holds, for every dimension d and degree j, row first_row_[d] + j of 16
   // values (samples 16 t … 16 t + 15). A tile of Φ reads one block,
   // contiguous, rather than one cache line from each of rows_ columns.
-  std::unique_ptr<double[]> blocks_;
+  HugePageBuffer blocks_;
 };
 
 // values(s, j) = Σ_k phi(s, k) · c(k, j) with the summation rule above: the

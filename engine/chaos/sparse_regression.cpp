@@ -36,9 +36,11 @@ SparseSelection select_terms(const Eigen::MatrixXd& psi, const Eigen::MatrixXd& 
   const int max_terms = static_cast<int>(std::min<Eigen::Index>({static_cast<Eigen::Index>(cap), candidates, n - 2}));
 
   // The working state: the orthonormal basis q of the chosen terms, the
-  // candidates' and outputs' parts orthogonal to it, and the candidates'
-  // correlations with the residual, C = Ψ̃ᵀ E, kept by rank-one updates.
-  Eigen::MatrixXd residual_candidates = psi;
+  // outputs' part orthogonal to it (the residual E), and the candidates'
+  // correlations with it, C = Ψ̃ᵀ E, and their squared orthogonal norms, kept
+  // by rank-one updates. The candidates' orthogonal parts Ψ̃ themselves are
+  // never formed: a new direction v is orthogonal to the chosen terms, so
+  // vᵀΨ̃ = vᵀΨ, and one product with Ψ per step updates C and the norms.
   Eigen::MatrixXd residual = y;
   Eigen::MatrixXd q(n, max_terms);
   Eigen::VectorXd hat = Eigen::VectorXd::Zero(n);  // diag of q qᵀ
@@ -91,14 +93,16 @@ SparseSelection select_terms(const Eigen::MatrixXd& psi, const Eigen::MatrixXd& 
     r_inverse(m, m) = 1.0 / rho;
     trace_gram_inverse += r_inverse.col(m).head(m + 1).squaredNorm();
 
-    const Eigen::RowVectorXd a = v.transpose() * residual_candidates;
+    const Eigen::RowVectorXd a = v.transpose() * psi;
     const Eigen::RowVectorXd b = v.transpose() * residual;
-    residual_candidates.noalias() -= v * a;
     residual.noalias() -= v * b;
     hat += v.cwiseAbs2();
     if (m == 0) {
-      correlation = residual_candidates.transpose() * residual;
-      norms = residual_candidates.colwise().squaredNorm().transpose();
+      // The candidates less their means, once, for exact first norms.
+      Eigen::MatrixXd centred = psi;
+      centred.noalias() -= v * a;
+      correlation = centred.transpose() * residual;
+      norms = centred.colwise().squaredNorm().transpose();
     } else {
       correlation.noalias() -= a.transpose() * b;
       norms -= a.transpose().cwiseAbs2();

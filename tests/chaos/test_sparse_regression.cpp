@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -112,6 +113,57 @@ TEST(SparseRegression, LeaveOneOutErrorMatchesRefitsWithoutEachRun) {
     EXPECT_NEAR(s.loo_path[static_cast<std::size_t>(m - 1)], correction * press / variance,
                 1e-9 * correction * press / variance)
         << "m=" << m;
+  }
+}
+
+TEST(SparseRegression, EachStepAddsTheCandidateThatLowersTheResidualMost) {
+  // Orthogonal least squares by brute force: at every step, the least-squares
+  // residual of the chosen terms plus each candidate in turn (Householder QR
+  // on the original columns, two outputs summed); the candidate with the
+  // smallest residual must be the one select_terms adds. Hermite germs of
+  // degree up to 4 in 4 dimensions: correlated columns at 60 random runs.
+  const std::vector<Germ> germs(4, Germ::hermite());
+  const PolynomialBasis basis(germs, MultiIndexSet::total_degree(4, 4));
+  const int n = 60;
+  const Eigen::MatrixXd xi = random_germ_points(germs, n, 11);
+  const Eigen::MatrixXd psi = basis_matrix(basis, xi);
+  Eigen::MatrixXd y(n, 2);
+  for (int j = 0; j < n; ++j) {
+    y(j, 0) = std::exp(0.4 * xi(0, j)) + xi(1, j) * xi(2, j) + 0.1 * xi(3, j);
+    y(j, 1) = std::sin(xi(1, j)) * (1.0 + 0.2 * xi(0, j) * xi(0, j));
+  }
+  SparseRegressionOptions options;
+  options.max_terms = 20;
+  options.patience = 100;
+  const SparseSelection s = select_terms(psi, y, options);
+  ASSERT_EQ(s.path.size(), 20u);
+  ASSERT_EQ(s.path[0], 0);
+  const auto residual_of = [&](const std::vector<int>& columns) {
+    Eigen::MatrixXd a(n, static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t k = 0; k < columns.size(); ++k) a.col(static_cast<Eigen::Index>(k)) = psi.col(columns[k]);
+    return (y - a * Eigen::HouseholderQR<Eigen::MatrixXd>(a).solve(y)).squaredNorm();
+  };
+  std::vector<int> chosen{0};
+  for (std::size_t step = 1; step < s.path.size(); ++step) {
+    double best = std::numeric_limits<double>::infinity(), second = best;
+    int pick = -1;
+    for (int j = 1; j < psi.cols(); ++j) {
+      if (std::find(chosen.begin(), chosen.end(), j) != chosen.end()) continue;
+      std::vector<int> with = chosen;
+      with.push_back(j);
+      const double r = residual_of(with);
+      if (r < best) {
+        second = best;
+        best = r;
+        pick = j;
+      } else if (r < second) {
+        second = r;
+      }
+    }
+    // A near tie could go either way in rounding; this design has none.
+    ASSERT_GT(second - best, 1e-9 * best) << "step " << step;
+    EXPECT_EQ(s.path[step], pick) << "step " << step;
+    chosen.push_back(s.path[step]);
   }
 }
 

@@ -15,6 +15,7 @@
 #include "hps/chaos/basis_samples.hpp"
 #include "hps/uq/study/memory_budget.hpp"
 #include "hps/chaos/germ.hpp"
+#include "hps/huge_page_buffer.hpp"
 #include "hps/simd_clones.hpp"
 #include "hps/uq/analysis/order_statistics.hpp"
 #include "hps/uq/study/sample_plan.hpp"
@@ -223,7 +224,14 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   // The germ samples come from one generator in sample order, so the sample
   // set is the same whatever the thread count; only the uniform draws are
   // serial (a germ's quantile function, in long double, is not cheap).
-  Eigen::MatrixXd xi(dim, samples);
+  // The large arrays in huge pages (hps/huge_page_buffer.hpp): touched
+  // first, their 4 KiB pages would cost more than the products.
+  const auto matrix = [](HugePageBuffer& buffer, Eigen::Index rows, Eigen::Index cols) {
+    buffer = HugePageBuffer(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
+    return Eigen::Map<Eigen::MatrixXd>(buffer.data(), rows, cols);
+  };
+  HugePageBuffer xi_buffer, values_buffer, lowest_buffer, highest_buffer;
+  Eigen::Map<Eigen::MatrixXd> xi = matrix(xi_buffer, dim, samples);
   {
     std::mt19937_64 rng = seeded_generator(options.seed, 0x5A5A5A5A5A5A5A5AULL);
     for (Eigen::Index s = 0; s < samples; ++s) {
@@ -237,8 +245,9 @@ SurrogateAnalysis analyze_surrogate(const Scenario& scenario, const Result& resu
   // far, shared by the threads: fresh pages are slow to fault in on some
   // virtual machines (docs/performance-history.md, "The gPC finish in
   // parallel, and fresh pages"), so one of each, not one per thread.
-  Eigen::MatrixXd values(samples, static_cast<Eigen::Index>(kInstantsPerBlock) * nq);
-  Eigen::MatrixXd lowest(samples, nq), highest(samples, nq);
+  Eigen::Map<Eigen::MatrixXd> values =
+      matrix(values_buffer, samples, static_cast<Eigen::Index>(kInstantsPerBlock) * nq);
+  Eigen::Map<Eigen::MatrixXd> lowest = matrix(lowest_buffer, samples, nq), highest = matrix(highest_buffer, samples, nq);
   const Eigen::Index chunks = (samples + kSamplesPerTask - 1) / kSamplesPerTask;
   const auto chunk_rows = [&](Eigen::Index chunk) {
     const Eigen::Index begin = chunk * kSamplesPerTask;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,16 +63,49 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs);
   std::vector<SlabMoments> per_slab;
   bool valid = true;
-  for (std::size_t k = 0; k < slabs.size(); ++k) {
-    const SlabSample sample = slab_sample(split_runs, study.runs(), k);
-    if (sample.values.cols() < kMinimumSlabSuccesses) {
-      log->warn("split at kinks: only {} of {} closed loops of slab {} succeeded; no moments", sample.values.cols(),
-                slabs[k].runs, k);
+  std::vector<SlabSample> samples;
+  for (std::size_t k = 0; k < slabs.size() && valid; ++k) {
+    samples.push_back(slab_sample(split_runs, study.runs(), k));
+    if (samples.back().values.cols() < kMinimumSlabSuccesses) {
+      log->warn("split at kinks: only {} of {} closed loops of slab {} succeeded; no moments",
+                samples.back().values.cols(), slabs[k].runs, k);
       valid = false;
-      break;
     }
-    const SparseStudyFit fit =
-        fit_closed_loops(designs[k].germs, sample.coordinates, sample.values, study.quantities(), g, parallel_for);
+  }
+  // The surrogate: one sparse expansion of every run in the original germs.
+  std::vector<Eigen::Index> all;
+  for (Eigen::Index c = 0; c < pilot_runs + total; ++c) {
+    if (good(c)) all.push_back(c);
+  }
+  Eigen::MatrixXd x_all(dim, static_cast<Eigen::Index>(all.size())), y_all(outputs, static_cast<Eigen::Index>(all.size()));
+  for (std::size_t m = 0; m < all.size(); ++m) {
+    const Eigen::Index c = all[m];
+    const auto column = static_cast<Eigen::Index>(m);
+    if (c < pilot_runs) {
+      x_all.col(column) = split_runs.pilot_xi.col(c);
+      y_all.col(column) = split_runs.pilot_values.col(c);
+    } else {
+      x_all.col(column) = split_runs.xi.col(c - pilot_runs);
+      y_all.col(column) = values.col(c - pilot_runs);
+    }
+  }
+  // The slabs' fits and the surrogate's side by side (each fit's numbers are
+  // its own, whatever runs beside it): one after the other, the threads
+  // would wait at the end of each fit for its slowest quantity.
+  const std::size_t fitted = valid ? slabs.size() : 0;
+  std::vector<std::optional<SparseStudyFit>> fits(fitted);
+  std::optional<chaos::SparseExpansionFit> surrogate_fit;
+  parallel_for(static_cast<int>(fitted) + 1, [&](int i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (k == fitted) {
+      surrogate_fit = fit_surrogate(germs, x_all, y_all, study.quantities(), g, parallel_for);
+    } else {
+      fits[k] = fit_closed_loops(designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(), g,
+                                 parallel_for);
+    }
+  });
+  for (std::size_t k = 0; k < fitted; ++k) {
+    const SparseStudyFit& fit = *fits[k];
     const chaos::ControlVariateEstimate& cv = fit.moments;
     SlabMoments m{fit.fit.expansion.mean(), fit.fit.expansion.variance(), Eigen::VectorXd(), Eigen::VectorXd()};
     m.mean_error = (m.mean - cv.mean).cwiseAbs() + 2.0 * cv.mean_standard_error;
@@ -101,24 +135,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
         Eigen::MatrixXd::Constant(study.quantities(), study.instants(), std::numeric_limits<double>::quiet_NaN());
     result.mean = result.variance = result.mean_error = result.variance_error = none;
   }
-  // The surrogate: one sparse expansion of every run in the original germs.
-  std::vector<Eigen::Index> all;
-  for (Eigen::Index c = 0; c < pilot_runs + total; ++c) {
-    if (good(c)) all.push_back(c);
-  }
-  Eigen::MatrixXd x_all(dim, static_cast<Eigen::Index>(all.size())), y_all(outputs, static_cast<Eigen::Index>(all.size()));
-  for (std::size_t m = 0; m < all.size(); ++m) {
-    const Eigen::Index c = all[m];
-    const auto column = static_cast<Eigen::Index>(m);
-    if (c < pilot_runs) {
-      x_all.col(column) = split_runs.pilot_xi.col(c);
-      y_all.col(column) = split_runs.pilot_values.col(c);
-    } else {
-      x_all.col(column) = split_runs.xi.col(c - pilot_runs);
-      y_all.col(column) = values.col(c - pilot_runs);
-    }
-  }
-  const chaos::SparseExpansionFit surrogate = fit_surrogate(germs, x_all, y_all, study.quantities(), g, parallel_for);
+  const chaos::SparseExpansionFit& surrogate = *surrogate_fit;
   study.set_from_expansion(
       result, surrogate.expansion,
       chaos::sampled_higher_moments(surrogate.expansion, chaos::kSampledMomentPoints, parallel_for));

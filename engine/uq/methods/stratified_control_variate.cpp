@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,18 +43,28 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   std::vector<Eigen::MatrixXd> slab_values;
   bool valid = true;
   Eigen::Index used = 0, largest = 0;
-  for (std::size_t k = 0; k < runs.slabs.size(); ++k) {
-    const Slab& slab = runs.slabs[k];
-    SlabSample sample = slab_sample(runs, study.runs(), k);
-    const Eigen::Index m = sample.values.cols();
-    if (m < kMinimumSlabSuccesses) {
-      log->warn("stratified control variate: only {} of {} closed loops of stratum {} succeeded; no moments", m,
-                slab.runs, k);
+  std::vector<SlabSample> samples;
+  for (std::size_t k = 0; k < runs.slabs.size() && valid; ++k) {
+    samples.push_back(slab_sample(runs, study.runs(), k));
+    if (samples.back().values.cols() < kMinimumSlabSuccesses) {
+      log->warn("stratified control variate: only {} of {} closed loops of stratum {} succeeded; no moments",
+                samples.back().values.cols(), runs.slabs[k].runs, k);
       valid = false;
-      break;
     }
-    const SparseStudyFit fit = fit_closed_loops(runs.designs[k].germs, sample.coordinates, sample.values,
-                                                study.quantities(), options.gpc, parallel_for);
+  }
+  // The strata's fits side by side (each fit's numbers are its own).
+  const std::size_t fitted = valid ? runs.slabs.size() : 0;
+  std::vector<std::optional<SparseStudyFit>> fits(fitted);
+  parallel_for(static_cast<int>(fitted), [&](int i) {
+    const auto k = static_cast<std::size_t>(i);
+    fits[k] = fit_closed_loops(runs.designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(),
+                               options.gpc, parallel_for);
+  });
+  for (std::size_t k = 0; k < fitted; ++k) {
+    const Slab& slab = runs.slabs[k];
+    SlabSample& sample = samples[k];
+    const Eigen::Index m = sample.values.cols();
+    const SparseStudyFit& fit = *fits[k];
     if (m > largest) {  // the report shows the largest stratum's fits
       largest = m;
       s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
