@@ -96,26 +96,37 @@ TEST(SampledMoments, EachOutputItsOwnBitsOnAnyThreads) {
   EXPECT_EQ(parallel.kurtosis, all.kurtosis);
 }
 
-TEST(SampledMoments, ChiSquareOfEightNormals) {
-  // Σ ξ_i² = Σ (√2 He_2(ξ_i) + 1) ~ χ²(8): skewness √(8 / 8) = 1, kurtosis
-  // 3 + 12 / 8 = 4.5. The Sobol points are not exact: within 2 %.
-  const std::vector<Germ> germs(8, Germ::hermite());
+TEST(SampledMoments, ClosedFormsOfUniformGerms) {
+  // Eight uniform germs on [−1, 1]. y1 = Σ ξ_i (ψ_1 = √3 ξ): skewness 0,
+  // kurtosis 3 − 6 / (5 · 8). y2 = ξ_1² (ψ_2 = √5 (3ξ² − 1) / 2, so ξ² =
+  // (2ψ_2 / √5 + 1) / 3), whose raw moments are E ξ^{2k} = 1 / (2k + 1).
+  // 2^13 points of Boost's (unscrambled) Sobol sequence: y2, of one germ,
+  // within 0.5 %; y1, of all eight, within 0.02 (skewness) and 2 %.
+  const std::vector<Germ> germs(8, Germ::legendre());
   const PolynomialBasis basis(germs, MultiIndexSet::total_degree(8, 2));
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(basis.size(), 1);
-  c(0, 0) = 8.0;
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(basis.size(), 2);
   for (int k = 0; k < basis.size(); ++k) {
-    int degree = 0, active = 0;
+    int degree = 0, active = -1;
     for (int i = 0; i < 8; ++i) {
       degree += basis.indices()(k, i);
-      active += basis.indices()(k, i) > 0;
+      if (basis.indices()(k, i) > 0) active = i;
     }
-    if (degree == 2 && active == 1) c(k, 0) = std::sqrt(2.0);
+    if (degree == 1) c(k, 0) = 1.0 / std::sqrt(3.0);
+    if (degree == 2 && active == 0 && basis.indices()(k, 0) == 2) c(k, 1) = 2.0 / (3.0 * std::sqrt(5.0));
   }
+  c(0, 1) = 1.0 / 3.0;
   const Expansion e(basis, c);
-  ASSERT_NEAR(e.variance()(0), 16.0, 1e-12);
+  ASSERT_NEAR(e.variance()(0), 8.0 / 3.0, 1e-13);
+  const double m1 = 1.0 / 3.0, m2 = 1.0 / 5.0, m3 = 1.0 / 7.0, m4 = 1.0 / 9.0;
+  const double var = m2 - m1 * m1;
+  ASSERT_NEAR(e.variance()(1), var, 1e-14);
+  const double third = m3 - 3 * m1 * m2 + 2 * m1 * m1 * m1;
+  const double fourth = m4 - 4 * m1 * m3 + 6 * m1 * m1 * m2 - 3 * m1 * m1 * m1 * m1;
   const HigherMoments m = sampled_higher_moments(e, kSampledMomentPoints);
-  EXPECT_NEAR(m.skewness(0), 1.0, 0.02);
-  EXPECT_NEAR(m.kurtosis(0), 4.5, 0.02 * 4.5);
+  EXPECT_NEAR(m.skewness(0), 0.0, 0.02);
+  EXPECT_NEAR(m.kurtosis(0), 3.0 - 6.0 / 40.0, 0.02 * 2.85);
+  EXPECT_NEAR(m.skewness(1), third / std::pow(var, 1.5), 5e-3 * third / std::pow(var, 1.5));
+  EXPECT_NEAR(m.kurtosis(1), fourth / (var * var), 5e-3 * fourth / (var * var));
 }
 
 }  // namespace
