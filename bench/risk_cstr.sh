@@ -12,6 +12,12 @@
 #              RARE_LEVEL_RUNS, 2000, per level, ≤ 10,000 loops) against REFERENCE_RARE
 #              (1.589e-5, importance sampling's 3,000-loop estimate of seed 2 with the
 #              density fitted to the surrogate's event alone, CoV 0.04).
+#   other      REPEAT_OTHER (10) subset estimates of each event of
+#              bench/scenarios/cstr_other_events.toml (seeds 100..,
+#              OTHER_LEVEL_RUNS, 1000, per level, ≤ 3,000 loops) against the Monte Carlo
+#              references of BENCHMARKS.md ("Events the methods were not tuned on").
+# SUBSET_CHAINS (plain) is every subset estimate's --subset-chains: delayed-acceptance
+# screens the chains' candidates on the gPC surrogate (docs/risk.md).
 # Each stage prints its numbers; STAGES picks some (default all).
 #
 #   nice -n 5 bench/risk_cstr.sh
@@ -22,7 +28,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 hps=${HPS:-build/release/tools/hps}
 scenario=models/cstr_risk.toml
-stages=${STAGES:-reference estimates rare coverage coverage_importance coverage_rare}
+stages=${STAGES:-reference estimates rare coverage coverage_importance coverage_rare other}
+chains=(--subset-chains "${SUBSET_CHAINS:-plain}")
 importance_runs=${IMPORTANCE_RUNS:-500}
 repeat=${REPEAT:-50}
 threads=${THREADS:-2}
@@ -55,23 +62,24 @@ for stage in $stages; do
       reference=$(/usr/bin/python3 -c "import json; print(json.load(open('$out/reference/risk.json'))['events'][0]['probability'])")
       ;;
     estimates)
-      risk subset_3000 --event overheat --method subset --level-runs 1000 --max-runs 3000 --seed 2
+      risk subset_3000 --event overheat --method subset "${chains[@]}" --level-runs 1000 --max-runs 3000 --seed 2
       risk importance_3000 --event overheat --method importance --max-runs 3000 --seed 2
       risk auto --event overheat --method auto --max-runs 3000 --seed 2
       ;;
     rare)
-      risk rare_subset --event cooling_demand --method subset --level-runs 2000 --max-runs 10000 --seed 2
+      risk rare_subset --event cooling_demand --method subset "${chains[@]}" --level-runs "${RARE_LEVEL_RUNS:-2000}" \
+        --max-runs 10000 --seed 2
       risk rare_importance --event cooling_demand --method importance --max-runs 3000 --seed 2
       ;;
     coverage | coverage_importance | coverage_rare)
       event=overheat first_seed=1000 against=$reference count=$repeat
       if [[ $stage == coverage ]]; then
-        method=(--method subset --level-runs "${LEVEL_RUNS:-1000}" --max-runs 3000)
+        method=(--method subset "${chains[@]}" --level-runs "${LEVEL_RUNS:-1000}" --max-runs 3000)
       elif [[ $stage == coverage_importance ]]; then
         method=(--method importance --max-runs "$importance_runs")
       else
         event=cooling_demand first_seed=3000 against=${REFERENCE_RARE:-1.589e-5} count=${REPEAT_RARE:-30}
-        method=(--method subset --level-runs "${RARE_LEVEL_RUNS:-2000}" --max-runs 10000)
+        method=(--method subset "${chains[@]}" --level-runs "${RARE_LEVEL_RUNS:-2000}" --max-runs 10000)
       fi
       [[ -n "$against" ]] || { echo "risk_cstr: $stage needs the reference (stage reference, or REFERENCE=p)" >&2; exit 2; }
       for ((r = 0; r < count; r++)); do
@@ -105,6 +113,11 @@ if stage != "coverage_importance":  # the intervals subset simulation's CoVs and
           f"fully correlated {statistics.mean(math.sqrt(x) for x in b):.3f}; the level correlation the observed "
           f"CoV implies {(obs2 - statistics.mean(a)) / (statistics.mean(b) - statistics.mean(a)):.3f}")
     level_runs = est[0]["levels"][0]["runs"]  # N: level 0 runs N loops
+    screened = [l for e in est for l in e["levels"][1:] if "screen" in l]
+    if screened:  # delayed acceptance: what the screen passed to a closed loop, and its s
+        print(f"  screen: mean pass {statistics.mean(l['screen']['pass'] for l in screened):.3f}, "
+              f"mean acceptance {statistics.mean(l['acceptance'] for l in screened):.3f}, "
+              f"mean levels {statistics.mean(len(e['levels']) for e in est):.2f}")
     g = [e["cov_genealogy"] for e in est]
     print(f"  the chains' family tree: mean CoV {statistics.mean(g):.3f}, intervals {held([x * x for x in g])}/{repeat}, "
           f"mean correlation of successive levels "
@@ -115,6 +128,28 @@ if stage != "coverage_importance":  # the intervals subset simulation's CoVs and
         c2 = [sum(rho ** abs(i - j) * a_ * b_ for i, a_ in enumerate(d) for j, b_ in enumerate(d))
               for d in map(level_covs, est)]
         print(f"  intervals with successive levels correlated by {rho}: {held(c2)}/{repeat}")
+PY
+      ;;
+    other)
+      other=bench/scenarios/cstr_other_events.toml count=${REPEAT_OTHER:-10}
+      for ((r = 0; r < count; r++)); do
+        "$hps" risk "$other" --method subset "${chains[@]}" --level-runs "${OTHER_LEVEL_RUNS:-1000}" --max-runs 3000 \
+          --seed $((100 + r)) --threads "$threads" --out "$out/other_$r" >/dev/null
+      done
+      /usr/bin/python3 - "$out" "$count" <<'PY'
+import json, sys, statistics
+out, repeat = sys.argv[1], int(sys.argv[2])
+# Monte Carlo references (BENCHMARKS.md): ca_undershoot from 100,000 loops, the others from 30,000.
+reference = {"ca_undershoot": 2.510e-3, "u1_late": 3.333e-3, "cooling_mid": 3.933e-3, "t_cold": 3.467e-3}
+runs = [json.load(open(f"{out}/other_{r}/risk.json"))["events"] for r in range(repeat)]
+for k, name in enumerate(reference):
+    est = [events[k] for events in runs]
+    p = [e["probability"] for e in est]
+    ref = reference[name]
+    inside = sum(e["interval"][0] <= ref <= e["interval"][1] for e in est)
+    print(f"other {name:>14}: mean {statistics.mean(p):.4g}, observed CoV {statistics.stdev(p) / statistics.mean(p):.3f}, "
+          f"mean reported CoV {statistics.mean(e['cov'] for e in est):.3f}, {inside}/{repeat} intervals hold {ref:.4g}, "
+          f"loops {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)}")
 PY
       ;;
     *) echo "risk_cstr: unknown stage $stage" >&2; exit 2 ;;

@@ -31,6 +31,10 @@ void print_event_risk(const EventRisk& r) {
     std::printf("  surrogate: P ~ %.4g from its %lld closed loops\n", e.surrogate_probability,
                 static_cast<long long>(e.surrogate_runs));
   }
+  if (e.surrogate_probability < 0.0 && e.surrogate_runs > 0) {
+    std::printf("  chains screened on the surrogate of %lld closed loops (delayed acceptance)\n",
+                static_cast<long long>(e.surrogate_runs));
+  }
   if (e.pareto_k >= rel::kUnreliableParetoShape) {
     std::printf("  warning: the importance weights are heavy-tailed (Pareto k = %.2f >= %.1f): the CoV and the interval "
                 "understate the error; use --method subset\n",

@@ -44,8 +44,9 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   j["hits"] = e.hits;
   j["failed_runs"] = e.failed_runs;
   j["complete"] = e.complete;
-  if (e.surrogate_probability >= 0.0) {
-    j["surrogate"] = {{"probability", e.surrogate_probability}, {"runs", e.surrogate_runs}};
+  if (e.surrogate_probability >= 0.0 || e.surrogate_runs > 0) {  // subset simulation's screen has no P of its own
+    j["surrogate"] = {{"probability", e.surrogate_probability >= 0.0 ? nlohmann::json(e.surrogate_probability) : nullptr},
+                      {"runs", e.surrogate_runs}};
   }
   if (!e.levels.empty()) {
     nlohmann::json levels = nlohmann::json::array();
@@ -58,6 +59,11 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
                         {"runs", l.runs},
                         {"cov_genealogy", l.genealogy_cov},
                         {"correlation_with_previous", l.correlation_with_previous}});
+      if (std::isfinite(l.screen_pass)) {
+        levels.back()["screen"] = {{"offset", l.screen_offset},
+                                   {"spread", finite_or_null(l.screen_spread)},
+                                   {"pass", l.screen_pass}};
+      }
     }
     j["levels"] = levels;
   }
@@ -103,6 +109,13 @@ rel::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& sce
   }
   options.max_runs = args.max_runs;
   options.samples_per_level = args.level_runs;
+  try {
+    options.subset_chains = rel::parse_subset_chains(args.subset_chains);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--subset-chains: ") + e.what());
+  }
+  options.screen_spread_scale = args.screen_spread_scale;
+  options.screen_margin = args.screen_margin;
   options.target_cov = args.target_cov;
   options.confidence = args.confidence;
   options.seed = args.seed.value_or(scenario.study.mc.seed);

@@ -13,6 +13,13 @@ void RiskArguments::add_to(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--level-runs", level_runs, "Subset simulation: closed loops per level (a multiple of 10)")
       ->capture_default_str();
+  cmd.add_option("--subset-chains", subset_chains,
+                 "Subset simulation: plain (a closed loop per candidate) or delayed-acceptance (candidates screened "
+                 "on the gPC surrogate first)")
+      ->check(CLI::IsMember({"plain", "delayed-acceptance"}))
+      ->capture_default_str();
+  cmd.add_option("--screen-spread-scale", screen_spread_scale)->group("");  // bench/ only
+  cmd.add_option("--screen-margin", screen_margin)->group("");               // bench/ only
   cmd.add_option("--target-cov", target_cov, "auto: the CoV the chosen method is sized for")
       ->capture_default_str();
   cmd.add_option("--confidence", confidence, "Confidence of the intervals")

@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hps/uq/reliability/subset_simulation.hpp"
+
 namespace hps::cli {
 
 // Everything `hps risk` takes besides the scenario's path. The Python module
@@ -19,6 +21,10 @@ struct RiskArguments {
   std::string method = "auto";
   std::int64_t max_runs = 10000;
   std::int64_t level_runs = 1000;
+  std::string subset_chains = "plain";
+  // Hidden, for bench/: delayed acceptance's s against the surrogate's error, and its margin k.
+  double screen_spread_scale = 1.0;
+  double screen_margin = uq::reliability::SubsetOptions{}.screen_margin;
   double target_cov = 0.1;
   double confidence = 0.95;
   std::optional<std::uint64_t> seed;

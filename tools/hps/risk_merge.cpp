@@ -104,6 +104,9 @@ int merge_risk_shards(const std::string& out, const std::vector<std::string>& sh
   args.method = entry(first, "shard.method");
   args.max_runs = std::stoll(entry(first, "risk.max_runs"));
   args.level_runs = std::stoll(entry(first, "risk.samples_per_level"));
+  args.subset_chains = entry(first, "risk.subset_chains");
+  args.screen_spread_scale = std::stod(entry(first, "risk.screen_spread_scale"));
+  args.screen_margin = std::stod(entry(first, "risk.screen_margin"));
   args.target_cov = std::stod(entry(first, "risk.target_cov"));
   args.confidence = std::stod(entry(first, "risk.confidence"));
   args.seed = std::stoull(entry(first, "risk.seed"));

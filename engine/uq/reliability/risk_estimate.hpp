@@ -37,6 +37,10 @@ struct SubsetLevel {
   // correlation with level j − 1's estimate (0 for level 0).
   double genealogy_cov = 0.0;
   double correlation_with_previous = 0.0;
+  // Delayed acceptance (NaN otherwise, and for level 0): the screen's μ and s
+  // (delayed_acceptance.hpp), and the share of the chains' candidates that
+  // passed it to a closed loop.
+  double screen_offset = 0.0, screen_spread = 0.0, screen_pass = 0.0;
 };
 
 // What an estimator says about P(event), and what it cost.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -21,11 +22,15 @@ constexpr double kSubsetP0 = 0.1;
 constexpr double kTypicalChainCorrelation = 2.0;
 
 struct Surrogate {
-  BiasingFit fit;
+  std::unique_ptr<SurrogateLimitState> limit_state;
+  std::optional<BiasingFit> fit;  // importance sampling and auto only
   std::int64_t runs = 0;
 };
 
-Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const RiskOptions& o, int threads) {
+// The gPC study runs on its own nodes, a function of the scenario alone, so
+// a resumed or distributed estimate fits the very same surrogate again.
+Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const RiskOptions& o, int threads,
+                        bool biasing_density) {
   RunOptions study = scenario.study;
   study.method = Method::Gpc;
   study.threads = threads;
@@ -36,11 +41,14 @@ Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const Risk
   if (!result.expansion) throw std::runtime_error("the gPC study gave no expansion to build a surrogate on");
   std::vector<chaos::Germ> germs;
   for (const UncertainParameter& p : scenario.uncertain) germs.push_back(p.distribution.germ());
-  SurrogateLimitState cheap(*result.expansion, germs, event, static_cast<int>(result.quantities.size()), result.times);
-  BiasingOptions biasing;
-  biasing.seed = o.seed;
   Surrogate s;
-  s.fit = fit_biasing_density(cheap, biasing);
+  s.limit_state = std::make_unique<SurrogateLimitState>(*result.expansion, germs, event,
+                                                        static_cast<int>(result.quantities.size()), result.times);
+  if (biasing_density) {
+    BiasingOptions biasing;
+    biasing.seed = o.seed;
+    s.fit = fit_biasing_density(*s.limit_state, biasing);
+  }
   s.runs = summary.samples;
   return s;
 }
@@ -74,6 +82,12 @@ std::vector<SettingProblem> validate(const RiskOptions& o) {
   }
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) problems.push_back({"risk.confidence", "in (0, 1)"});
   if (!(o.target_cov > 0.0)) problems.push_back({"risk.target_cov", "positive"});
+  if (!(o.screen_spread_scale > 0.0) || !std::isfinite(o.screen_spread_scale)) {
+    problems.push_back({"risk.screen_spread_scale", "a positive finite factor"});
+  }
+  if (!(o.screen_margin >= 0.0) || !std::isfinite(o.screen_margin)) {
+    problems.push_back({"risk.screen_margin", "a finite k >= 0 (screen spreads)"});
+  }
   if (o.threads < 0) problems.push_back({"risk.threads", "0 (all cores) or a positive count"});
   if (o.shard) {
     if (o.shard->count < 1 || o.shard->index < 0 || o.shard->index >= o.shard->count) {
@@ -123,12 +137,14 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
   std::int64_t per_level = o.samples_per_level;
   std::optional<Surrogate> surrogate;
   std::string choice;
-  if (method == RiskMethod::Importance || method == RiskMethod::Auto) {
-    surrogate = fit_surrogate(scenario, event, o, threads);
+  const bool screened_subset = o.subset_chains == SubsetChains::DelayedAcceptance;
+  if (method == RiskMethod::Importance || method == RiskMethod::Auto ||
+      (method == RiskMethod::Subset && screened_subset)) {
+    surrogate = fit_surrogate(scenario, event, o, threads, method != RiskMethod::Subset);
     budget = std::max<std::int64_t>(2, o.max_runs - surrogate->runs);
   }
   if (method == RiskMethod::Auto) {
-    const double p = surrogate->fit.probability, d2 = o.target_cov * o.target_cov;
+    const double p = surrogate->fit->probability, d2 = o.target_cov * o.target_cov;
     if (!(p > 0.0)) {
       method = RiskMethod::Subset;
       choice = "subset (the surrogate sees no event)";
@@ -137,7 +153,7 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
       int levels = 1;
       per_level = subset_level_size(p, o.target_cov, &levels);
       const auto subset = static_cast<double>(subset_runs(per_level, levels));
-      const double importance = surrogate->fit.reached_event ? surrogate->fit.unit_cov2 / d2 : std::numeric_limits<double>::infinity();
+      const double importance = surrogate->fit->reached_event ? surrogate->fit->unit_cov2 / d2 : std::numeric_limits<double>::infinity();
       char text[256];
       if (importance <= subset && importance <= mc) {
         method = RiskMethod::Importance;
@@ -173,7 +189,10 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
       subset.confidence = o.confidence;
       subset.seed = o.seed;
       subset.max_recorded_hits = o.max_recorded_hits;
-      e = estimate_subset(g, subset);
+      subset.chains = surrogate ? o.subset_chains : SubsetChains::Plain;
+      subset.screen_spread_scale = o.screen_spread_scale;
+      subset.screen_margin = o.screen_margin;
+      e = estimate_subset(g, subset, surrogate ? surrogate->limit_state.get() : nullptr);
       break;
     }
     default: {
@@ -182,12 +201,12 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
       importance.confidence = o.confidence;
       importance.seed = o.seed;
       importance.max_recorded_hits = o.max_recorded_hits;
-      e = estimate_importance(g, surrogate->fit.density, importance);
+      e = estimate_importance(g, surrogate->fit->density, importance);
       break;
     }
   }
   if (surrogate) {
-    e.surrogate_probability = surrogate->fit.probability;
+    if (surrogate->fit) e.surrogate_probability = surrogate->fit->probability;
     e.surrogate_runs = surrogate->runs;
     e.runs += surrogate->runs;
   }

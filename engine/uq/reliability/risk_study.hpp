@@ -11,6 +11,7 @@
 #include "hps/uq/reliability/risk_estimate.hpp"
 #include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/reliability/risk_shard.hpp"
+#include "hps/uq/reliability/subset_simulation.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -22,6 +23,12 @@ struct RiskOptions {
   // a level that would pass it; auto uses what its choice needs, up to it.
   std::int64_t max_runs = 10000;
   std::int64_t samples_per_level = 1000;  // subset simulation's N
+  // Subset simulation's chains (subset_simulation.hpp); delayed acceptance
+  // fits the gPC surrogate first, like importance sampling, its closed loops
+  // counted in max_runs.
+  SubsetChains subset_chains = SubsetChains::Plain;
+  double screen_spread_scale = 1.0;  // SubsetOptions::screen_spread_scale
+  double screen_margin = SubsetOptions{}.screen_margin;
   double target_cov = 0.1;                // what auto sizes its choice for
   double confidence = 0.95;
   std::uint64_t seed = 1;

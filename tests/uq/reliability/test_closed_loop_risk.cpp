@@ -57,6 +57,29 @@ TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
   expect_same(one, two);
 }
 
+// Delayed acceptance: the 36-loop surrogate first (counted), then chains
+// screened on it, the same bits on one and two threads.
+TEST(ClosedLoopRisk, DelayedAcceptanceSubsetSameBitsOnOneAndTwoThreads) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  rel::RiskOptions o;
+  o.method = rel::RiskMethod::Subset;
+  o.subset_chains = rel::SubsetChains::DelayedAcceptance;
+  o.samples_per_level = 100;
+  o.max_runs = 36 + 300;
+  o.seed = 4;
+  o.threads = 1;
+  const rel::RiskEstimate one = rel::estimate_risk(s, warm_after_start(s), o);
+  o.threads = 2;
+  const rel::RiskEstimate two = rel::estimate_risk(s, warm_after_start(s), o);
+  EXPECT_EQ(one.surrogate_runs, 36);
+  EXPECT_LE(one.runs, 336);
+  EXPECT_GT(one.hits, 0);
+  ASSERT_GE(one.levels.size(), 2u);
+  EXPECT_LT(one.levels[1].screen_pass, 1.0);
+  EXPECT_LT(one.levels[1].runs, 90);  // 90 candidates, some screened out
+  expect_same(one, two);
+}
+
 TEST(ClosedLoopRisk, ImportanceSameBitsOnOneAndTwoThreads) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
   rel::RiskOptions o;
