@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 #include <boost/math/distributions/normal.hpp>
@@ -183,14 +182,11 @@ TEST(DelayedAcceptance, SubsetEstimatesAreUnbiasedAndCoverWithARightOrAWrongSurr
   rel::SubsetOptions o;
   o.samples_per_level = 500;
   o.chains = rel::SubsetChains::DelayedAcceptance;
-  if (const char* k = std::getenv("DA_K")) o.screen_margin = std::atof(k);
-  if (const char* k = std::getenv("DA_S")) o.screen_spread_scale = std::atof(k);
   const int repetitions = 300;
   const Repetitions r = repeat(g, &right, truth, o, repetitions);
   const Repetitions w = repeat(g, &wrong, truth, o, repetitions);
   for (const Repetitions* x : {&r, &w}) {
     SCOPED_TRACE(x == &r ? "close surrogate" : "wrong surrogate");
-    std::printf("DEBUG covered %d mean %g obs %g rep %g runs %g pass %g\n", x->covered, x->mean, x->observed_cov, x->mean_cov, x->mean_runs, x->mean_pass);
     EXPECT_NEAR(x->mean, truth, 3.5 * x->observed_cov * truth / std::sqrt(repetitions));
     EXPECT_GE(x->covered, static_cast<int>(0.90 * repetitions)) << x->covered;
     EXPECT_LE(x->covered, static_cast<int>(0.99 * repetitions)) << x->covered;
@@ -199,7 +195,6 @@ TEST(DelayedAcceptance, SubsetEstimatesAreUnbiasedAndCoverWithARightOrAWrongSurr
   EXPECT_LT(w.mean_pass, 1.0);
   o.chains = rel::SubsetChains::Plain;
   const Repetitions plain = repeat(g, nullptr, truth, o, repetitions);
-  std::printf("DEBUG plain covered %d mean %g obs %g rep %g runs %g\n", plain.covered, plain.mean, plain.observed_cov, plain.mean_cov, plain.mean_runs);
   EXPECT_LT(r.mean_runs, 0.8 * plain.mean_runs) << r.mean_runs << " against " << plain.mean_runs;
 }
 
@@ -243,6 +238,32 @@ TEST(DelayedAcceptance, BadOptionsAreNamed) {
   EXPECT_THROW(rel::estimate_subset(g, da, &one_dimensional), std::invalid_argument);
   EXPECT_EQ(rel::parse_subset_chains("delayed-acceptance"), rel::SubsetChains::DelayedAcceptance);
   EXPECT_THROW(rel::parse_subset_chains("screened"), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+// Screened levels cost less than their worst case, so a level is started on
+// a prediction; where that is short, the level's last candidates are not run:
+// the budget holds for every max_runs, and some budgets end inside a level.
+TEST(DelayedAcceptance, TheBudgetHoldsEvenWhereItEndsInsideALevel) {
+  const double beta = 3.719016485455709;
+  auto g = plane(beta);
+  auto s = wrong_surrogate(beta);
+  rel::SubsetOptions o;
+  o.samples_per_level = 500;
+  o.seed = 21;
+  o.chains = rel::SubsetChains::DelayedAcceptance;
+  int exact = 0;
+  for (std::int64_t budget = 700; budget <= 2500; budget += 50) {
+    o.max_runs = budget;
+    const rel::RiskEstimate e = rel::estimate_subset(g, o, &s);
+    EXPECT_LE(e.runs, budget);
+    exact += e.runs == budget;
+    EXPECT_EQ(e.complete, e.probability > 0.0) << budget;
+  }
+  EXPECT_GE(exact, 1);
 }
 
 }  // namespace
