@@ -16,8 +16,9 @@
 #              bench/scenarios/cstr_other_events.toml (seeds 100..,
 #              OTHER_LEVEL_RUNS, 1000, per level, ≤ 3,000 loops) against the Monte Carlo
 #              references of BENCHMARKS.md ("Events the methods were not tuned on").
-# SUBSET_CHAINS (plain) is every subset estimate's --subset-chains: delayed-acceptance
-# screens the chains' candidates on the gPC surrogate (docs/risk.md).
+# SUBSET_CHAINS (delayed-acceptance, hps's default) is every subset estimate's
+# --subset-chains: plain runs a closed loop per candidate (the earlier sections of
+# BENCHMARKS.md), delayed-acceptance screens them on the gPC surrogate (docs/risk.md).
 # Each stage prints its numbers; STAGES picks some (default all).
 #
 #   nice -n 5 bench/risk_cstr.sh
@@ -29,7 +30,7 @@ cd "$root"
 hps=${HPS:-build/release/tools/hps}
 scenario=models/cstr_risk.toml
 stages=${STAGES:-reference estimates rare coverage coverage_importance coverage_rare other}
-chains=(--subset-chains "${SUBSET_CHAINS:-plain}")
+chains=(--subset-chains "${SUBSET_CHAINS:-delayed-acceptance}")
 importance_runs=${IMPORTANCE_RUNS:-500}
 repeat=${REPEAT:-50}
 threads=${THREADS:-2}

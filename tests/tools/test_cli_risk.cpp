@@ -99,9 +99,8 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());
   for (const std::string& options : {std::string(" --method mc --max-runs 1100"),
-                                    std::string(" --method subset --level-runs 100 --max-runs 400"),
-                                    std::string(" --method subset --subset-chains delayed-acceptance --level-runs 100 "
-                                                "--max-runs 440")}) {
+                                    std::string(" --method subset --subset-chains plain --level-runs 100 --max-runs 400"),
+                                    std::string(" --method subset --level-runs 100 --max-runs 440")}) {
     SCOPED_TRACE(options);
     const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
     fs::remove_all(whole);

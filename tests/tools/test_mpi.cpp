@@ -97,8 +97,8 @@ TEST(Mpi, RiskOnRanksWritesTheRiskJsonOfOneRun) {
   std::ofstream(events) << hps::testing::file_text(scenario("cstr_paper.toml"))
                         << "\n[[events]]\nname = \"warm\"\nquantity = \"T\"\nabove = 3.7\nwindow = [0.025, 3.0]\n";
   const std::vector<std::pair<std::string, int>> cases = {
-      {" --method subset --level-runs 100 --max-runs 400", 2},
-      {" --method subset --subset-chains delayed-acceptance --level-runs 100 --max-runs 440", 3},
+      {" --method subset --subset-chains plain --level-runs 100 --max-runs 400", 2},
+      {" --method subset --level-runs 100 --max-runs 440", 3},
       {" --method mc --max-runs 300", 3},
       {" --method importance --max-runs 150", 2},
   };

@@ -21,7 +21,7 @@ struct RiskArguments {
   std::string method = "auto";
   std::int64_t max_runs = 10000;
   std::int64_t level_runs = 1000;
-  std::string subset_chains = "plain";
+  std::string subset_chains = "delayed-acceptance";
   // Hidden, for bench/: delayed acceptance's s against the surrogate's error, and its margin k.
   double screen_spread_scale = 1.0;
   double screen_margin = uq::reliability::SubsetOptions{}.screen_margin;

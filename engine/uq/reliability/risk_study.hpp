@@ -25,8 +25,8 @@ struct RiskOptions {
   std::int64_t samples_per_level = 1000;  // subset simulation's N
   // Subset simulation's chains (subset_simulation.hpp); delayed acceptance
   // fits the gPC surrogate first, like importance sampling, its closed loops
-  // counted in max_runs.
-  SubsetChains subset_chains = SubsetChains::Plain;
+  // counted in max_runs; Plain needs no surrogate.
+  SubsetChains subset_chains = SubsetChains::DelayedAcceptance;
   double screen_spread_scale = 1.0;  // SubsetOptions::screen_spread_scale
   double screen_margin = SubsetOptions{}.screen_margin;
   double target_cov = 0.1;                // what auto sizes its choice for

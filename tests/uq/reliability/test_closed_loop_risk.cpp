@@ -45,6 +45,7 @@ TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
   rel::RiskOptions o;
   o.method = rel::RiskMethod::Subset;
+  o.subset_chains = rel::SubsetChains::Plain;
   o.samples_per_level = 100;
   o.max_runs = 300;
   o.seed = 4;
