@@ -284,6 +284,8 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o, LimitState* 
         for (std::size_t m = 0; m < moved.size(); ++m) {
           const Eigen::Index c = moved[m];
           const double value = bv.g(static_cast<Eigen::Index>(m));
+          // Stage 2's min(1, w(z)/w(ẑ)) cancels stage 1's w: the two stages are one
+          // Metropolis–Hastings step whose target is exactly φ(z) I(g(z) > b).
           const bool accept = delayed ? accepted_after_screen(value, threshold, screen.log_weight(candidate_surrogate(c)),
                                                               screen.log_weight(current_surrogate(c)), accept_u(c))
                                       : value > threshold;
