@@ -99,7 +99,8 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());
   for (const std::string& options : {std::string(" --method mc --max-runs 1100"),
-                                    std::string(" --method subset --subset-chains plain --level-runs 100 --max-runs 400"),
+                                    std::string(" --method subset --subset-chains plain --level-runs 100 "
+                                                "--max-runs 400"),
                                     std::string(" --method subset --level-runs 100 --max-runs 440")}) {
     SCOPED_TRACE(options);
     const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
@@ -135,7 +136,8 @@ TEST(CliRisk, BadOptionsAreRefusedBeforeAnythingIsCreated) {
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("risk.samples_per_level"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(out));
-  const auto chains = hps("risk " + scenario.string() + " --method subset --subset-chains screened --out " + out.string());
+  const auto chains =
+      hps("risk " + scenario.string() + " --method subset --subset-chains screened --out " + out.string());
   EXPECT_NE(chains.exit_code, 0) << chains.output;
   EXPECT_NE(chains.output.find("--subset-chains"), std::string::npos) << chains.output;
   EXPECT_FALSE(fs::exists(out));

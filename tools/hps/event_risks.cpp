@@ -45,8 +45,8 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   j["failed_runs"] = e.failed_runs;
   j["complete"] = e.complete;
   if (e.surrogate_probability >= 0.0 || e.surrogate_runs > 0) {  // subset simulation's screen has no P of its own
-    j["surrogate"] = {{"probability", e.surrogate_probability >= 0.0 ? nlohmann::json(e.surrogate_probability) : nullptr},
-                      {"runs", e.surrogate_runs}};
+    const nlohmann::json p = e.surrogate_probability >= 0.0 ? nlohmann::json(e.surrogate_probability) : nullptr;
+    j["surrogate"] = {{"probability", p}, {"runs", e.surrogate_runs}};
   }
   if (!e.levels.empty()) {
     nlohmann::json levels = nlohmann::json::array();

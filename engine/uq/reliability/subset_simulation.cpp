@@ -163,10 +163,9 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o, LimitState* 
     for (std::int64_t i = 0; i < n; ++i) beyond_zero += values(i) > 0.0;
     // A level's cost: plain chains run at most every candidate; screened ones
     // about the share the last level passed (1.2 times it, all before any).
+    const double expected_pass = std::isnan(screen_pass) ? 1.0 : std::min(1.0, 1.2 * screen_pass);
     const std::int64_t next_cost =
-        delayed ? static_cast<std::int64_t>(std::ceil(static_cast<double>(n - chains) *
-                                                      (std::isnan(screen_pass) ? 1.0 : std::min(1.0, 1.2 * screen_pass))))
-                : n - chains;
+        delayed ? static_cast<std::int64_t>(std::ceil(static_cast<double>(n - chains) * expected_pass)) : n - chains;
     const bool last = beyond_zero >= chains || level + 1 >= o.max_levels || e.runs + next_cost > o.max_runs;
     const double next_threshold = last ? 0.0 : 0.5 * (at(chains - 1) + at(chains));
     std::int64_t beyond = 0;
@@ -206,7 +205,10 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o, LimitState* 
     threshold = next_threshold;
     // The screen is fixed before the level's chains start, so each chain is
     // a Metropolis–Hastings chain with one fixed two-stage kernel.
-    if (delayed) screen = fit_surrogate_screen(values, surrogate_values, threshold, 2 * chains, o.screen_spread_scale, o.screen_margin);
+    if (delayed) {
+      screen = fit_surrogate_screen(values, surrogate_values, threshold, 2 * chains, o.screen_spread_scale,
+                                    o.screen_margin);
+    }
     Eigen::MatrixXd states(d, n);
     Eigen::VectorXd state_values(n);
     Eigen::VectorXd state_surrogate(delayed ? n : 0);
@@ -286,9 +288,10 @@ RiskEstimate estimate_subset(LimitState& g, const SubsetOptions& o, LimitState* 
           const double value = bv.g(static_cast<Eigen::Index>(m));
           // Stage 2's min(1, w(z)/w(ẑ)) cancels stage 1's w: the two stages are one
           // Metropolis–Hastings step whose target is exactly φ(z) I(g(z) > b).
-          const bool accept = delayed ? accepted_after_screen(value, threshold, screen.log_weight(candidate_surrogate(c)),
-                                                              screen.log_weight(current_surrogate(c)), accept_u(c))
-                                      : value > threshold;
+          const bool accept =
+              delayed ? accepted_after_screen(value, threshold, screen.log_weight(candidate_surrogate(c)),
+                                              screen.log_weight(current_surrogate(c)), accept_u(c))
+                      : value > threshold;
           if (accept) {
             current.col(c) = batch.col(static_cast<Eigen::Index>(m));
             current_values(c) = value;
