@@ -53,10 +53,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   const Eigen::Index pilot_runs = split_runs.pilot_xi.cols(), total = split_runs.xi.cols();
   study.probe_noise(s);
 
-  const auto good = [&](Eigen::Index column) {
-    const SampleResult& r = study.runs()[static_cast<std::size_t>(column)];
-    return !r.failed && r.values.allFinite();
-  };
   // 3. A sparse expansion per slab, in its own coordinates.
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
   const Eigen::Index outputs = values.rows();
@@ -75,7 +71,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // The surrogate: one sparse expansion of every run in the original germs.
   std::vector<Eigen::Index> all;
   for (Eigen::Index c = 0; c < pilot_runs + total; ++c) {
-    if (good(c)) all.push_back(c);
+    if (completed_finite(study.runs()[static_cast<std::size_t>(c)])) all.push_back(c);
   }
   Eigen::MatrixXd x_all(dim, static_cast<Eigen::Index>(all.size())), y_all(outputs, static_cast<Eigen::Index>(all.size()));
   for (std::size_t m = 0; m < all.size(); ++m) {

@@ -167,8 +167,7 @@ SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& st
   const Eigen::Index pilot_runs = runs.pilot_xi.cols();
   std::vector<Eigen::Index> kept;
   for (Eigen::Index j = 0; j < slab.runs; ++j) {
-    const SampleResult& r = study_runs[static_cast<std::size_t>(slab.first + j)];
-    if (!r.failed && r.values.allFinite()) kept.push_back(j);
+    if (completed_finite(study_runs[static_cast<std::size_t>(slab.first + j)])) kept.push_back(j);
   }
   const auto m = static_cast<Eigen::Index>(kept.size());
   SlabSample out{Eigen::MatrixXd(runs.xi.rows(), m), Eigen::MatrixXd(runs.values.rows(), m)};

@@ -45,4 +45,7 @@ struct SampleResult {
   double terminal_max_level = 0.0;
 };
 
+// A closed loop a fit can use: it ran to the end and every value is finite.
+inline bool completed_finite(const SampleResult& r) { return !r.failed && r.values.allFinite(); }
+
 }  // namespace hps::uq
