@@ -119,7 +119,8 @@ def risk(scenario, event=None, **options):
     an EventRisk per event. `event` is a name or a list of names (default:
     every event). Keyword arguments are `hps risk`'s options with _ for -:
     method ("mc", "subset", "importance", "auto"), max_runs, level_runs,
-    target_cov, confidence, seed, threads, out, resume, checkpoint_seconds;
+    subset_chains ("plain", "delayed-acceptance"), target_cov, confidence,
+    seed, threads, out, resume, checkpoint_seconds;
     None leaves one at its default. Their checks and defaults are the
     program's, and so are the numbers, bit for bit. With out=FOLDER,
     risk.json is written there and a checkpoint kept while the estimates
