@@ -5,8 +5,8 @@
 // passes costs a closed loop.
 //
 // On the level g > b, stage 1 uses the soft approximate target
-// w(z) = Φ((ĝ(z) + μ − b)/s) — the probability that the true g is beyond b
-// if g − ĝ were N(μ, s²) — and passes the candidate ẑ with probability
+// w(z) = Φ((ĝ(z) + μ − b)/s + k) — for k = 0 the probability that the true
+// g is beyond b if g − ĝ were N(μ, s²); k > 0 softens it — and passes the candidate ẑ with probability
 // min(1, w(ẑ)/w(z)); stage 2 runs its closed loop and accepts it iff
 // g(ẑ) > b and with probability min(1, w(z)/w(ẑ)). The proposal leaves the
 // standard normal invariant, so the chain keeps exactly the conditional
