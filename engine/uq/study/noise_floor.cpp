@@ -21,8 +21,15 @@ mpc::MpcOptions noise_reference_options(const mpc::MpcOptions& configured) {
 
 NoiseFloor noise_floor(const Scenario& scenario, const Eigen::VectorXd& measured, int probes) {
   const mpc::MpcProblem& p = scenario.problem;
-  Eigen::VectorXd scale(p.state_scale.size() + p.input_scale.size());
-  scale << p.state_scale, p.input_scale;
+  // A watched state (an event checked between instants) is one more output
+  // row, on its state's scale.
+  const mpc::PlantWatch& watch = scenario.mpc.plant_watch;
+  Eigen::VectorXd scale(p.state_scale.size() + p.input_scale.size() + (watch.active() ? 1 : 0));
+  if (watch.active()) {
+    scale << p.state_scale, p.input_scale, p.state_scale(watch.state);
+  } else {
+    scale << p.state_scale, p.input_scale;
+  }
   NoiseFloor floor;
   if (probes > 0 && measured.size() == scale.size()) {
     floor.resolution = (kNoiseSafetyFactor * measured).cwiseMax(kRoundingResolution * scale);
