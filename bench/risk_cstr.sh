@@ -17,8 +17,8 @@
 #              OTHER_LEVEL_RUNS, 1000, per level, ≤ 3,000 loops) against the Monte Carlo
 #              references of BENCHMARKS.md ("Events the methods were not tuned on").
 # SUBSET_CHAINS (delayed-acceptance, hps's default) is every subset estimate's
-# --subset-chains: plain runs a closed loop per candidate (the earlier sections of
-# BENCHMARKS.md), delayed-acceptance screens them on the gPC surrogate (docs/risk.md).
+# --subset-chains: plain runs a closed loop per candidate (the figures BENCHMARKS.md
+# gives for plain chains), delayed-acceptance screens them on the gPC surrogate (docs/risk.md).
 # Each stage prints its numbers; STAGES picks some (default all).
 #
 #   nice -n 5 bench/risk_cstr.sh

@@ -49,7 +49,7 @@ class NetCdfFile {
   void chunk_and_compress(int var, const std::vector<std::size_t>& chunks, const char* name) {
     check(nc_def_var_chunking(id_, var, NC_CHUNKED, chunks.data()), name);
     // Deflate level 1 without the byte shuffle: on trajectories the shuffle makes chunks larger and slower to
-    // write (BENCHMARKS, "Python module and NetCDF output").
+    // write (docs/performance-history.md, "Python module and NetCDF output").
     check(nc_def_var_deflate(id_, var, 0, 1, 1), name);
   }
   void text_attribute(int var, const char* name, const std::string& value) {
