@@ -14,8 +14,12 @@ namespace {
 // of the working set's normals: the step can only be a dual one.
 constexpr double kDependent = 1e-10;
 
-// Iterative refinement steps at the end, at most.
-constexpr int kMaxRefinement = 4;
+// Iterative refinement steps at the end, at most (the loop also stops as
+// soon as a step does not halve the residual). On long LGL horizons the
+// working-set systems are conditioned so that a step gains only a few
+// digits, and a QP stopped short of the tolerance goes to the interior-point
+// method, which costs far more than the steps it would have taken.
+constexpr int kMaxRefinement = 8;
 
 double max_abs(const Eigen::VectorXd& v) { return v.size() > 0 ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 

@@ -193,6 +193,43 @@ TEST(SqpBackend, FailedStepsFallBackToSlsqpAndAreCounted) {
   EXPECT_NE(f.failure.find("SQP iteration cap reached"), std::string::npos) << f.failure;
 }
 
+// At 48 LGL nodes the working-set systems are so conditioned that a step of
+// iterative refinement gains only a few digits: the active-set method must
+// still reach the SQP's QP tolerance itself, so that no QP of the loop goes
+// to the interior-point method. Each step's NLP is solved again by a
+// backend of its own from the controller's start (its shifted previous
+// solution) and the multipliers the controller accepted one step before.
+TEST(SqpBackend, LongHorizonQpsStayWithTheActiveSetMethod) {
+  const auto model = testing::vdp_model();
+  MpcProblem problem = testing::vdp_problem();
+  problem.nodes = 48;
+  const Eigen::VectorXd theta = model->info().nominal_parameters;
+  const TerminalIngredients terminal = design_terminal(*model, theta, problem);
+  MpcController controller(model, problem, sqp_options());
+  controller.reset(theta, terminal);
+  LglTranscription nlp(model, problem);
+  nlp.set_parameters(theta, terminal);
+  SqpBackend backend(nlp, sqp_options().sqp);
+  NlpMultipliers multipliers(nlp.defect_count(), nlp.variable_count());
+  Plant plant(model, 1e-12);
+  Eigen::VectorXd x = problem.initial_state;
+  int qps = 0, active_set_qps = 0;
+  for (int k = 0; k <= problem.steps(); ++k) {
+    const MpcStepStats stats = controller.solve(k, problem.time_of_step(k), x);
+    ASSERT_TRUE(stats.converged) << k;
+    nlp.set_initial_state(x);
+    Eigen::VectorXd z = controller.last_start();
+    const BackendResult result = backend.solve(nlp, z, multipliers);
+    ASSERT_TRUE(result.stopped_normally) << k << ": " << result.message;
+    qps += result.iterations;
+    active_set_qps += backend.active_set_qps();
+    multipliers = controller.multipliers();
+    plant.advance(x, controller.first_input(), theta, problem.sample_time);
+  }
+  EXPECT_GT(qps, problem.steps());
+  EXPECT_EQ(active_set_qps, qps);
+}
+
 TEST(SolverPlan, FollowsTheSolverAndTheFallbackSetting) {
   MpcOptions options;
   EXPECT_EQ(solver_plan(options), SolverPlan::SqpThenSlsqp);
