@@ -28,6 +28,10 @@ void print_event_risk(const EventRisk& r) {
   if (e.failed_runs > 0) std::printf(", %lld failed", static_cast<long long>(e.failed_runs));
   std::printf("), %s\n", rel::risk_method_name(e.method));
   if (!e.choice.empty()) std::printf("  auto chose %s\n", e.choice.c_str());
+  if (e.level_runs > 0) {
+    std::printf("  %lld closed loops per level (--level-runs) %s\n", static_cast<long long>(e.level_runs),
+                e.level_runs_choice.c_str());
+  }
   if (e.surrogate_probability >= 0.0) {
     std::printf("  surrogate: P ~ %.4g from its %lld closed loops\n", e.surrogate_probability,
                 static_cast<long long>(e.surrogate_runs));
@@ -61,7 +65,7 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribu
   try {
     scenario = load(args.scenario, registry);
     options = risk_options(args, scenario);
-    for (const uq::Event* e : chosen_events(args, scenario)) throw_if_any(rel::validate(scenario, *e, options));
+    for (const uq::Event* e : chosen_events(args, scenario)) throw_risk_problems(rel::validate(scenario, *e, options));
     events = chosen_events(args, scenario).size();
     if (ranked && (args.resume || args.checkpoint_seconds_given)) {
       throw std::invalid_argument(std::string(args.resume ? "--resume" : "--checkpoint-seconds") +

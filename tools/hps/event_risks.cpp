@@ -11,6 +11,7 @@
 #include "hps/io/scenario_json.hpp"
 #include "hps/io/text_file.hpp"
 #include "hps/uq/reliability/risk_checkpoint.hpp"
+#include "tools/hps/cli_common.hpp"
 #include "tools/hps/study_files.hpp"
 
 namespace hps::cli {
@@ -41,6 +42,10 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
     j["cov_genealogy"] = finite_or_null(e.cov_genealogy);
   }
   if (e.method == rel::RiskMethod::Importance) j["pareto_k"] = finite_or_null(e.pareto_k);
+  if (e.level_runs > 0) {  // N was not given
+    j["level_runs"] = e.level_runs;
+    j["level_runs_choice"] = e.level_runs_choice;
+  }
   j["runs"] = e.runs;
   j["hits"] = e.hits;
   j["failed_runs"] = e.failed_runs;
@@ -78,6 +83,16 @@ nlohmann::json estimate_json(const uq::Scenario& scenario, const uq::Event& even
   return j;
 }
 
+// parse(text), its error prefixed by the option's name.
+template <class Parse>
+auto parsed_option(const char* option, Parse parse, const std::string& text) {
+  try {
+    return parse(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(option) + ": " + e.what());
+  }
+}
+
 // Writes the checkpoint after a batch when `seconds` have passed since the
 // last one (0: after every batch).
 class CheckpointWriter {
@@ -103,18 +118,10 @@ class CheckpointWriter {
 
 rel::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& scenario) {
   rel::RiskOptions options;
-  try {
-    options.method = rel::parse_risk_method(args.method);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--method: ") + e.what());
-  }
+  options.method = parsed_option("--method", rel::parse_risk_method, args.method);
   options.max_runs = args.max_runs;
-  options.samples_per_level = args.level_runs;
-  try {
-    options.subset_chains = rel::parse_subset_chains(args.subset_chains);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--subset-chains: ") + e.what());
-  }
+  options.samples_per_level = args.level_runs.value_or(0);
+  options.subset_chains = parsed_option("--subset-chains", rel::parse_subset_chains, args.subset_chains);
   options.screen_spread_scale = args.screen_spread_scale;
   options.screen_margin = args.screen_margin;
   options.target_cov = args.target_cov;
@@ -125,6 +132,24 @@ rel::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& sce
     throw std::invalid_argument("--checkpoint-seconds: expected a non-negative number of seconds, got nan");
   }
   return options;
+}
+
+void throw_risk_problems(const std::vector<SettingProblem>& problems) {
+  static const OptionNames names = {
+      {"risk.max_runs", "--max-runs"},       {"risk.samples_per_level", "--level-runs"},
+      {"risk.confidence", "--confidence"},   {"risk.target_cov", "--target-cov"},
+      {"risk.threads", "--threads"},         {"risk.shard", "--shard"},
+      {"risk.screen_spread_scale", "--screen-spread-scale"}, {"risk.screen_margin", "--screen-margin"},
+  };
+  std::string text;
+  for (const SettingProblem& p : problems) {
+    std::string key = p.key;
+    for (const auto& [k, option] : names) {
+      if (k == p.key) key = option + " (" + p.key + ")";
+    }
+    text += (text.empty() ? "" : "\n") + key + ": " + p.message;
+  }
+  if (!text.empty()) throw std::invalid_argument(text);
 }
 
 std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq::Scenario& scenario) {
@@ -172,7 +197,7 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     if (args.resume) throw std::invalid_argument("--shard: not with --resume (a shard that stopped is run again)");
     if (folder.empty()) throw std::invalid_argument("--shard: needs an output folder (for risk_shard.hpsstate)");
   }
-  for (const uq::Event* e : events) throw_if_any(rel::validate(scenario, *e, study.options));  // before any folder
+  for (const uq::Event* e : events) throw_risk_problems(rel::validate(scenario, *e, study.options));  // before any folder
   if (folder.empty() && args.resume && !spread) {
     throw std::invalid_argument("resume: needs an output folder (the checkpoint is kept there)");
   }
@@ -237,7 +262,11 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
       options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
     }
     if (sharded) options.journal = &shard_file.events[i].second;
-    study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
+    try {
+      study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
+    } catch (const InvalidSetting& e) {  // the level size from the budget, known after the surrogate's fit
+      throw_risk_problems(e.problems());
+    }
     if (report && !sharded) report(study.events.back());
   }
   if (sharded) {

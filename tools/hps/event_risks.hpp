@@ -36,6 +36,10 @@ struct RiskStudy {
 // std::invalid_argument for a bad value.
 uq::reliability::RiskOptions risk_options(const RiskArguments& args, const uq::Scenario& scenario);
 
+// `problems` as one std::invalid_argument, each key with the option that
+// sets it ("--max-runs (risk.max_runs): ..."); nothing when empty.
+void throw_risk_problems(const std::vector<SettingProblem>& problems);
+
 // The events --event names (every event without it); throws
 // std::invalid_argument for a scenario without events or an unknown name.
 std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq::Scenario& scenario);

@@ -11,8 +11,9 @@ void RiskArguments::add_to(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--max-runs", max_runs, "Closed loops at most per event")
       ->capture_default_str();
-  cmd.add_option("--level-runs", level_runs, "Subset simulation: closed loops per level (a multiple of 10)")
-      ->capture_default_str();
+  cmd.add_option("--level-runs", level_runs,
+                 "Subset simulation: closed loops per level (a multiple of 10; default: sized from --max-runs and the "
+                 "surrogate's P, docs/risk.md)");
   cmd.add_option("--subset-chains", subset_chains,
                  "Subset simulation: plain (a closed loop per candidate) or delayed-acceptance (candidates screened "
                  "on the gPC surrogate first)")

@@ -20,7 +20,7 @@ struct RiskArguments {
   std::vector<std::string> events;
   std::string method = "auto";
   std::int64_t max_runs = 10000;
-  std::int64_t level_runs = 1000;
+  std::optional<std::int64_t> level_runs;  // none: from the budget (RiskOptions::samples_per_level 0)
   std::string subset_chains = "delayed-acceptance";
   // Hidden, for bench/: delayed acceptance's s against the surrogate's error, and its margin k.
   double screen_spread_scale = 1.0;

@@ -103,7 +103,7 @@ int merge_risk_shards(const std::string& out, const std::vector<std::string>& sh
   args.scenario = entry(first, "shard.scenario_file");
   args.method = entry(first, "shard.method");
   args.max_runs = std::stoll(entry(first, "risk.max_runs"));
-  args.level_runs = std::stoll(entry(first, "risk.samples_per_level"));
+  if (const long long n = std::stoll(entry(first, "risk.samples_per_level")); n != 0) args.level_runs = n;
   args.subset_chains = entry(first, "risk.subset_chains");
   args.screen_spread_scale = std::stod(entry(first, "risk.screen_spread_scale"));
   args.screen_margin = std::stod(entry(first, "risk.screen_margin"));

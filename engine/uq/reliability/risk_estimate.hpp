@@ -75,6 +75,10 @@ struct RiskEstimate {
   double pareto_k = std::numeric_limits<double>::quiet_NaN();
   // auto: the method chosen and the loops each was predicted to need.
   std::string choice;
+  // Subset simulation whose N was not given (RiskOptions::samples_per_level
+  // 0): the N it chose and why; 0 and empty when N was given.
+  std::int64_t level_runs = 0;
+  std::string level_runs_choice;
   std::vector<EventHit> hit_samples;  // the first max_recorded_hits
   std::string interval_kind;          // "clopper-pearson", "zero-failure", "lognormal"
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
 #include "hps/uq/reliability/importance_sampling.hpp"
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
+#include "hps/uq/reliability/subset_level_size.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
 #include "hps/uq/reliability/surrogate_limit_state.hpp"
 #include "hps/uq/run.hpp"
@@ -66,23 +68,44 @@ double correlated_levels_factor(int m, double rho) {
 }
 
 std::int64_t subset_level_size(double p, double target_cov, int* levels) {
-  *levels = std::max(1, static_cast<int>(std::ceil(std::log(p) / std::log(kSubsetP0) - 1e-9)));
+  *levels = predicted_subset_levels(p, kSubsetP0, SubsetOptions{}.max_levels);
   const double factor = correlated_levels_factor(*levels, SubsetOptions{}.level_correlation);
   const double n = factor * (1.0 - kSubsetP0) * (1.0 + kTypicalChainCorrelation) / (kSubsetP0 * target_cov * target_cov);
   return std::max<std::int64_t>(100, 10 * static_cast<std::int64_t>(std::ceil(n / 10.0)));
 }
 
-std::int64_t subset_runs(std::int64_t per_level, int levels) {
-  return per_level + static_cast<std::int64_t>(std::ceil((levels - 1) * (1.0 - kSubsetP0) * static_cast<double>(per_level)));
-}
+// The smallest N whose p0 N chains of 1/p0 states are worth an estimate.
+constexpr std::int64_t kSmallestLevel = 100;
 
+LevelSizeChoice level_size_from_budget(std::int64_t budget, double p, SubsetChains chains, std::int64_t surrogate_runs,
+                                       std::int64_t max_runs) {
+  LevelSizeChoice c = subset_level_size_for_budget(budget, p, chains, kSubsetP0, SubsetOptions{}.max_levels);
+  if (c.samples_per_level < kSmallestLevel) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "%lld closed loops (%lld after the surrogate's %lld) size subset simulation's level at %lld points "
+                  "(%s), below %lld (10 chains of 1/p0 states): raise it, or give the level size "
+                  "(risk.samples_per_level)",
+                  static_cast<long long>(max_runs), static_cast<long long>(budget),
+                  static_cast<long long>(surrogate_runs), static_cast<long long>(c.samples_per_level), c.reason.c_str(),
+                  static_cast<long long>(kSmallestLevel));
+    throw InvalidSetting("risk.max_runs", text);
+  }
+  return c;
+}
 }  // namespace
 
 std::vector<SettingProblem> validate(const RiskOptions& o) {
   std::vector<SettingProblem> problems;
   if (o.max_runs < 2) problems.push_back({"risk.max_runs", "at least 2"});
-  if (o.samples_per_level < 10 || o.samples_per_level % 10 != 0) {
-    problems.push_back({"risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points)"});
+  if (o.samples_per_level != 0 && (o.samples_per_level < 10 || o.samples_per_level % 10 != 0)) {
+    problems.push_back(
+        {"risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points), or 0: from the budget"});
+  }
+  if (o.samples_per_level == 0 && o.method == RiskMethod::Subset && o.max_runs >= 2 && o.max_runs < kSmallestLevel) {
+    problems.push_back({"risk.max_runs", "at least " + std::to_string(kSmallestLevel) +
+                                             " for subset simulation's level size from the budget (10 chains of 1/p0 "
+                                             "states), or give the level size (risk.samples_per_level)"});
   }
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) problems.push_back({"risk.confidence", "in (0, 1)"});
   if (!(o.target_cov > 0.0)) problems.push_back({"risk.target_cov", "positive"});
@@ -139,14 +162,21 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;
   std::int64_t per_level = o.samples_per_level;
+  const bool sized_from_budget = o.samples_per_level == 0;
+  std::string level_runs_choice;
   std::optional<Surrogate> surrogate;
   std::string choice;
   const bool screened_subset = o.subset_chains == SubsetChains::DelayedAcceptance;
   if (method == RiskMethod::Importance || method == RiskMethod::Auto ||
       (method == RiskMethod::Subset && screened_subset)) {
-    surrogate = fit_surrogate(scenario, event, o, threads, method != RiskMethod::Subset);
+    // Screened chains sized from the budget need the surrogate's P, which
+    // the biasing density's fit gives (surrogate evaluations only).
+    const bool biasing = method != RiskMethod::Subset || sized_from_budget;
+    surrogate = fit_surrogate(scenario, event, o, threads, biasing);
     budget = std::max<std::int64_t>(2, o.max_runs - surrogate->runs);
   }
+  // Subset simulation's chains: screened only where there is a surrogate.
+  const SubsetChains chains = surrogate ? o.subset_chains : SubsetChains::Plain;
   if (method == RiskMethod::Auto) {
     const double p = surrogate->fit->probability, d2 = o.target_cov * o.target_cov;
     if (!(p > 0.0)) {
@@ -155,8 +185,15 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
     } else {
       const double mc = (1.0 - p) / (p * d2);
       int levels = 1;
-      per_level = subset_level_size(p, o.target_cov, &levels);
-      const auto subset = static_cast<double>(subset_runs(per_level, levels));
+      const std::int64_t target_level = subset_level_size(p, o.target_cov, &levels);
+      const auto subset = static_cast<double>(
+          predicted_subset_runs(target_level, levels, kSubsetP0, prior_pass_share(chains)));
+      if (!sized_from_budget || subset <= static_cast<double>(budget)) {
+        per_level = target_level;
+        char sized[96];
+        std::snprintf(sized, sizeof sized, "for the target CoV %.3g (auto)", o.target_cov);
+        level_runs_choice = sized;
+      }  // else from the budget below, so that its levels fit
       const double importance = surrogate->fit->reached_event ? surrogate->fit->unit_cov2 / d2 : std::numeric_limits<double>::infinity();
       char text[256];
       if (importance <= subset && importance <= mc) {
@@ -172,6 +209,13 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
                     risk_method_name(method), o.target_cov, mc, subset, importance);
       choice = text;
     }
+  }
+
+  if (method == RiskMethod::Subset && per_level == 0) {
+    const double p = surrogate && surrogate->fit ? surrogate->fit->probability : 0.0;
+    const LevelSizeChoice c = level_size_from_budget(budget, p, chains, surrogate ? surrogate->runs : 0, o.max_runs);
+    per_level = c.samples_per_level;
+    level_runs_choice = c.reason;
   }
 
   RiskEstimate e;
@@ -193,7 +237,7 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
       subset.confidence = o.confidence;
       subset.seed = o.seed;
       subset.max_recorded_hits = o.max_recorded_hits;
-      subset.chains = surrogate ? o.subset_chains : SubsetChains::Plain;
+      subset.chains = chains;
       subset.screen_spread_scale = o.screen_spread_scale;
       subset.screen_margin = o.screen_margin;
       e = estimate_subset(g, subset, surrogate ? surrogate->limit_state.get() : nullptr);
@@ -215,6 +259,10 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
     e.runs += surrogate->runs;
   }
   e.choice = choice;
+  if (e.method == RiskMethod::Subset && sized_from_budget) {
+    e.level_runs = per_level;
+    e.level_runs_choice = level_runs_choice;
+  }
   return e;
 }
 

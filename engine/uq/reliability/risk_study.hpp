@@ -22,7 +22,10 @@ struct RiskOptions {
   // importance sampling use exactly this many; subset simulation stops before
   // a level that would pass it; auto uses what its choice needs, up to it.
   std::int64_t max_runs = 10000;
-  std::int64_t samples_per_level = 1000;  // subset simulation's N
+  // Subset simulation's N, a multiple of 10; 0: from the budget
+  // (subset_level_size_for_budget: m levels from the surrogate's P, the
+  // screen's pass share a prior), RiskEstimate::level_runs saying which.
+  std::int64_t samples_per_level = 0;
   // Subset simulation's chains (subset_simulation.hpp); delayed acceptance
   // fits the gPC surrogate first, like importance sampling, its closed loops
   // counted in max_runs; Plain needs no surrogate.
@@ -68,11 +71,17 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 //   Monte Carlo (1 − p̃)/(p̃ δ²);
 //   subset c_m(1 − p0)(1 + γ̄)/(p0 δ²) per level over m = ⌈ln p̃/ln p0⌉ levels
 //     (γ̄ = 2: a typical chain correlation; c_m = Σ_i Σ_j ρ̄^{|i−j|}, the
-//     levels correlated as subset simulation's interval takes them);
+//     levels correlated as subset simulation's interval takes them; each
+//     conditional level's loops times a, the share of candidates run: 1 for
+//     plain chains, prior_pass_share for screened ones);
 //   importance sampling unit_cov2/δ² (fit_biasing_density);
 // it runs the cheapest (subset simulation when the surrogate sees no event),
-// with at most the runs left under max_runs. Throws one InvalidSetting
-// listing validate(options) and an event or scenario it cannot estimate.
+// with at most the runs left under max_runs (subset simulation's N, when not
+// given, the smaller of the target's and the budget's). Subset simulation
+// with screened chains and N from the budget fits the biasing density too,
+// for the surrogate's P. Throws one InvalidSetting listing validate(options)
+// and an event or scenario it cannot estimate, and one keyed risk.max_runs
+// when N from the budget comes out below 10/p0.
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
 
 }  // namespace hps::uq::reliability
