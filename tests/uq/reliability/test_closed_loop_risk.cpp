@@ -41,18 +41,31 @@ void expect_same(const rel::RiskEstimate& a, const rel::RiskEstimate& b) {
   }
 }
 
-TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
-  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+// The estimate of `event` with `o` on one thread and on two.
+std::pair<rel::RiskEstimate, rel::RiskEstimate> on_one_and_two_threads(const hps::uq::Scenario& s,
+                                                                       const hps::uq::Event& event,
+                                                                       rel::RiskOptions o) {
+  o.threads = 1;
+  rel::RiskEstimate one = rel::estimate_risk(s, event, o);
+  o.threads = 2;
+  return {std::move(one), rel::estimate_risk(s, event, o)};
+}
+
+// Subset simulation of `warm` with N points per level within max_runs.
+rel::RiskOptions subset_options(rel::SubsetChains chains, std::int64_t per_level, std::int64_t max_runs) {
   rel::RiskOptions o;
   o.method = rel::RiskMethod::Subset;
-  o.subset_chains = rel::SubsetChains::Plain;
-  o.samples_per_level = 100;
-  o.max_runs = 300;
+  o.subset_chains = chains;
+  o.samples_per_level = per_level;
+  o.max_runs = max_runs;
   o.seed = 4;
-  o.threads = 1;
-  const rel::RiskEstimate one = rel::estimate_risk(s, warm_after_start(s), o);
-  o.threads = 2;
-  const rel::RiskEstimate two = rel::estimate_risk(s, warm_after_start(s), o);
+  return o;
+}
+
+TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  const auto [one, two] =
+      on_one_and_two_threads(s, warm_after_start(s), subset_options(rel::SubsetChains::Plain, 100, 300));
   EXPECT_GT(one.hits, 0);
   EXPECT_GE(one.levels.size(), 2u);
   expect_same(one, two);
@@ -62,16 +75,8 @@ TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
 // screened on it, the same bits on one and two threads.
 TEST(ClosedLoopRisk, DelayedAcceptanceSubsetSameBitsOnOneAndTwoThreads) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
-  rel::RiskOptions o;
-  o.method = rel::RiskMethod::Subset;
-  o.subset_chains = rel::SubsetChains::DelayedAcceptance;
-  o.samples_per_level = 100;
-  o.max_runs = 36 + 300;
-  o.seed = 4;
-  o.threads = 1;
-  const rel::RiskEstimate one = rel::estimate_risk(s, warm_after_start(s), o);
-  o.threads = 2;
-  const rel::RiskEstimate two = rel::estimate_risk(s, warm_after_start(s), o);
+  const auto [one, two] =
+      on_one_and_two_threads(s, warm_after_start(s), subset_options(rel::SubsetChains::DelayedAcceptance, 100, 336));
   EXPECT_EQ(one.surrogate_runs, 36);
   EXPECT_LE(one.runs, 336);
   EXPECT_GT(one.hits, 0);
@@ -81,16 +86,65 @@ TEST(ClosedLoopRisk, DelayedAcceptanceSubsetSameBitsOnOneAndTwoThreads) {
   expect_same(one, two);
 }
 
+// N from the budget (samples_per_level 0): sized on the surrogate's P, the
+// loops within max_runs, the same N and bits on one and two threads (and so
+// on a resume, which fits the same surrogate); that N given explicitly runs
+// the very same estimate, and with it risk.json's N fields stay empty.
+TEST(ClosedLoopRisk, SubsetLevelSizeFromTheBudget) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  const hps::uq::Event warm = warm_after_start(s);
+  const rel::RiskOptions o = subset_options(rel::SubsetChains::DelayedAcceptance, 0, 36 + 400);
+  const auto [one, two] = on_one_and_two_threads(s, warm, o);
+  expect_same(one, two);
+  EXPECT_EQ(one.level_runs, two.level_runs);
+  ASSERT_GE(one.level_runs, 100);
+  EXPECT_EQ(one.level_runs % 10, 0);
+  EXPECT_LE(one.runs, o.max_runs);
+  EXPECT_NE(one.level_runs_choice.find("surrogate's P"), std::string::npos) << one.level_runs_choice;
+  EXPECT_GT(one.surrogate_probability, 0.0);
+  EXPECT_EQ(one.levels.front().runs, one.level_runs);  // level 0 is N loops
+  rel::RiskOptions given = o;
+  given.samples_per_level = one.level_runs;
+  given.threads = 2;
+  const rel::RiskEstimate explicit_n = rel::estimate_risk(s, warm, given);
+  expect_same(one, explicit_n);
+  EXPECT_EQ(explicit_n.level_runs, 0);
+  EXPECT_TRUE(explicit_n.level_runs_choice.empty());
+  EXPECT_LT(explicit_n.surrogate_probability, 0.0);  // no biasing fit for a given N
+}
+
+// A budget too small for a level of 10/p0 points is refused naming
+// max_runs: before anything runs when it is below 10/p0, after the
+// surrogate's fit when the levels the surrogate's P needs leave too little.
+TEST(ClosedLoopRisk, SubsetLevelSizeFromTooSmallABudgetIsRefused) {
+  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  hps::uq::Event hot = warm_after_start(s);
+  hot.level = 3.815;  // P ≈ 1e-3: four levels
+  rel::RiskOptions o = subset_options(rel::SubsetChains::DelayedAcceptance, 0, 90);
+  std::vector<std::string> keys;
+  for (const hps::SettingProblem& p : rel::validate(o)) keys.push_back(p.key);
+  EXPECT_EQ(keys, std::vector<std::string>{"risk.max_runs"});
+  o.max_runs = 36 + 150;  // 150 / 2.44 → 60 points
+  o.threads = 2;
+  try {
+    rel::estimate_risk(s, hot, o);
+    ADD_FAILURE() << "a level of fewer than 100 points was run";
+  } catch (const hps::InvalidSetting& e) {
+    EXPECT_EQ(e.key(), "risk.max_runs");
+    EXPECT_NE(e.expectation().find("at 60 points"), std::string::npos) << e.what();
+    EXPECT_NE(e.expectation().find("risk.samples_per_level"), std::string::npos) << e.what();
+  }
+  o.samples_per_level = 100;  // given: runs as before, the budget ending it early
+  EXPECT_LE(rel::estimate_risk(s, hot, o).runs, o.max_runs);
+}
+
 TEST(ClosedLoopRisk, ImportanceSameBitsOnOneAndTwoThreads) {
   const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
   rel::RiskOptions o;
   o.method = rel::RiskMethod::Importance;
   o.max_runs = 36 + 100;  // the 6 x 6 surrogate fit and 100 weighted loops
   o.seed = 4;
-  o.threads = 1;
-  const rel::RiskEstimate one = rel::estimate_risk(s, warm_after_start(s), o);
-  o.threads = 2;
-  const rel::RiskEstimate two = rel::estimate_risk(s, warm_after_start(s), o);
+  const auto [one, two] = on_one_and_two_threads(s, warm_after_start(s), o);
   EXPECT_EQ(one.surrogate_runs, 36);
   EXPECT_EQ(one.runs, 136);
   EXPECT_GT(one.hits, 0);
@@ -156,15 +210,7 @@ TEST(ClosedLoopRisk, IntegrationGridMarginSameBitsAndNeverBelowTheInstants) {
     EXPECT_LT(v1.g(i) - vi.g(i), 0.5) << "T moves little within 0.025 min";
     EXPECT_TRUE(v1.time(i) >= s.problem.sample_time && v1.time(i) <= s.problem.final_time);
   }
-  rel::RiskOptions o;
-  o.method = rel::RiskMethod::Subset;
-  o.samples_per_level = 100;
-  o.max_runs = 300;
-  o.seed = 4;
-  o.threads = 1;
-  const rel::RiskEstimate a = rel::estimate_risk(s, between, o);
-  o.threads = 2;
-  const rel::RiskEstimate b = rel::estimate_risk(s, between, o);
+  const auto [a, b] = on_one_and_two_threads(s, between, subset_options(rel::SubsetChains::DelayedAcceptance, 100, 300));
   EXPECT_GT(a.hits, 0);
   expect_same(a, b);
 }

@@ -12,6 +12,7 @@
 #include "hps/uq/reliability/subset_proposal.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
 #include "hps/uq/study/sample_plan.hpp"
+#include "tests/support/analytic_limit_states.hpp"
 
 // Subset simulation whose chains screen their candidates on a surrogate
 // (delayed acceptance): the chain kernel against the truncated normal it must
@@ -23,14 +24,8 @@ namespace {
 namespace rel = hps::uq::reliability;
 
 const boost::math::normal_distribution<double> kNormal;
-double phi_upper(double beta) { return boost::math::cdf(boost::math::complement(kNormal, beta)); }
-
-// g = (ξ1 + ξ2)/√2 − β: P(g > 0) = Φ(−β).
-rel::FunctionLimitState plane(double beta) {
-  return rel::FunctionLimitState(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
-    return (z(0) + z(1)) / std::sqrt(2.0) - beta;
-  });
-}
+using hps::testing::phi_upper;
+using hps::testing::plane;
 
 // Surrogates of it: close (a wiggle of 0.1), and deliberately wrong — a
 // rotated plane shifted outwards by 0.5, which calls part of the true event

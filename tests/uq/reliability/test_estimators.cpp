@@ -9,6 +9,7 @@
 #include "hps/uq/reliability/importance_sampling.hpp"
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
+#include "tests/support/analytic_limit_states.hpp"
 
 // The estimators on analytic limit states whose probabilities are known in
 // closed form, and the coverage of their intervals over repetitions.
@@ -17,14 +18,8 @@ namespace {
 
 namespace rel = hps::uq::reliability;
 
-double phi_upper(double beta) { return boost::math::cdf(boost::math::complement(boost::math::normal_distribution<double>(), beta)); }
-
-// g = ξ1 + ξ2 − β√2: P(g > 0) = Φ(−β), the event a half-plane at distance β.
-rel::FunctionLimitState plane(double beta) {
-  return rel::FunctionLimitState(2, [beta](const Eigen::Ref<const Eigen::VectorXd>& z) {
-    return z(0) + z(1) - beta * std::sqrt(2.0);
-  });
-}
+using hps::testing::phi_upper;
+using hps::testing::plane;
 
 // A union: |ξ1| > β, P = 2Φ(−β) (two failure regions).
 rel::FunctionLimitState two_sided(double beta) {
