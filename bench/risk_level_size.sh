@@ -5,9 +5,11 @@
 # 10^6-loop 9.46e-4) and the 100,000-loop interval [LOW, HIGH], and
 # REPEAT_RARE (10) seeds 1.. of "cooling_demand" with --max-runs 10000 against
 # REFERENCE_RARE (1.667e-5). Prints a table per stage; STAGES picks some.
+# LEVEL_RUNS=N gives every run --level-runs N instead (for comparison).
 #
 #   nice -n 5 bench/risk_level_size.sh
 #   STAGES="rare" REPEAT_RARE=5 bench/risk_level_size.sh
+#   STAGES="overheat" LEVEL_RUNS=1400 bench/risk_level_size.sh
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -15,6 +17,8 @@ hps=${HPS:-build/release/tools/hps}
 scenario=models/cstr_risk.toml
 threads=${THREADS:-2}
 stages=${STAGES:-default overheat rare}
+given=()
+[[ -n ${LEVEL_RUNS:-} ]] && given=(--level-runs "$LEVEL_RUNS")
 [[ -x "$hps" ]] || { echo "risk_level_size: no $hps (build the release preset first)" >&2; exit 2; }
 out=$(mktemp -d "${TMPDIR:-/tmp}/hps_level_size.XXXXXX")
 trap 'rm -rf "$out"' EXIT
@@ -27,7 +31,7 @@ prefix, count, ref, low, high = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]
 est = [json.load(open(f"{prefix}_{r}/risk.json"))["events"][0] for r in range(count)]
 p = [e["probability"] for e in est]
 covs = [e["cov"] for e in est if e["cov"] is not None]
-n = sorted({e.get("level_runs") for e in est})
+n = sorted({e["levels"][0]["runs"] for e in est})  # level 0 is N loops
 print(f"| seeds | {count} |")
 print(f"| N (level_runs) | {', '.join(str(x) for x in n)} |")
 print(f"| loops | {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)} (mean {statistics.mean(e['runs'] for e in est):.0f}) |")
@@ -48,7 +52,7 @@ PY
 for stage in $stages; do
   case $stage in
     default)
-      "$hps" risk "$scenario" --event overheat --method subset --max-runs 3000 --threads "$threads" --out "$out/default" |
+      "$hps" risk "$scenario" --event overheat --method subset --max-runs 3000 "${given[@]}" --threads "$threads" --out "$out/default" |
         sed 's/^/  /'
       ;;
     overheat | rare)
@@ -58,10 +62,10 @@ for stage in $stages; do
         event=cooling_demand budget=10000 count=${REPEAT_RARE:-10} ref=${REFERENCE_RARE:-1.667e-5} low=0 high=0
       fi
       for ((r = 0; r < count; r++)); do
-        "$hps" risk "$scenario" --event "$event" --method subset --max-runs "$budget" --seed $((r + 1)) \
+        "$hps" risk "$scenario" --event "$event" --method subset --max-runs "$budget" "${given[@]}" --seed $((r + 1)) \
           --threads "$threads" --out "$out/${stage}_$r" >/dev/null
       done
-      echo "$event, --max-runs $budget, seeds 1-$count, N from the budget:"
+      echo "$event, --max-runs $budget, seeds 1-$count, N ${LEVEL_RUNS:-from the budget}:"
       table "$out/$stage" "$count" "$ref" "$low" "$high"
       ;;
     *) echo "risk_level_size: unknown stage $stage" >&2; exit 2 ;;

@@ -103,6 +103,16 @@ def test_subset_simulation_agrees_with_monte_carlo(scenario_path, mc):
     # ten by chance; the intervals overlapping only at 5 % × 5 %.
     assert subset.interval[0] <= reference.interval[1] and reference.interval[0] <= subset.interval[1]
     assert subset.interval[0] <= reference.probability <= subset.interval[1]
+    assert subset.level_runs is None and subset.level_runs_choice is None  # N was given
+
+
+def test_subset_level_size_from_the_budget(scenario_path):
+    sized = hps.risk(scenario_path, event="warm", method="subset", max_runs=436, seed=8, threads=2)["warm"]
+    assert sized.level_runs == sized.levels[0].runs and sized.level_runs % 10 == 0
+    assert "surrogate's P" in sized.level_runs_choice
+    assert sized.runs <= 436
+    with pytest.raises(ValueError, match="--level-runs"):
+        hps.risk(scenario_path, event="warm", method="subset", max_runs=200)
 
 
 def test_options_are_the_programs(scenario_path):

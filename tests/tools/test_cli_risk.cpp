@@ -101,7 +101,8 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   for (const std::string& options : {std::string(" --method mc --max-runs 1100"),
                                     std::string(" --method subset --subset-chains plain --level-runs 100 "
                                                 "--max-runs 400"),
-                                    std::string(" --method subset --level-runs 100 --max-runs 440")}) {
+                                    std::string(" --method subset --level-runs 100 --max-runs 440"),
+                                    std::string(" --method subset --max-runs 440")}) {  // N from the budget
     SCOPED_TRACE(options);
     const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
     fs::remove_all(whole);
@@ -141,6 +142,56 @@ TEST(CliRisk, BadOptionsAreRefusedBeforeAnythingIsCreated) {
   EXPECT_NE(chains.exit_code, 0) << chains.output;
   EXPECT_NE(chains.output.find("--subset-chains"), std::string::npos) << chains.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Without --level-runs, N comes from the budget and the surrogate's P, said
+// in the printout and in risk.json; with it, risk.json has no such fields
+// and the estimate is the library's for that N. A budget too small for a
+// level of 100 points is refused naming --max-runs and --level-runs, and
+// leaves no folder.
+TEST(CliRisk, SubsetLevelSizeFromTheBudgetIsSaid) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  const fs::path sized = folder.path() / "sized", given = folder.path() / "given";
+  const std::string base = "risk " + scenario.string() + " --event warm --method subset --seed 3 --threads 2";
+  const auto run = hps(base + " --max-runs 436 --out " + sized.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("closed loops per level (--level-runs) from the budget"), std::string::npos) << run.output;
+  std::ifstream in(sized / "risk.json");
+  const nlohmann::json e = nlohmann::json::parse(in)["events"][0];
+  const std::int64_t n = e["level_runs"].get<std::int64_t>();
+  EXPECT_EQ(n, e["levels"][0]["runs"].get<std::int64_t>());
+  EXPECT_NE(e["level_runs_choice"].get<std::string>().find("surrogate's P"), std::string::npos);
+  EXPECT_LE(e["runs"].get<std::int64_t>(), 436);
+
+  const auto explicit_n = hps(base + " --max-runs 436 --level-runs " + std::to_string(n) + " --out " + given.string());
+  ASSERT_EQ(explicit_n.exit_code, 0) << explicit_n.output;
+  std::ifstream in_given(given / "risk.json");
+  const nlohmann::json g = nlohmann::json::parse(in_given)["events"][0];
+  EXPECT_FALSE(g.contains("level_runs"));
+  EXPECT_FALSE(g.contains("level_runs_choice"));
+  EXPECT_EQ(g["probability"].get<double>(), e["probability"].get<double>());
+  EXPECT_EQ(g["runs"], e["runs"]);
+  const hps::uq::Scenario s = hps::io::load_scenario(scenario.string(), hps::models::builtin_models());
+  rel::RiskOptions o;
+  o.method = rel::RiskMethod::Subset;
+  o.samples_per_level = n;
+  o.max_runs = 436;
+  o.seed = 3;
+  o.threads = 1;
+  const rel::RiskEstimate library = rel::estimate_risk(s, s.events[0], o);
+  EXPECT_EQ(g["probability"].get<double>(), library.probability);
+  EXPECT_EQ(g["interval"][1].get<double>(), library.upper);
+
+  const fs::path small = folder.path() / "small";
+  const auto refused = hps(base + " --max-runs 200 --out " + small.string());
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--max-runs (risk.max_runs)"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("--level-runs"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(small / "risk.json"));
+  const auto tiny = hps(base + " --max-runs 60 --out " + small.string());
+  EXPECT_EQ(tiny.exit_code, 2) << tiny.output;
+  EXPECT_NE(tiny.output.find("--level-runs"), std::string::npos) << tiny.output;
 }
 
 TEST(CliRisk, UnknownEventIsBadInput) {

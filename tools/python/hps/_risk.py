@@ -48,6 +48,8 @@ class EventRisk:
     failed_runs: int
     complete: bool
     choice: str | None               # auto: what it chose and why
+    level_runs: int | None           # subset simulation without level_runs given: the N it chose
+    level_runs_choice: str | None    # ... and why
     surrogate_probability: float | None
     surrogate_runs: int
     cov_uncorrelated_levels: float | None  # subset simulation
@@ -101,6 +103,7 @@ def _event_risk(entry, hits, parameters):
         probability=entry["probability"], interval=tuple(entry["interval"]), interval_kind=entry["interval_kind"],
         confidence=entry["confidence"], cov=_number(entry["cov"]), runs=entry["runs"], hits=entry["hits"],
         failed_runs=entry["failed_runs"], complete=entry["complete"], choice=entry.get("choice"),
+        level_runs=entry.get("level_runs"), level_runs_choice=entry.get("level_runs_choice"),
         surrogate_probability=None if surrogate is None else surrogate["probability"],
         surrogate_runs=0 if surrogate is None else surrogate["runs"],
         cov_uncorrelated_levels=(_number(entry["cov_uncorrelated_levels"])
@@ -118,7 +121,9 @@ def risk(scenario, event=None, **options):
     with confidence intervals, as `hps risk` (docs/risk.md): a Risk with
     an EventRisk per event. `event` is a name or a list of names (default:
     every event). Keyword arguments are `hps risk`'s options with _ for -:
-    method ("mc", "subset", "importance", "auto"), max_runs, level_runs,
+    method ("mc", "subset", "importance", "auto"), max_runs, level_runs
+    (default: subset simulation's N from max_runs and the surrogate's P,
+    given back as EventRisk.level_runs and level_runs_choice),
     subset_chains ("plain", "delayed-acceptance"), target_cov, confidence,
     seed, threads, out, resume, checkpoint_seconds;
     None leaves one at its default. Their checks and defaults are the
