@@ -35,7 +35,8 @@ n = sorted({e["levels"][0]["runs"] for e in est})  # level 0 is N loops
 print(f"| seeds | {count} |")
 print(f"| N (level_runs) | {', '.join(str(x) for x in n)} |")
 print(f"| loops | {min(e['runs'] for e in est)}-{max(e['runs'] for e in est)} (mean {statistics.mean(e['runs'] for e in est):.0f}) |")
-print(f"| levels | {min(len(e['levels']) for e in est)}-{max(len(e['levels']) for e in est)} |")
+levels = [len(e["levels"]) for e in est]
+print(f"| levels (seeds) | {', '.join(f'{m}: {levels.count(m)}' for m in sorted(set(levels)))} |")
 print(f"| complete | {sum(e['complete'] for e in est)}/{count} |")
 print(f"| mean of the estimates | {statistics.mean(p):.4g} (s.e. {statistics.stdev(p) / count ** 0.5:.2g}) |")
 print(f"| observed CoV | {statistics.stdev(p) / statistics.mean(p):.3f} |")
