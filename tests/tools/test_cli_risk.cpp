@@ -156,7 +156,7 @@ TEST(CliRisk, SubsetLevelSizeFromTheBudgetIsSaid) {
   const std::string base = "risk " + scenario.string() + " --event warm --method subset --seed 3 --threads 2";
   const auto run = hps(base + " --max-runs 436 --out " + sized.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("closed loops per level (--level-runs) from the budget"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("closed loops per level (no --level-runs given): from the budget"), std::string::npos) << run.output;
   std::ifstream in(sized / "risk.json");
   const nlohmann::json e = nlohmann::json::parse(in)["events"][0];
   const std::int64_t n = e["level_runs"].get<std::int64_t>();

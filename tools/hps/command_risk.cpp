@@ -29,7 +29,7 @@ void print_event_risk(const EventRisk& r) {
   std::printf("), %s\n", rel::risk_method_name(e.method));
   if (!e.choice.empty()) std::printf("  auto chose %s\n", e.choice.c_str());
   if (e.level_runs > 0) {
-    std::printf("  %lld closed loops per level (--level-runs) %s\n", static_cast<long long>(e.level_runs),
+    std::printf("  %lld closed loops per level (no --level-runs given): %s\n", static_cast<long long>(e.level_runs),
                 e.level_runs_choice.c_str());
   }
   if (e.surrogate_probability >= 0.0) {

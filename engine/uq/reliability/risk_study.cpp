@@ -81,14 +81,14 @@ LevelSizeChoice level_size_from_budget(std::int64_t budget, double p, SubsetChai
                                        std::int64_t max_runs) {
   LevelSizeChoice c = subset_level_size_for_budget(budget, p, chains, kSubsetP0, SubsetOptions{}.max_levels);
   if (c.samples_per_level < kSmallestLevel) {
-    char text[400];
-    std::snprintf(text, sizeof text,
-                  "%lld closed loops (%lld after the surrogate's %lld) size subset simulation's level at %lld points "
-                  "(%s), below %lld (10 chains of 1/p0 states): raise it, or give the level size "
-                  "(risk.samples_per_level)",
-                  static_cast<long long>(max_runs), static_cast<long long>(budget),
-                  static_cast<long long>(surrogate_runs), static_cast<long long>(c.samples_per_level), c.reason.c_str(),
-                  static_cast<long long>(kSmallestLevel));
+    const std::string text =
+        std::to_string(max_runs) + " closed loops" +
+        (surrogate_runs > 0
+             ? " (" + std::to_string(budget) + " after the surrogate's " + std::to_string(surrogate_runs) + ")"
+             : std::string()) +
+        " size subset simulation's level at " + std::to_string(c.samples_per_level) +
+        " points (" + c.reason + "), below " + std::to_string(kSmallestLevel) +
+        " (10 chains of 1/p0 states): raise it, or give the level size (risk.samples_per_level)";
     throw InvalidSetting("risk.max_runs", text);
   }
   return c;
@@ -102,10 +102,15 @@ std::vector<SettingProblem> validate(const RiskOptions& o) {
     problems.push_back(
         {"risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points), or 0: from the budget"});
   }
-  if (o.samples_per_level == 0 && o.method == RiskMethod::Subset && o.max_runs >= 2 && o.max_runs < kSmallestLevel) {
-    problems.push_back({"risk.max_runs", "at least " + std::to_string(kSmallestLevel) +
-                                             " for subset simulation's level size from the budget (10 chains of 1/p0 "
-                                             "states), or give the level size (risk.samples_per_level)"});
+  // Plain chains fit no surrogate: their N from the budget is known now.
+  const std::int64_t smallest_budget =
+      o.subset_chains == SubsetChains::Plain
+          ? static_cast<std::int64_t>(std::ceil(static_cast<double>(kSmallestLevel) * (1.0 + 2.0 * (1.0 - kSubsetP0))))
+          : kSmallestLevel;
+  if (o.samples_per_level == 0 && o.method == RiskMethod::Subset && o.max_runs >= 2 && o.max_runs < smallest_budget) {
+    problems.push_back({"risk.max_runs", "at least " + std::to_string(smallest_budget) +
+                                             " for subset simulation's level size from the budget (levels of 10 "
+                                             "chains of 1/p0 states), or give the level size (risk.samples_per_level)"});
   }
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) problems.push_back({"risk.confidence", "in (0, 1)"});
   if (!(o.target_cov > 0.0)) problems.push_back({"risk.target_cov", "positive"});

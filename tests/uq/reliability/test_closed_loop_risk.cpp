@@ -124,6 +124,12 @@ TEST(ClosedLoopRisk, SubsetLevelSizeFromTooSmallABudgetIsRefused) {
   std::vector<std::string> keys;
   for (const hps::SettingProblem& p : rel::validate(o)) keys.push_back(p.key);
   EXPECT_EQ(keys, std::vector<std::string>{"risk.max_runs"});
+  rel::RiskOptions plain = subset_options(rel::SubsetChains::Plain, 0, 279);  // three levels of 100: 280
+  keys.clear();
+  for (const hps::SettingProblem& p : rel::validate(plain)) keys.push_back(p.key);
+  EXPECT_EQ(keys, std::vector<std::string>{"risk.max_runs"});
+  plain.max_runs = 280;
+  EXPECT_TRUE(rel::validate(plain).empty());
   o.max_runs = 36 + 150;  // 150 / 2.44 → 60 points
   o.threads = 2;
   try {
