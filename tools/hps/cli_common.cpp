@@ -94,6 +94,13 @@ OptionNames keyword_option_names() {
   return names;
 }
 
+std::string option_and_key(const std::string& key, const OptionNames& names) {
+  for (const auto& [k, option] : names) {
+    if (k == key) return option + " (" + key + ")";
+  }
+  return key;
+}
+
 void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options, const OptionNames& names) {
   // The ranges are the engine's: its problems, each named by the option
   // that sets the key as well.
@@ -108,12 +115,9 @@ void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options,
   if (!problems.empty()) {
     std::string text;
     for (const SettingProblem& p : problems) {
-      std::string key = p.key;
-      for (const auto& [k, option] : names) {
-        if (k == p.key) key = option + " (" + p.key + ")";
-      }
       if (!text.empty()) text += "\n";
-      text += scenario.source + " with the command line's study options: " + key + ": " + p.message;
+      text += scenario.source + " with the command line's study options: " + option_and_key(p.key, names) + ": " +
+              p.message;
     }
     throw std::invalid_argument(text);
   }

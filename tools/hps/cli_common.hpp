@@ -53,6 +53,9 @@ const OptionNames& study_option_names();
 // `names` with the keys of `changed` set by other options (compare's
 // --mc-samples sets study.mc.samples).
 OptionNames with_option_names(OptionNames names, const OptionNames& changed);
+// "--order (study.gpc.order)" for a key an option of `names` sets; the key
+// alone otherwise. For messages about a setting.
+std::string option_and_key(const std::string& key, const OptionNames& names);
 // study_option_names() as Python's keywords: "samples" for --samples,
 // "max_runs" for --max-runs.
 OptionNames keyword_option_names();

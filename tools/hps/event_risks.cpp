@@ -143,16 +143,15 @@ void throw_risk_problems(const std::vector<SettingProblem>& problems) {
   };
   std::string text;
   for (const SettingProblem& p : problems) {
-    std::string key = p.key, message = p.message;
+    std::string message = p.message;
     for (const auto& [k, option] : names) {
-      if (k == p.key) key = option + " (" + p.key + ")";
       // Another key the message points to, "(risk.samples_per_level)", by its option too.
       const std::string mention = "(" + k + ")";
       if (const std::size_t at = message.find(mention); at != std::string::npos) {
         message.replace(at, mention.size(), "(" + option + ", " + k + ")");
       }
     }
-    text += (text.empty() ? "" : "\n") + key + ": " + message;
+    text += (text.empty() ? "" : "\n") + option_and_key(p.key, names) + ": " + message;
   }
   if (!text.empty()) throw std::invalid_argument(text);
 }
