@@ -235,10 +235,6 @@ TEST(DelayedAcceptance, BadOptionsAreNamed) {
   EXPECT_THROW(rel::parse_subset_chains("screened"), std::invalid_argument);
 }
 
-}  // namespace
-
-namespace {
-
 // Screened levels cost less than their worst case, so a level is started on
 // a prediction; where that is short, the level's last candidates are not run:
 // the budget holds for every max_runs, and some budgets end inside a level.
