@@ -7,9 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "hps/invalid_setting.hpp"
+#include "hps/io/scenario_file.hpp"
+#include "hps/models/registry.hpp"
 #include "hps/uq/methods/kink_detection.hpp"
 #include "hps/uq/run.hpp"
 #include "tests/support/shipped_scenarios.hpp"
@@ -77,6 +81,35 @@ TEST(KinkRegression, SameBitsOnOneAndTwoThreads) {
   EXPECT_TRUE(one.mean.cwiseEqual(two.mean).all());
   EXPECT_TRUE(one.variance.cwiseEqual(two.variance).all());
   EXPECT_TRUE(one.variance_error.cwiseEqual(two.variance_error).all());
+}
+
+// The eight-parameter CSTR whose model is NaN for k0 above mean + 1.94 σ
+// (beyond the axial pilot's mean + √2 σ): a few slab runs fail.
+Scenario cstr8_failing_at_large_k0() {
+  std::ifstream file(std::string(HPS_SOURCE_DIR) + "/models/cstr8_equations.toml");
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string toml = text.str();
+  const std::string rate = "rate = \"k0 * exp(-E / (R * T)) * CA\"";
+  const auto at = toml.find(rate);
+  if (at == std::string::npos) throw std::runtime_error("cstr8_equations.toml has no line " + rate);
+  toml.replace(at, rate.size(), "rate = \"k0 * exp(-E / (R * T)) * CA + 0 * sqrt(7.9e10 - k0)\"");
+  return io::parse_scenario(toml, "cstr8_failing", models::builtin_models());
+}
+
+TEST(KinkRegression, FailedSlabRunsAreLeftOutAndCountedSo) {
+  const Scenario scenario = cstr8_failing_at_large_k0();
+  RunSummary summary;
+  const Result split = run(scenario, kink_split(150, 2), &summary);
+  ASSERT_TRUE(summary.kinks.found);
+  const std::int64_t slab_runs = summary.samples - summary.kinks.pilot_runs;
+  EXPECT_GT(summary.failed_samples, 0);
+  EXPECT_EQ(split.used_samples + summary.failed_samples, slab_runs);
+  EXPECT_EQ(static_cast<std::int64_t>(split.failures.size()), summary.failed_samples);
+  for (const auto& f : split.failures) EXPECT_GT(f.theta(0), 7.9e10);
+  EXPECT_TRUE(summary.moments_valid);
+  EXPECT_TRUE(split.mean.allFinite());
+  EXPECT_TRUE(split.variance.allFinite());
 }
 
 TEST(KinkRegression, RefusesABudgetBelowThePilotAndOneSlab) {

@@ -70,8 +70,11 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   }
   // The surrogate: one sparse expansion of every run in the original germs.
   std::vector<Eigen::Index> all;
+  std::int64_t slab_successes = 0;  // the runs the moments are made of
   for (Eigen::Index c = 0; c < pilot_runs + total; ++c) {
-    if (completed_finite(study.runs()[static_cast<std::size_t>(c)])) all.push_back(c);
+    if (!completed_finite(study.runs()[static_cast<std::size_t>(c)])) continue;
+    all.push_back(c);
+    slab_successes += c >= pilot_runs;
   }
   Eigen::MatrixXd x_all(dim, static_cast<Eigen::Index>(all.size())), y_all(outputs, static_cast<Eigen::Index>(all.size()));
   for (std::size_t m = 0; m < all.size(); ++m) {
@@ -136,7 +139,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
       result, surrogate.expansion,
       chaos::sampled_higher_moments(surrogate.expansion, chaos::kSampledMomentPoints, parallel_for));
   s.sparse_fits = sparse_fit_report(surrogate, result.quantities);
-  result.used_samples = total;
+  result.used_samples = slab_successes;
   study.reduce(result, s);
   // A failed run is left out of its slab's fit, not a hole in the moments.
   result.first_invalid_instant = valid ? -1 : 0;
