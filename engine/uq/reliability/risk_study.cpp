@@ -102,11 +102,7 @@ std::vector<SettingProblem> validate(const RiskOptions& o) {
     problems.push_back(
         {"risk.samples_per_level", "a positive multiple of 10 (1/p0 chains of p0 N points), or 0: from the budget"});
   }
-  // Plain chains fit no surrogate: their N from the budget is known now.
-  const std::int64_t smallest_budget =
-      o.subset_chains == SubsetChains::Plain
-          ? static_cast<std::int64_t>(std::ceil(static_cast<double>(kSmallestLevel) * (1.0 + 2.0 * (1.0 - kSubsetP0))))
-          : kSmallestLevel;
+  const std::int64_t smallest_budget = smallest_budget_for_level_size(kSmallestLevel, o.subset_chains, kSubsetP0);
   if (o.samples_per_level == 0 && o.method == RiskMethod::Subset && o.max_runs >= 2 && o.max_runs < smallest_budget) {
     problems.push_back({"risk.max_runs", "at least " + std::to_string(smallest_budget) +
                                              " for subset simulation's level size from the budget (levels of 10 "

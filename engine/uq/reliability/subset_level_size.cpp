@@ -65,4 +65,10 @@ LevelSizeChoice subset_level_size_for_budget(std::int64_t budget, double p, Subs
   return c;
 }
 
+std::int64_t smallest_budget_for_level_size(std::int64_t smallest_level, SubsetChains chains, double p0) {
+  if (chains != SubsetChains::Plain) return smallest_level;
+  return static_cast<std::int64_t>(std::ceil(static_cast<double>(smallest_level) *
+                                             budget_factor(kLevelsWithoutEstimate, p0, prior_pass_share(chains))));
+}
+
 }  // namespace hps::uq::reliability

@@ -41,4 +41,10 @@ struct LevelSizeChoice {
 LevelSizeChoice subset_level_size_for_budget(std::int64_t budget, double probability, SubsetChains chains, double p0,
                                              int max_levels);
 
+// The smallest budget whose level size from the budget is `smallest_level`
+// or more, as far as it is known before any closed loop runs: plain chains
+// have no estimate of P, so three levels must fit; screened chains learn m
+// from the surrogate, so only the level itself is known to be needed.
+std::int64_t smallest_budget_for_level_size(std::int64_t smallest_level, SubsetChains chains, double p0);
+
 }  // namespace hps::uq::reliability
