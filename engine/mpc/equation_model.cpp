@@ -1,7 +1,10 @@
 #include "hps/mpc/equation_model.hpp"
 
 #include <array>
+#include <cstddef>
 #include <limits>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -15,22 +18,28 @@ namespace {
 // the large one.
 constexpr int kSmallRegisterFile = 32;
 
-// Seeds the symbols in place (the scalars are large enough for copies to
-// show): states and inputs are the differentiation variables (unit
+// Constructs a symbol in its register (the scalars are large enough for a
+// copy to show): states and inputs are the differentiation variables (unit
 // directions), parameters are constants (zero derivatives), as in
 // AutoDiffModel. `direction` is the variable's index, or -1.
-void seed(double& s, double value, int, int) { s = value; }
+void construct_symbol(double* s, double value, int, int) { ::new (static_cast<void*>(s)) double(value); }
 
-void seed(expr::FirstOrder& s, double value, int direction, int nz) {
-  s.value() = value;
-  s.derivatives().setZero(nz);
-  if (direction >= 0) s.derivatives()(direction) = 1.0;
+void construct_symbol(expr::FirstOrder* s, double value, int direction, int nz) {
+  ::new (static_cast<void*>(s)) expr::FirstOrder;
+  s->value() = value;
+  s->derivatives().setZero(nz);
+  if (direction >= 0) s->derivatives()(direction) = 1.0;
 }
 
 // The seeds of AutoDiffModel::weighted_hessian.
 template <int N>
-void seed(expr::SecondOrderScalar<N>& s, double value, int direction, int) {
-  s = direction >= 0 ? expr::SecondOrderScalar<N>::variable(value, direction) : expr::SecondOrderScalar<N>(value);
+void construct_symbol(expr::SecondOrderScalar<N>* s, double value, int direction, int) {
+  using S = expr::SecondOrderScalar<N>;
+  if (direction >= 0) {
+    ::new (static_cast<void*>(s)) S(S::variable(value, direction));
+  } else {
+    ::new (static_cast<void*>(s)) S(value);
+  }
 }
 
 // Calls f(std::integral_constant<int, nz>{}) for nz in [1, kMaxEquationVariables].
@@ -41,14 +50,35 @@ void with_variable_count(int nz, F&& f) {
   }(std::make_integer_sequence<int, expr::kMaxEquationVariables>{});
 }
 
-template <class S, std::size_t C>
-void load_symbols(std::array<S, C>& r, const Eigen::Ref<const Eigen::VectorXd>& x,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& theta) {
-  const int nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size()), nz = nx + nu;
-  for (int i = 0; i < nx; ++i) seed(r[static_cast<std::size_t>(i)], x(i), i, nz);
-  for (int i = 0; i < nu; ++i) seed(r[static_cast<std::size_t>(nx + i)], u(i), nx + i, nz);
-  for (int i = 0; i < theta.size(); ++i) seed(r[static_cast<std::size_t>(nz + i)], theta(i), -1, nz);
-}
+// Stack storage for `Capacity` registers of which only the program's are
+// constructed: the symbols (states, inputs, parameters) from their values,
+// the rest by default. A default-constructed SecondOrderScalar zeroes its
+// derivatives, and a program often uses a small part of the large file.
+template <class S, int Capacity>
+class RegisterFile {
+ public:
+  RegisterFile(int used, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+               const Eigen::Ref<const Eigen::VectorXd>& theta)
+      : used_(used) {
+    const int nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size()), nz = nx + nu;
+    const int symbols = nz + static_cast<int>(theta.size());
+    S* r = data();
+    for (int i = 0; i < nx; ++i) construct_symbol(r + i, x(i), i, nz);
+    for (int i = 0; i < nu; ++i) construct_symbol(r + nx + i, u(i), nx + i, nz);
+    for (int i = 0; i < theta.size(); ++i) construct_symbol(r + nz + i, theta(i), -1, nz);
+    std::uninitialized_default_construct_n(r + symbols, used_ - symbols);
+  }
+  ~RegisterFile() { std::destroy_n(data(), used_); }
+  RegisterFile(const RegisterFile&) = delete;
+  RegisterFile& operator=(const RegisterFile&) = delete;
+
+  S* data() { return std::launder(reinterpret_cast<S*>(storage_)); }
+  const S& operator[](std::size_t i) { return data()[i]; }
+
+ private:
+  alignas(S) std::byte storage_[sizeof(S) * Capacity];
+  int used_;
+};
 
 }  // namespace
 
@@ -80,8 +110,7 @@ EquationModel EquationModel::with_target(const Eigen::VectorXd& target) const {
 template <int Capacity>
 void EquationModel::dynamics_in(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                                 const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f) const {
-  std::array<double, Capacity> r;
-  load_symbols(r, x, u, theta);
+  RegisterFile<double, Capacity> r(dynamics_program_.register_count(), x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < dynamics_program_.output_count(); ++i) {
     const expr::ProgramValue& out = dynamics_program_.output(i);
@@ -95,8 +124,7 @@ void EquationModel::linearize_in(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
                                  Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
   const int nx = info_.nx(), nu = info_.nu();
-  std::array<expr::FirstOrder, Capacity> r;
-  load_symbols(r, x, u, theta);
+  RegisterFile<expr::FirstOrder, Capacity> r(dynamics_program_.register_count(), x, u, theta);
   dynamics_program_.run(r.data());
   for (int i = 0; i < nx; ++i) {
     const expr::ProgramValue& out = dynamics_program_.output(i);
@@ -119,14 +147,14 @@ void EquationModel::hessian_in(const Eigen::Ref<const Eigen::VectorXd>& x, const
                                const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::MatrixXd> hessian) const {
   with_variable_count(info_.nx() + info_.nu(), [&](auto nz_) {
     constexpr int nz = decltype(nz_)::value;
-    std::array<expr::SecondOrderScalar<nz>, Capacity> r;
-    load_symbols(r, x, u, theta);
+    RegisterFile<expr::SecondOrderScalar<nz>, Capacity> r(dynamics_program_.register_count(), x, u, theta);
+    const expr::SecondOrderScalar<nz>* registers = r.data();
     dynamics_program_.run(r.data());
     expr::write_weighted_hessian<nz>(
         dynamics_program_.output_count(), mu,
         [&](int k) -> const expr::SecondOrderScalar<nz>* {
           const expr::ProgramValue& out = dynamics_program_.output(k);
-          return out.slot < 0 ? nullptr : &r[static_cast<std::size_t>(out.slot)];  // a constant: no curvature
+          return out.slot < 0 ? nullptr : registers + out.slot;  // a constant: no curvature
         },
         hessian);
   });
