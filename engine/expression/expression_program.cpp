@@ -276,8 +276,9 @@ void ExpressionProgram::run(S* r) const {
 }
 
 template void ExpressionProgram::run<double>(double*) const;
-template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
-#define HPS_EQUATION_JET(N) template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
+#define HPS_EQUATION_JET(N)                                                     \
+  template void ExpressionProgram::run<FirstOrder<N>>(FirstOrder<N>*) const; \
+  template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
 HPS_EQUATION_JET_SIZES(HPS_EQUATION_JET)
 #undef HPS_EQUATION_JET
 

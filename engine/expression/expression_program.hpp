@@ -14,13 +14,13 @@ namespace hps::expr {
 
 // The scalar types an equation model is evaluated in, as
 // engine/mpc/autodiff_model.hpp evaluates compiled models: values, first
-// derivatives by Eigen's forward-mode AutoDiff (a run-time number of
-// directions, states + inputs, with a fixed maximum, so the vector lives
-// inside the scalar and no evaluation allocates), and second derivatives by
-// SecondOrderScalar<nz>, one instantiation per number nz of states + inputs.
+// derivatives by Eigen's forward-mode AutoDiff, FirstOrder<nz>, and second
+// derivatives by SecondOrderScalar<nz>, each with one instantiation per
+// number nz of states + inputs, so the derivatives live inside the scalar,
+// of a size known to the compiler, and no evaluation allocates.
 inline constexpr int kMaxEquationVariables = 12;  // states + inputs of an equation model
-using EquationGradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEquationVariables, 1>;
-using FirstOrder = Eigen::AutoDiffScalar<EquationGradient>;
+template <int N>
+using FirstOrder = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
 
 // How many registers (symbols, intermediates, outputs and temporaries
 // together) one program may use: the register file is an array on the C++
@@ -51,8 +51,8 @@ class ExpressionProgram {
   const ProgramValue& output(int i) const { return outputs_[static_cast<std::size_t>(i)]; }
 
   // Runs the code on `registers` (register_count() of them, the first
-  // `symbols` set by the caller). Instantiated for double, FirstOrder and
-  // SecondOrderScalar<1> … SecondOrderScalar<kMaxEquationVariables>.
+  // `symbols` set by the caller). Instantiated for double, and FirstOrder<N>
+  // and SecondOrderScalar<N> for N = 1 … kMaxEquationVariables.
   template <class S>
   void run(S* registers) const;
 
@@ -72,10 +72,10 @@ class ExpressionProgram {
 };
 
 extern template void ExpressionProgram::run<double>(double*) const;
-extern template void ExpressionProgram::run<FirstOrder>(FirstOrder*) const;
-// Applies F to each size of SecondOrderScalar an equation model may need.
+// Applies F to each number of derivative directions an equation model may need.
 #define HPS_EQUATION_JET_SIZES(F) F(1) F(2) F(3) F(4) F(5) F(6) F(7) F(8) F(9) F(10) F(11) F(12)
-#define HPS_EXTERN_EQUATION_JET(N) \
+#define HPS_EXTERN_EQUATION_JET(N)                                                                  \
+  extern template void ExpressionProgram::run<FirstOrder<N>>(FirstOrder<N>*) const;                  \
   extern template void ExpressionProgram::run<SecondOrderScalar<N>>(SecondOrderScalar<N>*) const;
 HPS_EQUATION_JET_SIZES(HPS_EXTERN_EQUATION_JET)
 #undef HPS_EXTERN_EQUATION_JET

@@ -24,11 +24,14 @@ constexpr int kSmallRegisterFile = 32;
 // AutoDiffModel. `direction` is the variable's index, or -1.
 void construct_symbol(double* s, double value, int, int) { ::new (static_cast<void*>(s)) double(value); }
 
-void construct_symbol(expr::FirstOrder* s, double value, int direction, int nz) {
-  ::new (static_cast<void*>(s)) expr::FirstOrder;
-  s->value() = value;
-  s->derivatives().setZero(nz);
-  if (direction >= 0) s->derivatives()(direction) = 1.0;
+template <int N>
+void construct_symbol(expr::FirstOrder<N>* s, double value, int direction, int) {
+  using S = expr::FirstOrder<N>;
+  if (direction >= 0) {
+    ::new (static_cast<void*>(s)) S(value, N, direction);
+  } else {
+    ::new (static_cast<void*>(s)) S(value);
+  }
 }
 
 // The seeds of AutoDiffModel::weighted_hessian.
@@ -124,21 +127,24 @@ void EquationModel::linearize_in(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> f,
                                  Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const {
   const int nx = info_.nx(), nu = info_.nu();
-  RegisterFile<expr::FirstOrder, Capacity> r(dynamics_program_.register_count(), x, u, theta);
-  dynamics_program_.run(r.data());
-  for (int i = 0; i < nx; ++i) {
-    const expr::ProgramValue& out = dynamics_program_.output(i);
-    if (out.slot < 0) {
-      f(i) = out.constant;
-      fx.row(i).setZero();
-      fu.row(i).setZero();
-      continue;
+  with_variable_count(nx + nu, [&](auto nz_) {
+    constexpr int nz = decltype(nz_)::value;
+    RegisterFile<expr::FirstOrder<nz>, Capacity> r(dynamics_program_.register_count(), x, u, theta);
+    dynamics_program_.run(r.data());
+    for (int i = 0; i < nx; ++i) {
+      const expr::ProgramValue& out = dynamics_program_.output(i);
+      if (out.slot < 0) {
+        f(i) = out.constant;
+        fx.row(i).setZero();
+        fu.row(i).setZero();
+        continue;
+      }
+      const expr::FirstOrder<nz>& v = r[static_cast<std::size_t>(out.slot)];
+      f(i) = v.value();
+      fx.row(i) = v.derivatives().head(nx).transpose();
+      fu.row(i) = v.derivatives().tail(nu).transpose();
     }
-    const expr::FirstOrder& v = r[static_cast<std::size_t>(out.slot)];
-    f(i) = v.value();
-    fx.row(i) = v.derivatives().head(nx).transpose();
-    fu.row(i) = v.derivatives().tail(nu).transpose();
-  }
+  });
 }
 
 template <int Capacity>

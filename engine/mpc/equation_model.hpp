@@ -16,7 +16,7 @@ namespace hps::mpc {
 //   [nx + nu, nx + nu + nθ) parameters
 //   nx + nu + nθ + k        intermediate k (it may use the symbols before it)
 // Value, Jacobians and the weighted Hessian come from one interpreter run in
-// double, FirstOrder or SecondOrderScalar<nx + nu>
+// double, FirstOrder<nx + nu> or SecondOrderScalar<nx + nu>
 // (engine/expression/expression_program.hpp): the same arithmetic as AutoDiffModel,
 // in the order the equations write it, with no derivative written by hand.
 // At most kMaxEquationVariables states + inputs.
