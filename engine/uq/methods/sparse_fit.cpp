@@ -39,7 +39,6 @@ chaos::SparseExpansionFit fit_surrogate(const std::vector<chaos::Germ>& germs, c
 SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
                                 const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
                                 const chaos::ParallelFor& parallel_for) {
-  const std::vector<int> group = groups_of_outputs(values.rows(), quantities);
   SparseStudyFit out{fit_surrogate(germs, xi, values, quantities, options, parallel_for), {}};
 
   const Eigen::Index n = xi.cols();
@@ -57,7 +56,10 @@ SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eig
       x.col(static_cast<Eigen::Index>(m)) = xi.col(others[m]);
       y.col(static_cast<Eigen::Index>(m)) = values.col(others[m]);
     }
-    folds[static_cast<std::size_t>(k)] = chaos::refit(out.fit, x, y, group);
+    // The terms (and the principal components behind them) are chosen again
+    // without fold k: terms chosen on every run have been chosen to fit fold
+    // k's runs too, and its residuals then understate the surrogate's error.
+    folds[static_cast<std::size_t>(k)] = fit_surrogate(germs, x, y, quantities, options, parallel_for).expansion;
   };
   parallel_for(kCrossFitFolds, refit_fold);
   std::vector<chaos::Expansion> surrogates;

@@ -30,9 +30,10 @@ inline constexpr int kCrossFitFolds = 5;
 
 // xi: dim × N germ points of the runs that did not fail, values: Q × N with
 // output q + quantities·k quantity q at instant k. The surrogate of fold k
-// keeps the terms chosen on all runs and refits their coefficients without
-// fold k: choosing the terms again per fold would cost five choices for a
-// change in the estimate far below its standard error.
+// is a whole fit without fold k, its terms chosen again: a surrogate whose
+// terms were chosen on every run follows fold k's runs too, and the control
+// variate's standard errors then come out several times too small
+// (BENCHMARKS.md, "Unseen many-parameter variants").
 SparseStudyFit fit_closed_loops(const std::vector<chaos::Germ>& germs, const Eigen::MatrixXd& xi,
                                 const Eigen::MatrixXd& values, int quantities, const GpcOptions& options,
                                 const chaos::ParallelFor& parallel_for);
