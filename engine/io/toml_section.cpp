@@ -2,8 +2,10 @@
 
 #include <limits>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 namespace hps::io {
 namespace {
@@ -18,6 +20,22 @@ std::string type_of(const toml::node& node) {
     case toml::node_type::boolean: return "a boolean";
     default: return "a date or time";
   }
+}
+
+// Levenshtein distance, for telling a missing key from a misspelt one.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
 }
 
 }  // namespace
@@ -44,7 +62,19 @@ const toml::node& TomlSection::require(const std::string& key) {
   used_.insert(key);
   asked_.insert(key);
   const toml::node* node = table_.get(key);
-  if (!node) fail(key, "missing (required)");
+  if (!node) {
+    // A misspelt required key would otherwise be reported only as missing,
+    // its own line never shown: the unknown-key check comes after.
+    const std::size_t close = key.size() >= 8 ? 2 : 1;
+    for (const auto& [other, value] : table_) {
+      const std::string name(other.str());
+      if (key.size() >= 3 && !used_.count(name) && edit_distance(key, name) <= close) {
+        fail(key, "missing (required); line " + std::to_string(value.source().begin.line) + " has '" + name +
+                      "', not a key here: a misspelling?");
+      }
+    }
+    fail(key, "missing (required)");
+  }
   return *node;
 }
 

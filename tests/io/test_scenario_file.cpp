@@ -124,6 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_section", valid + "[solverr]\n", "solverr", "unknown key", 0},
         BadInput{"wrong_type", edited("horizon = 0.6", "horizon = \"long\""), "mpc.horizon", "expected a number", 10},
         BadInput{"missing", edited("horizon = 0.6\n", ""), "mpc.horizon", "missing", 0},
+        BadInput{"misspelt_required", edited("horizon = 0.6", "horizont = 0.6"), "mpc.horizon",
+                 "line 10 has 'horizont', not a key here", 0},
         BadInput{"nonpositive_std", edited("distribution = \"uniform\"\nlower = -0.01\nupper = 0.01",
                                            "distribution = \"normal\"\nmean = 0.0\nstd = -1.0"),
                  "parameters.A", "sd", 0},
