@@ -175,21 +175,4 @@ SparseExpansionFit fit_sparse_expansion(const std::vector<Germ>& germs, const Ei
   return {Expansion(PolynomialBasis(germs, set), std::move(coefficients)), std::move(fits)};
 }
 
-Expansion refit(const SparseExpansionFit& fit, const Eigen::MatrixXd& xi, const Eigen::MatrixXd& values,
-                const std::vector<int>& group) {
-  const PolynomialBasis& basis = fit.expansion.basis();
-  if (xi.rows() != basis.dim() || xi.cols() != values.cols() ||
-      static_cast<Eigen::Index>(group.size()) != values.rows() || values.rows() != fit.expansion.outputs()) {
-    throw std::invalid_argument("refit: the runs do not match the fitted expansion's sizes");
-  }
-  const Eigen::MatrixXd psi = basis_at(basis, xi);
-  Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(basis.size(), values.rows());
-  for (std::size_t g = 0; g < fit.groups.size(); ++g) {
-    const std::vector<int>& rows = fit.groups[g].terms;
-    const int gi = static_cast<int>(g);
-    place(least_squares(psi, rows, group_outputs(values, group, gi)), rows, group, gi, coefficients);
-  }
-  return Expansion(basis, std::move(coefficients));
-}
-
 }  // namespace hps::chaos

@@ -70,9 +70,4 @@ SparseExpansionFit fit_sparse_expansion(const std::vector<Germ>& germs, const Ei
                                         const Eigen::MatrixXd& values, const std::vector<int>& group,
                                         const SparseExpansionOptions& options = {});
 
-// The same terms refitted by least squares to other runs (cross-fitting:
-// a fold's surrogate from the other folds' runs).
-Expansion refit(const SparseExpansionFit& fit, const Eigen::MatrixXd& xi, const Eigen::MatrixXd& values,
-                const std::vector<int>& group);
-
 }  // namespace hps::chaos

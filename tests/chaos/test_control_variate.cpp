@@ -34,7 +34,6 @@ Repetition repetition(unsigned seed, int n) {
   SparseExpansionOptions options;
   options.max_degree = 2;  // deliberately too low for exp: the surrogate is biased
   options.q = 1.0;         // the full degree-2 set, ξ1 ξ3 included
-  const SparseExpansionFit fit = fit_sparse_expansion(germs, xi, y, {0}, options);
   std::vector<int> fold(static_cast<std::size_t>(n));
   std::vector<Expansion> surrogates;
   for (int k = 0; k < 5; ++k) {
@@ -48,7 +47,8 @@ Repetition repetition(unsigned seed, int n) {
       x.col(static_cast<Eigen::Index>(m)) = xi.col(others[m]);
       v.col(static_cast<Eigen::Index>(m)) = y.col(others[m]);
     }
-    surrogates.push_back(refit(fit, x, v, {0}));
+    // Each fold's surrogate chosen and fitted without the fold, as a study's.
+    surrogates.push_back(fit_sparse_expansion(germs, x, v, {0}, options).expansion);
   }
   return {control_variate_moments(surrogates, fold, xi, y)};
 }

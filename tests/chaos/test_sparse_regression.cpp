@@ -217,8 +217,6 @@ TEST(SparseExpansion, GroupsChooseTheirOwnTermsAndRefitKeepsThem) {
     EXPECT_NEAR(fit.expansion.variance()(k), k * k / 3.0, 1e-9);  // E[ξ2²] = 1/3 on U[−1, 1]
   }
   for (const int row : fit.groups[0].terms) EXPECT_EQ(set(row, 1) + set(row, 2), 0) << "row " << row;
-  const Expansion again = refit(fit, xi, values, {0, 0, 0, 1, 1});
-  EXPECT_LT((again.coefficients() - fit.expansion.coefficients()).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 TEST(SparseRegression, RefusesMismatchedOrNonFiniteInput) {
