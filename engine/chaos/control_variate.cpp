@@ -13,6 +13,13 @@ Eigen::VectorXd standard_error(const Eigen::MatrixXd& x) {
   return (centred.rowwise().squaredNorm() / (n - 1.0) / n).cwiseSqrt();
 }
 
+// Per output (row), the covariance of the columns' means of x and y.
+Eigen::VectorXd covariance_of_means(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  const double n = static_cast<double>(x.cols());
+  const Eigen::MatrixXd cx = x.colwise() - x.rowwise().mean(), cy = y.colwise() - y.rowwise().mean();
+  return (cx.cwiseProduct(cy).rowwise().sum() / (n - 1.0) / n);
+}
+
 }  // namespace
 
 ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& surrogates, const std::vector<int>& fold,
@@ -66,8 +73,11 @@ ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& sur
   e.mean = exact_mean + residual.rowwise().mean();
   const Eigen::VectorXd offset = e.mean - c;
   e.variance = exact_second + second_residual.rowwise().mean() - offset.cwiseAbs2();
+  const Eigen::MatrixXd variance_influence =
+      second_residual - (residual.array().colwise() * (2.0 * offset.array())).matrix();
   e.mean_standard_error = standard_error(residual);
-  e.variance_standard_error = standard_error(second_residual - (residual.array().colwise() * (2.0 * offset.array())).matrix());
+  e.variance_standard_error = standard_error(variance_influence);
+  e.mean_variance_covariance = covariance_of_means(residual, variance_influence);
   return e;
 }
 

@@ -23,6 +23,10 @@ namespace hps::chaos {
 struct ControlVariateEstimate {
   // Per output.
   Eigen::VectorXd mean, variance, mean_standard_error, variance_standard_error;
+  // The covariance of the mean's and the variance's estimates (their
+  // influence values'), which a combination of such estimates needs: for a
+  // skewed output they are far from independent.
+  Eigen::VectorXd mean_variance_covariance;
   // Plain Monte Carlo on the same runs (the population variance, 1 / N), for
   // the variance reduction.
   Eigen::VectorXd plain_mean, plain_variance, plain_mean_standard_error, plain_variance_standard_error;

@@ -1,5 +1,5 @@
 // The cross-fitted control variate: unbiased moments with honest standard
-// errors, checked by coverage over repetitions against closed forms.
+// errors and covariance, checked over repetitions against closed forms.
 
 #include <gtest/gtest.h>
 
@@ -92,6 +92,44 @@ TEST(ControlVariate, PlainPartIsTheSampleMeanAndPopulationVariance) {
   EXPECT_NEAR(e.plain_mean(0), m, 1e-12);
   EXPECT_NEAR(e.plain_variance(0), v, 1e-12);
   EXPECT_NEAR(e.plain_mean_standard_error(0), std::sqrt(v * 100.0 / 99.0 / 100.0), 1e-12);
+}
+
+// With a zero surrogate the estimate is plain Monte Carlo: for y = ξ², a
+// χ²₁ of third central moment 8, its mean's and variance's estimates have
+// the covariance 8 / N, which a combination over strata needs.
+TEST(ControlVariate, ReportsTheCovarianceOfItsMeanAndVarianceEstimates) {
+  const Expansion zero(PolynomialBasis({Germ::hermite()}, MultiIndexSet::total_degree(1, 0)), Eigen::MatrixXd::Zero(1, 1));
+  const std::vector<Expansion> surrogates(5, zero);
+  constexpr int kRepetitions = 400, kRuns = 200;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  std::vector<int> fold(kRuns);
+  for (int j = 0; j < kRuns; ++j) fold[static_cast<std::size_t>(j)] = j % 5;
+  std::vector<double> means, variances;
+  double reported = 0.0;
+  for (int r = 0; r < kRepetitions; ++r) {
+    Eigen::MatrixXd xi(1, kRuns), y(1, kRuns);
+    for (int j = 0; j < kRuns; ++j) {
+      xi(0, j) = normal(rng);
+      y(0, j) = xi(0, j) * xi(0, j);
+    }
+    const ControlVariateEstimate e = control_variate_moments(surrogates, fold, xi, y);
+    means.push_back(e.mean(0));
+    variances.push_back(e.variance(0));
+    reported += e.mean_variance_covariance(0) / kRepetitions;
+  }
+  double mean_of_means = 0.0, mean_of_variances = 0.0, spread = 0.0;
+  for (int r = 0; r < kRepetitions; ++r) {
+    mean_of_means += means[static_cast<std::size_t>(r)] / kRepetitions;
+    mean_of_variances += variances[static_cast<std::size_t>(r)] / kRepetitions;
+  }
+  for (int r = 0; r < kRepetitions; ++r) {
+    spread += (means[static_cast<std::size_t>(r)] - mean_of_means) *
+              (variances[static_cast<std::size_t>(r)] - mean_of_variances) / (kRepetitions - 1);
+  }
+  const double expected = 8.0 / kRuns;
+  EXPECT_NEAR(reported, expected, 0.15 * expected);
+  EXPECT_NEAR(spread, expected, 0.25 * expected);
 }
 
 TEST(ControlVariate, RefusesMismatchedInput) {

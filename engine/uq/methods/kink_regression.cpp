@@ -14,6 +14,7 @@
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
 
@@ -21,7 +22,7 @@ namespace hps::uq {
 namespace {
 
 struct SlabMoments {
-  Eigen::VectorXd mean, variance, mean_error, variance_error;
+  Eigen::VectorXd mean, variance;
 };
 
 }  // namespace
@@ -56,7 +57,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // 3. A sparse expansion per slab, in its own coordinates.
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
   const Eigen::Index outputs = values.rows();
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs);
   std::vector<SlabMoments> per_slab;
   bool valid = true;
   std::vector<SlabSample> samples;
@@ -103,32 +103,31 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
                                  parallel_for);
     }
   });
+  std::vector<chaos::ControlVariateEstimate> unbiased_per_slab;
   for (std::size_t k = 0; k < fitted; ++k) {
     const SparseStudyFit& fit = *fits[k];
-    const chaos::ControlVariateEstimate& cv = fit.moments;
-    SlabMoments m{fit.fit.expansion.mean(), fit.fit.expansion.variance(), Eigen::VectorXd(), Eigen::VectorXd()};
-    m.mean_error = (m.mean - cv.mean).cwiseAbs() + 2.0 * cv.mean_standard_error;
-    m.variance_error = (m.variance - cv.variance).cwiseAbs() + 2.0 * cv.variance_standard_error;
-    mean += slabs[k].mass * m.mean;
-    per_slab.push_back(std::move(m));
+    per_slab.push_back({fit.fit.expansion.mean(), fit.fit.expansion.variance()});
+    unbiased_per_slab.push_back(fit.moments);
   }
 
   Result result = study.result_frame();
   if (valid) {
-    // The law of total variance over the slabs, and the errors combined alike.
-    Eigen::VectorXd variance = Eigen::VectorXd::Zero(outputs), mean_error = Eigen::VectorXd::Zero(outputs),
-                    variance_error = Eigen::VectorXd::Zero(outputs);
+    // The law of total variance over the slabs' expansions. Their error is
+    // bounded by the distance to the slabs' unbiased control variates, signed
+    // sums over the slabs, plus two of those estimates' standard errors,
+    // which add up in squares since the slabs' closed loops are independent.
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), variance = mean;
+    for (std::size_t k = 0; k < slabs.size(); ++k) mean += slabs[k].mass * per_slab[k].mean;
     for (std::size_t k = 0; k < slabs.size(); ++k) {
-      const SlabMoments& m = per_slab[k];
-      const Eigen::ArrayXd offset = (m.mean - mean).array();
-      variance += slabs[k].mass * (m.variance.array() + offset.square()).matrix();
-      mean_error += slabs[k].mass * m.mean_error;
-      variance_error += slabs[k].mass * (m.variance_error.array() + 2.0 * offset.abs() * m.mean_error.array()).matrix();
+      const Eigen::ArrayXd offset = (per_slab[k].mean - mean).array();
+      variance += slabs[k].mass * (per_slab[k].variance.array() + offset.square()).matrix();
     }
+    const StratifiedMoments unbiased = stratified_moments(slab_masses(slabs), unbiased_per_slab);
     result.mean = study.reshape(mean);
     result.variance = study.reshape(variance);
-    result.mean_error = study.reshape(mean_error);
-    result.variance_error = study.reshape(variance_error);
+    result.mean_error = study.reshape((mean - unbiased.mean).cwiseAbs() + 2.0 * unbiased.mean_standard_error);
+    result.variance_error =
+        study.reshape((variance - unbiased.variance).cwiseAbs() + 2.0 * unbiased.variance_standard_error);
   } else {
     const Eigen::MatrixXd none =
         Eigen::MatrixXd::Constant(study.quantities(), study.instants(), std::numeric_limits<double>::quiet_NaN());

@@ -18,8 +18,9 @@
 //  3. Each slab's closed loops get their own sparse expansion in (u, ζ), a
 //     smooth function there (engine/uq/methods/sparse_fit.hpp). Mean and
 //     variance are the slabs' combined by their masses (the law of total
-//     variance); their errors, the slabs' regression errors
-//     (|expansion − control variate| + 2 s.e.) combined the same way.
+//     variance). Their errors: the distance to the stratified control
+//     variate of the same closed loops (stratified_moments.hpp) plus two of
+//     its standard errors.
 //
 // The surrogate (Sobol indices, skewness, kurtosis, quantiles) is one sparse
 // expansion of every run in the original germs. No switch in the pilot: the

@@ -162,6 +162,13 @@ SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStu
   return out;
 }
 
+std::vector<double> slab_masses(const std::vector<Slab>& slabs) {
+  std::vector<double> masses;
+  masses.reserve(slabs.size());
+  for (const Slab& slab : slabs) masses.push_back(slab.mass);
+  return masses;
+}
+
 SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& study_runs, std::size_t k) {
   const Slab& slab = runs.slabs[k];
   const Eigen::Index pilot_runs = runs.pilot_xi.cols();

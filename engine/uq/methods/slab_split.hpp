@@ -63,6 +63,9 @@ SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& st
 // A slab with fewer successful closed loops than this gives no moments.
 inline constexpr int kMinimumSlabSuccesses = 10;
 
+// The slabs' standard normal masses, in order.
+std::vector<double> slab_masses(const std::vector<Slab>& slabs);
+
 // The report of such a split: what the pilot found, the cuts, each slab's
 // closed loops and the pilot's.
 RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs);

@@ -12,6 +12,7 @@
 #include "hps/uq/methods/control_variate_mc.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
 
@@ -38,7 +39,6 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
 
   // Per slab: the cross-fitted control variate of its closed loops.
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), mean_se2 = mean;
   std::vector<chaos::ControlVariateEstimate> per_slab;
   std::vector<Eigen::MatrixXd> slab_values;
   bool valid = true;
@@ -61,7 +61,6 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
                                options.gpc, parallel_for);
   });
   for (std::size_t k = 0; k < fitted; ++k) {
-    const Slab& slab = runs.slabs[k];
     SlabSample& sample = samples[k];
     const Eigen::Index m = sample.values.cols();
     const SparseStudyFit& fit = *fits[k];
@@ -70,8 +69,6 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
       s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
     }
     per_slab.push_back(fit.moments);
-    mean += slab.mass * fit.moments.mean;
-    mean_se2 += (slab.mass * slab.mass * fit.moments.mean_standard_error.array().square()).matrix();
     slab_values.push_back(std::move(sample.values));
     used += m;
   }
@@ -84,19 +81,14 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   result.mean_standard_error = result.variance_standard_error = result.minimum = result.maximum = none;
   // The weighted sample's central moments (each run weighs its slab's mass
   // over its runs), for the higher moments and plain Monte Carlo's errors.
-  Eigen::VectorXd variance_se2 = Eigen::VectorXd::Zero(outputs);
+  StratifiedMoments strata;
   Eigen::ArrayXd m2 = Eigen::ArrayXd::Zero(outputs), m3 = m2, m4 = m2;
   if (valid) {
-    Eigen::VectorXd variance = Eigen::VectorXd::Zero(outputs);
+    strata = stratified_moments(slab_masses(runs.slabs), per_slab);
+    const Eigen::VectorXd& mean = strata.mean;
     Eigen::ArrayXd low = Eigen::ArrayXd::Constant(outputs, std::numeric_limits<double>::infinity()), high = -low;
     for (std::size_t k = 0; k < per_slab.size(); ++k) {
-      const chaos::ControlVariateEstimate& c = per_slab[k];
       const double w = runs.slabs[k].mass;
-      const Eigen::ArrayXd offset = (c.mean - mean).array();
-      variance += (w * (c.variance.array().max(0.0) + offset.square())).matrix();
-      variance_se2 += (w * w * (c.variance_standard_error.array().square() +
-                                4.0 * offset.square() * c.mean_standard_error.array().square()))
-                          .matrix();
       const Eigen::MatrixXd& y = slab_values[k];
       const double per_run = w / static_cast<double>(y.cols());
       for (Eigen::Index j = 0; j < y.cols(); ++j) {
@@ -109,9 +101,9 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
       }
     }
     result.mean = study.reshape(mean);
-    result.variance = study.reshape(variance);
-    result.mean_standard_error = study.reshape(mean_se2.cwiseSqrt());
-    result.variance_standard_error = study.reshape(variance_se2.cwiseSqrt());
+    result.variance = study.reshape(strata.variance);
+    result.mean_standard_error = study.reshape(strata.mean_standard_error);
+    result.variance_standard_error = study.reshape(strata.variance_standard_error);
     result.skewness = study.reshape((m3 / m2.pow(1.5)).matrix());
     result.kurtosis = study.reshape((m4 / m2.square()).matrix());
     result.minimum = study.reshape(low.matrix());
@@ -129,9 +121,11 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
       const int q = static_cast<int>(o % study.quantities());
       const double plain_mean_se2 = m2(o) / n, plain_variance_se2 = (m4(o) - m2(o) * m2(o)) / n;
       const double floor = result.resolution.size() == study.quantities() ? result.resolution(q) : 0.0;
-      if (!(std::sqrt(m2(o)) > floor) || !(mean_se2(o) > 0.0) || !(variance_se2(o) > 0.0)) continue;
-      mean_ratio.push_back(plain_mean_se2 / mean_se2(o));
-      variance_ratio.push_back(plain_variance_se2 / variance_se2(o));
+      const double mean_se2 = std::pow(strata.mean_standard_error(o), 2);
+      const double variance_se2 = std::pow(strata.variance_standard_error(o), 2);
+      if (!(std::sqrt(m2(o)) > floor) || !(mean_se2 > 0.0) || !(variance_se2 > 0.0)) continue;
+      mean_ratio.push_back(plain_mean_se2 / mean_se2);
+      variance_ratio.push_back(plain_variance_se2 / variance_se2);
     }
     s.mean_variance_reduction = median_variance_reduction(mean_ratio);
     s.variance_variance_reduction = median_variance_reduction(variance_ratio);

@@ -19,9 +19,8 @@
 //  2. In each slab, the cross-fitted control variate of its closed loops
 //     (sparse_fit.hpp, engine/chaos/control_variate.hpp): unbiased mean and
 //     variance in the slab, with standard errors.
-//  3. Mean Σ w_k μ_k and variance Σ w_k (σ²_k + (μ_k − μ)²) over the slabs
-//     of mass w_k; the squared standard errors add up weighted by w_k²
-//     (the variance's with the offset's share, 4 (μ_k − μ)² s.e.(μ_k)²).
+//  3. The mean and variance over the slabs, with standard errors
+//     (stratified_moments.hpp).
 //
 // No switch in the pilot: one slab, the same design of the rest. The pilot's
 // runs are not random and enter no moment; skewness, kurtosis, minimum and

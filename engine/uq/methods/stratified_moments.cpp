@@ -1,0 +1,43 @@
+#include "hps/uq/methods/stratified_moments.hpp"
+
+#include <stdexcept>
+
+namespace hps::uq {
+
+StratifiedMoments stratified_moments(const std::vector<double>& masses,
+                                     const std::vector<chaos::ControlVariateEstimate>& per_slab) {
+  if (masses.size() != per_slab.size() || per_slab.empty()) {
+    throw std::invalid_argument("stratified_moments: expected one estimate per slab");
+  }
+  const Eigen::Index outputs = per_slab.front().mean.size();
+  for (const chaos::ControlVariateEstimate& c : per_slab) {
+    if (c.mean.size() != outputs || c.variance.size() != outputs || c.mean_standard_error.size() != outputs ||
+        c.variance_standard_error.size() != outputs || c.mean_variance_covariance.size() != outputs) {
+      throw std::invalid_argument("stratified_moments: expected every slab's estimate of one output count");
+    }
+  }
+  StratifiedMoments s;
+  s.mean = Eigen::VectorXd::Zero(outputs);
+  Eigen::ArrayXd mean_se2 = Eigen::ArrayXd::Zero(outputs), variance_se2 = mean_se2;
+  for (std::size_t k = 0; k < masses.size(); ++k) {
+    const double w = masses[k];
+    s.mean += w * per_slab[k].mean;
+    mean_se2 += w * w * per_slab[k].mean_standard_error.array().square();
+  }
+  s.variance = Eigen::VectorXd::Zero(outputs);
+  for (std::size_t k = 0; k < masses.size(); ++k) {
+    const chaos::ControlVariateEstimate& c = per_slab[k];
+    const double w = masses[k];
+    const Eigen::ArrayXd offset = (c.mean - s.mean).array();
+    s.variance += (w * (c.variance.array().max(0.0) + offset.square())).matrix();
+    variance_se2 += w * w *
+                    (c.variance_standard_error.array().square() +
+                     4.0 * offset.square() * c.mean_standard_error.array().square() +
+                     4.0 * offset * c.mean_variance_covariance.array());
+  }
+  s.mean_standard_error = mean_se2.sqrt().matrix();
+  s.variance_standard_error = variance_se2.max(0.0).sqrt().matrix();
+  return s;
+}
+
+}  // namespace hps::uq
