@@ -92,13 +92,14 @@ bool killed(const hps::testing::Command& c) { return c.exit_code == -1 || c.exit
 
 // SIGKILL after the 1st checkpoint, then the 2nd of a resume on another
 // thread count, then a resume to the end: the risk.json of an uninterrupted
-// run, byte for byte, for Monte Carlo (a checkpoint per batch of 1024 loops:
-// 1024 + 76 per event, so the second kill falls in the second event) and
-// subset simulation (one per step of the chains, the kills in its levels).
+// run, byte for byte, for Monte Carlo (a checkpoint per batch of 1024 loops,
+// both events on the same loops: 3 × 1024 + 28, so the second kill falls
+// after the third batch and the last resume runs the fourth) and subset
+// simulation (one per step of the chains, the kills in its levels).
 TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());
-  for (const std::string& options : {std::string(" --method mc --max-runs 1100"),
+  for (const std::string& options : {std::string(" --method mc --max-runs 3100"),
                                     std::string(" --method subset --subset-chains plain --level-runs 100 "
                                                 "--max-runs 400"),
                                     std::string(" --method subset --level-runs 100 --max-runs 440"),
@@ -192,6 +193,40 @@ TEST(CliRisk, SubsetLevelSizeFromTheBudgetIsSaid) {
   const auto tiny = hps(base + " --max-runs 60 --out " + small.string());
   EXPECT_EQ(tiny.exit_code, 2) << tiny.output;
   EXPECT_NE(tiny.output.find("--level-runs"), std::string::npos) << tiny.output;
+}
+
+// Progress on stderr, as `hps run` reports it (a line every 5 s and one at
+// the end when stderr is not a terminal): the closed loops of both events'
+// one set of loops; nothing with --no-progress, the same risk.json.
+TEST(CliRisk, ProgressOnStderrUnlessNoProgress) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  const std::string base = "risk " + scenario.string() + " --method mc --max-runs 200 --seed 3 --threads 2";
+  const fs::path reported = folder.path() / "reported", quiet = folder.path() / "quiet";
+  const fs::path err = folder.path() / "stderr.txt", quiet_err = folder.path() / "quiet_stderr.txt";
+  // The subshell's stderr to a file, its stdout to the test.
+  const auto run = hps::testing::run_command("{ " + std::string(HPS_BINARY) + " " + base + " --out " +
+                                             reported.string() + " 2>" + err.string() + "; }");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string progress = hps::testing::file_text(err);
+  EXPECT_NE(progress.find("progress: 200/200 closed loops, "), std::string::npos) << progress;
+  EXPECT_EQ(progress.find("/400"), std::string::npos) << progress;  // one set of loops for both events
+  EXPECT_EQ(run.output.find("progress:"), std::string::npos) << run.output;  // not on stdout
+  const auto silent = hps::testing::run_command("{ " + std::string(HPS_BINARY) + " " + base + " --no-progress --out " +
+                                                quiet.string() + " 2>" + quiet_err.string() + "; }");
+  ASSERT_EQ(silent.exit_code, 0) << silent.output;
+  EXPECT_EQ(hps::testing::file_text(quiet_err), "");
+  EXPECT_EQ(hps::testing::file_text(quiet / "risk.json"), hps::testing::file_text(reported / "risk.json"));
+}
+
+TEST(CliRisk, AnEventNamedTwiceIsBadInput) {
+  TestFolder folder;
+  const fs::path scenario = write_scenario(folder.path());
+  const fs::path out = folder.path() / "o";
+  const auto run = hps("risk " + scenario.string() + " --method mc --event warm --event warm --out " + out.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--event: \"warm\" is named twice"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(CliRisk, UnknownEventIsBadInput) {

@@ -87,7 +87,8 @@ INSTANTIATE_TEST_SUITE_P(Studies, MpiRanks, ::testing::ValuesIn(rank_cases()),
                          });
 
 // `mpirun -np K hps risk ...`: every batch of closed loops shared among the
-// ranks, the risk.json of one process, byte for byte; checkpoints refused.
+// ranks, the risk.json of one process, byte for byte (Monte Carlo: both
+// events on one set of loops); checkpoints refused.
 TEST(Mpi, RiskOnRanksWritesTheRiskJsonOfOneRun) {
 #ifndef HPS_MPI_FOUND
   GTEST_SKIP() << "skipped: MPI not found (install libopenmpi-dev and openmpi-bin, configure again)";
@@ -95,12 +96,13 @@ TEST(Mpi, RiskOnRanksWritesTheRiskJsonOfOneRun) {
   const TestFolder dir;
   const fs::path events = dir / "cstr_events.toml";
   std::ofstream(events) << hps::testing::file_text(scenario("cstr_paper.toml"))
-                        << "\n[[events]]\nname = \"warm\"\nquantity = \"T\"\nabove = 3.7\nwindow = [0.025, 3.0]\n";
+                        << "\n[[events]]\nname = \"warm\"\nquantity = \"T\"\nabove = 3.7\nwindow = [0.025, 3.0]\n"
+                        << "\n[[events]]\nname = \"strong_cooling\"\nquantity = \"u2\"\nbelow = -60.0\n";
   const std::vector<std::pair<std::string, int>> cases = {
-      {" --method subset --subset-chains plain --level-runs 100 --max-runs 400", 2},
-      {" --method subset --level-runs 100 --max-runs 440", 3},
+      {" --event warm --method subset --subset-chains plain --level-runs 100 --max-runs 400", 2},
+      {" --event warm --method subset --level-runs 100 --max-runs 440", 3},
       {" --method mc --max-runs 300", 3},
-      {" --method importance --max-runs 150", 2},
+      {" --event warm --method importance --max-runs 150", 2},
   };
   for (const auto& [options, ranks] : cases) {
     SCOPED_TRACE(options);

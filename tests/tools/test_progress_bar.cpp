@@ -59,5 +59,17 @@ TEST(ProgressBar, RedrawsALiveBarOnATerminal) {
   std::fclose(f);
 }
 
+// `hps risk` counts closed loops, in batches: the unit is said.
+TEST(ProgressBar, SaysWhatItCounts) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  ProgressBar bar(f, false);
+  bar.set_unit("closed loops");
+  bar.on_sample(at(4, 2.0));
+  bar.on_finish(at(10, 5.0));
+  EXPECT_EQ(contents(f), "progress: 10/10 closed loops, 2.0 closed loops/s, ETA 0 s, 0 failed\n");
+  std::fclose(f);
+}
+
 }  // namespace
 }  // namespace hps::cli

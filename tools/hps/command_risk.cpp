@@ -7,6 +7,7 @@
 #include "hps/uq/reliability/pareto_tail.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/event_risks.hpp"
+#include "tools/hps/progress_bar.hpp"
 
 namespace hps::cli {
 namespace {
@@ -93,7 +94,12 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribu
                 args.method.c_str(), options.confidence, static_cast<unsigned long long>(options.seed));
     std::fflush(stdout);
   }
-  run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event_risk : nullptr, spread.get());
+  // Only the writer reports, as `hps run`'s rank 0 does: the closed loops it
+  // counts are every rank's.
+  ProgressBar bar;
+  bar.set_unit("closed loops");
+  run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event_risk : nullptr, spread.get(),
+                 nullptr, args.progress && writer ? &bar : nullptr);
   if (writer) {
     if (ranked) std::printf("hps: %d MPI ranks\n", distribution->ranks());
     std::printf("wrote %s/%s\n", folder.c_str(), args.shard.empty() ? "risk.json" : kRiskShardFile);

@@ -1,5 +1,6 @@
 #include "tools/hps/event_risks.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -172,6 +173,9 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
       throw std::invalid_argument("--event: " + scenario.source + " has no event \"" + name + "\" (its events:" + known +
                                   ")");
     }
+    if (std::find(chosen.begin(), chosen.end(), found) != chosen.end()) {
+      throw std::invalid_argument("--event: \"" + name + "\" is named twice (each event is estimated once)");
+    }
     chosen.push_back(found);
   }
   if (chosen.empty()) {
@@ -182,7 +186,7 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
                          const std::function<void(const EventRisk&)>& report, rel::BatchSpread* spread,
-                         const rel::RiskCheckpoint* merged) {
+                         const rel::RiskCheckpoint* merged, uq::RunObserver* progress) {
   namespace fs = std::filesystem;
   RiskStudy study;
   study.options = risk_options(args, scenario);
@@ -258,20 +262,35 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
   if (sharded) {
     for (const uq::Event* e : events) shard_file.events.emplace_back(e->name, rel::RiskJournal{});
   }
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    rel::RiskOptions options = study.options;
-    options.spread = spread;
-    if (checkpointed) {
-      options.journal = &checkpoint.events[i].second;
-      options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
+  rel::RiskOptions options = study.options;
+  options.spread = spread;
+  options.observer = progress;
+  if (checkpointed) options.on_batch = [&](const rel::RiskJournal&) { writer.after_batch(checkpoint); };
+  const auto journal = [&](std::size_t i) -> rel::RiskJournal* {
+    if (sharded) return &shard_file.events[i].second;
+    return checkpointed ? &checkpoint.events[i].second : nullptr;
+  };
+  if (options.method == rel::RiskMethod::MonteCarlo) {
+    // One set of closed loops answers every event (estimate_monte_carlo_risks).
+    std::vector<rel::RiskJournal*> journals;
+    if (checkpointed || sharded) {
+      for (std::size_t i = 0; i < events.size(); ++i) journals.push_back(journal(i));
     }
-    if (sharded) options.journal = &shard_file.events[i].second;
-    try {
-      study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
-    } catch (const InvalidSetting& e) {  // the level size from the budget, known after the surrogate's fit
-      throw_risk_problems(e.problems());
+    std::vector<rel::RiskEstimate> estimates = rel::estimate_monte_carlo_risks(scenario, events, options, journals);
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      study.events.push_back({events[i], std::move(estimates[i])});
+      if (report && !sharded) report(study.events.back());
     }
-    if (report && !sharded) report(study.events.back());
+  } else {
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      options.journal = journal(i);
+      try {
+        study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
+      } catch (const InvalidSetting& e) {  // the level size from the budget, known after the surrogate's fit
+        throw_risk_problems(e.problems());
+      }
+      if (report && !sharded) report(study.events.back());
+    }
   }
   if (sharded) {
     // What `hps merge` needs besides the closed loops: which share this is,

@@ -62,10 +62,16 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 // returned (and reported) are not the events'. With `merged` (hps merge: the
 // shards' closed loops interleaved, with their identity) the estimates
 // start from it as from a checkpoint, which must be of the same estimates.
+//
+// Monte Carlo estimates every event on one set of closed loops
+// (estimate_monte_carlo_risks), reporting them all at its end; the other
+// methods estimate one event after the other. `progress` (may be null) is
+// told how the closed loops advance (RiskOptions::observer).
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
                          const std::function<void(const EventRisk&)>& report,
                          uq::reliability::BatchSpread* spread = nullptr,
-                         const uq::reliability::RiskCheckpoint* merged = nullptr);
+                         const uq::reliability::RiskCheckpoint* merged = nullptr,
+                         uq::RunObserver* progress = nullptr);
 
 inline constexpr const char* kRiskShardFile = "risk_shard.hpsstate";
 

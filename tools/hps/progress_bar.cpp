@@ -32,11 +32,11 @@ void ProgressBar::print(const uq::RunProgress& p, bool final_line) {
     const int filled = p.total > 0 ? static_cast<int>(width * p.done / p.total) : width;
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(width, '-');
-    std::fprintf(out_, "\r[%s] %lld/%lld samples  %.1f/s  ETA %.0f s  %lld failed%s", bar.c_str(), done, total, rate,
-                 eta, failed, final_line ? "\n" : "");
+    std::fprintf(out_, "\r[%s] %lld/%lld %s  %.1f/s  ETA %.0f s  %lld failed%s", bar.c_str(), done, total,
+                 unit_.c_str(), rate, eta, failed, final_line ? "\n" : "");
   } else {
-    std::fprintf(out_, "progress: %lld/%lld samples, %.1f samples/s, ETA %.0f s, %lld failed\n", done, total, rate,
-                 eta, failed);
+    std::fprintf(out_, "progress: %lld/%lld %s, %.1f %s/s, ETA %.0f s, %lld failed\n", done, total, unit_.c_str(), rate,
+                 unit_.c_str(), eta, failed);
   }
   std::fflush(out_);
 }

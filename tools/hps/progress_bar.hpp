@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 #include "hps/uq/study/run_observer.hpp"
 
@@ -17,6 +19,9 @@ class ProgressBar : public uq::RunObserver {
   // For tests: the terminal decision without asking the stream.
   ProgressBar(std::FILE* out, bool terminal) : out_(out), terminal_(terminal) {}
 
+  // What is counted ("samples" by default; `hps risk`: "closed loops").
+  void set_unit(std::string unit) { unit_ = std::move(unit); }
+
   void on_sample(const uq::RunProgress& progress) override;
   void on_finish(const uq::RunProgress& progress) override;
 
@@ -25,6 +30,7 @@ class ProgressBar : public uq::RunObserver {
 
   std::FILE* out_;
   bool terminal_;
+  std::string unit_ = "samples";
   double printed_at_ = 0.0;  // elapsed seconds of the last report
   std::int64_t printed_done_ = -1;
 };

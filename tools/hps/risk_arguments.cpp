@@ -36,6 +36,7 @@ void RiskArguments::add_to(CLI::App& cmd) {
                  "Write the closed loops run so far to the output folder at most this often (0: after every batch)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd.add_flag("!--no-progress", progress, "No progress reports on stderr");
   cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
 }
 

@@ -34,6 +34,7 @@ struct RiskArguments {
   std::string shard;  // "i/K", or empty
   double checkpoint_seconds = 5.0;
   bool checkpoint_seconds_given = false;
+  bool progress = true;  // --no-progress clears it: no report on stderr
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
 
   void add_to(CLI::App& command);

@@ -10,19 +10,25 @@ std::pair<Eigen::Index, Eigen::Index> batch_share(Eigen::Index n, int index, int
   return {at(index), at(index + 1)};
 }
 
-LimitStateValues SpreadLimitState::evaluate(const Eigen::MatrixXd& z) {
+std::vector<LimitStateValues> SpreadEventLimitStates::evaluate(const Eigen::MatrixXd& z) {
   const auto [first, end] = batch_share(z.cols(), spread_.index(), spread_.count());
   const Eigen::MatrixXd share = z.middleCols(first, end - first);
-  LimitStateValues mine;
+  std::vector<LimitStateValues> mine;
   if (share.cols() > 0) {
     mine = inner_.evaluate(share);
   } else {
-    mine.g.resize(0);
-    mine.time.resize(0);
+    mine.resize(static_cast<std::size_t>(inner_.events()));
+    for (LimitStateValues& v : mine) {
+      v.g.resize(0);
+      v.time.resize(0);
+    }
   }
-  LimitStateValues all = spread_.gather(mine);
-  if (all.g.size() != z.cols() || all.time.size() != z.cols()) {
-    throw std::runtime_error("the processes' shares of a batch of closed loops do not add up to the batch");
+  std::vector<LimitStateValues> all;
+  for (const LimitStateValues& v : mine) {
+    all.push_back(spread_.gather(v));
+    if (all.back().g.size() != z.cols() || all.back().time.size() != z.cols()) {
+      throw std::runtime_error("the processes' shares of a batch of closed loops do not add up to the batch");
+    }
   }
   return all;
 }

@@ -8,6 +8,7 @@
 // that ran it, so the estimate has the bits of one process.
 
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -30,17 +31,19 @@ class BatchSpread {
 // (contiguous shares, as even as they can be).
 std::pair<Eigen::Index, Eigen::Index> batch_share(Eigen::Index n, int index, int count);
 
-// The inner limit state on this process's share of each batch, the rest
-// from the others through `spread`.
-class SpreadLimitState final : public LimitState {
+// The inner events' limit states on this process's share of each batch,
+// the rest from the others through `spread` (one gather per event, in event
+// order, on every process).
+class SpreadEventLimitStates final : public EventLimitStates {
  public:
-  SpreadLimitState(LimitState& inner, BatchSpread& spread) : inner_(inner), spread_(spread) {}
+  SpreadEventLimitStates(EventLimitStates& inner, BatchSpread& spread) : inner_(inner), spread_(spread) {}
   int dimension() const override { return inner_.dimension(); }
-  LimitStateValues evaluate(const Eigen::MatrixXd& z) override;
+  int events() const override { return inner_.events(); }
+  std::vector<LimitStateValues> evaluate(const Eigen::MatrixXd& z) override;
   Eigen::VectorXd parameters(const Eigen::Ref<const Eigen::VectorXd>& z) const override { return inner_.parameters(z); }
 
  private:
-  LimitState& inner_;
+  EventLimitStates& inner_;
   BatchSpread& spread_;
 };
 

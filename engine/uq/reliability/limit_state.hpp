@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -30,6 +31,21 @@ class LimitState {
   // The model's parameters at a point (for the record of hits); z itself for
   // an analytic limit state.
   virtual Eigen::VectorXd parameters(const Eigen::Ref<const Eigen::VectorXd>& z) const { return z; }
+};
+
+// Several events' limit states on one evaluation of each point: the closed
+// loop at a point answers every event on its trajectory, so the events'
+// values come from one run of the batch (closed_loop_limit_state.hpp).
+class EventLimitStates {
+ public:
+  virtual ~EventLimitStates() = default;
+  virtual int dimension() const = 0;
+  virtual int events() const = 0;
+  // Every event's values at the columns of z, in event order; each as
+  // LimitState::evaluate would give it (failed_runs counts the batch's
+  // failed closed loops, the same for every event).
+  virtual std::vector<LimitStateValues> evaluate(const Eigen::MatrixXd& z) = 0;
+  virtual Eigen::VectorXd parameters(const Eigen::Ref<const Eigen::VectorXd>& z) const = 0;
 };
 
 // g given as a function of one point; evaluated serially (tests, surrogates).

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "hps/uq/reliability/limit_state.hpp"
 #include "hps/uq/reliability/risk_estimate.hpp"
@@ -21,5 +22,12 @@ struct MonteCarloRiskOptions {
 // that hit, its Clopper–Pearson interval (the zero-failure bound when none
 // hit) and CoV √((1 − p)/(n p)).
 RiskEstimate estimate_monte_carlo(LimitState& g, const MonteCarloRiskOptions& options);
+
+// The same for several events at once: the very points the estimate of one
+// event draws, every batch handed to each event's limit state in turn (which
+// may answer them all from one run: shared_batch.hpp), so each event's
+// estimate has the bits of its estimate alone.
+std::vector<RiskEstimate> estimate_monte_carlo(const std::vector<LimitState*>& events,
+                                               const MonteCarloRiskOptions& options);
 
 }  // namespace hps::uq::reliability

@@ -10,6 +10,7 @@
 
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
+#include "hps/uq/reliability/event_loops.hpp"
 #include "hps/uq/reliability/importance_sampling.hpp"
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
 #include "hps/uq/reliability/subset_level_size.hpp"
@@ -37,7 +38,7 @@ Surrogate fit_surrogate(const Scenario& scenario, const Event& event, const Risk
   study.method = Method::Gpc;
   study.threads = threads;
   study.noise_probes = 0;
-  study.observer = nullptr;
+  study.observer = o.observer;  // its closed loops are the estimate's too
   RunSummary summary;
   // Fitted on loops that watch what the event's closed loops watch, so that
   // the surrogate models the same worst margin.
@@ -93,6 +94,15 @@ LevelSizeChoice level_size_from_budget(std::int64_t budget, double p, SubsetChai
   }
   return c;
 }
+EventLoopsOptions event_loops_options(const RiskOptions& o, int threads) {
+  EventLoopsOptions l;
+  l.threads = threads;
+  l.spread = o.spread;
+  l.shard = o.shard;
+  l.observer = o.observer;
+  return l;
+}
+
 }  // namespace
 
 std::vector<SettingProblem> validate(const RiskOptions& o) {
@@ -145,20 +155,7 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& o) {
   throw_if_any(validate(scenario, event, o));
   const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
-  ClosedLoopLimitState loops(scenario, event, threads);
-  std::optional<SpreadLimitState> spread;
-  if (o.spread) spread.emplace(loops, *o.spread);
-  LimitState& shared = spread ? static_cast<LimitState&>(*spread) : loops;
-  RiskJournal unrecorded;
-  JournaledLimitState journaled(shared, o.journal ? *o.journal : unrecorded, o.on_batch);
-  std::optional<ShardLimitState> sharded;
-  if (o.shard) {
-    if (!o.journal) throw std::invalid_argument("estimate_risk: a shard needs a journal for its closed loops");
-    sharded.emplace(shared, *o.shard, *o.journal);
-  }
-  LimitState& g = sharded ? static_cast<LimitState&>(*sharded)
-                  : o.journal ? static_cast<LimitState&>(journaled)
-                              : shared;
+  if (o.shard && !o.journal) throw std::invalid_argument("estimate_risk: a shard needs a journal for its closed loops");
 
   RiskMethod method = o.method;
   std::int64_t budget = o.max_runs;
@@ -219,6 +216,14 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
     level_runs_choice = c.reason;
   }
 
+  // Monte Carlo and importance sampling run `budget` points in batches of
+  // 1,024; subset simulation at most `budget`.
+  EventLoopsOptions loop_options = event_loops_options(o, threads);
+  loop_options.journals = {o.journal};
+  loop_options.on_batch = o.journal ? o.on_batch : nullptr;
+  loop_options.expected_runs = expected_runs(budget, MonteCarloRiskOptions{}.batch, o.shard, o.journal);
+  EventLoops loops(scenario, {event}, loop_options);
+  LimitState& g = loops.event(0);
   RiskEstimate e;
   switch (method) {
     case RiskMethod::MonteCarlo: {
@@ -254,6 +259,7 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
       break;
     }
   }
+  loops.finish();
   if (surrogate) {
     if (surrogate->fit) e.surrogate_probability = surrogate->fit->probability;
     e.surrogate_runs = surrogate->runs;
@@ -265,6 +271,39 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
     e.level_runs_choice = level_runs_choice;
   }
   return e;
+}
+
+std::vector<RiskEstimate> estimate_monte_carlo_risks(const Scenario& scenario, const std::vector<const Event*>& events,
+                                                     const RiskOptions& o, const std::vector<RiskJournal*>& journals) {
+  for (const Event* e : events) throw_if_any(validate(scenario, *e, o));
+  if (o.method != RiskMethod::MonteCarlo) throw std::invalid_argument("estimate_monte_carlo_risks: the method is not mc");
+  if (o.journal) throw std::invalid_argument("estimate_monte_carlo_risks: journals are given per event");
+  if (!journals.empty() && journals.size() != events.size()) {
+    throw std::invalid_argument("estimate_monte_carlo_risks: one journal per event, or none");
+  }
+  const int threads = o.threads > 0 ? o.threads : thread_count(scenario.study);
+  MonteCarloRiskOptions mc;
+  mc.runs = o.max_runs;
+  mc.confidence = o.confidence;
+  mc.seed = o.seed;
+  mc.max_recorded_hits = o.max_recorded_hits;
+  std::vector<RiskEstimate> estimates(events.size());
+  for (const std::vector<std::size_t>& group : closed_loop_groups(scenario, events)) {
+    std::vector<Event> group_events;
+    EventLoopsOptions loop_options = event_loops_options(o, threads);
+    for (std::size_t i : group) {
+      group_events.push_back(*events[i]);
+      if (!journals.empty()) loop_options.journals.push_back(journals[i]);
+    }
+    loop_options.on_batch = o.on_batch;
+    loop_options.expected_runs =
+        expected_runs(mc.runs, mc.batch, o.shard, loop_options.journals.empty() ? nullptr : loop_options.journals.front());
+    EventLoops loops(scenario, std::move(group_events), loop_options);
+    std::vector<RiskEstimate> group_estimates = estimate_monte_carlo(loops.events(), mc);
+    loops.finish();
+    for (std::size_t k = 0; k < group.size(); ++k) estimates[group[k]] = std::move(group_estimates[k]);
+  }
+  return estimates;
 }
 
 const char* risk_method_name(RiskMethod method) {

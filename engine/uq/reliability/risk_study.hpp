@@ -12,6 +12,7 @@
 #include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/reliability/risk_shard.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
+#include "hps/uq/study/run_observer.hpp"
 #include "hps/uq/study/scenario.hpp"
 
 namespace hps::uq::reliability {
@@ -54,6 +55,12 @@ struct RiskOptions {
   // and the estimate returned is not the event's — merging the shards'
   // journals and replaying them is. Monte Carlo and importance sampling only.
   std::optional<RiskShard> shard;
+  // Told how the estimate advances (null: nobody): the surrogate's gPC study
+  // as a study's observer, then on_sample after every batch of closed loops
+  // run — RunProgress::done the loops run so far, total those expected (the
+  // budget; less what a journal gives back or other shards run; subset
+  // simulation may stop before) — and on_finish at the end. Not owned.
+  RunObserver* observer = nullptr;
 };
 
 // Every problem of `options`, keyed "risk.<field>"; empty when usable.
@@ -83,5 +90,19 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 // and an event or scenario it cannot estimate, and one keyed risk.max_runs
 // when N from the budget comes out below 10/p0.
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
+
+// Monte Carlo (options.method must be MonteCarlo) of several events on one
+// set of options.max_runs closed loops: every event is evaluated on each
+// loop's trajectory. Each event's estimate has the bits estimate_risk gives
+// it alone with the same options: the points are the same (a function of
+// the seed), and so is each loop. A loop watches one state between instants
+// at most, so events checked on the integration grid that watch differently
+// get loops of their own (closed_loop_groups): one set of loops per group.
+// `journals`: one per event (resuming, or a shard's), or empty; on_batch is
+// called once per batch run, after every event's journal has it;
+// options.journal must be null. The observer is told each group's loops.
+std::vector<RiskEstimate> estimate_monte_carlo_risks(const Scenario& scenario, const std::vector<const Event*>& events,
+                                                     const RiskOptions& options,
+                                                     const std::vector<RiskJournal*>& journals = {});
 
 }  // namespace hps::uq::reliability
