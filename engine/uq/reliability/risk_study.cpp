@@ -94,6 +94,7 @@ LevelSizeChoice level_size_from_budget(std::int64_t budget, double p, SubsetChai
   }
   return c;
 }
+
 EventLoopsOptions event_loops_options(const RiskOptions& o, int threads) {
   EventLoopsOptions l;
   l.threads = threads;
