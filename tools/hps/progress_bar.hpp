@@ -9,10 +9,11 @@
 
 namespace hps::cli {
 
-// The program's progress report of a study: samples done/total, samples/s,
-// ETA and failures so far. A live bar when `out` is a terminal (redrawn at
-// most every 0.1 s), otherwise a line every 5 s — a log stays readable. One
-// bar can serve studies run one after another (compare, converge).
+// The program's progress report of a study: samples (or closed loops:
+// set_unit) done/total, per second, ETA and failures so far. A live bar when
+// `out` is a terminal (redrawn at most every 0.1 s), otherwise a line every
+// 5 s — a log stays readable. One bar can serve studies run one after
+// another (compare, converge, the estimates of hps risk).
 class ProgressBar : public uq::RunObserver {
  public:
   explicit ProgressBar(std::FILE* out = stderr);
