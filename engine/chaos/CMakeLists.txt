@@ -23,6 +23,7 @@ target_sources(hps_engine
     sparse_expansion.cpp
     sampled_moments.cpp
     control_variate.cpp
+    control_variate_coefficient.cpp
     pick_freeze_sobol.cpp
     # Private helpers: included by the .cpp files only.
     detail/boost_policy.hpp
@@ -51,6 +52,7 @@ target_sources(hps_engine
     sparse_expansion.hpp
     sampled_moments.hpp
     control_variate.hpp
+    control_variate_coefficient.hpp
     pick_freeze_sobol.hpp)
 
 # The surrogate's product sums with a separate multiply and add on every CPU

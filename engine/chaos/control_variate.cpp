@@ -3,14 +3,17 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hps/chaos/control_variate_coefficient.hpp"
+
 namespace hps::chaos {
 namespace {
 
-// Per output (row), the standard deviation of the columns of x over √N.
-Eigen::VectorXd standard_error(const Eigen::MatrixXd& x) {
+// Per output (row), the standard deviation of the columns of x over √N,
+// with `fitted` more degrees of freedom taken for coefficients fitted to x.
+Eigen::VectorXd standard_error(const Eigen::MatrixXd& x, int fitted = 0) {
   const double n = static_cast<double>(x.cols());
   const Eigen::MatrixXd centred = x.colwise() - x.rowwise().mean();
-  return (centred.rowwise().squaredNorm() / (n - 1.0) / n).cwiseSqrt();
+  return (centred.rowwise().squaredNorm() / (n - 1.0 - fitted) / n).cwiseSqrt();
 }
 
 }  // namespace
@@ -18,8 +21,8 @@ Eigen::VectorXd standard_error(const Eigen::MatrixXd& x) {
 ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& surrogates, const std::vector<int>& fold,
                                                const Eigen::MatrixXd& xi, const Eigen::MatrixXd& values) {
   const Eigen::Index n = values.cols(), outputs = values.rows();
-  if (n < 2 || xi.cols() != n || static_cast<Eigen::Index>(fold.size()) != n) {
-    throw std::invalid_argument("control_variate_moments: expected at least 2 runs, one point and one fold each");
+  if (n < 3 || xi.cols() != n || static_cast<Eigen::Index>(fold.size()) != n) {
+    throw std::invalid_argument("control_variate_moments: expected at least 3 runs, one point and one fold each");
   }
   for (const int k : fold) {
     if (k < 0 || k >= static_cast<int>(surrogates.size())) {
@@ -35,15 +38,14 @@ ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& sur
   ControlVariateEstimate e;
   e.plain_mean = values.rowwise().mean();
   const Eigen::VectorXd& c = e.plain_mean;
-  const Eigen::MatrixXd shifted = values.colwise() - c;
-  e.plain_variance = shifted.rowwise().squaredNorm() / count;
+  const Eigen::MatrixXd squared = (values.colwise() - c).array().square().matrix();
+  e.plain_variance = squared.rowwise().sum() / count;
   e.plain_mean_standard_error = standard_error(values);
-  e.plain_variance_standard_error = standard_error(shifted.array().square().matrix());
+  e.plain_variance_standard_error = standard_error(squared);
 
-  // f̂ at every run, by its fold's surrogate; the surrogates' exact moments
-  // weighted by their folds' shares.
-  Eigen::MatrixXd predicted(outputs, n);
-  Eigen::VectorXd exact_mean = Eigen::VectorXd::Zero(outputs), exact_second = exact_mean;
+  // The controls at every run, by its fold's surrogate, centred by that
+  // surrogate's exact moments: f̂ − E f̂ and (f̂ − c)² − E (f̂ − c)².
+  Eigen::MatrixXd control(outputs, n), second_control(outputs, n);
   for (std::size_t k = 0; k < surrogates.size(); ++k) {
     std::vector<Eigen::Index> members;
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -53,21 +55,25 @@ ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& sur
     Eigen::MatrixXd points(xi.rows(), static_cast<Eigen::Index>(members.size()));
     for (std::size_t m = 0; m < members.size(); ++m) points.col(static_cast<Eigen::Index>(m)) = xi.col(members[m]);
     const Eigen::MatrixXd y = surrogates[k].evaluate_batch(points);
-    for (std::size_t m = 0; m < members.size(); ++m) predicted.col(members[m]) = y.col(static_cast<Eigen::Index>(m));
-    const double share = static_cast<double>(members.size()) / count;
     const Eigen::VectorXd a0 = surrogates[k].mean();
-    exact_mean += share * a0;
-    exact_second += share * ((a0 - c).array().square().matrix() + surrogates[k].variance());
+    const Eigen::VectorXd exact_second = (a0 - c).array().square().matrix() + surrogates[k].variance();
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const auto column = y.col(static_cast<Eigen::Index>(m));
+      control.col(members[m]) = column - a0;
+      second_control.col(members[m]) = (column - c).array().square().matrix() - exact_second;
+    }
   }
-  const Eigen::MatrixXd residual = values - predicted;
-  const Eigen::MatrixXd predicted_shifted = predicted.colwise() - c;
-  const Eigen::MatrixXd second_residual =
-      (shifted.array().square() - predicted_shifted.array().square()).matrix();
-  e.mean = exact_mean + residual.rowwise().mean();
+  e.mean_coefficient = control_variate_coefficient(values, control);
+  e.second_moment_coefficient = control_variate_coefficient(squared, second_control);
+  const Eigen::MatrixXd influence = values - (control.array().colwise() * e.mean_coefficient.array()).matrix();
+  const Eigen::MatrixXd second_influence =
+      squared - (second_control.array().colwise() * e.second_moment_coefficient.array()).matrix();
+  e.mean = influence.rowwise().mean();
   const Eigen::VectorXd offset = e.mean - c;
-  e.variance = exact_second + second_residual.rowwise().mean() - offset.cwiseAbs2();
-  e.mean_standard_error = standard_error(residual);
-  e.variance_standard_error = standard_error(second_residual - (residual.array().colwise() * (2.0 * offset.array())).matrix());
+  e.variance = second_influence.rowwise().mean() - offset.cwiseAbs2();
+  e.mean_standard_error = standard_error(influence, 1);
+  e.variance_standard_error =
+      standard_error(second_influence - (influence.array().colwise() * (2.0 * offset.array())).matrix(), 1);
   return e;
 }
 
