@@ -2,10 +2,12 @@
 // variate (engine/uq/methods/sparse_fit.hpp), on closed-form functions of
 // eight germs: over repetitions, the control variate's errors against the
 // closed-form means and variances are of the size of its own standard
-// errors.
+// errors; on runs that do not depend on the germs, the standard errors of
+// plain Monte Carlo.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -76,6 +78,51 @@ TEST(SparseFit, ControlVariateErrorsAreTheSizeOfItsStandardErrors) {
   EXPECT_GT(mean_rms, 0.6);
   EXPECT_LT(variance_rms, 4.0);
   EXPECT_GT(variance_rms, 0.6);
+}
+
+// Thin strata as the stratified control variate fits them: 30 runs in ten
+// dimensions whose two outputs are noise independent of the germs (one
+// normal, one lognormal). Each fold's surrogate, chosen and fitted on 24
+// runs, follows their noise and extrapolates at the held-out runs; β keeps
+// the estimate at plain Monte Carlo's on the same runs.
+TEST(SparseFit, ControlVariateOfNoiseIsPlainMonteCarlo) {
+  const std::vector<chaos::Germ> germs(10, chaos::Germ::hermite());
+  const GpcOptions options;
+  const chaos::ParallelFor parallel_for = parallel_for_on_threads(2);
+  const int repetitions = 40, runs = 30;
+  double worst_mean = 0.0, worst_variance = 0.0, mean_z2 = 0.0, avg_mean = 0.0, avg_variance = 0.0;
+  for (int r = 0; r < repetitions; ++r) {
+    std::mt19937_64 rng(5000 + static_cast<unsigned>(r));
+    std::normal_distribution<double> normal;
+    Eigen::MatrixXd xi(10, runs), y(2, runs);
+    for (int j = 0; j < runs; ++j) {
+      for (int i = 0; i < 10; ++i) xi(i, j) = normal(rng);
+      y(0, j) = normal(rng);
+      y(1, j) = std::exp(normal(rng));
+    }
+    const chaos::ControlVariateEstimate e = fit_closed_loops(germs, xi, y, 2, options, parallel_for).moments;
+    for (int o = 0; o < 2; ++o) {
+      avg_mean += e.mean_standard_error(o) / e.plain_mean_standard_error(o) / (2 * repetitions);
+      avg_variance += e.variance_standard_error(o) / e.plain_variance_standard_error(o) / (2 * repetitions);
+      worst_mean = std::max(worst_mean, e.mean_standard_error(o) / e.plain_mean_standard_error(o));
+      worst_variance = std::max(worst_variance, e.variance_standard_error(o) / e.plain_variance_standard_error(o));
+    }
+    mean_z2 += std::pow(e.mean(0) / e.mean_standard_error(0), 2) / repetitions;
+  }
+  // Within a few % of plain Monte Carlo's on average and never materially
+  // above (one degree of freedom for β is 2 % at 30 runs, the variance's
+  // offset term a little more), where β = 1 gives several times more on
+  // average and up to hundreds of times at worst.
+  EXPECT_LT(avg_mean, 1.05);
+  EXPECT_GT(avg_mean, 0.97);
+  EXPECT_LT(avg_variance, 1.05);
+  EXPECT_GT(avg_variance, 0.97);
+  EXPECT_LT(worst_mean, 1.2);
+  EXPECT_LT(worst_variance, 1.2);
+  // The normal output's mean 0 at a root mean square z near 1 (0.6-1.4 for
+  // 40 repetitions).
+  EXPECT_LT(std::sqrt(mean_z2), 1.4);
+  EXPECT_GT(std::sqrt(mean_z2), 0.6);
 }
 
 }  // namespace
