@@ -11,10 +11,11 @@
 // every run's held-out pair, clipped to [0, 1]
 // (control_variate_coefficient.hpp): 1 where the surrogate follows the
 // runs, towards 0 where it does not, so the estimate's variance is never
-// materially above plain Monte Carlo's on the same runs (with β = 1, a surrogate that extrapolates wildly at one
-// held-out run makes it many times larger). β is estimated on the runs it
-// corrects, every fold's pairs together: a fold's β from the other folds
-// alone misses the fold's own wild prediction. That biases the estimate by
+// materially above plain Monte Carlo's on the same runs (with β = 1, a
+// surrogate that extrapolates wildly at one held-out run makes it many
+// times larger). β is estimated on the runs it corrects, every fold's pairs
+// together: a fold's β from the other folds alone misses the fold's own
+// wild prediction. That biases the estimate by
 // O(1/N), far below its O(1/√N) standard error.
 //
 // The variance is Var f = E[(f − c)²] − (E f − c)², with the second moment
