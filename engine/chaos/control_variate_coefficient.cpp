@@ -7,7 +7,8 @@ namespace hps::chaos {
 
 Eigen::VectorXd control_variate_coefficient(const Eigen::MatrixXd& y, const Eigen::MatrixXd& g) {
   if (y.rows() != g.rows() || y.cols() != g.cols() || y.cols() < 2) {
-    throw std::invalid_argument("control_variate_coefficient: expected two matrices of the same size, 2 columns or more");
+    throw std::invalid_argument(
+        "control_variate_coefficient: expected two matrices of the same size, 2 columns or more");
   }
   const Eigen::MatrixXd gc = g.colwise() - g.rowwise().mean();
   const Eigen::MatrixXd yc = y.colwise() - y.rowwise().mean();
