@@ -9,6 +9,7 @@
 #include "hps/uq/reliability/risk_checkpoint.hpp"
 #include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
+#include "tests/support/same_estimate.hpp"
 
 // An estimate stopped after some batches and resumed from its journal has
 // the bits of an uninterrupted one and runs only the loops it had not run;
@@ -28,19 +29,6 @@ struct CountedPlane {
 };
 
 struct Stopped {};
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-void expect_same(const rel::RiskEstimate& a, const rel::RiskEstimate& b) {
-  EXPECT_TRUE(same_bits(a.probability, b.probability)) << a.probability << " " << b.probability;
-  EXPECT_TRUE(same_bits(a.lower, b.lower));
-  EXPECT_TRUE(same_bits(a.upper, b.upper));
-  EXPECT_TRUE(same_bits(a.cov, b.cov));
-  EXPECT_EQ(a.runs, b.runs);
-  EXPECT_EQ(a.hits, b.hits);
-  ASSERT_EQ(a.hit_samples.size(), b.hit_samples.size());
-  for (std::size_t i = 0; i < a.hit_samples.size(); ++i) EXPECT_TRUE(same_bits(a.hit_samples[i].margin, b.hit_samples[i].margin));
-}
 
 // Runs `estimate` with a journal, stopping after `stop_after` new batches.
 template <class Estimate>
@@ -70,7 +58,7 @@ void expect_resumes_to_the_same_bits(Estimate estimate, std::size_t stop_after) 
   CountedPlane plane;
   rel::JournaledLimitState g(plane.g, resumed_journal, nullptr);
   const rel::RiskEstimate resumed = estimate(g);
-  expect_same(resumed, whole);
+  hps::testing::expect_same_estimate(resumed, whole);
   EXPECT_EQ(g.replayed(), resumed_journal.batches.size());
   EXPECT_EQ(plane.evaluated, whole_plane.evaluated - already);  // none run twice
   EXPECT_GT(plane.evaluated, 0);

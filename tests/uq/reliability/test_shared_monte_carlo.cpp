@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -11,6 +10,7 @@
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
 #include "hps/uq/reliability/shared_batch.hpp"
+#include "tests/support/same_estimate.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 // Monte Carlo of several events on one set of closed loops: each event's
@@ -21,26 +21,6 @@
 namespace {
 
 namespace rel = hps::uq::reliability;
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-void expect_same(const rel::RiskEstimate& a, const rel::RiskEstimate& b) {
-  EXPECT_TRUE(same_bits(a.probability, b.probability)) << a.probability << " " << b.probability;
-  EXPECT_TRUE(same_bits(a.lower, b.lower));
-  EXPECT_TRUE(same_bits(a.upper, b.upper));
-  EXPECT_TRUE(same_bits(a.cov, b.cov));
-  EXPECT_EQ(a.runs, b.runs);
-  EXPECT_EQ(a.hits, b.hits);
-  EXPECT_EQ(a.failed_runs, b.failed_runs);
-  EXPECT_EQ(a.interval_kind, b.interval_kind);
-  ASSERT_EQ(a.hit_samples.size(), b.hit_samples.size());
-  for (std::size_t i = 0; i < a.hit_samples.size(); ++i) {
-    EXPECT_EQ(a.hit_samples[i].z, b.hit_samples[i].z);
-    EXPECT_TRUE(same_bits(a.hit_samples[i].margin, b.hit_samples[i].margin));
-    EXPECT_TRUE(same_bits(a.hit_samples[i].time, b.hit_samples[i].time) ||
-                (std::isnan(a.hit_samples[i].time) && std::isnan(b.hit_samples[i].time)));
-  }
-}
 
 // Two planes, z0 + z1 > b_k, evaluated together; points counted.
 double plane(int k, const Eigen::Ref<const Eigen::VectorXd>& z) {
@@ -93,7 +73,7 @@ TEST(SharedMonteCarlo, EachEventHasTheBitsOfItsEstimateAloneFromOneRunPerPoint) 
       rel::estimate_monte_carlo(std::vector<rel::LimitState*>{&batch.event(0), &batch.event(1)}, plane_options());
   batch.finish();
   EXPECT_EQ(planes.evaluated, 5000);  // not 10,000
-  for (int k = 0; k < 2; ++k) expect_same(both[k], alone(k));
+  for (int k = 0; k < 2; ++k) hps::testing::expect_same_estimate(both[k], alone(k));
   // The binomial check: 5,000 points at P = 0.01 and 0.05 hit within 4 sd.
   EXPECT_NEAR(both[0].probability, 0.01, 4 * std::sqrt(0.01 * 0.99 / 5000));
   EXPECT_NEAR(both[1].probability, 0.05, 4 * std::sqrt(0.05 * 0.95 / 5000));
@@ -133,7 +113,7 @@ TEST(SharedMonteCarlo, ResumesFromJournalsOfUnequalLengthToTheSameBits) {
       b(batch.event(1), second, [&](const rel::RiskJournal&) { ++batches_written; });
   const std::vector<rel::RiskEstimate> resumed =
       rel::estimate_monte_carlo(std::vector<rel::LimitState*>{&a, &b}, plane_options());
-  for (int k = 0; k < 2; ++k) expect_same(resumed[k], alone(k));
+  for (int k = 0; k < 2; ++k) hps::testing::expect_same_estimate(resumed[k], alone(k));
   EXPECT_EQ(planes.evaluated, 5000 - 1024);  // batches 2-5 (the second event lacked 2 and 3)
   EXPECT_EQ(batches_written, 4);
   EXPECT_EQ(recorder.samples.back().done, 5000 - 1024);
@@ -204,8 +184,8 @@ TEST(SharedMonteCarlo, ClosedLoopEventsHaveTheBitsOfTheirEstimatesAlone) {
   for (std::size_t i = 0; i < events.size(); ++i) {
     SCOPED_TRACE(events[i].name);
     const rel::RiskEstimate single = rel::estimate_risk(s, events[i], o);
-    expect_same(two[i], single);
-    expect_same(one[i], single);
+    hps::testing::expect_same_estimate(two[i], single);
+    hps::testing::expect_same_estimate(one[i], single);
   }
   EXPECT_GT(two[0].hits, 0);
   EXPECT_GE(two[1].hits, two[0].hits);  // between instants too
