@@ -3,6 +3,7 @@
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
+#include "tests/support/same_estimate.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 // The estimators on true closed loops of the paper's CSTR: the same bits on
@@ -24,21 +25,6 @@ hps::uq::Event warm_after_start(const hps::uq::Scenario& s) {
   e.window_start = s.problem.sample_time;
   e.window_end = s.problem.final_time;
   return e;
-}
-
-void expect_same(const rel::RiskEstimate& a, const rel::RiskEstimate& b) {
-  EXPECT_EQ(a.probability, b.probability);
-  EXPECT_EQ(a.cov, b.cov);
-  EXPECT_EQ(a.lower, b.lower);
-  EXPECT_EQ(a.upper, b.upper);
-  EXPECT_EQ(a.runs, b.runs);
-  EXPECT_EQ(a.hits, b.hits);
-  ASSERT_EQ(a.hit_samples.size(), b.hit_samples.size());
-  for (std::size_t i = 0; i < a.hit_samples.size(); ++i) {
-    EXPECT_EQ(a.hit_samples[i].z, b.hit_samples[i].z);
-    EXPECT_EQ(a.hit_samples[i].margin, b.hit_samples[i].margin);
-    EXPECT_EQ(a.hit_samples[i].time, b.hit_samples[i].time);
-  }
 }
 
 // The estimate of `event` with `o` on one thread and on two.
@@ -68,7 +54,7 @@ TEST(ClosedLoopRisk, SubsetSameBitsOnOneAndTwoThreads) {
       on_one_and_two_threads(s, warm_after_start(s), subset_options(rel::SubsetChains::Plain, 100, 300));
   EXPECT_GT(one.hits, 0);
   EXPECT_GE(one.levels.size(), 2u);
-  expect_same(one, two);
+  hps::testing::expect_same_estimate(one, two);
 }
 
 // Delayed acceptance: the 36-loop surrogate first (counted), then chains
@@ -83,7 +69,7 @@ TEST(ClosedLoopRisk, DelayedAcceptanceSubsetSameBitsOnOneAndTwoThreads) {
   ASSERT_GE(one.levels.size(), 2u);
   EXPECT_LT(one.levels[1].screen_pass, 1.0);
   EXPECT_LT(one.levels[1].runs, 90);  // 90 candidates, some screened out
-  expect_same(one, two);
+  hps::testing::expect_same_estimate(one, two);
 }
 
 // N from the budget (samples_per_level 0): sized on the surrogate's P, the
@@ -95,7 +81,7 @@ TEST(ClosedLoopRisk, SubsetLevelSizeFromTheBudget) {
   const hps::uq::Event warm = warm_after_start(s);
   const rel::RiskOptions o = subset_options(rel::SubsetChains::DelayedAcceptance, 0, 36 + 400);
   const auto [one, two] = on_one_and_two_threads(s, warm, o);
-  expect_same(one, two);
+  hps::testing::expect_same_estimate(one, two);
   EXPECT_EQ(one.level_runs, two.level_runs);
   ASSERT_GE(one.level_runs, 100);
   EXPECT_EQ(one.level_runs % 10, 0);
@@ -107,7 +93,7 @@ TEST(ClosedLoopRisk, SubsetLevelSizeFromTheBudget) {
   given.samples_per_level = one.level_runs;
   given.threads = 2;
   const rel::RiskEstimate explicit_n = rel::estimate_risk(s, warm, given);
-  expect_same(one, explicit_n);
+  hps::testing::expect_same_estimate(one, explicit_n);
   EXPECT_EQ(explicit_n.level_runs, 0);
   EXPECT_TRUE(explicit_n.level_runs_choice.empty());
   EXPECT_LT(explicit_n.surrogate_probability, 0.0);  // no biasing fit for a given N
@@ -154,7 +140,7 @@ TEST(ClosedLoopRisk, ImportanceSameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(one.surrogate_runs, 36);
   EXPECT_EQ(one.runs, 136);
   EXPECT_GT(one.hits, 0);
-  expect_same(one, two);
+  hps::testing::expect_same_estimate(one, two);
   EXPECT_EQ(one.surrogate_probability, two.surrogate_probability);
 }
 
@@ -218,7 +204,7 @@ TEST(ClosedLoopRisk, IntegrationGridMarginSameBitsAndNeverBelowTheInstants) {
   }
   const auto [a, b] = on_one_and_two_threads(s, between, subset_options(rel::SubsetChains::DelayedAcceptance, 100, 300));
   EXPECT_GT(a.hits, 0);
-  expect_same(a, b);
+  hps::testing::expect_same_estimate(a, b);
 }
 
 }  // namespace
