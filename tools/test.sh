@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test with ctest: the release build, then the
 # AddressSanitizer + UndefinedBehaviorSanitizer build (CI runs exactly this;
-# ~32 minutes on 2 cores, within CI's 45). HPS_TEST_PRESETS chooses other
+# ~38 minutes on 2 cores, within CI's 45). HPS_TEST_PRESETS chooses other
 # presets, e.g. "release" alone for a quick run or "release asan tsan".
 set -euo pipefail
 cd "$(dirname "$0")/.."
