@@ -41,6 +41,22 @@ TEST(StratifiedMoments, IsTheMixturesMeanAndVarianceWithErrorsAddedInSquares) {
   EXPECT_NEAR(m.variance_standard_error(0), std::sqrt(variance_se2), 1e-14);
 }
 
+TEST(MixtureMoments, IsTheLawOfTotalVarianceWithANegativeComponentVarianceTakenAsZero) {
+  // 0.2 · (mean 3, variance −0.1 → 0) + 0.8 · (mean −1, variance 2), two
+  // outputs: mean −0.2 and variance 0.2 · 3.2² + 0.8 · (2 + 0.8²) = 4.16;
+  // the second output is the first plus 1 (the variance does not move).
+  const Eigen::Vector2d means_a(3.0, 4.0), means_b(-1.0, 0.0), variances_a(-0.1, -0.1), variances_b(2.0, 2.0);
+  const MixtureMoments m = mixture_moments({0.2, 0.8}, {means_a, means_b}, {variances_a, variances_b});
+  EXPECT_NEAR(m.mean(0), -0.2, 1e-15);
+  EXPECT_NEAR(m.mean(1), 0.8, 1e-15);
+  EXPECT_NEAR(m.variance(0), 4.16, 1e-14);
+  EXPECT_NEAR(m.variance(1), 4.16, 1e-14);
+  EXPECT_THROW(mixture_moments({1.0}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(mixture_moments({0.5, 0.5}, {means_a, means_b}, {variances_a}), std::invalid_argument);
+  EXPECT_THROW(mixture_moments({0.5, 0.5}, {means_a, Eigen::VectorXd::Zero(3)}, {variances_a, variances_b}),
+               std::invalid_argument);
+}
+
 TEST(StratifiedMoments, RefusesMismatchedStrata) {
   EXPECT_THROW(stratified_moments({1.0}, {}), std::invalid_argument);
   EXPECT_THROW(stratified_moments({0.5, 0.5}, {estimate(0.0, 1.0, 0.1, 0.1)}), std::invalid_argument);

@@ -19,13 +19,6 @@
 #include "hps/uq/study/validate_run_options.hpp"
 
 namespace hps::uq {
-namespace {
-
-struct SlabMoments {
-  Eigen::VectorXd mean, variance;
-};
-
-}  // namespace
 
 Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& options, RunSummary* summary) {
   require_valid_study(scenario, options);
@@ -57,7 +50,6 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // 3. A sparse expansion per slab, in its own coordinates.
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
   const Eigen::Index outputs = values.rows();
-  std::vector<SlabMoments> per_slab;
   bool valid = true;
   std::vector<SlabSample> samples;
   for (std::size_t k = 0; k < slabs.size() && valid; ++k) {
@@ -103,10 +95,12 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
                                  parallel_for);
     }
   });
+  std::vector<Eigen::VectorXd> slab_means, slab_variances;
   std::vector<chaos::ControlVariateEstimate> unbiased_per_slab;
   for (std::size_t k = 0; k < fitted; ++k) {
     const SparseStudyFit& fit = *fits[k];
-    per_slab.push_back({fit.fit.expansion.mean(), fit.fit.expansion.variance()});
+    slab_means.push_back(fit.fit.expansion.mean());
+    slab_variances.push_back(fit.fit.expansion.variance());
     unbiased_per_slab.push_back(fit.moments);
   }
 
@@ -116,13 +110,11 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
     // bounded by the distance to the slabs' unbiased control variates, signed
     // sums over the slabs, plus two of those estimates' standard errors,
     // which add up in squares since the slabs' closed loops are independent.
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(outputs), variance = mean;
-    for (std::size_t k = 0; k < slabs.size(); ++k) mean += slabs[k].mass * per_slab[k].mean;
-    for (std::size_t k = 0; k < slabs.size(); ++k) {
-      const Eigen::ArrayXd offset = (per_slab[k].mean - mean).array();
-      variance += slabs[k].mass * (per_slab[k].variance.array() + offset.square()).matrix();
-    }
-    const StratifiedMoments unbiased = stratified_moments(slab_masses(slabs), unbiased_per_slab);
+    const std::vector<double> masses = slab_masses(slabs);
+    const MixtureMoments expansion = mixture_moments(masses, slab_means, slab_variances);
+    const Eigen::VectorXd& mean = expansion.mean;
+    const Eigen::VectorXd& variance = expansion.variance;
+    const StratifiedMoments unbiased = stratified_moments(masses, unbiased_per_slab);
     result.mean = study.reshape(mean);
     result.variance = study.reshape(variance);
     result.mean_error = study.reshape((mean - unbiased.mean).cwiseAbs() + 2.0 * unbiased.mean_standard_error);

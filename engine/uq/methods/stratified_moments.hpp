@@ -20,6 +20,18 @@
 
 namespace hps::uq {
 
+struct MixtureMoments {
+  // Per output.
+  Eigen::VectorXd mean, variance;
+};
+
+// The mixture's mean Σ w_k μ_k and variance Σ w_k (σ²_k + (μ_k − μ)²) over
+// the slabs of mass masses[k], a negative slab variance (an unbiased
+// estimate's noise) taken as 0. Throws std::invalid_argument unless there
+// is one mean and one variance of one output count per slab.
+MixtureMoments mixture_moments(const std::vector<double>& masses, const std::vector<Eigen::VectorXd>& means,
+                               const std::vector<Eigen::VectorXd>& variances);
+
 struct StratifiedMoments {
   // Per output.
   Eigen::VectorXd mean, variance, mean_standard_error, variance_standard_error;
