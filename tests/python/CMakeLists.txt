@@ -4,7 +4,7 @@
 set(hps_python_environment
   "PYTHONPATH=${HPS_PYTHON_DIR}" "HPS_BINARY=$<TARGET_FILE:hps>" "HPS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
-foreach(name IN ITEMS scenario run netcdf interrupt openturns_oracle risk event_integration)
+foreach(name IN ITEMS scenario run netcdf interrupt openturns_oracle risk risk_interrupt event_integration)
   add_test(NAME python.${name}
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest_${name}
       ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)

@@ -10,6 +10,6 @@ hps_add_test(test_uq_sobol_mc test_sobol_mc.cpp)
 hps_add_test(test_uq_reliability reliability/test_binomial_interval.cpp reliability/test_estimators.cpp reliability/test_pareto_tail.cpp
   reliability/test_risk_journal.cpp reliability/test_risk_shard.cpp
   test_event.cpp reliability/test_closed_loop_risk.cpp reliability/test_subset_genealogy.cpp reliability/test_delayed_acceptance.cpp
-  reliability/test_subset_level_size.cpp reliability/test_shared_monte_carlo.cpp)
+  reliability/test_subset_level_size.cpp reliability/test_shared_monte_carlo.cpp reliability/test_risk_stop.cpp)
 # Each reliability test file keeps its own helpers in an anonymous namespace.
 set_target_properties(test_uq_reliability PROPERTIES UNITY_BUILD OFF)

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "hps/io/published_folder.hpp"
 #include "hps/io/scenario_json.hpp"
 #include "hps/io/text_file.hpp"
 #include "hps/uq/reliability/risk_checkpoint.hpp"
+#include "hps/uq/study/run_observer.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/study_files.hpp"
 
@@ -114,6 +116,15 @@ class CheckpointWriter {
   long long kill_after_, written_ = 0;
   std::chrono::steady_clock::time_point last_;
 };
+
+// What a stopped estimate kept, and how to go on.
+std::string stopped_message(bool checkpointed, bool sharded, const std::string& checkpoint_path) {
+  const std::string stopped = "risk estimates stopped on request; ";
+  if (sharded) return stopped + "a shard keeps nothing (run it again)";
+  if (!checkpointed) return stopped + "without an output folder nothing is kept";
+  return stopped + "the closed loops of every batch that ran whole are kept in " + checkpoint_path +
+         ": resume continues them to the bits of an uninterrupted run";
+}
 
 }  // namespace
 
@@ -270,27 +281,34 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     if (sharded) return &shard_file.events[i].second;
     return checkpointed ? &checkpoint.events[i].second : nullptr;
   };
-  if (options.method == rel::RiskMethod::MonteCarlo) {
-    // One set of closed loops answers every event (estimate_monte_carlo_risks).
-    std::vector<rel::RiskJournal*> journals;
-    if (checkpointed || sharded) {
-      for (std::size_t i = 0; i < events.size(); ++i) journals.push_back(journal(i));
-    }
-    std::vector<rel::RiskEstimate> estimates = rel::estimate_monte_carlo_risks(scenario, events, options, journals);
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      study.events.push_back({events[i], std::move(estimates[i])});
-      if (report && !sharded) report(study.events.back());
-    }
-  } else {
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      options.journal = journal(i);
-      try {
-        study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
-      } catch (const InvalidSetting& e) {  // the level size from the budget, known after the surrogate's fit
-        throw_risk_problems(e.problems());
+  try {
+    if (options.method == rel::RiskMethod::MonteCarlo) {
+      // One set of closed loops answers every event (estimate_monte_carlo_risks).
+      std::vector<rel::RiskJournal*> journals;
+      if (checkpointed || sharded) {
+        for (std::size_t i = 0; i < events.size(); ++i) journals.push_back(journal(i));
       }
-      if (report && !sharded) report(study.events.back());
+      std::vector<rel::RiskEstimate> estimates = rel::estimate_monte_carlo_risks(scenario, events, options, journals);
+      for (std::size_t i = 0; i < events.size(); ++i) {
+        study.events.push_back({events[i], std::move(estimates[i])});
+        if (report && !sharded) report(study.events.back());
+      }
+    } else {
+      for (std::size_t i = 0; i < events.size(); ++i) {
+        options.journal = journal(i);
+        try {
+          study.events.push_back({events[i], rel::estimate_risk(scenario, *events[i], options)});
+        } catch (const InvalidSetting& e) {  // the level size from the budget, known after the surrogate's fit
+          throw_risk_problems(e.problems());
+        }
+        if (report && !sharded) report(study.events.back());
+      }
     }
+  } catch (const uq::StudyStopped&) {
+    // The journals hold every batch that ran whole: kept now, whatever time
+    // the last checkpoint was written; the folder stays unpublished.
+    if (checkpointed) rel::write_risk_checkpoint(checkpoint_path, checkpoint);
+    throw uq::StudyStopped(stopped_message(checkpointed, sharded, checkpoint_path));
   }
   if (sharded) {
     // What `hps merge` needs besides the closed loops: which share this is,

@@ -66,7 +66,11 @@ std::vector<const uq::Event*> chosen_events(const RiskArguments& args, const uq:
 // Monte Carlo estimates every event on one set of closed loops
 // (estimate_monte_carlo_risks), reporting them all at its end; the other
 // methods estimate one event after the other. `progress` (may be null) is
-// told how the closed loops advance (RiskOptions::observer).
+// told how the closed loops advance (RiskOptions::observer); when it asks
+// to stop, the estimates end with uq::StudyStopped, its message saying what
+// was kept: with a folder the checkpoint is written first (every batch that
+// ran whole; a resume continues it to the same bits) and nothing is
+// published.
 RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario, const std::string& folder,
                          const std::function<void(const EventRisk&)>& report,
                          uq::reliability::BatchSpread* spread = nullptr,

@@ -2,7 +2,7 @@
 # package, put together in <build>/python so that PYTHONPATH=<build>/python
 # imports it.
 pybind11_add_module(_hps NO_EXTRAS module.cpp scenario_binding.cpp result_binding.cpp run_binding.cpp
-  risk_binding.cpp)
+  risk_binding.cpp interruptible.cpp)
 target_include_directories(_hps PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(_hps PRIVATE hps_cli hps::models hps::engine CLI11::CLI11 tomlplusplus::tomlplusplus hps_warnings)
 set(HPS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)

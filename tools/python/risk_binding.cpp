@@ -2,7 +2,9 @@
 // through `hps risk`'s own option definitions and the estimates through the
 // program's own code (tools/hps/event_risks.hpp), so names, checks,
 // defaults, checkpoints and bits are those of `hps risk`. The estimates run
-// with the GIL released; Ctrl-C takes effect when they end.
+// on a thread of their own with the GIL released (interruptible.hpp):
+// Ctrl-C and an exception of `progress` stop them, the checkpoint of out=
+// keeping every batch of closed loops that ran whole.
 
 #include <stdexcept>
 
@@ -12,6 +14,7 @@
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/event_risks.hpp"
 #include "tools/python/bindings.hpp"
+#include "tools/python/interruptible.hpp"
 
 namespace hps::python {
 namespace {
@@ -19,7 +22,8 @@ namespace {
 // risk.json's text (every number as the program writes it) and, per event,
 // the closed loops that hit as arrays: z and θ of the uncertain parameters
 // (one row per hit), the instant and the margin.
-py::dict risk(const Scenario& scenario, const std::vector<std::pair<std::string, std::string>>& named) {
+py::dict risk(const Scenario& scenario, const std::vector<std::pair<std::string, std::string>>& named,
+              const py::object& progress, double poll_seconds) {
   cli::RiskArguments args = cli::parse_named_risk_arguments(named);
   args.scenario = scenario.source;
   if (!args.shard.empty()) {
@@ -28,10 +32,11 @@ py::dict risk(const Scenario& scenario, const std::vector<std::pair<std::string,
   }
   const std::string folder = args.out.empty() ? std::string() : cli::output_folder(args.out, scenario.source, "risk");
   cli::RiskStudy study;
-  {
-    py::gil_scoped_release release;
-    study = cli::run_risk_study(args, scenario.scenario, folder, nullptr);
-  }
+  PythonObserver observer;
+  // A stop ends the estimates with StudyStopped, which the Python error replaces.
+  run_interruptibly(observer, progress, poll_seconds, [&] {
+    study = cli::run_risk_study(args, scenario.scenario, folder, nullptr, nullptr, nullptr, &observer);
+  });
   const uq::Scenario& s = scenario.scenario;
   py::list hits;
   for (const cli::EventRisk& e : study.events) {
@@ -63,8 +68,10 @@ py::dict risk(const Scenario& scenario, const std::vector<std::pair<std::string,
 }  // namespace
 
 void bind_risk(py::module_& m) {
-  m.def("risk", &risk, py::arg("scenario"), py::arg("options"),
-        "Estimates the scenario's event probabilities; options are (name, value text) pairs of `hps risk`'s options.");
+  m.def("risk", &risk, py::arg("scenario"), py::arg("options"), py::arg("progress") = py::none(),
+        py::arg("poll_seconds") = 0.1,
+        "Estimates the scenario's event probabilities; options are (name, value text) pairs of `hps risk`'s options; "
+        "progress is called with (closed loops done, total, failed) of each estimate in turn.");
 }
 
 }  // namespace hps::python

@@ -1,17 +1,10 @@
 // Studies from Python. The keyword arguments go through the program's own
 // option definitions (tools/hps/run_arguments.hpp), so names, checks,
 // defaults and therefore bits are those of `hps run`. The study runs on a
-// thread of its own with the GIL released; the calling thread wakes every
-// tenth of a second to let Python handle signals (Ctrl-C) and to report
-// progress, and asks the study to stop when Python raised.
+// thread of its own with the GIL released (interruptible.hpp): Ctrl-C and
+// an exception of `progress` stop it.
 
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -26,47 +19,10 @@
 #include "tools/hps/study_files.hpp"
 #include "tools/hps/study_outputs.hpp"
 #include "tools/python/bindings.hpp"
+#include "tools/python/interruptible.hpp"
 
 namespace hps::python {
 namespace {
-
-// Progress for the waiting thread, and its request to stop.
-class PythonObserver : public uq::RunObserver {
- public:
-  void on_sample(const uq::RunProgress& p) override {
-    done_.store(p.done);
-    total_.store(p.total);
-    failed_.store(p.failed);
-  }
-  bool stop_requested() override { return stop_.load(); }
-  void stop() { stop_.store(true); }
-  py::tuple progress() const { return py::make_tuple(done_.load(), total_.load(), failed_.load()); }
-  std::int64_t done() const { return done_.load(); }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::atomic<std::int64_t> done_{0}, total_{0}, failed_{0};
-};
-
-// A Python exception taken while the study winds down, raised again after.
-class PendingError {
- public:
-  ~PendingError() {
-    Py_XDECREF(type_);
-    Py_XDECREF(value_);
-    Py_XDECREF(trace_);
-  }
-  bool set() const { return type_ != nullptr; }
-  void take() { PyErr_Fetch(&type_, &value_, &trace_); }
-  [[noreturn]] void raise() {
-    PyErr_Restore(type_, value_, trace_);
-    type_ = value_ = trace_ = nullptr;
-    throw py::error_already_set();
-  }
-
- private:
-  PyObject *type_ = nullptr, *value_ = nullptr, *trace_ = nullptr;
-};
 
 std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
                                        const std::vector<std::pair<std::string, std::string>>& named,
@@ -99,56 +55,12 @@ std::shared_ptr<StudyResult> run_study(const Scenario& scenario,
   }
   PythonObserver observer;
   options.observer = &observer;
-
-  std::mutex mutex;
-  std::condition_variable finished;
-  bool done = false;
-  std::exception_ptr failure;
-  PendingError pending;
-  {
-    py::gil_scoped_release release;
-    std::thread worker([&] {
-      try {
-        study->result = uq::run(study->scenario, options, &study->summary);
-        study->surrogate = cli::surrogate_analysis(args, study->scenario, options, study->result);
-      } catch (...) {
-        failure = std::current_exception();
-      }
-      std::lock_guard lock(mutex);
-      done = true;
-      finished.notify_all();
-    });
-    const auto poll = std::chrono::duration<double>(poll_seconds);
-    std::int64_t reported = -1;
-    for (;;) {
-      {
-        std::unique_lock lock(mutex);
-        if (finished.wait_for(lock, poll, [&] { return done; })) break;
-      }
-      py::gil_scoped_acquire acquire;
-      if (pending.set()) continue;
-      if (PyErr_CheckSignals() != 0) {
-        pending.take();
-        observer.stop();
-        continue;
-      }
-      if (!progress.is_none() && observer.done() != reported) {
-        reported = observer.done();
-        try {
-          progress(observer.progress());
-        } catch (py::error_already_set& e) {
-          e.restore();
-          pending.take();
-          observer.stop();
-        }
-      }
-    }
-    worker.join();
-  }
+  // A stop ends the run with StudyStopped, which the Python error replaces.
+  run_interruptibly(observer, progress, poll_seconds, [&] {
+    study->result = uq::run(study->scenario, options, &study->summary);
+    study->surrogate = cli::surrogate_analysis(args, study->scenario, options, study->result);
+  });
   options.observer = nullptr;
-  if (pending.set()) pending.raise();  // the study stopped (StudyStopped) or had finished: Python's error wins
-  if (failure) std::rethrow_exception(failure);
-  if (!progress.is_none()) progress(observer.progress());
   if (published) {
     cli::write_study_outputs(args, published->staging().string(), study->scenario, study->scenario_text, options,
                              study->result, study->summary, study->surrogate ? &*study->surrogate : nullptr);

@@ -1,7 +1,10 @@
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -10,6 +13,7 @@
 
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/uq/reliability/standard_normal_space.hpp"
+#include "hps/uq/study/run_observer.hpp"
 #include "hps/uq/study/run_sample.hpp"
 
 namespace hps::uq::reliability {
@@ -31,6 +35,7 @@ struct ClosedLoopEvents::Workers {
   explicit Workers(int threads) : arena(threads) {}
   tbb::task_arena arena;
   tbb::enumerable_thread_specific<std::unique_ptr<mpc::ClosedLoop>> loops;
+  std::mutex asking;  // the stop request is asked one call at a time
 };
 
 ClosedLoopEvents::ClosedLoopEvents(const Scenario& scenario, std::vector<Event> events, int threads)
@@ -70,8 +75,17 @@ std::vector<LimitStateValues> ClosedLoopEvents::evaluate(const Eigen::MatrixXd& 
   }
   std::vector<char> failed(static_cast<std::size_t>(z.cols()), 0);
   const int instants = static_cast<int>(times_.size());
+  std::atomic<bool> stopped{false};
+  const auto stop_now = [&] {
+    if (stopped.load(std::memory_order_relaxed)) return true;
+    if (!stop_requested_) return false;
+    std::lock_guard lock(workers_->asking);
+    if (stop_requested_()) stopped.store(true, std::memory_order_relaxed);
+    return stopped.load(std::memory_order_relaxed);
+  };
   workers_->arena.execute([&] {
     tbb::parallel_for(Eigen::Index{0}, z.cols(), [&](Eigen::Index i) {
+      if (stop_now()) return;
       std::unique_ptr<mpc::ClosedLoop>& loop = workers_->loops.local();
       if (!loop) loop = std::make_unique<mpc::ClosedLoop>(scenario_.model, scenario_.problem, scenario_.mpc);
       Sample sample;
@@ -87,6 +101,10 @@ std::vector<LimitStateValues> ClosedLoopEvents::evaluate(const Eigen::MatrixXd& 
       failed[static_cast<std::size_t>(i)] = r.failed;
     });
   });
+  if (stopped.load()) {
+    throw StudyStopped("risk estimate stopped by its observer inside a batch of " + std::to_string(z.cols()) +
+                       " closed loops (the batch is dropped)");
+  }
   std::int64_t failed_runs = 0;
   for (char f : failed) failed_runs += f;
   for (LimitStateValues& e : v) e.failed_runs = failed_runs;

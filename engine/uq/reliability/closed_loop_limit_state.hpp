@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,12 @@ class ClosedLoopEvents final : public EventLimitStates {
   // Closed loops run so far.
   std::int64_t runs() const { return runs_; }
 
+  // Asked before each closed loop of a batch is started, one call at a time
+  // (from the batch's workers): true lets the loops under way finish, starts
+  // no other and makes evaluate() throw StudyStopped, the batch's values
+  // dropped (runs() does not count them). Empty: never asked.
+  void stop_when(std::function<bool()> stop_requested) { stop_requested_ = std::move(stop_requested); }
+
  private:
   struct Workers;
   Scenario scenario_;  // with the events' watch, if any
@@ -46,6 +53,7 @@ class ClosedLoopEvents final : public EventLimitStates {
   Eigen::VectorXd times_;
   int quantities_;
   std::unique_ptr<Workers> workers_;
+  std::function<bool()> stop_requested_;
   std::int64_t runs_ = 0;
 };
 

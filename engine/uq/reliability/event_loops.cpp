@@ -19,7 +19,11 @@ EventLoops::EventLoops(const Scenario& scenario, std::vector<Event> events, cons
   }
   EventLimitStates* shared = &loops_;
   if (o.spread) shared = &spread_.emplace(loops_, *o.spread);
-  batch_.emplace(*shared, o.observer, o.expected_runs);
+  // Processes that share a batch wait for each other's share: one of them
+  // may not stop alone.
+  const bool may_stop = o.observer && !o.spread;
+  batch_.emplace(*shared, o.observer, o.expected_runs, may_stop);
+  if (may_stop) loops_.stop_when([observer = o.observer] { return observer->stop_requested(); });
   for (std::size_t i = 0; i < n; ++i) {
     LimitState& view = batch_->event(static_cast<int>(i));
     if (o.shard) {

@@ -5,7 +5,10 @@
 // each batch run once for all the events (shared_batch.hpp), shared among
 // processes (batch_spread.hpp), given back from each event's journal
 // (risk_journal.hpp) or cut to a shard (risk_shard.hpp), the closed loops run
-// told to an observer.
+// told to an observer, which may ask them to stop: before each batch and
+// before each loop of a batch (RunObserver::stop_requested; not with
+// `spread`) — then the estimator's limit state throws StudyStopped, every
+// journal holding the batches that ran whole and none of the batch cut off.
 
 #include <cstddef>
 #include <functional>

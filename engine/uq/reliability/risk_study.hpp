@@ -59,7 +59,12 @@ struct RiskOptions {
   // as a study's observer, then on_sample after every batch of closed loops
   // run — RunProgress::done the loops run so far, total those expected (the
   // budget; less what a journal gives back or other shards run; subset
-  // simulation may stop before) — and on_finish at the end. Not owned.
+  // simulation may stop before) — and on_finish at the end. Its
+  // stop_requested() is asked as the gPC study asks it, then before each
+  // batch and each closed loop of a batch (not with `spread`): true lets the
+  // loops under way finish and throws StudyStopped, the journal holding the
+  // batches that ran whole (on_batch called after each), so that a resume
+  // from it has the bits of an uninterrupted estimate. Not owned.
   RunObserver* observer = nullptr;
 };
 
@@ -88,7 +93,8 @@ std::vector<SettingProblem> validate(const Scenario& scenario, const Event& even
 // with screened chains and N from the budget fits the biasing density too,
 // for the surrogate's P. Throws one InvalidSetting listing validate(options)
 // and an event or scenario it cannot estimate, and one keyed risk.max_runs
-// when N from the budget comes out below 10/p0.
+// when N from the budget comes out below 10/p0; StudyStopped when the
+// observer asked to stop.
 RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const RiskOptions& options);
 
 // Monte Carlo (options.method must be MonteCarlo) of several events on one
@@ -100,7 +106,8 @@ RiskEstimate estimate_risk(const Scenario& scenario, const Event& event, const R
 // get loops of their own (closed_loop_groups): one set of loops per group.
 // `journals`: one per event (resuming, or a shard's), or empty; on_batch is
 // called once per batch run, after every event's journal has it;
-// options.journal must be null. The observer is told each group's loops.
+// options.journal must be null. The observer is told each group's loops,
+// and may stop them as estimate_risk's (StudyStopped).
 std::vector<RiskEstimate> estimate_monte_carlo_risks(const Scenario& scenario, const std::vector<const Event*>& events,
                                                      const RiskOptions& options,
                                                      const std::vector<RiskJournal*>& journals = {});

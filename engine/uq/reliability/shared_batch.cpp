@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace hps::uq::reliability {
 
@@ -20,8 +21,8 @@ class SharedBatch::View final : public LimitState {
   int event_;
 };
 
-SharedBatch::SharedBatch(EventLimitStates& loops, RunObserver* observer, std::int64_t expected)
-    : loops_(loops), observer_(observer), start_(std::chrono::steady_clock::now()) {
+SharedBatch::SharedBatch(EventLimitStates& loops, RunObserver* observer, std::int64_t expected, bool may_stop)
+    : loops_(loops), observer_(observer), may_stop_(may_stop), start_(std::chrono::steady_clock::now()) {
   progress_.total = std::max<std::int64_t>(0, expected);
   for (int i = 0; i < loops.events(); ++i) views_.push_back(std::make_unique<View>(*this, i));
 }
@@ -39,6 +40,10 @@ LimitStateValues SharedBatch::values(int event, const Eigen::MatrixXd& z) {
   const bool held = holds_batch_ && z_.rows() == z.rows() && z_.cols() == z.cols() &&
                     (z.size() == 0 || std::memcmp(z_.data(), z.data(), sizeof(double) * static_cast<std::size_t>(z.size())) == 0);
   if (!held) {
+    if (may_stop_ && observer_ && observer_->stop_requested()) {
+      throw StudyStopped("risk estimate stopped by its observer after " + std::to_string(progress_.done) +
+                         " closed loops");
+    }
     values_ = loops_.evaluate(z);
     z_ = z;
     holds_batch_ = true;

@@ -5,8 +5,9 @@
 // limit state for a batch, event after event; the first to ask for a batch
 // runs it for all events, the others get their values from that run, bit for
 // bit what a run of their own would give. It is also where closed loops are
-// counted for a progress report: a batch given back from a journal or left
-// to another shard never gets here.
+// counted for a progress report, and where a caller's request to stop is
+// asked before each batch: a batch given back from a journal or left to
+// another shard never gets here.
 
 #include <chrono>
 #include <cstdint>
@@ -23,8 +24,12 @@ class SharedBatch {
   // `observer` (may be null) is told after every batch run: RunProgress with
   // the closed loops run so far, `expected` (raised to what ran when more
   // did), the failed ones and the seconds since construction; `finish` tells
-  // it the end. Neither is owned; both must outlive this.
-  SharedBatch(EventLimitStates& loops, RunObserver* observer, std::int64_t expected);
+  // it the end. Neither is owned; both must outlive this. With `may_stop`,
+  // observer->stop_requested() is asked before each batch is run, and true
+  // throws StudyStopped instead of running it: the batches before it are
+  // complete (in every event's journal), the estimate is not. Without it
+  // (processes that wait for each other's share of a batch) it is not asked.
+  SharedBatch(EventLimitStates& loops, RunObserver* observer, std::int64_t expected, bool may_stop = true);
   ~SharedBatch();
   SharedBatch(const SharedBatch&) = delete;
   SharedBatch& operator=(const SharedBatch&) = delete;
@@ -41,6 +46,7 @@ class SharedBatch {
 
   EventLimitStates& loops_;
   RunObserver* observer_;
+  bool may_stop_;
   std::vector<std::unique_ptr<View>> views_;
   Eigen::MatrixXd z_;  // the last batch run, and every event's values there
   std::vector<LimitStateValues> values_;

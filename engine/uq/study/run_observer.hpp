@@ -36,11 +36,15 @@ class RunObserver {
   // resume continues to the same bits as an uninterrupted run. Studies that
   // run outside the block runner (gPC on Leja points, split at kinks) and
   // distributed runs (whose other processes wait for this one's blocks) do
-  // not ask.
+  // not ask. The risk estimates (reliability/risk_study.hpp) ask before each
+  // batch of closed loops and before each loop of a batch, one call at a
+  // time but from their workers' threads: true finishes the loops under way,
+  // drops the batch they belong to and throws StudyStopped, the journal
+  // holding the batches before it.
   virtual bool stop_requested() { return false; }
 };
 
-// Thrown by a run whose observer asked it to stop.
+// Thrown by a run or a risk estimate whose observer asked it to stop.
 class StudyStopped : public std::runtime_error {
  public:
   explicit StudyStopped(const std::string& what) : std::runtime_error(what) {}

@@ -8,7 +8,7 @@ import numpy as np
 
 from . import _hps
 from ._scenario import as_scenario
-from ._study import _option_text
+from ._study import _option_text, _progress_callback
 
 
 def _number(value):
@@ -116,7 +116,7 @@ def _event_risk(entry, hits, parameters):
         hit_time=np.asarray(hits["time"]), hit_margin=np.asarray(hits["margin"]))
 
 
-def risk(scenario, event=None, **options):
+def risk(scenario, event=None, progress=None, **options):
     """The probabilities of a Scenario's (or a scenario file's) [[events]]
     with confidence intervals, as `hps risk` (docs/risk.md): a Risk with
     an EventRisk per event. `event` is a name or a list of names (default:
@@ -129,12 +129,27 @@ def risk(scenario, event=None, **options):
     None leaves one at its default. Their checks and defaults are the
     program's, and so are the numbers, bit for bit. With out=FOLDER,
     risk.json is written there and a checkpoint kept while the estimates
-    run; resume=True continues an interrupted one to the same bits."""
+    run; resume=True continues an interrupted one to the same bits.
+
+    progress: None, a callable progress(done, total, failed) called on the
+    calling thread about ten times a second while closed loops complete
+    (and once at the end) with the closed loops of the estimate under way —
+    each estimate, and the gPC study of a surrogate before it, counts from
+    zero, as `hps risk`'s bar — or True for a tqdm bar. Ctrl-C
+    (KeyboardInterrupt), or an exception raised by the callable, stops the
+    estimates after the closed loops under way and raises it; with out= the
+    checkpoint then holds every batch that ran whole, and resume=True
+    continues it."""
     s = as_scenario(scenario)
     if event is not None:
         options["event"] = [event] if isinstance(event, str) else list(event)
     named = [(name, _option_text(name, value)) for name, value in options.items() if value is not None]
-    native = _hps.risk(s._native, named)
+    callback, bar = _progress_callback(progress, unit="closed loop")
+    try:
+        native = _hps.risk(s._native, named, None if callback is None else (lambda p: callback(*p)))
+    finally:
+        if bar is not None:
+            bar.close()
     document = json.loads(native["json"])
     parameters = s.uncertain
     events = {}

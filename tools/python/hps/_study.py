@@ -17,9 +17,9 @@ def _option_text(name, value):
     return str(value)
 
 
-def _progress_callback(progress):
-    """None/False: none; True: a tqdm bar where tqdm is installed (else
-    none); a callable: called with (done, total, failed)."""
+def _progress_callback(progress, unit="sample"):
+    """None/False: none; True: a tqdm bar counting `unit`s where tqdm is
+    installed (else none); a callable: called with (done, total, failed)."""
     if progress is None or progress is False:
         return None, None
     if callable(progress):
@@ -28,7 +28,7 @@ def _progress_callback(progress):
         from tqdm.auto import tqdm
     except ImportError:
         return None, None
-    bar = tqdm(unit="sample")
+    bar = tqdm(unit=unit)
 
     def update(done, total, failed):
         bar.total = total
