@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -252,7 +253,17 @@ TEST(CliRisk, ScenarioWithoutEventsIsBadInput) {
 // shards given in any order, on other thread counts.
 TEST(CliRisk, ShardsMergeToTheRiskJsonOfOneProcess) {
   TestFolder folder;
-  const fs::path scenario = write_scenario(folder.path());
+  // The loops cut to their first minute (41 solves instead of 121): what is
+  // compared is the merge's bytes, which do not need the whole trajectory.
+  std::string text = hps::testing::file_text(write_scenario(folder.path()));
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"final_time = 3.0", "final_time = 1.0"},
+                                 {"window = [0.025, 3.0]", "window = [0.025, 1.0]"}}) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const fs::path scenario = folder.path() / "cstr_events_first_minute.toml";
+  std::ofstream(scenario) << text;
   for (const std::string& options : {std::string(" --method mc --max-runs 2100"),
                                     std::string(" --event warm --method importance --max-runs 2136")}) {
     SCOPED_TRACE(options);
