@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -46,6 +47,21 @@ below = -60.0
 )";
   const fs::path path = folder / "cstr_events.toml";
   std::ofstream(path) << text.str();
+  return path;
+}
+
+// The same, the loops cut to their first minute (41 solves instead of 121),
+// for tests that compare bytes and do not need the whole trajectory.
+fs::path write_first_minute_scenario(const fs::path& folder) {
+  std::string text = hps::testing::file_text(write_scenario(folder));
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"final_time = 3.0", "final_time = 1.0"},
+                                 {"window = [0.025, 3.0]", "window = [0.025, 1.0]"}}) {
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) throw std::logic_error("write_first_minute_scenario: no " + from);
+    text.replace(at, from.size(), to);
+  }
+  const fs::path path = folder / "cstr_events_first_minute.toml";
+  std::ofstream(path) << text;
   return path;
 }
 
@@ -99,7 +115,8 @@ bool killed(const hps::testing::Command& c) { return c.exit_code == -1 || c.exit
 // simulation (one per step of the chains, the kills in its levels).
 TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   TestFolder folder;
-  const fs::path scenario = write_scenario(folder.path());
+  const fs::path whole_loops = write_scenario(folder.path());
+  const fs::path first_minute = write_first_minute_scenario(folder.path());
   for (const std::string& options : {std::string(" --method mc --max-runs 3100"),
                                     std::string(" --method subset --subset-chains plain --level-runs 100 "
                                                 "--max-runs 400"),
@@ -109,6 +126,9 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
     const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
     fs::remove_all(whole);
     fs::remove_all(resumed);
+    // Monte Carlo's batches do not need the whole loops; subset simulation's
+    // levels need the rarer events of the whole window.
+    const fs::path& scenario = options.find("subset") == std::string::npos ? first_minute : whole_loops;
     const std::string unseeded = "risk " + scenario.string() + options;
     const std::string base = unseeded + " --seed 5";
     ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
@@ -253,17 +273,7 @@ TEST(CliRisk, ScenarioWithoutEventsIsBadInput) {
 // shards given in any order, on other thread counts.
 TEST(CliRisk, ShardsMergeToTheRiskJsonOfOneProcess) {
   TestFolder folder;
-  // The loops cut to their first minute (41 solves instead of 121): what is
-  // compared is the merge's bytes, which do not need the whole trajectory.
-  std::string text = hps::testing::file_text(write_scenario(folder.path()));
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"final_time = 3.0", "final_time = 1.0"},
-                                 {"window = [0.025, 3.0]", "window = [0.025, 1.0]"}}) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
-  const fs::path scenario = folder.path() / "cstr_events_first_minute.toml";
-  std::ofstream(scenario) << text;
+  const fs::path scenario = write_first_minute_scenario(folder.path());
   for (const std::string& options : {std::string(" --method mc --max-runs 2100"),
                                     std::string(" --event warm --method importance --max-runs 2136")}) {
     SCOPED_TRACE(options);

@@ -146,17 +146,20 @@ hps::uq::Event event(const hps::uq::Scenario& s, const char* name, const char* q
 
 // The closed loops: at the instants and on the integration grid, a state and
 // an input, two watches (two sets of loops); each estimate the bits of its
-// estimate alone, on one thread and on two.
+// estimate alone, on one thread and on two, each event hit. The loops'
+// first minute (41 solves instead of 121) holds every hit: T's deviation
+// stays in [-0.05, 3.9] after the first solve, u2 above -50.
 TEST(SharedMonteCarlo, ClosedLoopEventsHaveTheBitsOfTheirEstimatesAlone) {
   using hps::uq::EventCheck;
   using hps::uq::EventDirection;
-  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  s.problem.final_time = 1.0;
   const std::vector<hps::uq::Event> events = {
       event(s, "warm", "T", EventDirection::Above, 3.7, EventCheck::Instants),
       event(s, "warm_between", "T", EventDirection::Above, 3.7, EventCheck::Integration),
-      event(s, "strong_cooling", "u2", EventDirection::Below, -60.0, EventCheck::Instants),
-      event(s, "cold_between", "T", EventDirection::Below, -2.0, EventCheck::Integration),
-      event(s, "hot_between", "T", EventDirection::Above, 3.9, EventCheck::Integration),
+      event(s, "strong_cooling", "u2", EventDirection::Below, -40.0, EventCheck::Instants),
+      event(s, "cold_between", "T", EventDirection::Below, -0.02, EventCheck::Integration),
+      event(s, "hot_between", "T", EventDirection::Above, 3.5, EventCheck::Integration),
   };
   std::vector<const hps::uq::Event*> chosen;
   for (const hps::uq::Event& e : events) chosen.push_back(&e);
@@ -187,7 +190,7 @@ TEST(SharedMonteCarlo, ClosedLoopEventsHaveTheBitsOfTheirEstimatesAlone) {
     hps::testing::expect_same_estimate(two[i], single);
     hps::testing::expect_same_estimate(one[i], single);
   }
-  EXPECT_GT(two[0].hits, 0);
+  for (const auto& e : two) EXPECT_GT(e.hits, 0);
   EXPECT_GE(two[1].hits, two[0].hits);  // between instants too
 }
 
