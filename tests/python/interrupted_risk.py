@@ -1,6 +1,7 @@
 """Risk estimates that the test interrupts with SIGINT (test_risk_interrupt.py):
 writes `started` once the first batch of closed loops is reported, then
-reports how it ended."""
+reports how it ended. One thread: the signal has two batches' time
+(seconds) to arrive before the end."""
 
 import sys
 from pathlib import Path
@@ -19,7 +20,7 @@ def progress(done, total, failed):
 
 
 try:
-    hps.risk(scenario, method="mc", max_runs=runs, seed=2, threads=2, checkpoint_seconds=60,
+    hps.risk(scenario, method="mc", max_runs=runs, seed=2, threads=1, checkpoint_seconds=60,
              out=folder / "out", progress=progress)
 except KeyboardInterrupt:
     print(f"interrupted after {last[0]} of {last[1]}")

@@ -68,8 +68,9 @@ def test_an_exception_of_progress_stops_the_estimates_and_resume_finishes_them(s
         raise Enough
 
     # checkpoint_seconds=60: no checkpoint falls due while it runs; the stop writes it.
+    # One thread: the stop has two batches' time (seconds) to arrive before the end.
     with pytest.raises(Enough):
-        hps.risk(scenario_path, method="mc", max_runs=RUNS, seed=2, threads=2, checkpoint_seconds=60,
+        hps.risk(scenario_path, method="mc", max_runs=RUNS, seed=2, threads=1, checkpoint_seconds=60,
                  out=str(out), progress=stop_at_first_report)
     assert len(first) == 1
     assert first[0][1] == RUNS and 0 < first[0][0] < RUNS
