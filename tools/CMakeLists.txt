@@ -5,7 +5,7 @@ add_library(hps_cli SHARED
   hps/cli.cpp hps/cli_common.cpp hps/command_simulate.cpp hps/command_check.cpp hps/command_models.cpp
   hps/command_run.cpp hps/run_arguments.cpp hps/option_checks.cpp hps/progress_bar.cpp hps/command_compare.cpp hps/command_converge.cpp
   hps/command_merge.cpp hps/study_files.cpp hps/command_risk.cpp hps/study_outputs.cpp hps/named_options.cpp
-  hps/risk_arguments.cpp hps/event_risks.cpp hps/risk_merge.cpp)
+  hps/risk_arguments.cpp hps/event_risks.cpp hps/risk_merge.cpp hps/interrupt_stop.cpp)
 add_library(hps::cli ALIAS hps_cli)
 set_target_properties(hps_cli PROPERTIES EXPORT_NAME cli
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} INSTALL_RPATH "$ORIGIN")

@@ -438,6 +438,34 @@ TEST(Cli, KilledAndResumedStudiesEndByteIdentical) {
   }
 }
 
+// Ctrl-C (SIGINT, raised by the program after its first checkpoint: a point
+// that depends on no timing) stops the study after the blocks under way:
+// exit 130, a message saying how to go on, the checkpoint and no result;
+// --resume then ends with the files of an uninterrupted run.
+TEST(Cli, InterruptedStudyKeepsItsCheckpointAndResumesByteIdentical) {
+  const TestFolder dir;
+  for (const StudyCase& study : resumable_studies()) {
+    if (std::string(study.scenario) != "cstr_paper.toml") continue;
+    SCOPED_TRACE(study.options);
+    const std::string base = "run " + scenario(study.scenario) + study.options;
+    const fs::path whole = dir / "whole", resumed = dir / "resumed";
+    fs::remove_all(whole);
+    fs::remove_all(resumed);
+    ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+    const std::string interrupted = base + " --checkpoint-seconds 0 --out " + resumed.string();
+    const Command first = hps(interrupted + " --threads 2 --interrupt-after-checkpoint 1");
+    EXPECT_EQ(first.exit_code, 130) << first.output;
+    EXPECT_NE(first.output.find("hps: interrupted: study stopped"), std::string::npos) << first.output;
+    EXPECT_NE(first.output.find("the same command with --resume continues it"), std::string::npos) << first.output;
+    EXPECT_TRUE(fs::exists(resumed / "checkpoint.hpsstate"));
+    EXPECT_FALSE(fs::exists(resumed / "moments.csv"));
+    const Command last = hps(interrupted + " --threads 1 --resume");
+    ASSERT_EQ(last.exit_code, 0) << last.output;
+    EXPECT_NE(last.output.find("resumed"), std::string::npos) << last.output;
+    EXPECT_EQ(study_files(resumed), study_files(whole));
+  }
+}
+
 TEST(Cli, ResumeRefusesAnotherStudyAndADamagedCheckpoint) {
   const TestFolder dir;
   const fs::path out = dir / "out";

@@ -151,6 +151,28 @@ TEST(CliRisk, KilledAndResumedEstimatesEndByteIdentical) {
   }
 }
 
+// Ctrl-C (SIGINT, raised by the program after its first checkpoint: no
+// timing) stops the estimates after the closed loops under way: exit 130,
+// the checkpoint and no risk.json; --resume then writes the risk.json of an
+// uninterrupted run.
+TEST(CliRisk, InterruptedEstimatesKeepTheirCheckpointAndResumeByteIdentical) {
+  TestFolder folder;
+  const fs::path scenario = write_first_minute_scenario(folder.path());
+  const std::string base = "risk " + scenario.string() + " --method mc --max-runs 2100 --seed 4 --no-progress";
+  const fs::path whole = folder.path() / "whole", resumed = folder.path() / "resumed";
+  ASSERT_EQ(hps(base + " --threads 2 --out " + whole.string()).exit_code, 0);
+  const std::string interrupted = base + " --checkpoint-seconds 0 --out " + resumed.string();
+  const auto first = hps(interrupted + " --threads 2 --interrupt-after-checkpoint 1");
+  EXPECT_EQ(first.exit_code, 130) << first.output;
+  EXPECT_NE(first.output.find("hps: interrupted: risk estimates stopped on request"), std::string::npos)
+      << first.output;
+  EXPECT_TRUE(fs::exists(resumed / "checkpoint.hpsstate"));
+  EXPECT_FALSE(fs::exists(resumed / "risk.json"));
+  const auto last = hps(interrupted + " --threads 1 --resume");
+  ASSERT_EQ(last.exit_code, 0) << last.output;
+  EXPECT_EQ(hps::testing::file_text(resumed / "risk.json"), hps::testing::file_text(whole / "risk.json"));
+}
+
 TEST(CliRisk, BadOptionsAreRefusedBeforeAnythingIsCreated) {
   TestFolder folder;
   const fs::path scenario = write_scenario(folder.path());

@@ -18,6 +18,7 @@
 #include "hps/log.hpp"
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/distribution/binary_codec.hpp"
+#include "hps/uq/study/run_observer.hpp"
 #include "hps/version.hpp"
 #include "tools/hps/cli_common.hpp"
 
@@ -107,6 +108,8 @@ int main(int argc, char** argv, const mpc::ModelRegistry& registry, Distribution
     return report(distribution, kBadInput, "", e.what());
   } catch (const io::FolderBusy& e) {  // another study writes the same output folder
     return report(distribution, kBadInput, "", e.what());
+  } catch (const uq::StudyStopped& e) {  // Ctrl-C (InterruptStop)
+    return report(distribution, kInterrupted, "interrupted: ", e.what());
   } catch (const std::exception& e) {
     return report(distribution, kInternalError, "error: ", e.what());
   }

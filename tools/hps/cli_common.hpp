@@ -23,6 +23,7 @@ enum ExitCode : int {
   kStudyIncomplete = 1,  // samples failed (gPC moments invalid from some instant on)
   kBadInput = 2,         // scenario or command-line error
   kInternalError = 3,
+  kInterrupted = 130,    // Ctrl-C: a study or risk estimate stopped, what it ran kept for --resume
 };
 
 // Thrown on the ranks other than 0 where rank 0 reports the same error:

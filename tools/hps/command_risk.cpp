@@ -2,11 +2,13 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hps/uq/reliability/pareto_tail.hpp"
 #include "tools/hps/cli_common.hpp"
 #include "tools/hps/event_risks.hpp"
+#include "tools/hps/interrupt_stop.hpp"
 #include "tools/hps/progress_bar.hpp"
 
 namespace hps::cli {
@@ -98,8 +100,14 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribu
   // counts are every rank's.
   ProgressBar bar;
   bar.set_unit("closed loops");
+  uq::RunObserver* progress = args.progress && writer ? &bar : nullptr;
+  // Ctrl-C stops the estimates after the closed loops under way, their
+  // checkpoint written; ranks, which wait for each other's share, end at once.
+  std::optional<InterruptStop> interrupt;
+  if (!ranked) progress = &interrupt.emplace(progress);
   run_risk_study(args, scenario, writer ? folder : std::string(), writer ? print_event_risk : nullptr, spread.get(),
-                 nullptr, args.progress && writer ? &bar : nullptr);
+                 nullptr, progress);
+  interrupt.reset();
   if (writer) {
     if (ranked) std::printf("hps: %d MPI ranks\n", distribution->ranks());
     std::printf("wrote %s/%s\n", folder.c_str(), args.shard.empty() ? "risk.json" : kRiskShardFile);

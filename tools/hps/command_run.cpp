@@ -12,6 +12,7 @@
 #include "hps/uq/analysis/gpc_error_summary.hpp"
 #include "hps/uq/run.hpp"
 #include "tools/hps/cli_common.hpp"
+#include "tools/hps/interrupt_stop.hpp"
 #include "tools/hps/option_checks.hpp"
 #include "tools/hps/progress_bar.hpp"
 #include "tools/hps/run_arguments.hpp"
@@ -21,11 +22,13 @@
 namespace hps::cli {
 namespace {
 
-// Forwards progress to the bar; for the kill-and-resume tests, kills the
-// process after the n-th checkpoint, a point that depends on no timing.
+// Forwards progress to the bar; for the kill-and-resume and Ctrl-C tests,
+// SIGKILL or SIGINT itself after the n-th checkpoint, a point that depends on
+// no timing.
 class StudyObserver : public uq::RunObserver {
  public:
-  StudyObserver(uq::RunObserver* progress, long long kill_after) : progress_(progress), kill_after_(kill_after) {}
+  StudyObserver(uq::RunObserver* progress, long long kill_after, long long interrupt_after)
+      : progress_(progress), kill_after_(kill_after), interrupt_after_(interrupt_after) {}
   void on_sample(const uq::RunProgress& p) override {
     if (progress_) progress_->on_sample(p);
   }
@@ -33,12 +36,14 @@ class StudyObserver : public uq::RunObserver {
     if (progress_) progress_->on_finish(p);
   }
   void on_checkpoint(std::int64_t, std::int64_t) override {
-    if (kill_after_ > 0 && ++checkpoints_ == kill_after_) std::raise(SIGKILL);
+    ++checkpoints_;
+    if (kill_after_ > 0 && checkpoints_ == kill_after_) std::raise(SIGKILL);
+    if (interrupt_after_ > 0 && checkpoints_ == interrupt_after_) std::raise(SIGINT);
   }
 
  private:
   uq::RunObserver* progress_;
-  long long kill_after_;
+  long long kill_after_, interrupt_after_;
   long long checkpoints_ = 0;
 };
 
@@ -81,7 +86,8 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   const bool ranked = distribution && distribution->ranks() > 1;
   const bool writer = !ranked || distribution->rank() == 0;
   ProgressBar bar;
-  StudyObserver observer(args.study.progress && writer ? &bar : nullptr, args.kill_after_checkpoint);
+  StudyObserver observer(args.study.progress && writer ? &bar : nullptr, args.kill_after_checkpoint,
+                         args.interrupt_after_checkpoint);
   uq::Scenario scenario;
   uq::RunOptions options;
   std::unique_ptr<io::PublishedFolder> published;  // on the writer only
@@ -140,8 +146,21 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
     options.checkpoint = {checkpoint, args.checkpoint_seconds, args.resume};
   }
   uq::RunSummary summary;
+  // Ctrl-C stops a study in blocks after the blocks under way, its
+  // checkpoint written (--resume continues it); the others end at once.
+  std::optional<InterruptStop> interrupt;
+  if (uq::runs_in_blocks(resolved)) options.observer = &interrupt.emplace(&observer);
+  const auto resumable = [](const uq::StudyStopped& e) {
+    return uq::StudyStopped(std::string(e.what()) + "; the same command with --resume continues it");
+  };
   if (sharded) {
-    uq::StudyState state = uq::run_shard(scenario, options, &summary);
+    uq::StudyState state;
+    try {
+      state = uq::run_shard(scenario, options, &summary);
+    } catch (const uq::StudyStopped& e) {
+      throw resumable(e);
+    }
+    interrupt.reset();
     state.context = {{"scenario_file", fs::absolute(args.scenario).string()},
                      {"solver", mpc::solver_name(scenario.mpc.solver)},
                      {"surrogate_samples", std::to_string(args.surrogate_samples)}};
@@ -153,7 +172,13 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
                 static_cast<long long>(summary.samples), summary.wall_seconds, shard_file.c_str());
     return kSuccess;
   }
-  const uq::Result result = uq::run(scenario, options, &summary);
+  uq::Result result;
+  try {
+    result = uq::run(scenario, options, &summary);
+  } catch (const uq::StudyStopped& e) {
+    throw resumable(e);
+  }
+  interrupt.reset();
   write_outputs(args, published->staging().string(), scenario, options, result, summary);
   // The previous folder, and with it the checkpoint that has served, goes.
   published->publish();

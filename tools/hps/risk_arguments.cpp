@@ -38,6 +38,7 @@ void RiskArguments::add_to(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_flag("!--no-progress", progress, "No progress reports on stderr");
   cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
+  cmd.add_option("--interrupt-after-checkpoint", interrupt_after_checkpoint)->group("");  // tests only
 }
 
 RiskArguments parse_named_risk_arguments(const std::vector<std::pair<std::string, std::string>>& named) {

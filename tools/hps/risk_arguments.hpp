@@ -36,6 +36,7 @@ struct RiskArguments {
   bool checkpoint_seconds_given = false;
   bool progress = true;  // --no-progress clears it: no report on stderr
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
+  long long interrupt_after_checkpoint = 0;  // hidden, for tests: SIGINT itself (Ctrl-C) after as many
 
   void add_to(CLI::App& command);
 };

@@ -138,6 +138,7 @@ void RunArguments::add_to(CLI::App& cmd) {
       ->check(an_integer<long long>())
       ->capture_default_str();
   cmd.add_option("--kill-after-checkpoint", kill_after_checkpoint)->group("");  // tests only
+  cmd.add_option("--interrupt-after-checkpoint", interrupt_after_checkpoint)->group("");  // tests only
   study.add_to(cmd, true);
 }
 

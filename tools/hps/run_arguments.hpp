@@ -63,6 +63,7 @@ struct RunArguments {
   bool checkpoint_seconds_given = false;
   OutputFormat format = OutputFormat::Csv;
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
+  long long interrupt_after_checkpoint = 0;  // hidden, for tests: SIGINT itself (Ctrl-C) after as many
 
   void add_to(CLI::App& command);
 };
