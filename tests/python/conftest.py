@@ -1,10 +1,13 @@
 """Shared helpers of the Python module's tests: the hps program, the source
-tree, and CSV tables read back as numbers."""
+tree, CSV tables read back as numbers, and a Python process sent Ctrl-C."""
 
 import csv
 import math
 import os
+import signal
 import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -30,6 +33,21 @@ def run_cli(*args, cwd=None):
     done = subprocess.run([HPS_BINARY, *map(str, args), *quiet], capture_output=True, text=True, cwd=cwd)
     assert done.returncode == 0, f"hps {' '.join(map(str, args))} failed:\n{done.stdout}\n{done.stderr}"
     return done
+
+
+def interrupt_once_started(script, folder, *args):
+    """Runs the Python script `script` (with `folder` and `args`) in a process
+    of its own, sends it SIGINT once it has written folder/started, and
+    returns (exit code, stdout, stderr, seconds from the signal to the exit)."""
+    child = subprocess.Popen([sys.executable, str(script), *map(str, args)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    while not (Path(folder) / "started").exists():
+        assert child.poll() is None, child.communicate()
+        time.sleep(0.01)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=120)
+    return child.returncode, out, err, time.monotonic() - sent
 
 
 def read_table(path, columns, keys=("time", "quantity")):

@@ -1,14 +1,10 @@
 """Ctrl-C stops a study, raises KeyboardInterrupt and keeps a checkpoint;
 resume=True finishes it to the bytes of an uninterrupted run."""
 
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import hps
-from conftest import SOURCE_DIR, run_cli
+from conftest import SOURCE_DIR, interrupt_once_started, run_cli
 
 CSTR = str(SOURCE_DIR / "models" / "cstr_paper.toml")
 SAMPLES = 1200
@@ -16,17 +12,9 @@ SAMPLES = 1200
 
 def test_sigint_stops_the_study_and_resume_finishes_it(tmp_path):
     script = Path(__file__).with_name("interrupted_study.py")
-    child = subprocess.Popen([sys.executable, str(script), CSTR, str(tmp_path), str(SAMPLES)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    while not (tmp_path / "started").exists():
-        assert child.poll() is None, child.communicate()
-        time.sleep(0.01)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=120)
-    ended = time.monotonic() - sent
+    code, out, err, ended = interrupt_once_started(script, tmp_path, CSTR, tmp_path, SAMPLES)
     print(f"SIGINT to exit: {ended:.3f} s")  # measured, not asserted (BENCHMARKS.md)
-    assert child.returncode == 130, (out, err)
+    assert code == 130, (out, err)
     done, total = map(int, out.split("interrupted after ")[1].split(" of "))
     assert total == SAMPLES and done < SAMPLES
     checkpoint = tmp_path / "out" / "checkpoint.hpsstate"

@@ -4,16 +4,12 @@ Ctrl-C, stops the estimates well before their end and is raised, the
 checkpoint then holding whole batches only, and resume=True finishes them
 to the document of an uninterrupted run."""
 
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
 
 import hps
-from conftest import SOURCE_DIR
+from conftest import SOURCE_DIR, interrupt_once_started
 
 EVENTS = """
 [[events]]
@@ -93,16 +89,9 @@ def test_an_exception_of_progress_stops_the_estimates_and_resume_finishes_them(s
 
 def test_sigint_raises_keyboard_interrupt_and_keeps_the_checkpoint(scenario_path, whole, tmp_path):
     script = Path(__file__).with_name("interrupted_risk.py")
-    child = subprocess.Popen([sys.executable, str(script), scenario_path, str(tmp_path), str(RUNS)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    while not (tmp_path / "started").exists():
-        assert child.poll() is None, child.communicate()
-        time.sleep(0.01)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=120)
-    print(f"SIGINT to exit: {time.monotonic() - sent:.3f} s")  # measured, not asserted
-    assert child.returncode == 130, (out, err)
+    code, out, err, ended = interrupt_once_started(script, tmp_path, scenario_path, tmp_path, RUNS)
+    print(f"SIGINT to exit: {ended:.3f} s")  # measured, not asserted
+    assert code == 130, (out, err)
     done, total = map(int, out.split("interrupted after ")[1].split(" of "))
     assert total == RUNS and done < RUNS
     assert (tmp_path / "out" / "checkpoint.hpsstate").exists()

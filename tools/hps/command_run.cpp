@@ -150,16 +150,15 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   // checkpoint written (--resume continues it); the others end at once.
   std::optional<InterruptStop> interrupt;
   if (uq::runs_in_blocks(resolved)) options.observer = &interrupt.emplace(&observer);
-  const auto resumable = [](const uq::StudyStopped& e) {
-    return uq::StudyStopped(std::string(e.what()) + "; the same command with --resume continues it");
+  const auto saying_how_to_resume = [](const auto& run) {
+    try {
+      return run();
+    } catch (const uq::StudyStopped& e) {
+      throw uq::StudyStopped(std::string(e.what()) + "; the same command with --resume continues it");
+    }
   };
   if (sharded) {
-    uq::StudyState state;
-    try {
-      state = uq::run_shard(scenario, options, &summary);
-    } catch (const uq::StudyStopped& e) {
-      throw resumable(e);
-    }
+    uq::StudyState state = saying_how_to_resume([&] { return uq::run_shard(scenario, options, &summary); });
     interrupt.reset();
     state.context = {{"scenario_file", fs::absolute(args.scenario).string()},
                      {"solver", mpc::solver_name(scenario.mpc.solver)},
@@ -172,12 +171,7 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
                 static_cast<long long>(summary.samples), summary.wall_seconds, shard_file.c_str());
     return kSuccess;
   }
-  uq::Result result;
-  try {
-    result = uq::run(scenario, options, &summary);
-  } catch (const uq::StudyStopped& e) {
-    throw resumable(e);
-  }
+  const uq::Result result = saying_how_to_resume([&] { return uq::run(scenario, options, &summary); });
   interrupt.reset();
   write_outputs(args, published->staging().string(), scenario, options, result, summary);
   // The previous folder, and with it the checkpoint that has served, goes.

@@ -3,6 +3,7 @@
 #include "hps/mpc/closed_loop.hpp"
 #include "hps/uq/reliability/closed_loop_limit_state.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
+#include "tests/support/cstr_events.hpp"
 #include "tests/support/same_estimate.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -13,19 +14,7 @@
 namespace {
 
 namespace rel = hps::uq::reliability;
-
-// T above 3.7 K after the initial instant: P ≈ 0.1, so a few hundred loops
-// see hits.
-hps::uq::Event warm_after_start(const hps::uq::Scenario& s) {
-  hps::uq::Event e;
-  e.name = "warm";
-  e.quantity = "T";
-  e.quantity_index = 1;
-  e.level = 3.7;
-  e.window_start = s.problem.sample_time;
-  e.window_end = s.problem.final_time;
-  return e;
-}
+using hps::testing::warm_after_start;
 
 // The estimate of `event` with `o` on one thread and on two.
 std::pair<rel::RiskEstimate, rel::RiskEstimate> on_one_and_two_threads(const hps::uq::Scenario& s,

@@ -10,6 +10,8 @@
 #include "hps/uq/reliability/risk_journal.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
 #include "hps/uq/reliability/shared_batch.hpp"
+#include "tests/support/analytic_limit_states.hpp"
+#include "tests/support/cstr_events.hpp"
 #include "tests/support/same_estimate.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -22,8 +24,10 @@
 namespace {
 
 namespace rel = hps::uq::reliability;
+using hps::testing::warm_after_start;
 using hps::uq::RunProgress;
 using hps::uq::StudyStopped;
+using hps::testing::TwoPlanes;
 
 // Asks to stop once `batches` batches of the estimate's closed loops have
 // been reported (the reports of `phase` earlier studies before it skipped:
@@ -51,28 +55,6 @@ class StopAfter final : public hps::uq::RunObserver {
   std::int64_t batches_, then_asks_;
   std::atomic<int> finishes_{0};
   std::atomic<std::int64_t> reported_{0}, asked_{0};
-};
-
-// Two planes, z0 + z1 > b_k (P = 0.01, 0.05), evaluated together; points counted.
-class TwoPlanes final : public rel::EventLimitStates {
- public:
-  static double plane(int k, const Eigen::Ref<const Eigen::VectorXd>& z) {
-    return (z(0) + z(1)) / std::sqrt(2.0) - (k == 0 ? 2.326347874040841 : 1.644853626951472);
-  }
-  int dimension() const override { return 2; }
-  int events() const override { return 2; }
-  std::vector<rel::LimitStateValues> evaluate(const Eigen::MatrixXd& z) override {
-    std::vector<rel::LimitStateValues> v(2);
-    for (int k = 0; k < 2; ++k) {
-      v[k].g.resize(z.cols());
-      v[k].time = Eigen::VectorXd::Constant(z.cols(), std::numeric_limits<double>::quiet_NaN());
-      for (Eigen::Index i = 0; i < z.cols(); ++i) v[k].g(i) = plane(k, z.col(i));
-    }
-    evaluated += z.cols();
-    return v;
-  }
-  Eigen::VectorXd parameters(const Eigen::Ref<const Eigen::VectorXd>& z) const override { return z; }
-  std::int64_t evaluated = 0;
 };
 
 rel::MonteCarloRiskOptions plane_options() {
@@ -121,18 +103,6 @@ TEST(RiskStop, ABatchThatMayNotStopDoesNotAsk) {
   rel::SharedBatch batch(planes, &stop, 5000, false);
   EXPECT_NO_THROW(rel::estimate_monte_carlo(std::vector<rel::LimitState*>{&batch.event(0)}, plane_options()));
   EXPECT_EQ(planes.evaluated, 5000);
-}
-
-// T above 3.7 K after the initial instant (P ≈ 0.1).
-hps::uq::Event warm_after_start(const hps::uq::Scenario& s) {
-  hps::uq::Event e;
-  e.name = "warm";
-  e.quantity = "T";
-  e.quantity_index = 1;
-  e.level = 3.7;
-  e.window_start = s.problem.sample_time;
-  e.window_end = s.problem.final_time;
-  return e;
 }
 
 // `o` stopped inside the batch after `batches` whole ones (of the estimate's

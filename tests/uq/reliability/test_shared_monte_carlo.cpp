@@ -10,6 +10,7 @@
 #include "hps/uq/reliability/monte_carlo_risk.hpp"
 #include "hps/uq/reliability/risk_study.hpp"
 #include "hps/uq/reliability/shared_batch.hpp"
+#include "tests/support/analytic_limit_states.hpp"
 #include "tests/support/same_estimate.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -21,30 +22,7 @@
 namespace {
 
 namespace rel = hps::uq::reliability;
-
-// Two planes, z0 + z1 > b_k, evaluated together; points counted.
-double plane(int k, const Eigen::Ref<const Eigen::VectorXd>& z) {
-  const double b = k == 0 ? 2.326347874040841 : 1.644853626951472;  // P = 0.01 / 0.05 per unit normal
-  return (z(0) + z(1)) / std::sqrt(2.0) - b;
-}
-
-class TwoPlanes final : public rel::EventLimitStates {
- public:
-  int dimension() const override { return 2; }
-  int events() const override { return 2; }
-  std::vector<rel::LimitStateValues> evaluate(const Eigen::MatrixXd& z) override {
-    std::vector<rel::LimitStateValues> v(2);
-    for (int k = 0; k < 2; ++k) {
-      v[k].g.resize(z.cols());
-      v[k].time = Eigen::VectorXd::Constant(z.cols(), std::numeric_limits<double>::quiet_NaN());
-      for (Eigen::Index i = 0; i < z.cols(); ++i) v[k].g(i) = plane(k, z.col(i));
-    }
-    evaluated += z.cols();
-    return v;
-  }
-  Eigen::VectorXd parameters(const Eigen::Ref<const Eigen::VectorXd>& z) const override { return z; }
-  std::int64_t evaluated = 0;
-};
+using hps::testing::TwoPlanes;
 
 struct Recorder final : hps::uq::RunObserver {
   std::vector<hps::uq::RunProgress> samples, finishes;
@@ -61,7 +39,7 @@ rel::MonteCarloRiskOptions plane_options() {
 }
 
 rel::RiskEstimate alone(int k) {
-  rel::FunctionLimitState g(2, [k](const Eigen::Ref<const Eigen::VectorXd>& z) { return plane(k, z); });
+  rel::FunctionLimitState g(2, [k](const Eigen::Ref<const Eigen::VectorXd>& z) { return TwoPlanes::plane(k, z); });
   return rel::estimate_monte_carlo(g, plane_options());
 }
 
