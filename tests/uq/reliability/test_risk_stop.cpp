@@ -108,9 +108,11 @@ TEST(RiskStop, ABatchThatMayNotStopDoesNotAsk) {
 // `o` stopped inside the batch after `batches` whole ones (of the estimate's
 // own loops, the surrogate's gPC study before it when `phase` is 1), then
 // resumed from its journal: StudyStopped, the journal exactly the whole
-// batches, and the resumed estimate the bits of the uninterrupted one.
+// batches, and the resumed estimate the bits of the uninterrupted one. The
+// loops' first minute (41 solves instead of 121) holds the event's hits.
 void expect_stops_inside_a_batch_and_resumes(rel::RiskOptions o, int phase, std::int64_t batches) {
-  const hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  hps::uq::Scenario s = hps::testing::shipped_scenario("cstr_paper.toml");
+  s.problem.final_time = 1.0;
   const hps::uq::Event event = warm_after_start(s);
   o.threads = 2;
   const rel::RiskEstimate whole = rel::estimate_risk(s, event, o);
