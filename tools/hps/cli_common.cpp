@@ -1,5 +1,6 @@
 #include "tools/hps/cli_common.hpp"
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <cstdio>
@@ -16,6 +17,12 @@
 #include "tools/hps/option_checks.hpp"
 
 namespace hps::cli {
+
+void CheckpointSignals::after_checkpoint() {
+  ++written_;
+  if (kill_after_ > 0 && written_ == kill_after_) std::raise(SIGKILL);
+  if (interrupt_after_ > 0 && written_ == interrupt_after_) std::raise(SIGINT);
+}
 
 uq::Scenario load(const std::string& path, const mpc::ModelRegistry& registry) {
   uq::Scenario scenario = io::load_scenario(path, registry);

@@ -32,6 +32,19 @@ struct QuietExit {
   int code;
 };
 
+// For the kill-and-resume and Ctrl-C tests: SIGKILL or SIGINT the process
+// itself after the n-th checkpoint written (0: never), a point that depends
+// on no timing.
+class CheckpointSignals {
+ public:
+  CheckpointSignals(long long kill_after, long long interrupt_after)
+      : kill_after_(kill_after), interrupt_after_(interrupt_after) {}
+  void after_checkpoint();
+
+ private:
+  long long kill_after_, interrupt_after_, written_ = 0;
+};
+
 // Loads a scenario whose model is one of `registry`'s; ScenarioError propagates.
 // Prints the scenario's warnings (e.g. a non-smooth function in an equation
 // model) on stderr.

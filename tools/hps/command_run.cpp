@@ -1,5 +1,4 @@
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -22,29 +21,21 @@
 namespace hps::cli {
 namespace {
 
-// Forwards progress to the bar; for the kill-and-resume and Ctrl-C tests,
-// SIGKILL or SIGINT itself after the n-th checkpoint, a point that depends on
-// no timing.
+// Forwards progress to the bar, and each checkpoint to the tests' signals.
 class StudyObserver : public uq::RunObserver {
  public:
-  StudyObserver(uq::RunObserver* progress, long long kill_after, long long interrupt_after)
-      : progress_(progress), kill_after_(kill_after), interrupt_after_(interrupt_after) {}
+  StudyObserver(uq::RunObserver* progress, CheckpointSignals signals) : progress_(progress), signals_(signals) {}
   void on_sample(const uq::RunProgress& p) override {
     if (progress_) progress_->on_sample(p);
   }
   void on_finish(const uq::RunProgress& p) override {
     if (progress_) progress_->on_finish(p);
   }
-  void on_checkpoint(std::int64_t, std::int64_t) override {
-    ++checkpoints_;
-    if (kill_after_ > 0 && checkpoints_ == kill_after_) std::raise(SIGKILL);
-    if (interrupt_after_ > 0 && checkpoints_ == interrupt_after_) std::raise(SIGINT);
-  }
+  void on_checkpoint(std::int64_t, std::int64_t) override { signals_.after_checkpoint(); }
 
  private:
   uq::RunObserver* progress_;
-  long long kill_after_, interrupt_after_;
-  long long checkpoints_ = 0;
+  CheckpointSignals signals_;
 };
 
 // The outputs of a finished study.
@@ -86,8 +77,8 @@ int run_study(const RunArguments& args, const mpc::ModelRegistry& registry, Dist
   const bool ranked = distribution && distribution->ranks() > 1;
   const bool writer = !ranked || distribution->rank() == 0;
   ProgressBar bar;
-  StudyObserver observer(args.study.progress && writer ? &bar : nullptr, args.kill_after_checkpoint,
-                         args.interrupt_after_checkpoint);
+  StudyObserver observer(args.study.progress && writer ? &bar : nullptr,
+                         {args.kill_after_checkpoint, args.interrupt_after_checkpoint});
   uq::Scenario scenario;
   uq::RunOptions options;
   std::unique_ptr<io::PublishedFolder> published;  // on the writer only

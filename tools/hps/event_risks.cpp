@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -97,30 +96,23 @@ auto parsed_option(const char* option, Parse parse, const std::string& text) {
 }
 
 // Writes the checkpoint after a batch when `seconds` have passed since the
-// last one (0: after every batch). For the tests: SIGKILL or SIGINT itself
-// after the n-th, a point that depends on no timing.
+// last one (0: after every batch), then the tests' signals.
 class CheckpointWriter {
  public:
-  CheckpointWriter(std::string path, double seconds, long long kill_after, long long interrupt_after)
-      : path_(std::move(path)),
-        seconds_(seconds),
-        kill_after_(kill_after),
-        interrupt_after_(interrupt_after),
-        last_(std::chrono::steady_clock::now()) {}
+  CheckpointWriter(std::string path, double seconds, CheckpointSignals signals)
+      : path_(std::move(path)), seconds_(seconds), signals_(signals), last_(std::chrono::steady_clock::now()) {}
   void after_batch(const rel::RiskCheckpoint& checkpoint) {
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_).count() < seconds_) return;
     rel::write_risk_checkpoint(path_, checkpoint);
     last_ = std::chrono::steady_clock::now();
-    ++written_;
-    if (kill_after_ > 0 && written_ == kill_after_) std::raise(SIGKILL);
-    if (interrupt_after_ > 0 && written_ == interrupt_after_) std::raise(SIGINT);
+    signals_.after_checkpoint();
   }
 
  private:
   std::string path_;
   double seconds_;
-  long long kill_after_, interrupt_after_, written_ = 0;
+  CheckpointSignals signals_;
   std::chrono::steady_clock::time_point last_;
 };
 
@@ -275,8 +267,8 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     // The checkpoint lives in the target, which publishing replaces.
     published->create_target();
   }
-  CheckpointWriter writer(checkpoint_path, args.checkpoint_seconds, args.kill_after_checkpoint,
-                          args.interrupt_after_checkpoint);
+  CheckpointWriter writer(checkpoint_path, args.checkpoint_seconds,
+                          {args.kill_after_checkpoint, args.interrupt_after_checkpoint});
   rel::RiskCheckpoint shard_file;
   if (sharded) {
     for (const uq::Event* e : events) shard_file.events.emplace_back(e->name, rel::RiskJournal{});
