@@ -212,6 +212,17 @@ nlohmann::json summary_json(const uq::Scenario& scenario, const uq::RunOptions& 
                   {"points_along", s.kinks.points_along},
                   {"points_across", s.kinks.points_across},
                   {"pilot_runs", s.kinks.pilot_runs}};
+    if (!s.kinks.switch_steps.empty()) {
+      nlohmann::json& kinks = j[s.kinks.strata_for_control_variate ? "strata" : "kinks"];
+      nlohmann::json per_slab = nlohmann::json::array();
+      for (const auto& slab : s.kinks.switch_steps) {
+        nlohmann::json counts = nlohmann::json::array();
+        for (const uq::RunSummary::KinkReport::StepCount& c : slab) counts.push_back({{"step", c.step}, {"runs", c.runs}});
+        per_slab.push_back(counts);
+      }
+      kinks["switch_steps"] = per_slab;
+      kinks["mispredicted_mass"] = s.kinks.mispredicted_mass;
+    }
   }
   if (!s.refinement_stop.empty()) {
     nlohmann::json history = nlohmann::json::array();

@@ -33,6 +33,19 @@ TEST(KinkDetection, SwitchTimeExtrapolatesTheDistanceToZero) {
   EXPECT_TRUE(std::isnan(switch_time(Eigen::VectorXd::Ones(8), 1e-9)));
 }
 
+TEST(KinkDetection, SwitchStepIsTheFirstStepWhoseActivityDiffersFromTheStart) {
+  // On the bound (within the tolerance) for steps 0..3, off it from step 4.
+  EXPECT_EQ(switch_step((Eigen::VectorXd(6) << 0, 1e-10, 0, 5e-10, 0.2, 0.4).finished(), 1e-9), 4);
+  // Off the bound until it reaches it at step 2, and off again later.
+  EXPECT_EQ(switch_step((Eigen::VectorXd(6) << 0.3, 0.1, 0, 0, 0.5, 0.5).finished(), 1e-9), 2);
+  EXPECT_EQ(switch_step(Eigen::VectorXd::Zero(6), 1e-9), -1);
+  EXPECT_EQ(switch_step(Eigen::VectorXd::Ones(6), 1e-9), -1);
+  // The switch time lies in the step before its switch step.
+  const Eigen::VectorXd d = (Eigen::VectorXd(6) << 0, 0, 0, 0.05, 0.25, 0.45).finished();
+  EXPECT_GT(switch_time(d, 1e-9), switch_step(d, 1e-9) - 1);
+  EXPECT_LE(switch_time(d, 1e-9), switch_step(d, 1e-9));
+}
+
 TEST(KinkDetection, FindsTheDirectionAndTheCutsOfALinearSwitchTime) {
   // One state, two inputs; input 1 sits on its lower bound −1 until
   // τ(ξ) = 10 + 1.5 ξ_1 − 0.5 ξ_2 and rises at 0.05 per step; input 0
@@ -63,6 +76,23 @@ TEST(KinkDetection, FindsTheDirectionAndTheCutsOfALinearSwitchTime) {
   const double slope = std::sqrt(1.5 * 1.5 + 0.25);
   for (std::size_t i = 0; i < split.cuts.size(); ++i) {
     EXPECT_NEAR(split.cuts[i], (6.0 + static_cast<double>(i) - 10.0) / slope, 1e-12);
+  }
+  // A run's observed step is the first step off the bound, ⌈τ⌉ here, and
+  // the fit predicts it from n·ξ alone; the prediction changes at the cuts.
+  const auto input = [](double tau) {
+    Eigen::VectorXd u(30);
+    for (int k = 0; k < 30; ++k) u(k) = -1.0 + std::max(0.0, 0.05 * (k - tau));
+    return u;
+  };
+  for (const Eigen::Vector2d& xi : {Eigen::Vector2d(0.3, -1.0), Eigen::Vector2d(-1.7, 0.4), Eigen::Vector2d(2.2, 2.9)}) {
+    const double tau = 10.0 + 1.5 * xi(0) - 0.5 * xi(1);
+    EXPECT_EQ(observed_switch_step(split, input(tau)), static_cast<int>(std::ceil(tau)));
+    EXPECT_EQ(predicted_switch_step(split, split.direction.dot(xi)), static_cast<int>(std::ceil(tau)));
+  }
+  EXPECT_EQ(observed_switch_step(split, Eigen::VectorXd::Constant(30, -1.0)), -1);
+  for (std::size_t i = 0; i < split.cuts.size(); ++i) {
+    EXPECT_EQ(predicted_switch_step(split, split.cuts[i] - 1e-9), 6 + static_cast<int>(i));
+    EXPECT_EQ(predicted_switch_step(split, split.cuts[i] + 1e-9), 7 + static_cast<int>(i));
   }
   // No run switches in the other input, and a failed run hides nothing.
   runs[0].failed = true;

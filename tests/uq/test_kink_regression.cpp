@@ -6,12 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "hps/chaos/germ.hpp"
 #include "hps/invalid_setting.hpp"
 #include "hps/io/scenario_file.hpp"
 #include "hps/models/registry.hpp"
@@ -61,7 +63,38 @@ TEST(KinkRegression, FindsTheSwitchOnTheEightParameterCstrAndAgreesWithMonteCarl
   mc.mc.samples = 2000;
   mc.mc.seed = 4;
   mc.threads = 2;
+  mc.keep_samples = true;
   const Result reference = run(scenario, mc);
+
+  // The mass whose switch step the pilot's fit mispredicts, from the slabs'
+  // closed loops, against the share of the Monte Carlo samples: each
+  // sample's step from its u1, the prediction from n·z.
+  ASSERT_EQ(summary.kinks.switch_steps.size(), summary.kinks.points_along.size());
+  for (std::size_t k = 0; k < summary.kinks.switch_steps.size(); ++k) {
+    int runs = 0;
+    for (const RunSummary::KinkReport::StepCount& c : summary.kinks.switch_steps[k]) runs += c.runs;
+    EXPECT_EQ(runs, summary.kinks.points_along[k]);  // none fails
+  }
+  KinkSplit pilot_fit;  // the pilot's fit, as the summary gives it
+  pilot_fit.found = true;
+  pilot_fit.bound = scenario.problem.input_lower(0);
+  pilot_fit.tolerance = 1e-6 * (scenario.problem.input_upper(0) - scenario.problem.input_lower(0));
+  const double slope = 1.0 / (summary.kinks.cuts[1] - summary.kinks.cuts[0]);
+  pilot_fit.offset_and_gradient = Eigen::Vector2d(summary.kinks.switch_step, slope);
+  const Eigen::Map<const Eigen::VectorXd> n(summary.kinks.direction.data(),
+                                            static_cast<Eigen::Index>(summary.kinks.direction.size()));
+  int mispredicted = 0;
+  for (const SampleRecord& sample : reference.samples) {
+    Eigen::VectorXd z(sample.xi.size());  // a Monte Carlo sample's xi is its point of the unit cube
+    for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = chaos::germ_from_unit(chaos::Germ::hermite(), sample.xi(i));
+    const int states = static_cast<int>(scenario.problem.state_lower.size());
+    mispredicted += observed_switch_step(pilot_fit, sample.values.row(states).transpose()) !=
+                    predicted_switch_step(pilot_fit, n.dot(z));
+  }
+  const double share = static_cast<double>(mispredicted) / static_cast<double>(reference.samples.size());
+  const double p = std::max(share, summary.kinks.mispredicted_mass);
+  EXPECT_GT(share, 0.0);  // the cuts are planes; the CSTR's switching surfaces are not
+  EXPECT_NEAR(summary.kinks.mispredicted_mass, share, 4.0 * std::sqrt(p * (1 - p) * (1.0 / 2000 + 1.0 / 283)));
   int checked = 0, covered = 0;
   for (int q = 0; q < split.quantity_count(); ++q) {
     for (int k = 0; k < split.instant_count(); ++k) {

@@ -7,14 +7,28 @@
 #include <Eigen/QR>
 
 namespace hps::uq {
+namespace {
 
-double switch_time(const Eigen::VectorXd& d, double tolerance) {
+Eigen::VectorXd bound_distance(const Eigen::VectorXd& u, double bound, bool upper) {
+  return upper ? Eigen::VectorXd(bound - u.array()) : Eigen::VectorXd(u.array() - bound);
+}
+
+}  // namespace
+
+int switch_step(const Eigen::VectorXd& d, double tolerance) {
   const auto n = d.size();
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (n < 2) return -1;
   const bool start_active = d(0) <= tolerance;
   Eigen::Index k = 1;
   while (k < n && (d(k) <= tolerance) == start_active) ++k;
-  if (k == n) return std::numeric_limits<double>::quiet_NaN();
+  return k == n ? -1 : static_cast<int>(k);
+}
+
+double switch_time(const Eigen::VectorXd& d, double tolerance) {
+  const Eigen::Index k = switch_step(d, tolerance);
+  if (k < 0) return std::numeric_limits<double>::quiet_NaN();
+  const bool start_active = d(0) <= tolerance;
+  const auto n = d.size();
   const double step = static_cast<double>(k);
   double fraction = 0.5;  // when the slope gives nothing better
   if (start_active) {
@@ -51,9 +65,7 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
       bool all = true;
       for (Eigen::Index i = 0; i < runs && all; ++i) {
         const SampleResult& r = pilot[static_cast<std::size_t>(i)];
-        const Eigen::VectorXd u = r.values.row(states + j).transpose();
-        const Eigen::VectorXd distance = upper ? Eigen::VectorXd(bound - u.array()) : Eigen::VectorXd(u.array() - bound);
-        tau(i) = switch_time(distance, tolerance);
+        tau(i) = switch_time(bound_distance(r.values.row(states + j).transpose(), bound, upper), tolerance);
         all = std::isfinite(tau(i)) && !r.failed;
         design(i, 0) = 1.0;
         design.row(i).tail(dim) = r.xi.transpose();
@@ -71,6 +83,8 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
       best.upper = upper;
       best.offset_and_gradient = fit;
       best.direction = g.normalized();
+      best.bound = bound;
+      best.tolerance = tolerance;
       // τ = τ_0 + |g| η_1 along n: the kink of step k at η_1 = (k − τ_0)/|g|.
       const double slope = g.norm();
       const double first = std::ceil(fit(0) - reach * slope), last = std::floor(fit(0) + reach * slope);
@@ -81,6 +95,15 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
     }
   }
   return best;
+}
+
+int observed_switch_step(const KinkSplit& split, const Eigen::VectorXd& input) {
+  return switch_step(bound_distance(input, split.bound, split.upper), split.tolerance);
+}
+
+int predicted_switch_step(const KinkSplit& split, double along) {
+  const double slope = split.offset_and_gradient.tail(split.offset_and_gradient.size() - 1).norm();
+  return static_cast<int>(std::ceil(split.offset_and_gradient(0) + slope * along));
 }
 
 Eigen::MatrixXd axial_pilot(int dim) {

@@ -35,6 +35,8 @@ struct KinkSplit {
   Eigen::VectorXd offset_and_gradient;  // τ ≈ τ_0 + g·ξ: (τ_0, g)
   Eigen::VectorXd direction;            // g/|g|
   std::vector<double> cuts;             // n·ξ where τ crosses an integer, |n·ξ| < reach
+  double bound = 0.0;                   // the bound's value
+  double tolerance = 0.0;               // "on the bound": distance ≤ tolerance
 };
 
 // pilot: closed loops at germ points (non-failed; their values rows are the
@@ -43,11 +45,25 @@ struct KinkSplit {
 KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const Eigen::VectorXd& input_lower,
                        const Eigen::VectorXd& input_upper, double reach);
 
+// The first step whose activity (distance d_k ≤ tolerance, d_k ≥ 0 the
+// distance to the bound at step k) differs from step 0's; −1 if the
+// activity never changes.
+int switch_step(const Eigen::VectorXd& distance, double tolerance);
+
 // The switch time of one input trajectory (distance d_k ≥ 0 to the bound at
 // step k): the first step whose activity (d_k ≤ tolerance) differs from step
 // 0's, moved back by the fraction at which d, extrapolated linearly, is zero;
 // NaN if the activity never changes.
 double switch_time(const Eigen::VectorXd& distance, double tolerance);
+
+// A closed loop's switch step (as switch_step) of the split's input and
+// bound, from that input's trajectory over the instants; −1 without a switch.
+int observed_switch_step(const KinkSplit& split, const Eigen::VectorXd& input);
+
+// The step the pilot's fit predicts where n·ξ = along: the ceiling of
+// τ_0 + |g|·along, the step that switch_step would give for a switch time
+// τ (it changes at the cuts).
+int predicted_switch_step(const KinkSplit& split, double along);
 
 // The axial pilot of the split in many dimensions, in standard normal
 // coordinates, dim × (2·dim + 1): z = 0 and z = ±√2 e_i.

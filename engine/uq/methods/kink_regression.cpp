@@ -136,7 +136,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   result.first_invalid_instant = valid ? -1 : 0;
   s.moments_valid = result.mean.allFinite();
 
-  s.kinks = slab_report(scenario, split_runs);
+  s.kinks = slab_report(scenario, split_runs, study.runs());
   log->info("gpc split at kinks: {} cuts, {} pilot + {} closed loops in the slabs", s.kinks.cuts.size(), pilot_runs,
             total);
   if (summary) *summary = s;

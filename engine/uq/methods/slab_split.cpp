@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "hps/uq/methods/regression_gpc.hpp"
@@ -86,7 +87,8 @@ SlabDesign slab_design(const Scenario& scenario, const RunOptions& options, cons
   const Eigen::Index dim = n.size();
   const double low = normal_cdf(slab.lower), high = normal_cdf(slab.upper);
   SlabDesign out{Eigen::MatrixXd(), Eigen::MatrixXd(dim, slab.runs),
-                 std::vector<chaos::Germ>(static_cast<std::size_t>(dim), chaos::Germ::hermite())};
+                 std::vector<chaos::Germ>(static_cast<std::size_t>(dim), chaos::Germ::hermite()),
+                 Eigen::VectorXd(slab.runs)};
   out.germs[0] = chaos::Germ::legendre();
   Eigen::MatrixXd z(dim, slab.runs);
   for (Eigen::Index j = 0; j < slab.runs; ++j) {
@@ -94,6 +96,7 @@ SlabDesign slab_design(const Scenario& scenario, const RunOptions& options, cons
     const double along = normal_quantile(low + u(0) * (high - low));
     Eigen::VectorXd zeta(dim - 1);
     for (Eigen::Index i = 1; i < dim; ++i) zeta(i - 1) = normal_quantile(u(i));
+    out.along(j) = along;
     out.coordinates(0, j) = 2.0 * u(0) - 1.0;
     out.coordinates.col(j).tail(dim - 1) = zeta;
     z.col(j) = along * n + across * zeta;
@@ -148,7 +151,7 @@ SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStu
       RunOptions plain = options;
       plain.gpc.max_runs = slabs[k].runs;
       const Eigen::MatrixXd design = regression_design(scenario, plain);
-      out.designs.push_back({design, design, germs});
+      out.designs.push_back({design, design, germs, Eigen::VectorXd()});
     }
   }
   out.xi.resize(dim, total);
@@ -186,13 +189,36 @@ SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& st
   return out;
 }
 
-RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs) {
+RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs,
+                                   const std::vector<SampleResult>& study_runs) {
   RunSummary::KinkReport report;
   describe_split(runs.split, scenario.model->info(), report);
   report.per_slab_regression = true;
   for (std::size_t k = 0; k + 1 < runs.slabs.size(); ++k) report.cuts.push_back(runs.slabs[k].upper);
   for (const Slab& slab : runs.slabs) report.points_along.push_back(static_cast<int>(slab.runs));
   report.pilot_runs = runs.pilot_xi.cols();
+  if (!runs.split.found) return report;
+  // Each slab's closed loops are a Latin hypercube of its mass, so the share
+  // of them that switch at another step than predicted, times the mass,
+  // estimates the mass the cuts put on the wrong side of the switch.
+  const int input_row = static_cast<int>(scenario.problem.state_lower.size()) + runs.split.input;
+  report.mispredicted_mass = 0.0;
+  for (std::size_t k = 0; k < runs.slabs.size(); ++k) {
+    const Slab& slab = runs.slabs[k];
+    std::map<int, int> runs_by_step;
+    int kept = 0, mispredicted = 0;
+    for (Eigen::Index j = 0; j < slab.runs; ++j) {
+      const SampleResult& r = study_runs[static_cast<std::size_t>(slab.first + j)];
+      if (!completed_finite(r)) continue;
+      const int step = observed_switch_step(runs.split, r.values.row(input_row).transpose());
+      ++runs_by_step[step];
+      ++kept;
+      mispredicted += step != predicted_switch_step(runs.split, runs.designs[k].along(j));
+    }
+    std::vector<RunSummary::KinkReport::StepCount>& counts = report.switch_steps.emplace_back();
+    for (const auto& [step, count] : runs_by_step) counts.push_back({step, count});
+    report.mispredicted_mass += kept > 0 ? slab.mass * mispredicted / kept : std::numeric_limits<double>::quiet_NaN();
+  }
   return report;
 }
 

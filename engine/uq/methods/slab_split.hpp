@@ -32,10 +32,12 @@ struct Slab {
 
 // A slab's design: the germ points run, and the coordinates its expansion
 // is fitted in, with their germs: u ∈ [−1, 1] along n (Legendre) and ζ
-// across (Hermite); or, without a switch, the germs themselves.
+// across (Hermite); or, without a switch, the germs themselves. With a
+// switch, `along` holds each run's n·z.
 struct SlabDesign {
   Eigen::MatrixXd xi, coordinates;
   std::vector<chaos::Germ> germs;
+  Eigen::VectorXd along;
 };
 
 struct SlabRuns {
@@ -67,7 +69,10 @@ inline constexpr int kMinimumSlabSuccesses = 10;
 std::vector<double> slab_masses(const std::vector<Slab>& slabs);
 
 // The report of such a split: what the pilot found, the cuts, each slab's
-// closed loops and the pilot's.
-RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs);
+// closed loops and the pilot's; with a switch, each slab's successful closed
+// loops by the step they switch at, and the mass where that is not the step
+// the pilot's fit predicts.
+RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs,
+                                   const std::vector<SampleResult>& study_runs);
 
 }  // namespace hps::uq

@@ -133,7 +133,7 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   if (!options.keep_samples) result.samples.clear();
   s.moments_valid = result.mean.allFinite();
 
-  s.kinks = slab_report(scenario, runs);
+  s.kinks = slab_report(scenario, runs, study.runs());
   s.kinks.strata_for_control_variate = true;
   if (summary) *summary = s;
   return result;

@@ -58,6 +58,20 @@ std::string RunSummary::full_report() const {
                                         "after %lld axial pilot runs",
                                         what, strata ? "one stratum" : "one sparse regression", points_text.c_str(),
                                         static_cast<long long>(kinks.pilot_runs));
+      if (kinks.found && !kinks.switch_steps.empty()) {
+        std::string steps_text;
+        for (const std::vector<KinkReport::StepCount>& slab : kinks.switch_steps) {
+          std::string slab_text;
+          for (const KinkReport::StepCount& c : slab) {
+            slab_text += formatted("%s%s:%d", slab_text.empty() ? "" : " ",
+                                   c.step < 0 ? "none" : std::to_string(c.step).c_str(), c.runs);
+          }
+          steps_text += (steps_text.empty() ? "" : " | ") + slab_text;
+        }
+        report += formatted("\n  switch step (step:closed loops) per %s: %s; %.1f %% of the probability mass switches "
+                            "at another step than the pilot's fit predicts",
+                            strata ? "stratum" : "slab", steps_text.c_str(), 100.0 * kinks.mispredicted_mass);
+      }
     } else if (kinks.found) {
       report += formatted("\n  split at kinks: %s leaves/reaches its %s bound near step %.2f; %zu cuts of n.xi (%s), "
                           "%s x %d Gauss points, after %lld pilot runs",

@@ -72,6 +72,17 @@ struct RunSummary {
     // or of each stratum's control variate (stratified_control_variate.hpp).
     bool per_slab_regression = false;
     bool strata_for_control_variate = false;
+    // Many parameters, where the pilot finds a switch: each slab's
+    // successful closed loops by the step at which they switch (−1: never),
+    // and the probability mass whose step is not the one the pilot's fit
+    // predicts there (NaN if a slab has no successful run): how far the
+    // cuts lie from the switching surface.
+    struct StepCount {
+      int step = -1;
+      int runs = 0;
+    };
+    std::vector<std::vector<StepCount>> switch_steps;
+    double mispredicted_mass = 0.0;
   };
   KinkReport kinks;
   // gPC: the algorithm that ran, and why where hps chose it (Automatic).
