@@ -50,10 +50,9 @@ KinkSplit detect_kinks(const std::vector<SampleResult>& pilot, int states, const
 // activity never changes.
 int switch_step(const Eigen::VectorXd& distance, double tolerance);
 
-// The switch time of one input trajectory (distance d_k ≥ 0 to the bound at
-// step k): the first step whose activity (d_k ≤ tolerance) differs from step
-// 0's, moved back by the fraction at which d, extrapolated linearly, is zero;
-// NaN if the activity never changes.
+// The switch time of one input trajectory: its switch_step moved back by the
+// fraction at which d, extrapolated linearly, is zero; NaN if the activity
+// never changes.
 double switch_time(const Eigen::VectorXd& distance, double tolerance);
 
 // A closed loop's switch step (as switch_step) of the split's input and
