@@ -79,6 +79,7 @@ TEST(KinkRegression, FindsTheSwitchOnTheEightParameterCstrAndAgreesWithMonteCarl
   pilot_fit.found = true;
   pilot_fit.bound = scenario.problem.input_lower(0);
   pilot_fit.tolerance = 1e-6 * (scenario.problem.input_upper(0) - scenario.problem.input_lower(0));
+  ASSERT_GE(summary.kinks.cuts.size(), 2u);  // |g| from the cuts' spacing
   const double slope = 1.0 / (summary.kinks.cuts[1] - summary.kinks.cuts[0]);
   pilot_fit.offset_and_gradient = Eigen::Vector2d(summary.kinks.switch_step, slope);
   const Eigen::Map<const Eigen::VectorXd> n(summary.kinks.direction.data(),
