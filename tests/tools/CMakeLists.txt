@@ -1,7 +1,8 @@
-# tools/plot.py against tiny synthetic output folders; needs Debian's python3-matplotlib.
+# tools/plot.py (needs Debian's python3-matplotlib) and bench/pool_references.py against tiny synthetic output folders.
 # Pure Python, so only in the unsanitized builds: a sanitizer has nothing to check there.
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME plot.figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
+  add_test(NAME bench.pool_references COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_pool_references.py)
 endif()
 
 # End-to-end runs of the hps program.
