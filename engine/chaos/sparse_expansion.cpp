@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include "hps/chaos/multi_index_set.hpp"
 #include "hps/chaos/polynomial_basis.hpp"
@@ -61,15 +61,23 @@ Eigen::MatrixXd component_scores(const Eigen::MatrixXd& y, const SparseExpansion
   if (!(spread.maxCoeff() > 0.0)) return Eigen::MatrixXd(y.rows(), 0);  // constant outputs
   const double floor = options.spread_floor * spread.maxCoeff();
   for (Eigen::Index k = 0; k < centred.cols(); ++k) centred.col(k) /= std::max(spread(k), floor);
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinU);
-  const Eigen::VectorXd power = svd.singularValues().cwiseAbs2();
+  // The scores U·S of the thin SVD are centred·V, with V the eigenvectors of
+  // the K × K Gram matrix and S² its eigenvalues: far cheaper than the SVD
+  // of the N × K matrix, and accurate to rounding for every component the
+  // retained variance keeps (their power is at least 1e-6 of the total; the
+  // Gram matrix's rounding is 1e-16 of it). The term choice depends only on
+  // the span of the kept scores, not on their signs or order.
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(centred.cols(), centred.cols());
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(centred.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  const Eigen::VectorXd power = eigen.eigenvalues().reverse().cwiseMax(0.0);  // largest first
   const double total = power.sum();
   Eigen::Index kept = 0;
   double sum = 0.0;
   while (kept < power.size() && kept < options.max_components && sum < options.retained_variance * total) {
     sum += power(kept++);
   }
-  return svd.matrixU().leftCols(kept) * svd.singularValues().head(kept).asDiagonal();
+  return centred * eigen.eigenvectors().rightCols(kept).rowwise().reverse();
 }
 
 // Writes group g's coefficients c (|rows| × its outputs) into the
