@@ -62,10 +62,10 @@ Eigen::MatrixXd component_scores(const Eigen::MatrixXd& y, const SparseExpansion
   const double floor = options.spread_floor * spread.maxCoeff();
   for (Eigen::Index k = 0; k < centred.cols(); ++k) centred.col(k) /= std::max(spread(k), floor);
   // The scores U·S of the thin SVD are centred·V, with V the eigenvectors of
-  // the K × K Gram matrix and S² its eigenvalues: far cheaper than the SVD
-  // of the N × K matrix, and accurate to rounding for every component the
-  // retained variance keeps (their power is at least 1e-6 of the total; the
-  // Gram matrix's rounding is 1e-16 of it). The term choice depends only on
+  // the K × K Gram matrix and S² its eigenvalues, which is cheaper than the
+  // SVD of the N × K matrix. A component of power p is accurate to about
+  // 1e-16 / p of the total's; the least accurate are the last kept, whose
+  // share of the scores is as small as p. The term choice depends only on
   // the span of the kept scores, not on their signs or order.
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(centred.cols(), centred.cols());
   gram.selfadjointView<Eigen::Lower>().rankUpdate(centred.transpose());
