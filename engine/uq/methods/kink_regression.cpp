@@ -14,6 +14,7 @@
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/methods/strata_control_variates.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -84,24 +85,34 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // its own, whatever runs beside it): one after the other, the threads
   // would wait at the end of each fit for its slowest quantity.
   const std::size_t fitted = valid ? slabs.size() : 0;
-  std::vector<std::optional<SparseStudyFit>> fits(fitted);
+  // The yardstick, each slab's unbiased control variate: with a switch from
+  // one surrogate of every slab's closed loops, without from the one slab's.
+  const bool switched = split_runs.split.found;
+  std::vector<std::optional<chaos::SparseExpansionFit>> fits(fitted);
   std::optional<chaos::SparseExpansionFit> surrogate_fit;
-  parallel_for(static_cast<int>(fitted) + 1, [&](int i) {
+  std::vector<chaos::ControlVariateEstimate> unbiased_per_slab(switched ? 0 : fitted);
+  parallel_for(static_cast<int>(fitted) + 2, [&](int i) {
     const auto k = static_cast<std::size_t>(i);
     if (k == fitted) {
       surrogate_fit = fit_surrogate(germs, x_all, y_all, study.quantities(), g, parallel_for);
+    } else if (k == fitted + 1) {
+      if (switched && fitted > 0) {
+        unbiased_per_slab = strata_control_variates(slabs, samples, study.quantities(), g, parallel_for).per_slab;
+      }
+    } else if (switched) {
+      fits[k] = fit_surrogate(designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(), g,
+                              parallel_for);
     } else {
-      fits[k] = fit_closed_loops(designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(), g,
-                                 parallel_for);
+      SparseStudyFit fit = fit_closed_loops(designs[k].germs, samples[k].coordinates, samples[k].values,
+                                            study.quantities(), g, parallel_for);
+      fits[k] = std::move(fit.fit);
+      unbiased_per_slab[k] = std::move(fit.moments);
     }
   });
   std::vector<Eigen::VectorXd> slab_means, slab_variances;
-  std::vector<chaos::ControlVariateEstimate> unbiased_per_slab;
   for (std::size_t k = 0; k < fitted; ++k) {
-    const SparseStudyFit& fit = *fits[k];
-    slab_means.push_back(fit.fit.expansion.mean());
-    slab_variances.push_back(fit.fit.expansion.variance());
-    unbiased_per_slab.push_back(fit.moments);
+    slab_means.push_back(fits[k]->expansion.mean());
+    slab_variances.push_back(fits[k]->expansion.variance());
   }
 
   Result result = study.result_frame();

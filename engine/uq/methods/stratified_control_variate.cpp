@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +11,7 @@
 #include "hps/uq/methods/control_variate_mc.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
+#include "hps/uq/methods/strata_control_variates.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -38,11 +38,10 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   const Eigen::Index outputs = runs.values.rows();
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
 
-  // Per slab: the cross-fitted control variate of its closed loops.
   std::vector<chaos::ControlVariateEstimate> per_slab;
   std::vector<Eigen::MatrixXd> slab_values;
   bool valid = true;
-  Eigen::Index used = 0, largest = 0;
+  Eigen::Index used = 0;
   std::vector<SlabSample> samples;
   for (std::size_t k = 0; k < runs.slabs.size() && valid; ++k) {
     samples.push_back(slab_sample(runs, study.runs(), k));
@@ -52,25 +51,26 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
       valid = false;
     }
   }
-  // The strata's fits side by side (each fit's numbers are its own).
-  const std::size_t fitted = valid ? runs.slabs.size() : 0;
-  std::vector<std::optional<SparseStudyFit>> fits(fitted);
-  parallel_for(static_cast<int>(fitted), [&](int i) {
-    const auto k = static_cast<std::size_t>(i);
-    fits[k] = fit_closed_loops(runs.designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(),
-                               options.gpc, parallel_for);
-  });
-  for (std::size_t k = 0; k < fitted; ++k) {
-    SlabSample& sample = samples[k];
-    const Eigen::Index m = sample.values.cols();
-    const SparseStudyFit& fit = *fits[k];
-    if (m > largest) {  // the report shows the largest stratum's fits
-      largest = m;
+  // Each stratum's control variate: with a switch, from one surrogate of
+  // every stratum's closed loops (in a thin stratum its own few closed loops
+  // fit a poor one); without, the one stratum's own.
+  if (valid) {
+    if (runs.split.found) {
+      StrataControlVariates strata =
+          strata_control_variates(runs.slabs, samples, study.quantities(), options.gpc, parallel_for);
+      per_slab = std::move(strata.per_slab);
+      s.sparse_fits = sparse_fit_report(strata.fit, scenario.quantity_names());
+    } else {
+      const SparseStudyFit fit = fit_closed_loops(runs.designs.front().germs, samples.front().coordinates,
+                                                  samples.front().values, study.quantities(), options.gpc,
+                                                  parallel_for);
+      per_slab.push_back(fit.moments);
       s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
     }
-    per_slab.push_back(fit.moments);
-    slab_values.push_back(std::move(sample.values));
-    used += m;
+    for (SlabSample& sample : samples) {
+      used += sample.values.cols();
+      slab_values.push_back(std::move(sample.values));
+    }
   }
 
   Result result = study.result_frame();
