@@ -23,7 +23,6 @@ target_sources(hps_engine
     sparse_expansion.cpp
     sampled_moments.cpp
     control_variate.cpp
-    slab_moments.cpp
     control_variate_coefficient.cpp
     pick_freeze_sobol.cpp
     # Private helpers: included by the .cpp files only.
@@ -53,7 +52,6 @@ target_sources(hps_engine
     sparse_expansion.hpp
     sampled_moments.hpp
     control_variate.hpp
-    slab_moments.hpp
     control_variate_coefficient.hpp
     pick_freeze_sobol.hpp)
 

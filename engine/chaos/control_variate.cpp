@@ -42,7 +42,14 @@ ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& sur
       throw std::invalid_argument("control_variate_moments: a surrogate does not match the runs' sizes");
     }
   }
-  const Eigen::VectorXd c = values.rowwise().mean();
+  const double count = static_cast<double>(n);
+  ControlVariateEstimate e;
+  e.plain_mean = values.rowwise().mean();
+  const Eigen::VectorXd& c = e.plain_mean;
+  const Eigen::MatrixXd squared = (values.colwise() - c).array().square().matrix();
+  e.plain_variance = squared.rowwise().sum() / count;
+  e.plain_mean_standard_error = standard_error(values);
+  e.plain_variance_standard_error = standard_error(squared);
 
   // The controls at every run, by its fold's surrogate, centred by that
   // surrogate's exact moments: f̂ − E f̂ and (f̂ − c)² − E (f̂ − c)².
@@ -64,25 +71,6 @@ ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& sur
       second_control.col(members[m]) = (column - c).array().square().matrix() - exact_second;
     }
   }
-  return control_variate_moments(values, control, second_control);
-}
-
-ControlVariateEstimate control_variate_moments(const Eigen::MatrixXd& values, const Eigen::MatrixXd& control,
-                                               const Eigen::MatrixXd& second_control) {
-  const Eigen::Index n = values.cols();
-  if (n < 3 || control.rows() != values.rows() || control.cols() != n || second_control.rows() != values.rows() ||
-      second_control.cols() != n) {
-    throw std::invalid_argument(
-        "control_variate_moments: expected at least 3 runs and two controls per output and run");
-  }
-  const double count = static_cast<double>(n);
-  ControlVariateEstimate e;
-  e.plain_mean = values.rowwise().mean();
-  const Eigen::VectorXd& c = e.plain_mean;
-  const Eigen::MatrixXd squared = (values.colwise() - c).array().square().matrix();
-  e.plain_variance = squared.rowwise().sum() / count;
-  e.plain_mean_standard_error = standard_error(values);
-  e.plain_variance_standard_error = standard_error(squared);
   e.mean_coefficient = control_variate_coefficient(values, control);
   e.second_moment_coefficient = control_variate_coefficient(squared, second_control);
   const Eigen::MatrixXd influence = values - (control.array().colwise() * e.mean_coefficient.array()).matrix();

@@ -53,11 +53,4 @@ struct ControlVariateEstimate {
 ControlVariateEstimate control_variate_moments(const std::vector<Expansion>& surrogates, const std::vector<int>& fold,
                                                const Eigen::MatrixXd& xi, const Eigen::MatrixXd& values);
 
-// The same from the controls at every run (Q × N each), already centred by
-// the exact expectations of the surrogate that made them: f̂ − E f̂ and
-// (f̂ − c)² − E (f̂ − c)², c = values.rowwise().mean(). Throws
-// std::invalid_argument for mismatched sizes or fewer than 3 runs.
-ControlVariateEstimate control_variate_moments(const Eigen::MatrixXd& values, const Eigen::MatrixXd& control,
-                                               const Eigen::MatrixXd& second_control);
-
 }  // namespace hps::chaos

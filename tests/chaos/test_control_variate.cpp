@@ -234,14 +234,6 @@ TEST(ControlVariate, RefusesMismatchedInput) {
                std::invalid_argument);
   EXPECT_THROW(control_variate_moments({constant}, {0, 0}, Eigen::MatrixXd::Zero(1, 2), Eigen::MatrixXd::Zero(1, 2)),
                std::invalid_argument);
-  // From the controls: one of each per output and run.
-  const Eigen::MatrixXd values = Eigen::MatrixXd::Zero(2, 5);
-  EXPECT_NO_THROW(control_variate_moments(values, values, values));
-  EXPECT_THROW(control_variate_moments(values, Eigen::MatrixXd::Zero(2, 4), values), std::invalid_argument);
-  EXPECT_THROW(control_variate_moments(values, values, Eigen::MatrixXd::Zero(1, 5)), std::invalid_argument);
-  EXPECT_THROW(control_variate_moments(Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(2, 2),
-                                       Eigen::MatrixXd::Zero(2, 2)),
-               std::invalid_argument);
 }
 
 }  // namespace

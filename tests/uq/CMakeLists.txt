@@ -6,7 +6,7 @@ hps_add_test(test_uq_kink_regression test_kink_regression.cpp)
 hps_add_test(test_uq_regression_gpc test_regression_gpc.cpp)
 hps_add_test(test_uq_sparse_fit test_sparse_fit.cpp)
 hps_add_test(test_uq_stratified_control_variate test_stratified_control_variate.cpp test_stratified_moments.cpp
-             test_strata_control_variates.cpp)
+             test_cross_fitted_strata.cpp)
 hps_add_test(test_uq_sobol_mc test_sobol_mc.cpp)
 hps_add_test(test_uq_reliability reliability/test_binomial_interval.cpp reliability/test_estimators.cpp reliability/test_pareto_tail.cpp
   reliability/test_risk_journal.cpp reliability/test_risk_shard.cpp

@@ -12,9 +12,9 @@
 #include "hps/log.hpp"
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/methods/batch_study.hpp"
+#include "hps/uq/methods/cross_fitted_strata.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
-#include "hps/uq/methods/strata_control_variates.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -85,19 +85,20 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   // its own, whatever runs beside it): one after the other, the threads
   // would wait at the end of each fit for its slowest quantity.
   const std::size_t fitted = valid ? slabs.size() : 0;
-  // The yardstick, each slab's unbiased control variate: with a switch from
-  // one surrogate of every slab's closed loops, without from the one slab's.
+  // The yardstick, the stratified control variate of the same closed loops:
+  // with a switch from one surrogate of every slab's closed loops, without
+  // from the one slab's.
   const bool switched = split_runs.split.found;
   std::vector<std::optional<chaos::SparseExpansionFit>> fits(fitted);
   std::optional<chaos::SparseExpansionFit> surrogate_fit;
-  std::vector<chaos::ControlVariateEstimate> unbiased_per_slab(switched ? 0 : fitted);
+  StratifiedMoments unbiased;
   parallel_for(static_cast<int>(fitted) + 2, [&](int i) {
     const auto k = static_cast<std::size_t>(i);
     if (k == fitted) {
       surrogate_fit = fit_surrogate(germs, x_all, y_all, study.quantities(), g, parallel_for);
     } else if (k == fitted + 1) {
       if (switched && fitted > 0) {
-        unbiased_per_slab = strata_control_variates(slabs, samples, study.quantities(), g, parallel_for).per_slab;
+        unbiased = cross_fitted_strata(slabs, samples, germs, study.quantities(), g, parallel_for);
       }
     } else if (switched) {
       fits[k] = fit_surrogate(designs[k].germs, samples[k].coordinates, samples[k].values, study.quantities(), g,
@@ -106,7 +107,7 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
       SparseStudyFit fit = fit_closed_loops(designs[k].germs, samples[k].coordinates, samples[k].values,
                                             study.quantities(), g, parallel_for);
       fits[k] = std::move(fit.fit);
-      unbiased_per_slab[k] = std::move(fit.moments);
+      unbiased = stratified_moments({1.0}, {fit.moments});
     }
   });
   std::vector<Eigen::VectorXd> slab_means, slab_variances;
@@ -118,14 +119,12 @@ Result run_kink_regression_gpc(const Scenario& scenario, const RunOptions& optio
   Result result = study.result_frame();
   if (valid) {
     // The law of total variance over the slabs' expansions. Their error is
-    // bounded by the distance to the slabs' unbiased control variates, signed
-    // sums over the slabs, plus two of those estimates' standard errors,
-    // which add up in squares since the slabs' closed loops are independent.
+    // bounded by the distance to the unbiased stratified control variate of
+    // the same closed loops plus two of its standard errors.
     const std::vector<double> masses = slab_masses(slabs);
     const MixtureMoments expansion = mixture_moments(masses, slab_means, slab_variances);
     const Eigen::VectorXd& mean = expansion.mean;
     const Eigen::VectorXd& variance = expansion.variance;
-    const StratifiedMoments unbiased = stratified_moments(masses, unbiased_per_slab);
     result.mean = study.reshape(mean);
     result.variance = study.reshape(variance);
     result.mean_error = study.reshape((mean - unbiased.mean).cwiseAbs() + 2.0 * unbiased.mean_standard_error);

@@ -180,13 +180,12 @@ SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& st
     if (completed_finite(study_runs[static_cast<std::size_t>(slab.first + j)])) kept.push_back(j);
   }
   const auto m = static_cast<Eigen::Index>(kept.size());
-  const Eigen::VectorXd& along = runs.designs[k].along;
-  SlabSample out{Eigen::MatrixXd(runs.xi.rows(), m), Eigen::MatrixXd(runs.values.rows(), m),
-                 Eigen::VectorXd(along.size() > 0 ? m : 0)};
+  SlabSample out{Eigen::MatrixXd(runs.xi.rows(), m), Eigen::MatrixXd(runs.xi.rows(), m),
+                 Eigen::MatrixXd(runs.values.rows(), m)};
   for (Eigen::Index i = 0; i < m; ++i) {
     const Eigen::Index j = kept[static_cast<std::size_t>(i)];
     out.coordinates.col(i) = runs.designs[k].coordinates.col(j);
-    if (along.size() > 0) out.along(i) = along(j);
+    out.xi.col(i) = runs.designs[k].xi.col(j);
     out.values.col(i) = runs.values.col(slab.first - pilot_runs + j);
   }
   return out;

@@ -57,11 +57,10 @@ struct SlabRuns {
 SlabRuns run_slabs(const Scenario& scenario, const RunOptions& options, BatchStudy& study, std::int64_t runs);
 
 // Slab k's closed loops that succeeded (not failed, every value finite):
-// their coordinates in the slab's design and their values, one column each,
-// and with a switch each one's n·z.
+// their coordinates in the slab's design, their germ points and their
+// values, one column each.
 struct SlabSample {
-  Eigen::MatrixXd coordinates, values;
-  Eigen::VectorXd along;
+  Eigen::MatrixXd coordinates, xi, values;
 };
 SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& study_runs, std::size_t k);
 // A slab with fewer successful closed loops than this gives no moments.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,9 +10,9 @@
 #include "hps/log.hpp"
 #include "hps/uq/methods/batch_study.hpp"
 #include "hps/uq/methods/control_variate_mc.hpp"
+#include "hps/uq/methods/cross_fitted_strata.hpp"
 #include "hps/uq/methods/slab_split.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
-#include "hps/uq/methods/strata_control_variates.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 #include "hps/uq/study/threads_used.hpp"
 #include "hps/uq/study/validate_run_options.hpp"
@@ -38,7 +39,6 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   const Eigen::Index outputs = runs.values.rows();
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(threads);
 
-  std::vector<chaos::ControlVariateEstimate> per_slab;
   std::vector<Eigen::MatrixXd> slab_values;
   bool valid = true;
   Eigen::Index used = 0;
@@ -51,22 +51,39 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
       valid = false;
     }
   }
-  // Each stratum's control variate: with a switch, from one surrogate of
-  // every stratum's closed loops (in a thin stratum its own few closed loops
-  // fit a poor one); without, the one stratum's own.
-  if (valid) {
-    if (runs.split.found) {
-      StrataControlVariates strata =
-          strata_control_variates(runs.slabs, samples, study.quantities(), options.gpc, parallel_for);
-      per_slab = std::move(strata.per_slab);
-      s.sparse_fits = sparse_fit_report(strata.fit, scenario.quantity_names());
-    } else {
-      const SparseStudyFit fit = fit_closed_loops(runs.designs.front().germs, samples.front().coordinates,
-                                                  samples.front().values, study.quantities(), options.gpc,
-                                                  parallel_for);
-      per_slab.push_back(fit.moments);
-      s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
+  // The control variate: with a switch, one surrogate of every stratum's
+  // closed loops in the germs (in a thin stratum its own few closed loops
+  // would fit a poor one), beside the fit of every run for the report;
+  // without, the one stratum's own.
+  StratifiedMoments strata;
+  if (valid && runs.split.found) {
+    Eigen::Index total = 0;
+    for (const SlabSample& sample : samples) total += sample.values.cols();
+    Eigen::MatrixXd xi(runs.xi.rows(), total), values(runs.values.rows(), total);
+    Eigen::Index first = 0;
+    for (const SlabSample& sample : samples) {
+      xi.middleCols(first, sample.xi.cols()) = sample.xi;
+      values.middleCols(first, sample.values.cols()) = sample.values;
+      first += sample.values.cols();
     }
+    std::optional<chaos::SparseExpansionFit> every_run;
+    parallel_for(2, [&](int i) {
+      if (i == 0) {
+        strata = cross_fitted_strata(runs.slabs, samples, scenario.germs(), study.quantities(), options.gpc,
+                                     parallel_for);
+      } else {
+        every_run = fit_surrogate(scenario.germs(), xi, values, study.quantities(), options.gpc, parallel_for);
+      }
+    });
+    s.sparse_fits = sparse_fit_report(*every_run, scenario.quantity_names());
+  } else if (valid) {
+    const SparseStudyFit fit = fit_closed_loops(runs.designs.front().germs, samples.front().coordinates,
+                                                samples.front().values, study.quantities(), options.gpc,
+                                                parallel_for);
+    strata = stratified_moments({1.0}, {fit.moments});
+    s.sparse_fits = sparse_fit_report(fit.fit, scenario.quantity_names());
+  }
+  if (valid) {
     for (SlabSample& sample : samples) {
       used += sample.values.cols();
       slab_values.push_back(std::move(sample.values));
@@ -81,13 +98,11 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   result.mean_standard_error = result.variance_standard_error = result.minimum = result.maximum = none;
   // The weighted sample's central moments (each run weighs its slab's mass
   // over its runs), for the higher moments and plain Monte Carlo's errors.
-  StratifiedMoments strata;
   Eigen::ArrayXd m2 = Eigen::ArrayXd::Zero(outputs), m3 = m2, m4 = m2;
   if (valid) {
-    strata = stratified_moments(slab_masses(runs.slabs), per_slab);
     const Eigen::VectorXd& mean = strata.mean;
     Eigen::ArrayXd low = Eigen::ArrayXd::Constant(outputs, std::numeric_limits<double>::infinity()), high = -low;
-    for (std::size_t k = 0; k < per_slab.size(); ++k) {
+    for (std::size_t k = 0; k < slab_values.size(); ++k) {
       const double w = runs.slabs[k].mass;
       const Eigen::MatrixXd& y = slab_values[k];
       const double per_run = w / static_cast<double>(y.cols());

@@ -16,13 +16,13 @@
 //     GpcOptions::design, a Latin hypercube by default, as the split at
 //     kinks'. (With random draws the strata's standard errors came out
 //     several times too small on the eight-parameter CSTR: BENCHMARKS.md.)
-//  2. In each slab, the cross-fitted control variate of its closed loops
-//     (sparse_fit.hpp, engine/chaos/control_variate.hpp): unbiased mean and
-//     variance in the slab, with standard errors.
-//  3. The mean and variance over the slabs, with standard errors
-//     (stratified_moments.hpp).
+//  2. One cross-fitted surrogate of every slab's closed loops as control
+//     variate: unbiased mean and variance over the slabs, with standard
+//     errors (cross_fitted_strata.hpp).
 //
-// No switch in the pilot: one slab, the same design of the rest. The pilot's
+// No switch in the pilot: one slab, the same design of the rest, and the
+// cross-fitted control variate of its closed loops (sparse_fit.hpp,
+// engine/chaos/control_variate.hpp). The pilot's
 // runs are not random and enter no moment; skewness, kurtosis, minimum and
 // maximum are the weighted sample's. The variance reduction is against plain
 // Monte Carlo with as many closed loops: σ²/N for the mean, (μ₄ − σ⁴)/N for

@@ -1,13 +1,13 @@
-// Each slab's control variate from one surrogate of every slab's closed
-// loops (engine/uq/methods/strata_control_variates.hpp), combined over the
-// slabs: over repetitions of stratified draws of a closed-form function
-// with a kink inside one slab, errors of the size of the standard errors,
-// and those far below the stratified sample's own.
+// The stratified control variate from one surrogate of every slab's closed
+// loops (engine/uq/methods/cross_fitted_strata.hpp): over repetitions of
+// stratified draws of a closed-form function with a kink inside one slab,
+// errors of the size of the standard errors, and those far below the
+// stratified sample's own.
 //
 // The draws carry a little noise of their own. Without it the surrogate's
 // residual is its misfit, which lies mostly in the outer slabs' far tails
 // where few of 60 draws go, and a design's standard errors are then often
-// too small (RMS z 1.5–1.7 here, one surrogate per slab 2.0–3.4:
+// too small (RMS z 1.5–2.3 here, one surrogate per slab no better:
 // docs/many-parameters.md, "A standard error from the runs themselves").
 
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "hps/uq/methods/sparse_fit.hpp"
-#include "hps/uq/methods/strata_control_variates.hpp"
+#include "hps/uq/methods/cross_fitted_strata.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 
 namespace hps::uq {
@@ -53,7 +53,7 @@ Truth truth() {
   return {eg + 1.0, eg2 - eg * eg + 2.05 + kNoise * kNoise};
 }
 
-TEST(StrataControlVariates, ErrorsOverRepetitionsAreTheSizeOfTheStandardErrors) {
+TEST(CrossFittedStrata, ErrorsOverRepetitionsAreTheSizeOfTheStandardErrors) {
   const boost::math::normal normal;
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<Slab> slabs;
@@ -69,6 +69,7 @@ TEST(StrataControlVariates, ErrorsOverRepetitionsAreTheSizeOfTheStandardErrors) 
   const std::vector<double> masses = slab_masses(slabs);
   const Truth exact = truth();
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(1);
+  const std::vector<chaos::Germ> germs(4, chaos::Germ::hermite());
   GpcOptions options;
 
   constexpr int kRepetitions = 80, kDraws = 60;
@@ -81,27 +82,28 @@ TEST(StrataControlVariates, ErrorsOverRepetitionsAreTheSizeOfTheStandardErrors) 
   for (int r = 0; r < kRepetitions; ++r) {
     std::vector<SlabSample> samples;
     for (const Slab& s : slabs) {
-      SlabSample sample{Eigen::MatrixXd(4, kDraws), Eigen::MatrixXd(1, kDraws), Eigen::VectorXd(kDraws)};
+      // The germ points: w itself (standard normal germs, n = e_0).
+      SlabSample sample{Eigen::MatrixXd(4, kDraws), Eigen::MatrixXd(4, kDraws), Eigen::MatrixXd(1, kDraws)};
       const double low = std::isfinite(s.lower) ? boost::math::cdf(normal, s.lower) : 0.0;
       for (int j = 0; j < kDraws; ++j) {
         const double u = std::max(uniform(rng), 1e-12);
-        const double along = boost::math::quantile(normal, std::min(low + u * s.mass, 1.0 - 1e-12));
-        sample.along(j) = along;
-        sample.coordinates(0, j) = 2.0 * u - 1.0;
-        for (int i = 1; i < 4; ++i) sample.coordinates(i, j) = gauss(rng);
-        const auto x = sample.coordinates.col(j);
-        sample.values(0, j) = f(along, x(1), x(2), x(3)) + kNoise * gauss(rng);
+        sample.xi(0, j) = boost::math::quantile(normal, std::min(low + u * s.mass, 1.0 - 1e-12));
+        for (int i = 1; i < 4; ++i) sample.xi(i, j) = gauss(rng);
+        const auto w = sample.xi.col(j);
+        sample.values(0, j) = f(w(0), w(1), w(2), w(3)) + kNoise * gauss(rng);
       }
+      sample.coordinates = sample.xi;
       samples.push_back(std::move(sample));
     }
-    const StrataControlVariates cv = strata_control_variates(slabs, samples, 1, options, parallel_for);
-    ASSERT_EQ(cv.per_slab.size(), slabs.size());
-    const StratifiedMoments m = stratified_moments(masses, cv.per_slab);
+    const StratifiedMoments m = cross_fitted_strata(slabs, samples, germs, 1, options, parallel_for);
     // The stratified sample without its control variate, for comparison.
     double plain_mean_se2 = 0.0, plain_variance_se2 = 0.0;
     for (std::size_t k = 0; k < slabs.size(); ++k) {
-      plain_mean_se2 += std::pow(masses[k] * cv.per_slab[k].plain_mean_standard_error(0), 2);
-      plain_variance_se2 += std::pow(masses[k] * cv.per_slab[k].plain_variance_standard_error(0), 2);
+      const Eigen::ArrayXd y = samples[k].values.row(0).transpose().array();
+      const Eigen::ArrayXd d2 = (y - exact.mean).square();
+      const double n = static_cast<double>(y.size());
+      plain_mean_se2 += std::pow(masses[k], 2) * (y - y.mean()).square().sum() / (n - 1.0) / n;
+      plain_variance_se2 += std::pow(masses[k], 2) * (d2 - d2.mean()).square().sum() / (n - 1.0) / n;
     }
     const double zm = (m.mean(0) - exact.mean) / m.mean_standard_error(0);
     const double zv = (m.variance(0) - exact.variance) / m.variance_standard_error(0);
@@ -126,12 +128,16 @@ TEST(StrataControlVariates, ErrorsOverRepetitionsAreTheSizeOfTheStandardErrors) 
   EXPECT_LT(variance_se_ratio, 0.5);
 }
 
-TEST(StrataControlVariates, RefusesSamplesThatDoNotMatchTheSlabs) {
+TEST(CrossFittedStrata, RefusesSamplesThatDoNotMatchTheSlabs) {
   const chaos::ParallelFor parallel_for = parallel_for_on_threads(1);
+  const std::vector<chaos::Germ> germs(3, chaos::Germ::hermite());
   const std::vector<Slab> two(2);
-  SlabSample no_along{Eigen::MatrixXd::Zero(3, 5), Eigen::MatrixXd::Zero(1, 5), Eigen::VectorXd()};
-  EXPECT_THROW(strata_control_variates(two, {no_along}, 1, GpcOptions{}, parallel_for), std::invalid_argument);
-  EXPECT_THROW(strata_control_variates(two, {no_along, no_along}, 1, GpcOptions{}, parallel_for),
+  const SlabSample enough{Eigen::MatrixXd::Zero(3, 10), Eigen::MatrixXd::Zero(3, 10), Eigen::MatrixXd::Zero(1, 10)};
+  const SlabSample few{Eigen::MatrixXd::Zero(3, 9), Eigen::MatrixXd::Zero(3, 9), Eigen::MatrixXd::Zero(1, 9)};
+  EXPECT_THROW(cross_fitted_strata(two, {enough}, germs, 1, GpcOptions{}, parallel_for), std::invalid_argument);
+  EXPECT_THROW(cross_fitted_strata(two, {enough, few}, germs, 1, GpcOptions{}, parallel_for), std::invalid_argument);
+  EXPECT_THROW(cross_fitted_strata(two, {enough, enough}, std::vector<chaos::Germ>(2, chaos::Germ::hermite()), 1,
+                                   GpcOptions{}, parallel_for),
                std::invalid_argument);
 }
 
