@@ -7,8 +7,8 @@
 // The draws carry a little noise of their own. Without it the surrogate's
 // residual is its misfit, which lies mostly in the outer slabs' far tails
 // where few of 60 draws go, and a design's standard errors are then often
-// too small (RMS z 1.5–2.3 here, one surrogate per slab no better:
-// docs/many-parameters.md, "A standard error from the runs themselves").
+// too small (the mean's RMS z 1.5 here: docs/many-parameters.md, "A
+// standard error from the runs themselves").
 
 #include <gtest/gtest.h>
 
@@ -21,8 +21,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hps/uq/methods/sparse_fit.hpp"
 #include "hps/uq/methods/cross_fitted_strata.hpp"
+#include "hps/uq/methods/sparse_fit.hpp"
 #include "hps/uq/methods/stratified_moments.hpp"
 
 namespace hps::uq {
