@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "hps/chaos/control_variate_coefficient.hpp"
 #include "hps/uq/methods/sparse_fit.hpp"
