@@ -406,9 +406,13 @@ struct StudyCase {
   std::string options;
 };
 
+// Every study has more samples than the 4 x threads the run keeps in flight
+// plus two: a stop asked at the first checkpoint then always finds samples
+// not yet handed out, whatever the threads' timing (with 9, the source could
+// hand out the last one before the stop and the study end whole).
 std::vector<StudyCase> resumable_studies() {
   const std::string mc = " --method mc --samples 20 --block-samples 3";
-  const std::string gpc = " --method gpc --points 3 --order 2 --block-samples 2 --surrogate-samples 300";
+  const std::string gpc = " --method gpc --points 4 --order 2 --block-samples 2 --surrogate-samples 300";
   return {{"vdp_paper.toml", mc}, {"vdp_paper.toml", gpc}, {"cstr_paper.toml", mc}, {"cstr_paper.toml", gpc}};
 }
 
