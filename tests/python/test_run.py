@@ -135,6 +135,13 @@ def test_options_on_a_changed_scenario_are_the_programs_on_the_changed_file(tmp_
     assert_table_equals(result.moments, read_table(tmp_path / "out" / "moments.csv", columns), columns, columns)
 
 
+def test_an_option_the_method_does_not_use_is_refused_by_its_keyword(cstr_paper_path):
+    with pytest.raises(ValueError, match=r"samples \(study.mc.samples\): a Monte Carlo setting, which a gPC"):
+        hps.run(cstr_paper_path, method="gpc", samples=100)
+    with pytest.raises(ValueError, match=r"kinks \(study.gpc.algorithm = kinks\): a gPC setting"):
+        hps.run(cstr_paper_path, method="mc", samples=20, kinks=True)
+
+
 def test_out_writes_the_programs_files(tmp_path, cstr_paper_path):
     result = hps.run(cstr_paper_path, method="mc", samples=32, out=tmp_path / "py")
     run_cli("run", cstr_paper_path, "--method", "mc", "--samples", 32, "--out", tmp_path / "cli")

@@ -371,6 +371,58 @@ TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
   }
 }
 
+// An option the study's method does not use would be a silent default: it
+// is refused, every one at once, and nothing is run or written. A bound on
+// one point count given for every parameter is said once.
+TEST(Cli, OptionsTheMethodDoesNotUseAreRefused) {
+  const TestFolder folder;
+  const std::string cstr = scenario("cstr_paper.toml"), cstr8 = scenario("cstr8_equations.toml");
+  const std::string gpc = "a gPC setting, which a Monte Carlo study does not use";
+  const std::string mc = "a Monte Carlo setting, which a gPC study does not use";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {cstr + " --method gpc --samples 100 --control-variate --sobol --bootstrap 9 --sampling lhs",
+       {"--samples (study.mc.samples): " + mc, "--control-variate (study.mc.control_variate): " + mc,
+        "--sobol (study.mc.sobol): " + mc, "--bootstrap (study.mc.sobol_bootstrap): " + mc,
+        "--sampling (study.mc.sampling): " + mc}},
+      {cstr + " --method mc --order 2 --grid smolyak --level 2 --max-runs 50 --kinks --regression",
+       {"--order (study.gpc.order): " + gpc, "--grid (study.gpc.grid): " + gpc, "--level (study.gpc.level): " + gpc,
+        "--max-runs (study.gpc.max_runs): " + gpc, "--kinks (study.gpc.algorithm = kinks): " + gpc,
+        "--regression (study.gpc.algorithm = regression): " + gpc}},
+      {cstr + " --method mc --tolerance 1e-2 --algorithm auto --points-along 9 --points-across 3",
+       {"--tolerance (study.gpc.tolerance): " + gpc, "--algorithm (study.gpc.algorithm): " + gpc,
+        "--points-along (study.gpc.points_along): " + gpc, "--points-across (study.gpc.points_across): " + gpc}},
+      {cstr + " --method mc --samples 50 --bootstrap 10 --max-degree 3",
+       {"--bootstrap (study.mc.sobol_bootstrap): used only with --sobol (study.mc.sobol)",
+        "--max-degree (study.gpc.max_degree): used by Monte Carlo only with --control-variate"}},
+      // Two parameters: the control variate is not stratified, so no design.
+      {cstr + " --method mc --samples 50 --control-variate --design lhs",
+       {"--design (study.gpc.design): used by Monte Carlo only with a stratified control variate"}},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path out = folder / ("out_" + std::to_string(i));
+    const Command c = hps("run " + cases[i].first + " --out " + out.string());
+    EXPECT_EQ(c.exit_code, 2) << cases[i].first << "\n" << c.output;
+    for (const std::string& message : cases[i].second) {
+      EXPECT_NE(c.output.find(message), std::string::npos) << cases[i].first << "\n" << c.output;
+    }
+    EXPECT_FALSE(fs::exists(out)) << cases[i].first;
+  }
+  // What the method does use passes: the stratified control variate's design
+  // and expansion degree, Sobol's bootstrap, the seed of a gPC design.
+  for (const std::string& used : {cstr8 + " --method mc --samples 60 --control-variate --design lhs --max-degree 2",
+                                  cstr + " --method mc --samples 8 --sobol --bootstrap 20",
+                                  cstr + " --method gpc --points 3 --order 2 --seed 5"}) {
+    const Command c = hps("run " + used + " --out " + (folder / "used").string());
+    EXPECT_EQ(c.exit_code, 0) << used << "\n" << c.output;
+  }
+  const Command few = hps("run " + cstr + " --method gpc --points 3 --out " + (folder / "few").string());
+  EXPECT_EQ(few.exit_code, 2) << few.output;
+  const std::string bound = "--points (study.gpc.points): too few nodes for order 5";
+  const auto first = few.output.find(bound);
+  ASSERT_NE(first, std::string::npos) << few.output;
+  EXPECT_EQ(few.output.find(bound, first + 1), std::string::npos) << few.output;
+}
+
 // Input that parses but cannot run is rejected before the output folder is made.
 TEST(Cli, InvalidInputCreatesNoOutputFolder) {
   const TestFolder folder;

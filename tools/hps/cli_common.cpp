@@ -75,6 +75,7 @@ const OptionNames& study_option_names() {
       {"study.mc.samples", "--samples"},     {"study.mc.seed", "--seed"},
       {"study.mc.sampling", "--sampling"},   {"study.mc.control_variate", "--control-variate"},
       {"study.mc.sobol", "--sobol"},         {"study.mc.sobol_bootstrap", "--bootstrap"},
+      {"study.gpc.algorithm = kinks", "--kinks"}, {"study.gpc.algorithm = regression", "--regression"},
       {"threads", "--threads"},              {"block_samples", "--block-samples"},
       {"shard", "--shard"},                  {"checkpoint.seconds", "--checkpoint-seconds"},
   };
@@ -108,10 +109,11 @@ std::string option_and_key(const std::string& key, const OptionNames& names) {
   return key;
 }
 
-void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options, const OptionNames& names) {
+void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options, const OptionNames& names,
+                    std::vector<SettingProblem> problems) {
   // The ranges are the engine's: its problems, each named by the option
   // that sets the key as well.
-  std::vector<SettingProblem> problems = uq::validate(options, scenario.dimension());
+  for (SettingProblem& p : uq::validate(options, scenario.dimension())) problems.push_back(std::move(p));
   if (problems.empty()) {
     try {
       uq::check_study_memory(scenario, options);

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hps/cli.hpp"
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/model_registry.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/study/result.hpp"
@@ -77,9 +78,10 @@ OptionNames keyword_option_names();
 // Checks a study's settings after the command line's overrides, before
 // anything is written, by the engine's uq::validate; throws
 // std::invalid_argument naming the scenario file, the option and its key,
-// and what was expected, one line per problem.
+// and what was expected, one line per problem, the command line's own
+// `problems` (options it does not use) first.
 void validate_study(const uq::Scenario& scenario, const uq::RunOptions& options,
-                    const OptionNames& names = study_option_names());
+                    const OptionNames& names = study_option_names(), std::vector<SettingProblem> problems = {});
 
 // Refuses --surrogate-samples whose memory would exceed the study's budget
 // (uq/memory_budget.hpp), before the study runs; std::invalid_argument.

@@ -111,6 +111,45 @@ uq::RunOptions StudyArguments::apply(const uq::Scenario& scenario) const {
   return o;
 }
 
+std::vector<SettingProblem> StudyArguments::unused_by(const uq::RunOptions& options, int dimension,
+                                                      const OptionNames& names) const {
+  std::vector<SettingProblem> unused;
+  const auto refuse = [&](bool given, const std::string& key, const std::string& why) {
+    if (given) unused.push_back({key, why});
+  };
+  if (options.method == uq::Method::MonteCarlo) {
+    const std::string gpc = "a gPC setting, which a Monte Carlo study does not use";
+    refuse(order.has_value(), "study.gpc.order", gpc);
+    refuse(grid.has_value(), "study.gpc.grid", gpc);
+    refuse(!points.empty(), "study.gpc.points", gpc);
+    refuse(level.has_value(), "study.gpc.level", gpc);
+    refuse(tolerance.has_value(), "study.gpc.tolerance", gpc);
+    refuse(max_runs.has_value(), "study.gpc.max_runs", gpc);
+    refuse(algorithm.has_value(), "study.gpc.algorithm", gpc);
+    refuse(kinks, "study.gpc.algorithm = kinks", gpc);
+    refuse(regression, "study.gpc.algorithm = regression", gpc);
+    refuse(points_along.has_value(), "study.gpc.points_along", gpc);
+    refuse(points_across.has_value(), "study.gpc.points_across", gpc);
+    // The stratified control variate's strata are designs of study.gpc.design,
+    // and every control variate is a sparse expansion of study.gpc.max_degree.
+    refuse(design.has_value() && !uq::resolve_algorithm(options, dimension).mc.stratified, "study.gpc.design",
+           "used by Monte Carlo only with a stratified control variate (" +
+               option_and_key("study.mc.control_variate", names) + ", 3 or more parameters)");
+    refuse(max_degree.has_value() && !options.mc.control_variate, "study.gpc.max_degree",
+           "used by Monte Carlo only with " + option_and_key("study.mc.control_variate", names));
+    refuse(bootstrap.has_value() && !options.mc.sobol, "study.mc.sobol_bootstrap",
+           "used only with " + option_and_key("study.mc.sobol", names));
+  } else {
+    const std::string mc = "a Monte Carlo setting, which a gPC study does not use";
+    refuse(samples.has_value(), "study.mc.samples", mc);
+    refuse(control_variate, "study.mc.control_variate", mc);
+    refuse(sobol, "study.mc.sobol", mc);
+    refuse(bootstrap.has_value(), "study.mc.sobol_bootstrap", mc);
+    refuse(sampling.has_value(), "study.mc.sampling", mc);
+  }
+  return unused;
+}
+
 void add_format_option(CLI::App& command, OutputFormat& format) {
   command.add_option("--format", format, "Tables as csv files, or netcdf: one NetCDF-4 file result.nc")
       ->transform(CLI::CheckedTransformer(std::map<std::string, OutputFormat>{{"csv", OutputFormat::Csv},
@@ -149,7 +188,7 @@ uq::RunOptions study_options(const RunArguments& args, uq::Scenario& scenario, c
   options.block_samples = args.block_samples;
   if (!args.shard.empty()) options.shard = parse_shard(args.shard);
   options.checkpoint.seconds = args.checkpoint_seconds;  // checked with the rest; the path is set where it is known
-  validate_study(scenario, options, names);
+  validate_study(scenario, options, names, args.study.unused_by(options, scenario.dimension(), names));
   if (options.method == uq::Method::Gpc) check_surrogate_samples(scenario, options, args.surrogate_samples);
   options.identity = scenario_identity(scenario);
   return options;

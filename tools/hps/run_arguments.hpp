@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hps/invalid_setting.hpp"
 #include "hps/mpc/mpc_options.hpp"
 #include "hps/uq/study/run_options.hpp"
 #include "hps/uq/study/scenario.hpp"
@@ -39,6 +40,13 @@ struct StudyArguments {
   void add_to(CLI::App& command, bool with_method_options);
   // The scenario's study settings with these overrides applied.
   uq::RunOptions apply(const uq::Scenario& scenario) const;
+  // The options given that `options` (from apply) would not use: a gPC
+  // setting in a Monte Carlo study or the reverse, --bootstrap without
+  // Sobol indices, --max-degree in Monte Carlo without a control variate.
+  // Given and not used would be a silent default; each is a problem keyed
+  // as study_option_names() keys it.
+  std::vector<SettingProblem> unused_by(const uq::RunOptions& options, int dimension,
+                                        const OptionNames& names) const;
 };
 
 // How `hps run` writes its tables: CSV files, or one NetCDF-4 file

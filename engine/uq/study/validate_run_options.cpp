@@ -1,5 +1,6 @@
 #include "hps/uq/study/validate_run_options.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -111,17 +112,18 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
       fail("study.gpc.points", "expected one point count, or one per uncertain parameter (" +
                                    std::to_string(dimension) + ")");
     }
-    for (int i = 0; i < dimension && (g.points.size() == 1 || static_cast<int>(g.points.size()) == dimension); ++i) {
-      const int points = g.points.size() == 1 ? g.points[0] : g.points[i];
-      if (points > kMaxGaussPoints) {
+    // Each bound once, at the count furthest past it.
+    if (!g.points.empty()) {
+      const auto [fewest, most] = std::minmax_element(g.points.begin(), g.points.end());
+      if (*most > kMaxGaussPoints) {
         fail("study.gpc.points", "expected at most " + std::to_string(kMaxGaussPoints) +
                                      " Gauss points per parameter (larger rules lose their weights' "
-                                     "accuracy), got " + std::to_string(points));
+                                     "accuracy), got " + std::to_string(*most));
       }
-      if (points < g.order + 1) {
+      if (*fewest < g.order + 1) {
         fail("study.gpc.points", "too few nodes for order " + std::to_string(g.order) + ": need at least " +
                                      std::to_string(g.order + 1) + " per parameter, got " +
-                                     std::to_string(points));
+                                     std::to_string(*fewest));
       }
     }
   } else {
