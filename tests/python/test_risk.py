@@ -124,6 +124,8 @@ def test_options_are_the_programs(scenario_path):
         hps.risk(scenario_path, method="mc", max_runs=10, resume=True)
     with pytest.raises(ValueError, match='no event "nope"'):
         hps.risk(scenario_path, event="nope")
+    with pytest.raises(ValueError, match=r"--target-cov \(risk.target_cov\): used only by --method auto"):
+        hps.risk(scenario_path, method="mc", max_runs=10, target_cov=0.2)
 
 
 def test_out_writes_risk_json_and_resume_continues_the_programs_checkpoint(scenario_path, tmp_path):

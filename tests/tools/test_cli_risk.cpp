@@ -186,6 +186,21 @@ TEST(CliRisk, BadOptionsAreRefusedBeforeAnythingIsCreated) {
   EXPECT_NE(chains.exit_code, 0) << chains.output;
   EXPECT_NE(chains.output.find("--subset-chains"), std::string::npos) << chains.output;
   EXPECT_FALSE(fs::exists(out));
+  // An option the method would not use, every one at once.
+  const std::string subset = "used only by subset simulation";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> unused = {
+      {" --method mc --level-runs 100 --subset-chains plain --target-cov 0.2",
+       {"--level-runs (risk.samples_per_level): " + subset, "--subset-chains (risk.subset_chains): " + subset,
+        "--target-cov (risk.target_cov): used only by --method auto"}},
+      {" --method importance --level-runs 100", {"--level-runs (risk.samples_per_level): " + subset}},
+      {" --method subset --target-cov 0.2", {"--target-cov (risk.target_cov): used only by --method auto"}},
+  };
+  for (const auto& [options, messages] : unused) {
+    const auto c = hps("risk " + scenario.string() + options + " --out " + out.string());
+    EXPECT_EQ(c.exit_code, 2) << options << "\n" << c.output;
+    for (const std::string& m : messages) EXPECT_NE(c.output.find(m), std::string::npos) << options << "\n" << c.output;
+    EXPECT_FALSE(fs::exists(out)) << options;
+  }
 }
 
 // Without --level-runs, N comes from the budget and the surrogate's P, said

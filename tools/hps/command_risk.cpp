@@ -68,6 +68,7 @@ int risk(const RiskArguments& args, const mpc::ModelRegistry& registry, Distribu
   try {
     scenario = load(args.scenario, registry);
     options = risk_options(args, scenario);
+    throw_risk_problems(args.unused());
     for (const uq::Event* e : chosen_events(args, scenario)) throw_risk_problems(rel::validate(scenario, *e, options));
     events = chosen_events(args, scenario).size();
     if (ranked && (args.resume || args.checkpoint_seconds_given)) {
@@ -123,7 +124,7 @@ void add_risk_command(CLI::App& app, const mpc::ModelRegistry& registry, Distrib
   cmd->add_option("scenario", args->scenario, "Scenario file (TOML) with [[events]]")->required();
   args->add_to(*cmd);
   cmd->callback([args, cmd, &registry, distribution, &exit_code] {
-    args->checkpoint_seconds_given = cmd->count("--checkpoint-seconds") > 0;
+    args->notice_given(*cmd);
     exit_code = risk(*args, registry, distribution);
   });
 }

@@ -150,6 +150,7 @@ void throw_risk_problems(const std::vector<SettingProblem>& problems) {
       {"risk.max_runs", "--max-runs"},       {"risk.samples_per_level", "--level-runs"},
       {"risk.confidence", "--confidence"},   {"risk.target_cov", "--target-cov"},
       {"risk.threads", "--threads"},         {"risk.shard", "--shard"},
+      {"risk.subset_chains", "--subset-chains"},
       {"risk.screen_spread_scale", "--screen-spread-scale"}, {"risk.screen_margin", "--screen-margin"},
   };
   std::string text;
@@ -215,6 +216,7 @@ RiskStudy run_risk_study(const RiskArguments& args, const uq::Scenario& scenario
     if (args.resume) throw std::invalid_argument("--shard: not with --resume (a shard that stopped is run again)");
     if (folder.empty()) throw std::invalid_argument("--shard: needs an output folder (for risk_shard.hpsstate)");
   }
+  throw_risk_problems(args.unused());
   for (const uq::Event* e : events) throw_risk_problems(rel::validate(scenario, *e, study.options));  // before any folder
   if (folder.empty() && args.resume && !spread) {
     throw std::invalid_argument("resume: needs an output folder (the checkpoint is kept there)");

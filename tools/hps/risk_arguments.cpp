@@ -41,12 +41,31 @@ void RiskArguments::add_to(CLI::App& cmd) {
   cmd.add_option("--interrupt-after-checkpoint", interrupt_after_checkpoint)->group("");  // tests only
 }
 
+void RiskArguments::notice_given(const CLI::App& command) {
+  checkpoint_seconds_given = command.count("--checkpoint-seconds") > 0;
+  subset_chains_given = command.count("--subset-chains") > 0;
+  target_cov_given = command.count("--target-cov") > 0;
+}
+
+std::vector<SettingProblem> RiskArguments::unused() const {
+  std::vector<SettingProblem> unused;
+  if (method == "mc" || method == "importance") {
+    const std::string subset = "used only by subset simulation (--method subset, or auto when it chooses it)";
+    if (level_runs) unused.push_back({"risk.samples_per_level", subset});
+    if (subset_chains_given) unused.push_back({"risk.subset_chains", subset});
+  }
+  if (target_cov_given && method != "auto") {
+    unused.push_back({"risk.target_cov", "used only by --method auto (it sizes the method it chooses)"});
+  }
+  return unused;
+}
+
 RiskArguments parse_named_risk_arguments(const std::vector<std::pair<std::string, std::string>>& named) {
   RiskArguments args;
   CLI::App app("hps risk's options by name");
   args.add_to(app);
   parse_named_options(app, named);
-  args.checkpoint_seconds_given = app.count("--checkpoint-seconds") > 0;
+  args.notice_given(app);
   return args;
 }
 

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hps/invalid_setting.hpp"
 #include "hps/uq/reliability/subset_simulation.hpp"
 
 namespace hps::cli {
@@ -33,12 +34,20 @@ struct RiskArguments {
   bool resume = false;
   std::string shard;  // "i/K", or empty
   double checkpoint_seconds = 5.0;
-  bool checkpoint_seconds_given = false;
+  // Options with a default, given or not (noticed by notice_given).
+  bool checkpoint_seconds_given = false, subset_chains_given = false, target_cov_given = false;
   bool progress = true;  // --no-progress clears it: no report on stderr
   long long kill_after_checkpoint = 0;  // hidden, for tests: SIGKILL itself after this many checkpoints
   long long interrupt_after_checkpoint = 0;  // hidden, for tests: SIGINT itself (Ctrl-C) after as many
 
   void add_to(CLI::App& command);
+  // After `command` (with add_to's options) has parsed: which of the options
+  // with a default were given.
+  void notice_given(const CLI::App& command);
+  // The options given that the method would not use (subset simulation's
+  // with --method mc or importance, --target-cov without auto): given and not
+  // used would be a silent default. Keyed as throw_risk_problems names them.
+  std::vector<SettingProblem> unused() const;
 };
 
 // Keyword arguments by name (named_options.hpp), parsed by `hps risk`'s options.
