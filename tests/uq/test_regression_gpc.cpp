@@ -9,6 +9,7 @@
 
 #include "hps/uq/methods/regression_gpc.hpp"
 #include "hps/uq/run.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/linear_study.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
@@ -136,6 +137,15 @@ TEST(AutomaticGpc, ATensorGridWhileItFitsTheBudgetElseTheSplitAtKinksOrRegressio
   // A budget below the axial pilot and one slab: the regression.
   o.gpc.max_runs = 36;
   EXPECT_EQ(resolve_algorithm(o, 8).gpc.algorithm, GpcAlgorithm::Regression);
+  // A budget too small for the algorithm it chooses is refused before the
+  // study, as that algorithm's.
+  o.gpc.max_runs = 9;
+  const std::vector<SettingProblem> small = validate(o, 8);
+  ASSERT_EQ(small.size(), 1u);
+  EXPECT_EQ(small[0].key, "study.gpc.max_runs");
+  EXPECT_NE(small[0].message.find("at least 10 closed loops for a sparse regression"), std::string::npos);
+  o.gpc.max_runs = 10;
+  EXPECT_TRUE(validate(o, 8).empty());
   o.gpc.max_runs = 500;
   o.method = Method::MonteCarlo;
   EXPECT_EQ(resolve_algorithm(o, 8).gpc.algorithm, GpcAlgorithm::Automatic);  // not a gPC study: untouched

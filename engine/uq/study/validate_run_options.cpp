@@ -192,7 +192,10 @@ std::vector<SettingProblem> validate(const RunOptions& options, int dimension) {
     if (options.method == Method::Gpc) fail("parameters", "gPC needs at least one uncertain parameter");
     return problems;  // the gPC grid has nothing to be checked against
   }
-  check_gpc(problems, options, dimension);
+  // The automatic choice is checked as the algorithm it makes, so that a
+  // budget too small for it is said before the study starts.
+  const bool chosen_by_budget = options.method == Method::Gpc && options.gpc.algorithm == GpcAlgorithm::Automatic;
+  check_gpc(problems, chosen_by_budget ? resolve_algorithm(options, dimension) : options, dimension);
   return problems;
 }
 
