@@ -371,9 +371,9 @@ TEST(Cli, BadOptionValuesNameTheOptionAndTheExpectation) {
   }
 }
 
-// An option the study's method does not use would be a silent default: it
-// is refused, every one at once, and nothing is run or written. A bound on
-// one point count given for every parameter is said once.
+// An option the study's method, or its gPC algorithm, does not use would be
+// a silent default: it is refused, every one at once, and nothing is run or
+// written. A bound on one point count given for every parameter is said once.
 TEST(Cli, OptionsTheMethodDoesNotUseAreRefused) {
   const TestFolder folder;
   const std::string cstr = scenario("cstr_paper.toml"), cstr8 = scenario("cstr8_equations.toml");
@@ -394,6 +394,20 @@ TEST(Cli, OptionsTheMethodDoesNotUseAreRefused) {
       {cstr + " --method mc --samples 50 --bootstrap 10 --max-degree 3",
        {"--bootstrap (study.mc.sobol_bootstrap): used only with --sobol (study.mc.sobol)",
         "--max-degree (study.gpc.max_degree): used by Monte Carlo only with --control-variate"}},
+      // Within gPC, what the algorithm that runs does not read.
+      {cstr + " --kinks --regression --max-degree 3 --tolerance 1e-2",
+       {"--regression (study.gpc.algorithm = regression): not used by this study's gPC algorithm, kinks (a grid "
+        "across the kink)",
+        "--max-degree (study.gpc.max_degree): not used", "--tolerance (study.gpc.tolerance): not used"}},
+      {cstr + " --points 4 --order 3 --max-runs 50 --design sobol",
+       {"--max-runs (study.gpc.max_runs): not used by this study's gPC algorithm, grid",
+        "--design (study.gpc.design): not used by this study's gPC algorithm, grid"}},
+      {cstr + " --regression --max-runs 50 --grid smolyak --level 2 --points-along 9",
+       {"--grid (study.gpc.grid): not used by this study's gPC algorithm, regression",
+        "--level (study.gpc.level): not used", "--points-along (study.gpc.points_along): not used"}},
+      {cstr8 + " --kinks --max-runs 100 --order 2 --points-across 3",
+       {"--order (study.gpc.order): not used by this study's gPC algorithm, kinks (a sparse regression per slab)",
+        "--points-across (study.gpc.points_across): not used"}},
       // Two parameters: the control variate is not stratified, so no design.
       {cstr + " --method mc --samples 50 --control-variate --design lhs",
        {"--design (study.gpc.design): used by Monte Carlo only with a stratified control variate"}},
@@ -411,7 +425,10 @@ TEST(Cli, OptionsTheMethodDoesNotUseAreRefused) {
   // and expansion degree, Sobol's bootstrap, the seed of a gPC design.
   for (const std::string& used : {cstr8 + " --method mc --samples 60 --control-variate --design lhs --max-degree 2",
                                   cstr + " --method mc --samples 8 --sobol --bootstrap 20",
-                                  cstr + " --method gpc --points 3 --order 2 --seed 5"}) {
+                                  cstr + " --method gpc --points 3 --order 2 --seed 5",
+                                  cstr + " --kinks --points-along 8 --points-across 2 --order 2",
+                                  cstr + " --tolerance 0.3 --max-runs 12",
+                                  cstr8 + " --max-runs 40 --design sobol --max-degree 2"}) {
     const Command c = hps("run " + used + " --out " + (folder / "used").string());
     EXPECT_EQ(c.exit_code, 0) << used << "\n" << c.output;
   }

@@ -140,6 +140,30 @@ std::vector<SettingProblem> StudyArguments::unused_by(const uq::RunOptions& opti
     refuse(bootstrap.has_value() && !options.mc.sobol, "study.mc.sobol_bootstrap",
            "used only with " + option_and_key("study.mc.sobol", names));
   } else {
+    // What each algorithm reads; with two or three parameters the split at
+    // kinks is a grid across the kink, with more a regression per slab.
+    using uq::GpcAlgorithm;
+    const GpcAlgorithm a = options.gpc.algorithm;
+    const bool kink_grid = a == GpcAlgorithm::KinkSplit && dimension < uq::kKinkRegressionDimension;
+    const bool fitted = a == GpcAlgorithm::Regression || a == GpcAlgorithm::Automatic ||
+                        (a == GpcAlgorithm::KinkSplit && !kink_grid);
+    const std::string other = std::string("not used by this study's gPC algorithm, ") + uq::algorithm_name(a) +
+                              (a != GpcAlgorithm::KinkSplit ? ""
+                               : kink_grid            ? " (a grid across the kink)"
+                                                      : " (a sparse regression per slab)");
+    refuse(kinks && a != GpcAlgorithm::KinkSplit, "study.gpc.algorithm = kinks", other);
+    refuse(regression && a != GpcAlgorithm::Regression, "study.gpc.algorithm = regression", other);
+    refuse(tolerance.has_value() && a != (*tolerance > 0.0 ? GpcAlgorithm::Adaptive : GpcAlgorithm::Grid),
+           "study.gpc.tolerance", other);
+    refuse(max_runs.has_value() && !fitted && a != GpcAlgorithm::Adaptive, "study.gpc.max_runs", other);
+    refuse(!points.empty() && a != GpcAlgorithm::Grid, "study.gpc.points", other);
+    refuse(level.has_value() && a != GpcAlgorithm::Grid, "study.gpc.level", other);
+    refuse(grid.has_value() && a != GpcAlgorithm::Grid, "study.gpc.grid", other);
+    refuse(order.has_value() && a != GpcAlgorithm::Grid && !kink_grid, "study.gpc.order", other);
+    refuse(points_along.has_value() && !kink_grid, "study.gpc.points_along", other);
+    refuse(points_across.has_value() && !kink_grid, "study.gpc.points_across", other);
+    refuse(design.has_value() && !fitted, "study.gpc.design", other);
+    refuse(max_degree.has_value() && !fitted, "study.gpc.max_degree", other);
     const std::string mc = "a Monte Carlo setting, which a gPC study does not use";
     refuse(samples.has_value(), "study.mc.samples", mc);
     refuse(control_variate, "study.mc.control_variate", mc);
