@@ -11,6 +11,7 @@
 
 #include "hps/invalid_setting.hpp"
 #include "hps/uq/run.hpp"
+#include "hps/uq/study/validate_run_options.hpp"
 #include "tests/support/shipped_scenarios.hpp"
 
 namespace hps::uq {
@@ -99,6 +100,13 @@ TEST(StratifiedControlVariate, NotForTwoParametersNorOtherSamplingNorCheckpoints
   RunOptions lhs = control_variate(80, 1);
   lhs.mc.sampling = Sampling::LatinHypercube;
   expect_refused(eight, lhs, "study.mc.sampling");
+  // The strata are cut within kink_reach: checked as for the split, before any closed loop.
+  RunOptions unreachable = control_variate(80, 1);
+  unreachable.gpc.kink_reach = -1.0;
+  expect_refused(eight, unreachable, "study.gpc.kink_reach");
+  ASSERT_EQ(validate(unreachable, eight.dimension()).size(), 1u);
+  EXPECT_EQ(validate(unreachable, eight.dimension())[0].key, "study.gpc.kink_reach");
+  EXPECT_TRUE(validate(control_variate(80, 1), eight.dimension()).empty());
   RunOptions checkpointed = control_variate(80, 1);
   checkpointed.checkpoint.path = "unused.checkpoint";
   expect_refused(eight, checkpointed, "checkpoint");

@@ -52,6 +52,9 @@ void check_gpc(std::vector<SettingProblem>& problems, const RunOptions& options,
                                     std::to_string(minimum_slab_split_runs(dimension)) +
                                     " samples (an axial pilot and one stratum), as resolve_algorithm sets it");
   }
+  if (options.mc.stratified && !(g.kink_reach > 0.0 && g.kink_reach <= 8.0)) {
+    fail("study.gpc.kink_reach", "expected a reach in standard deviations in (0, 8] (the strata are cut within it)");
+  }
   if (options.mc.stratified && options.mc.sampling != Sampling::Random) {
     fail("study.mc.sampling", "expected the default (random) for a stratified control variate: its strata are "
                               "designed by study.gpc.design");
@@ -192,10 +195,10 @@ std::vector<SettingProblem> validate(const RunOptions& options, int dimension) {
     if (options.method == Method::Gpc) fail("parameters", "gPC needs at least one uncertain parameter");
     return problems;  // the gPC grid has nothing to be checked against
   }
-  // The automatic choice is checked as the algorithm it makes, so that a
-  // budget too small for it is said before the study starts.
-  const bool chosen_by_budget = options.method == Method::Gpc && options.gpc.algorithm == GpcAlgorithm::Automatic;
-  check_gpc(problems, chosen_by_budget ? resolve_algorithm(options, dimension) : options, dimension);
+  // A choice hps makes (the gPC algorithm within a budget, the strata of a
+  // control variate) is checked as made, so that what it needs is said
+  // before the study starts.
+  check_gpc(problems, resolve_algorithm(options, dimension), dimension);
   return problems;
 }
 
