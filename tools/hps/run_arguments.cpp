@@ -140,7 +140,7 @@ std::vector<SettingProblem> StudyArguments::unused_by(const uq::RunOptions& opti
     refuse(bootstrap.has_value() && !options.mc.sobol, "study.mc.sobol_bootstrap",
            "used only with " + option_and_key("study.mc.sobol", names));
   } else {
-    // What each algorithm reads; with two or three parameters the split at
+    // What each algorithm reads; with one or two parameters the split at
     // kinks is a grid across the kink, with more a regression per slab.
     using uq::GpcAlgorithm;
     const GpcAlgorithm a = options.gpc.algorithm;

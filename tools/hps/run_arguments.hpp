@@ -42,9 +42,10 @@ struct StudyArguments {
   uq::RunOptions apply(const uq::Scenario& scenario) const;
   // The options given that `options` (from apply) would not use: a gPC
   // setting in a Monte Carlo study or the reverse, --bootstrap without
-  // Sobol indices, --max-degree in Monte Carlo without a control variate.
-  // Given and not used would be a silent default; each is a problem keyed
-  // as study_option_names() keys it.
+  // Sobol indices, --max-degree in Monte Carlo without a control variate,
+  // and in gPC what the algorithm that runs does not read. Given and not
+  // used would be a silent default; each is a problem keyed as
+  // study_option_names() keys it.
   std::vector<SettingProblem> unused_by(const uq::RunOptions& options, int dimension,
                                         const OptionNames& names) const;
 };
