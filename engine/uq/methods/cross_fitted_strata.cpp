@@ -38,18 +38,15 @@ StratifiedMoments cross_fitted_strata(const std::vector<Slab>& slabs, const std:
                                   " closed loops per slab, each with a germ point and every output");
     }
   }
-  const Eigen::Index dim = samples.front().xi.rows(), outputs = samples.front().values.rows();
   // Every slab's closed loops side by side, each in its cell (slab, fold).
-  Eigen::Index total = 0;
-  for (const SlabSample& s : samples) total += s.values.cols();
-  Eigen::MatrixXd x(dim, total), y(outputs, total);
+  const SlabColumns all = side_by_side(samples);
+  const Eigen::MatrixXd &x = all.xi, &y = all.values;
+  const Eigen::Index outputs = y.rows(), total = y.cols();
   const std::size_t folds = kCrossFitFolds;
   std::vector<std::vector<Eigen::Index>> cell(samples.size() * folds), in_fold(folds), out_of_fold(folds);
   Eigen::Index column = 0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const Eigen::Index m = samples[k].values.cols();
-    x.middleCols(column, m) = samples[k].xi;
-    y.middleCols(column, m) = samples[k].values;
     for (Eigen::Index j = 0; j < m; ++j) {
       const std::size_t f = static_cast<std::size_t>(j) % folds;
       cell[k * folds + f].push_back(column + j);

@@ -191,6 +191,21 @@ SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& st
   return out;
 }
 
+SlabColumns side_by_side(const std::vector<SlabSample>& samples) {
+  Eigen::Index total = 0;
+  for (const SlabSample& sample : samples) total += sample.values.cols();
+  const Eigen::Index dim = samples.empty() ? 0 : samples.front().xi.rows();
+  const Eigen::Index outputs = samples.empty() ? 0 : samples.front().values.rows();
+  SlabColumns out{Eigen::MatrixXd(dim, total), Eigen::MatrixXd(outputs, total)};
+  Eigen::Index first = 0;
+  for (const SlabSample& sample : samples) {
+    out.xi.middleCols(first, sample.xi.cols()) = sample.xi;
+    out.values.middleCols(first, sample.values.cols()) = sample.values;
+    first += sample.values.cols();
+  }
+  return out;
+}
+
 RunSummary::KinkReport slab_report(const Scenario& scenario, const SlabRuns& runs,
                                    const std::vector<SampleResult>& study_runs) {
   RunSummary::KinkReport report;

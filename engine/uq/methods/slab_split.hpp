@@ -63,6 +63,12 @@ struct SlabSample {
   Eigen::MatrixXd coordinates, xi, values;
 };
 SlabSample slab_sample(const SlabRuns& runs, const std::vector<SampleResult>& study_runs, std::size_t k);
+// Every slab's germ points and values side by side, slab after slab (the
+// samples share their row counts).
+struct SlabColumns {
+  Eigen::MatrixXd xi, values;
+};
+SlabColumns side_by_side(const std::vector<SlabSample>& samples);
 // A slab with fewer successful closed loops than this gives no moments.
 inline constexpr int kMinimumSlabSuccesses = 10;
 

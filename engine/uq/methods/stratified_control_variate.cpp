@@ -57,22 +57,14 @@ Result run_stratified_control_variate(const Scenario& scenario, const RunOptions
   // without, the one stratum's own.
   StratifiedMoments strata;
   if (valid && runs.split.found) {
-    Eigen::Index total = 0;
-    for (const SlabSample& sample : samples) total += sample.values.cols();
-    Eigen::MatrixXd xi(runs.xi.rows(), total), values(runs.values.rows(), total);
-    Eigen::Index first = 0;
-    for (const SlabSample& sample : samples) {
-      xi.middleCols(first, sample.xi.cols()) = sample.xi;
-      values.middleCols(first, sample.values.cols()) = sample.values;
-      first += sample.values.cols();
-    }
+    const SlabColumns all = side_by_side(samples);
     std::optional<chaos::SparseExpansionFit> every_run;
     parallel_for(2, [&](int i) {
       if (i == 0) {
         strata = cross_fitted_strata(runs.slabs, samples, scenario.germs(), study.quantities(), options.gpc,
                                      parallel_for);
       } else {
-        every_run = fit_surrogate(scenario.germs(), xi, values, study.quantities(), options.gpc, parallel_for);
+        every_run = fit_surrogate(scenario.germs(), all.xi, all.values, study.quantities(), options.gpc, parallel_for);
       }
     });
     s.sparse_fits = sparse_fit_report(*every_run, scenario.quantity_names());
